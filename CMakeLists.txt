@@ -1,0 +1,114 @@
+cmake_minimum_required(VERSION 3.10)
+project(fuzzy_visual_servo)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS
+  cv_bridge dynamic_reconfigure geometry_msgs image_transport message_generation nodelet pluginlib roscpp
+  sensor_msgs std_msgs std_srvs)
+find_package(Eigen3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(yaml-cpp REQUIRED)
+# yaml-cpp's CMake config names its variables differently across versions; catkin_package's
+# DEPENDS wants <NAME>_INCLUDE_DIRS / _LIBRARIES.
+set(YAML_CPP_INCLUDE_DIRS ${YAML_CPP_INCLUDE_DIR})
+
+
+add_message_files(FILES
+  ImageFeatures.msg
+)
+generate_messages(DEPENDENCIES geometry_msgs sensor_msgs std_msgs)
+
+generate_dynamic_reconfigure_options(
+  cfg/FeatureExtractor.cfg
+)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
+  CATKIN_DEPENDS cv_bridge dynamic_reconfigure geometry_msgs image_transport message_runtime nodelet roscpp
+                 sensor_msgs std_msgs std_srvs
+  DEPENDS EIGEN3 OpenCV YAML_CPP
+)
+
+set(FVS_WARNINGS -Wall -Wextra -Werror)
+include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS})
+
+# --- ROS-free core: mathematics, simulation, learning ----------------------------------------
+add_library(${PROJECT_NAME}_core
+  src/features/feature_overlay.cpp
+  src/features/image_features.cpp
+  src/features/quad_detector.cpp
+  src/sim/camera_renderer.cpp
+  src/sim/polygon_rasterizer.cpp
+)
+target_link_libraries(${PROJECT_NAME}_core PUBLIC ${OpenCV_LIBS} ${YAML_CPP_LIBRARIES})
+target_compile_options(${PROJECT_NAME}_core PRIVATE ${FVS_WARNINGS})
+
+# --- nodelets and ROS glue ------------------------------------------------------------------
+add_library(${PROJECT_NAME}_nodelets
+  src/nodelets/feature_extractor_nodelet.cpp
+  src/ros/message_conversions.cpp
+)
+target_link_libraries(${PROJECT_NAME}_nodelets PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${FVS_WARNINGS})
+add_dependencies(${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+
+# --- command-line tools ---------------------------------------------------------------------
+add_executable(extract_features src/tools/extract_features.cpp)
+target_link_libraries(extract_features ${PROJECT_NAME}_core)
+target_compile_options(extract_features PRIVATE ${FVS_WARNINGS})
+add_executable(feature_demo src/tools/feature_demo.cpp)
+target_link_libraries(feature_demo ${PROJECT_NAME}_core)
+target_compile_options(feature_demo PRIVATE ${FVS_WARNINGS})
+
+# --- install --------------------------------------------------------------------------------
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS extract_features feature_demo
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config launch
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# --- tests: core gtests, then rostests with the nodelets in a manager ------------------------
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  catkin_add_gtest(test_features
+    test/core/render_support.cpp
+    test/core/test_features.cpp)
+  target_link_libraries(test_features ${PROJECT_NAME}_core gtest_main)
+  target_compile_options(test_features PRIVATE ${FVS_WARNINGS})
+
+  catkin_add_gtest(test_extract_features_tool
+    test/core/render_support.cpp
+    test/core/test_extract_features_tool.cpp)
+  target_link_libraries(test_extract_features_tool ${PROJECT_NAME}_core gtest_main)
+  target_compile_definitions(test_extract_features_tool PRIVATE EXTRACT_FEATURES_TOOL="$<TARGET_FILE:extract_features>")
+  target_compile_options(test_extract_features_tool PRIVATE ${FVS_WARNINGS})
+  add_dependencies(test_extract_features_tool extract_features)
+
+  add_rostest_gtest(test_feature_extractor_nodelet test/ros/feature_extractor.test
+    test/core/render_support.cpp
+    test/ros/test_feature_extractor_nodelet.cpp)
+  target_link_libraries(test_feature_extractor_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+  target_compile_options(test_feature_extractor_nodelet PRIVATE ${FVS_WARNINGS})
+  add_dependencies(test_feature_extractor_nodelet ${PROJECT_NAME}_nodelets)
+
+  # Benchmarks (Google Benchmark), run by `make bench`; not tests, so never timed against a limit.
+  find_package(benchmark REQUIRED)
+  add_executable(bench_features bench/bench_features.cpp test/core/render_support.cpp)
+  target_link_libraries(bench_features ${PROJECT_NAME}_core benchmark::benchmark)
+  target_compile_options(bench_features PRIVATE ${FVS_WARNINGS})
+  install(TARGETS bench_features RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()

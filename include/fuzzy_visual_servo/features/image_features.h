@@ -1,0 +1,66 @@
+#ifndef FUZZY_VISUAL_SERVO_FEATURES_IMAGE_FEATURES_H
+#define FUZZY_VISUAL_SERVO_FEATURES_IMAGE_FEATURES_H
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "fuzzy_visual_servo/common/camera_intrinsics.h"
+#include "fuzzy_visual_servo/features/quad_detector.h"
+
+namespace fuzzy_visual_servo
+{
+namespace features
+{
+/// F4 / F5 when the two edges are parallel (the paper's "prespecified large number"), and the
+/// magnitude they are clamped to when the vanishing point is farther than that [px].
+constexpr double kParallelEdgesSentinel = 1.0e6;
+
+/// The six features of Eq. (1), read as the paper's text defines them (docs/paper_notes.md).
+struct ImageFeatures
+{
+  bool valid = false;
+  std::string reason;     ///< why not valid; empty when valid
+  QuadCorners corners{};  ///< ordered corners 1..4, absolute image coordinates [px]
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< image of the square's centre, absolute [px]
+  double f1 = 0.0;        ///< centre x relative to the principal point, x right [px]
+  double f2 = 0.0;        ///< centre y relative to the principal point, y down [px]
+  double f3 = 0.0;        ///< area of the quadrangle [px^2]
+  double f4 = 0.0;        ///< x of l12 ∩ l34 minus the centre x [px] (sentinel when parallel)
+  double f5 = 0.0;        ///< y of l13 ∩ l24 minus the centre y [px] (sentinel when parallel)
+  double f6 = 0.0;        ///< rotation of the quadrangle about the optical axis [rad]
+  double f4_inverse = 0.0;  ///< fx / F4, continuous through parallel edges (~ tan of yaw) [1]
+  double f5_inverse = 0.0;  ///< fy / F5, continuous through parallel edges (~ tan of pitch) [1]
+  /// Homogeneous image coordinates (x, y, w), unit norm, of l12 ∩ l34 and l13 ∩ l24 in absolute
+  /// pixels; w == 0 when the edges are parallel.
+  Eigen::Vector3d vanishing_point_12_34 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d vanishing_point_13_24 = Eigen::Vector3d::Zero();
+};
+
+/// Eq. (1) from ordered corners (orderCorners()). Returns valid == false for a degenerate
+/// quadrangle (zero area, or a vanishing point on the centre), never NaN.
+ImageFeatures computeImageFeatures(const QuadCorners& ordered_corners, const CameraIntrinsics& intrinsics);
+
+/// Detection followed by computeImageFeatures(); invalid detections carry the detector's reason.
+class FeatureExtractor
+{
+public:
+  FeatureExtractor(const QuadDetectorConfig& config, const CameraIntrinsics& intrinsics)
+    : detector_(config), intrinsics_(intrinsics)
+  {
+  }
+
+  ImageFeatures extract(const cv::Mat& image) const;
+
+  const QuadDetector& detector() const { return detector_; }
+  const CameraIntrinsics& intrinsics() const { return intrinsics_; }
+
+private:
+  QuadDetector detector_;
+  CameraIntrinsics intrinsics_;
+};
+
+}  // namespace features
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_FEATURES_IMAGE_FEATURES_H

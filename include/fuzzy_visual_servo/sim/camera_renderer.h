@@ -1,0 +1,80 @@
+#ifndef FUZZY_VISUAL_SERVO_SIM_CAMERA_RENDERER_H
+#define FUZZY_VISUAL_SERVO_SIM_CAMERA_RENDERER_H
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "fuzzy_visual_servo/common/camera_intrinsics.h"
+
+namespace fuzzy_visual_servo
+{
+namespace sim
+{
+/// How the synthetic B/W camera turns the scene into grey levels.
+struct RenderSettings
+{
+  double background = 20.0;   ///< [grey level]
+  double foreground = 235.0;  ///< [grey level]
+  double noise_sigma = 2.0;   ///< additive Gaussian noise std dev [grey level]
+  double blur_sigma = 0.0;    ///< optional Gaussian blur [px], 0 = off
+};
+
+/// Pinhole camera that images one planar convex polygon (the white square) on a uniform
+/// background. Undistorted; pixel (u, v) covers [u-0.5, u+0.5] x [v-0.5, v+0.5].
+///
+/// Noise is cheap by construction: a buffer of Gaussian samples is drawn once from the seed and
+/// every frame adds a window of it that starts at a pseudo-random offset, so a frame costs one
+/// copy of a pre-noised background plus work proportional to the polygon's bounding box (with
+/// blur off). Not thread-safe: one renderer per thread.
+class CameraRenderer
+{
+public:
+  /// Polygons are clipped at this depth in front of the optical centre [m].
+  static constexpr double kNearPlane = 1e-3;
+
+  /// @throws std::invalid_argument for a non-positive image size or focal length, or bad settings.
+  CameraRenderer(const CameraIntrinsics& intrinsics, const RenderSettings& settings, std::uint64_t seed);
+
+  /// Renders a planar convex polygon whose corners are given in the camera optical frame [m]
+  /// (REP 103: z forward, x right, y down) into a mono8 image of intrinsics.width x height. The
+  /// polygon is clipped at the near plane (nothing drawn when it is wholly behind the camera),
+  /// anti-aliased with exact coverage, then blurred, then noised. The same seed and the same
+  /// sequence of calls give identical images.
+  /// @throws std::invalid_argument if a corner is not finite.
+  cv::Mat render(const std::vector<Eigen::Vector3d>& corners_in_camera);
+
+  /// @throws std::invalid_argument for non-finite values or negative sigmas.
+  void setSettings(const RenderSettings& settings);
+  const RenderSettings& settings() const { return settings_; }
+
+  /// Restarts the noise sequence as if the renderer had just been built with this seed.
+  void reseed(std::uint64_t seed);
+
+  const CameraIntrinsics& intrinsics() const { return intrinsics_; }
+
+  /// The polygon clipped at the near plane and projected to pixels [px]; empty when nothing of it
+  /// is in front of the camera.
+  std::vector<Eigen::Vector2d> projectClipped(const std::vector<Eigen::Vector3d>& corners_in_camera) const;
+
+private:
+  void generateUnitNoise();
+  void rebuildNoisyBackground();
+  std::size_t nextOffset();
+
+  CameraIntrinsics intrinsics_;
+  RenderSettings settings_;
+  std::uint64_t seed_;
+  std::uint64_t offset_state_;
+  std::vector<float> unit_noise_;         ///< N(0, 1) samples, the frame size plus a slack
+  std::vector<float> noise_;              ///< unit_noise_ * noise_sigma [grey level]
+  std::vector<std::uint8_t> noisy_background_;  ///< saturate(background + noise_)
+  cv::Mat coverage_;                      ///< CV_32FC1 scratch, all zero between calls
+};
+
+}  // namespace sim
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_SIM_CAMERA_RENDERER_H

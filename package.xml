@@ -1,0 +1,39 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>fuzzy_visual_servo</name>
+  <version>0.1.0</version>
+  <description>
+    Visual servoing with fuzzy logic and fuzzy-membership-function neural networks (Suh and Kim,
+    Mechatronics 10, 2000): image features F1..F6 of a square, fuzzy pose estimation, an FMFNN
+    approach controller, and a Bullet-simulated SCARA with an eye-in-hand camera.
+  </description>
+  <maintainer email="maintainers@fuzzy-visual-servo.invalid">fuzzy_visual_servo maintainers</maintainer>
+  <license>BSD</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+
+  <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>image_transport</depend>
+  <depend>cv_bridge</depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>eigen</depend>
+  <depend>libopencv-dev</depend>
+  <depend>yaml-cpp</depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>gtest</test_depend>
+  <test_depend>benchmark</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
+</package>

@@ -1,0 +1,32 @@
+#!/usr/bin/python3
+"""Prints one line per failed test case and a closing 'tests: N passed, N failed' line from the
+JUnit XML files under a catkin test_results folder. Exits 1 when nothing ran or anything failed;
+catkin_test_results stays the verdict in the Makefile, this is the readable summary."""
+import glob
+import os
+import sys
+import xml.etree.ElementTree as ET
+
+results = sys.argv[1] if len(sys.argv) > 1 else "build/test_results"
+cases = {}
+for path in sorted(glob.glob(os.path.join(results, "**", "*.xml"), recursive=True)):
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as e:
+        print("unreadable test result %s: %s" % (path, e))
+        cases[path] = False
+        continue
+    for case in root.iter("testcase"):
+        name = "%s.%s" % (case.get("classname", ""), case.get("name", ""))
+        if case.find("skipped") is not None:
+            continue
+        ok = case.find("failure") is None and case.find("error") is None
+        # rostest reports each gtest case twice (its own XML and the gtest one): count once.
+        key = (os.path.basename(os.path.dirname(path)), name)
+        cases[key] = cases.get(key, True) and ok
+        if not ok:
+            print("FAILED %s (%s)" % (name, os.path.relpath(path, results)))
+passed = sum(1 for ok in cases.values() if ok)
+failed = len(cases) - passed
+print("tests: %d passed, %d failed" % (passed, failed))
+sys.exit(0 if cases and not failed else 1)

@@ -1,0 +1,102 @@
+#include <memory>
+#include <mutex>
+
+#include <cv_bridge/cv_bridge.h>
+#include <dynamic_reconfigure/server.h>
+#include <image_transport/image_transport.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+
+#include "fuzzy_visual_servo/FeatureExtractorConfig.h"
+#include "fuzzy_visual_servo/features/feature_overlay.h"
+#include "fuzzy_visual_servo/features/image_features.h"
+#include "fuzzy_visual_servo/ros/message_conversions.h"
+
+namespace fuzzy_visual_servo
+{
+/// camera/image_raw (+ camera_info) -> features, features/debug_image. Subscribes only while
+/// somebody listens, as image_proc's nodelets do.
+class FeatureExtractorNodelet : public nodelet::Nodelet
+{
+  void onInit() override
+  {
+    ros::NodeHandle& nh = getNodeHandle();
+    it_ = std::make_unique<image_transport::ImageTransport>(nh);
+    reconfigure_ = std::make_unique<ReconfigureServer>(getPrivateNodeHandle());
+    reconfigure_->setCallback([this](FeatureExtractorConfig& c, uint32_t) { configure(c); });
+
+    std::lock_guard<std::mutex> lock(connect_mutex_);
+    const auto connect = [this] { connectCb(); };
+    features_pub_ = nh.advertise<ImageFeatures>("features", 10, [connect](const ros::SingleSubscriberPublisher&) {
+      connect();
+    }, [connect](const ros::SingleSubscriberPublisher&) { connect(); });
+    debug_pub_ = it_->advertise("features/debug_image", 1, [connect](const image_transport::SingleSubscriberPublisher&) {
+      connect();
+    }, [connect](const image_transport::SingleSubscriberPublisher&) { connect(); });
+  }
+
+  void configure(const FeatureExtractorConfig& c)
+  {
+    features::QuadDetectorConfig d;
+    d.threshold_mode = c.threshold_mode == 0 ? features::ThresholdMode::Otsu : features::ThresholdMode::Fixed;
+    d.fixed_threshold = c.threshold_value;
+    d.min_area = c.min_area;
+    d.subpixel_window = c.subpixel_window;
+    d.ambiguity_ratio = c.ambiguity_ratio;
+    d.decimation = c.decimation;
+    std::lock_guard<std::mutex> lock(config_mutex_);
+    detector_config_ = d;
+  }
+
+  void connectCb()
+  {
+    std::lock_guard<std::mutex> lock(connect_mutex_);
+    if (features_pub_.getNumSubscribers() == 0 && debug_pub_.getNumSubscribers() == 0)
+      camera_sub_.shutdown();
+    else if (!camera_sub_)
+      camera_sub_ = it_->subscribeCamera("camera/image_raw", 2,
+                                         [this](const sensor_msgs::ImageConstPtr& image,
+                                                const sensor_msgs::CameraInfoConstPtr& info) { imageCb(image, info); });
+  }
+
+  void imageCb(const sensor_msgs::ImageConstPtr& image, const sensor_msgs::CameraInfoConstPtr& info)
+  {
+    cv_bridge::CvImageConstPtr cv_image;
+    CameraIntrinsics intrinsics;
+    try
+    {
+      cv_image = cv_bridge::toCvShare(image, image->encoding == "bgr8" ? "bgr8" : "mono8");
+      intrinsics = intrinsicsFromCameraInfo(*info);
+    }
+    catch (const std::exception& e)
+    {
+      NODELET_ERROR_THROTTLE(5.0, "dropping image on %s: %s", camera_sub_.getTopic().c_str(), e.what());
+      return;
+    }
+    features::QuadDetectorConfig config;
+    {
+      std::lock_guard<std::mutex> lock(config_mutex_);
+      config = detector_config_;
+    }
+    const features::ImageFeatures result = features::FeatureExtractor(config, intrinsics).extract(cv_image->image);
+    if (features_pub_.getNumSubscribers() > 0)
+      features_pub_.publish(toMsg(result, image->header));
+    if (debug_pub_.getNumSubscribers() > 0)
+      debug_pub_.publish(
+          cv_bridge::CvImage(image->header, "bgr8", features::drawFeatureOverlay(cv_image->image, result)).toImageMsg());
+  }
+
+  using ReconfigureServer = dynamic_reconfigure::Server<FeatureExtractorConfig>;
+  std::unique_ptr<image_transport::ImageTransport> it_;
+  std::unique_ptr<ReconfigureServer> reconfigure_;
+  std::mutex connect_mutex_, config_mutex_;
+  features::QuadDetectorConfig detector_config_;
+  image_transport::CameraSubscriber camera_sub_;
+  ros::Publisher features_pub_;
+  image_transport::Publisher debug_pub_;
+};
+
+}  // namespace fuzzy_visual_servo
+
+PLUGINLIB_EXPORT_CLASS(fuzzy_visual_servo::FeatureExtractorNodelet, nodelet::Nodelet)

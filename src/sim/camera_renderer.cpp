@@ -1,0 +1,217 @@
+#include "fuzzy_visual_servo/sim/camera_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+
+#include "fuzzy_visual_servo/sim/polygon_rasterizer.h"
+
+namespace fuzzy_visual_servo
+{
+namespace sim
+{
+namespace
+{
+/// Extra noise samples beyond one frame: the range of the per-frame window offset.
+constexpr std::size_t kNoiseSlack = 1u << 16;
+
+void validate(const RenderSettings& s)
+{
+  const auto finite = [](double v, const char* name) {
+    if (!std::isfinite(v))
+      throw std::invalid_argument(std::string("RenderSettings.") + name + " must be finite");
+  };
+  finite(s.background, "background");
+  finite(s.foreground, "foreground");
+  finite(s.noise_sigma, "noise_sigma");
+  finite(s.blur_sigma, "blur_sigma");
+  if (s.noise_sigma < 0.0)
+    throw std::invalid_argument("RenderSettings.noise_sigma must be >= 0");
+  if (s.blur_sigma < 0.0)
+    throw std::invalid_argument("RenderSettings.blur_sigma must be >= 0");
+}
+
+/// splitmix64: a tiny, well-mixed generator whose sequence is fixed by the standard, unlike the
+/// distributions of <random>.
+std::uint64_t splitMix64(std::uint64_t* state)
+{
+  std::uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
+CameraRenderer::CameraRenderer(const CameraIntrinsics& intrinsics, const RenderSettings& settings,
+                               std::uint64_t seed)
+  : intrinsics_(intrinsics), settings_(settings), seed_(seed), offset_state_(seed)
+{
+  if (intrinsics.width <= 0 || intrinsics.height <= 0)
+    throw std::invalid_argument("CameraRenderer: CameraIntrinsics width and height must be positive");
+  if (!(intrinsics.fx > 0.0) || !(intrinsics.fy > 0.0) || !std::isfinite(intrinsics.fx) ||
+      !std::isfinite(intrinsics.fy) || !std::isfinite(intrinsics.cx) || !std::isfinite(intrinsics.cy))
+    throw std::invalid_argument("CameraRenderer: CameraIntrinsics fx, fy must be positive and cx, cy finite");
+  validate(settings);
+  coverage_ = cv::Mat::zeros(intrinsics.height, intrinsics.width, CV_32FC1);
+  generateUnitNoise();
+  rebuildNoisyBackground();
+}
+
+void CameraRenderer::setSettings(const RenderSettings& settings)
+{
+  validate(settings);
+  const bool noise_changed =
+      settings.noise_sigma != settings_.noise_sigma || settings.background != settings_.background;
+  settings_ = settings;
+  if (noise_changed)
+    rebuildNoisyBackground();
+}
+
+void CameraRenderer::reseed(std::uint64_t seed)
+{
+  offset_state_ = seed;
+  if (seed == seed_)
+    return;
+  seed_ = seed;
+  generateUnitNoise();
+  rebuildNoisyBackground();
+}
+
+void CameraRenderer::generateUnitNoise()
+{
+  const std::size_t frame = static_cast<std::size_t>(intrinsics_.width) * intrinsics_.height;
+  unit_noise_.resize(frame + kNoiseSlack);
+  cv::Mat view(1, static_cast<int>(unit_noise_.size()), CV_32FC1, unit_noise_.data());
+  cv::RNG rng(seed_);
+  rng.fill(view, cv::RNG::NORMAL, 0.0, 1.0);
+}
+
+void CameraRenderer::rebuildNoisyBackground()
+{
+  const float sigma = static_cast<float>(settings_.noise_sigma);
+  const float background = static_cast<float>(settings_.background);
+  noise_.resize(unit_noise_.size());
+  noisy_background_.resize(unit_noise_.size());
+  for (std::size_t i = 0; i < unit_noise_.size(); ++i)
+  {
+    noise_[i] = sigma * unit_noise_[i];
+    // Same float expression as the polygon loop in render(), with zero coverage, so that a pixel
+    // the polygon does not touch gets the same grey level on either path.
+    noisy_background_[i] = cv::saturate_cast<std::uint8_t>(background + noise_[i]);
+  }
+}
+
+std::size_t CameraRenderer::nextOffset()
+{
+  return static_cast<std::size_t>(splitMix64(&offset_state_) % (kNoiseSlack + 1));
+}
+
+std::vector<Eigen::Vector2d> CameraRenderer::projectClipped(const std::vector<Eigen::Vector3d>& corners) const
+{
+  for (const auto& c : corners)
+    if (!c.allFinite())
+      throw std::invalid_argument("CameraRenderer::render: corner is not finite");
+  // Sutherland–Hodgman against z >= kNearPlane: the part behind the camera has no image.
+  std::vector<Eigen::Vector3d> front;
+  front.reserve(corners.size() + 1);
+  const std::size_t n = corners.size();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const Eigen::Vector3d& a = corners[i];
+    const Eigen::Vector3d& b = corners[(i + 1) % n];
+    const double da = a.z() - kNearPlane;
+    const double db = b.z() - kNearPlane;
+    if (da >= 0.0)
+      front.push_back(a);
+    if ((da >= 0.0) != (db >= 0.0))
+    {
+      Eigen::Vector3d p = a + (da / (da - db)) * (b - a);
+      p.z() = kNearPlane;
+      front.push_back(p);
+    }
+  }
+  std::vector<Eigen::Vector2d> pixels;
+  if (front.size() < 3)
+    return pixels;
+  pixels.reserve(front.size());
+  for (const auto& p : front)
+    pixels.emplace_back(intrinsics_.cx + intrinsics_.fx * p.x() / p.z(),
+                        intrinsics_.cy + intrinsics_.fy * p.y() / p.z());
+  return pixels;
+}
+
+cv::Mat CameraRenderer::render(const std::vector<Eigen::Vector3d>& corners_in_camera)
+{
+  const std::vector<Eigen::Vector2d> polygon = projectClipped(corners_in_camera);
+  const std::size_t offset = nextOffset();
+  const int width = intrinsics_.width;
+  const int height = intrinsics_.height;
+  float* noise = noise_.data() + offset;
+  const float background = static_cast<float>(settings_.background);
+  const float contrast = static_cast<float>(settings_.foreground - settings_.background);
+  cv::Mat image(height, width, CV_8UC1);
+
+  if (settings_.blur_sigma > 0.0)
+  {
+    // Blur mixes every pixel with its neighbours, so the cheap bounding-box path does not apply.
+    cv::Mat canvas(height, width, CV_32FC1, cv::Scalar(background));
+    if (!polygon.empty())
+      addConvexPolygonCoverage(polygon, contrast, canvas);
+    cv::GaussianBlur(canvas, canvas, cv::Size(), settings_.blur_sigma, settings_.blur_sigma,
+                     cv::BORDER_REPLICATE);
+    canvas += cv::Mat(height, width, CV_32FC1, noise);
+    canvas.convertTo(image, CV_8UC1);
+    return image;
+  }
+
+  std::memcpy(image.data, noisy_background_.data() + offset, static_cast<std::size_t>(width) * height);
+  if (polygon.empty())
+    return image;
+
+  double x_min = polygon[0].x(), x_max = x_min, y_min = polygon[0].y(), y_max = y_min;
+  for (const auto& p : polygon)
+  {
+    x_min = std::min(x_min, p.x());
+    x_max = std::max(x_max, p.x());
+    y_min = std::min(y_min, p.y());
+    y_max = std::max(y_max, p.y());
+  }
+  const int u0 = static_cast<int>(std::max(0.0, std::floor(x_min + 0.5)));
+  const int v0 = static_cast<int>(std::max(0.0, std::floor(y_min + 0.5)));
+  const int u1 = static_cast<int>(std::min(width - 1.0, std::floor(x_max + 0.5)));
+  const int v1 = static_cast<int>(std::min(height - 1.0, std::floor(y_max + 0.5)));
+  if (u1 < u0 || v1 < v0)
+    return image;
+
+  cv::Mat box = coverage_(cv::Rect(u0, v0, u1 - u0 + 1, v1 - v0 + 1));
+  std::vector<Eigen::Vector2d> local;
+  local.reserve(polygon.size());
+  for (const auto& p : polygon)
+    local.emplace_back(p.x() - u0, p.y() - v0);
+  addConvexPolygonCoverage(local, 1.0f, box);
+
+  for (int v = v0; v <= v1; ++v)
+  {
+    float* cover = box.ptr<float>(v - v0);
+    std::uint8_t* out = image.ptr<std::uint8_t>(v);
+    const float* n = noise + static_cast<std::size_t>(v) * width;
+    for (int u = u0; u <= u1; ++u)
+    {
+      float& c = cover[u - u0];
+      if (c != 0.0f)
+      {
+        out[u] = cv::saturate_cast<std::uint8_t>(background + c * contrast + n[u]);
+        c = 0.0f;
+      }
+    }
+  }
+  return image;
+}
+
+}  // namespace sim
+}  // namespace fuzzy_visual_servo

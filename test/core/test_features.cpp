@@ -1,0 +1,276 @@
+// Properties of quad detection and the features of Eq. (1) on rendered squares of known pose.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "fuzzy_visual_servo/features/image_features.h"
+#include "render_support.h"
+
+namespace fvs = fuzzy_visual_servo;
+using fvs::features::FeatureExtractor;
+using fvs::features::ImageFeatures;
+using fvs::test::renderSquare;
+using fvs::test::SquarePose;
+
+namespace
+{
+constexpr double kDeg = M_PI / 180.0;
+
+class FeaturesTest : public ::testing::Test
+{
+protected:
+  fvs::CameraIntrinsics k_ = fvs::CameraIntrinsics::fromSensor(7.5e-3, 6.4e-3, 4.8e-3, 640, 480);
+  FeatureExtractor extractor_{ fvs::features::QuadDetectorConfig(), k_ };
+  std::mt19937 rng_{ 42 };
+
+  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
+
+  /// A pose with the whole square in view: lateral offset, depth, yaw, pitch and roll drawn
+  /// within the ranges the servo meets.
+  SquarePose randomPose()
+  {
+    SquarePose p;
+    const double z = uniform(0.15, 0.35);
+    p.centre = Eigen::Vector3d(uniform(-0.2, 0.2) * z, uniform(-0.15, 0.15) * z, z);
+    p.yaw = uniform(-20, 20) * kDeg;
+    p.pitch = uniform(-15, 15) * kDeg;
+    p.roll = uniform(-20, 20) * kDeg;
+    return p;
+  }
+
+  ImageFeatures extract(const SquarePose& pose, double noise = 0.0, std::uint64_t seed = 1)
+  {
+    fvs::test::RenderOptions o;
+    o.noise_sigma = noise;
+    o.seed = seed;
+    return extractor_.extract(renderSquare(pose, k_, o));
+  }
+};
+
+TEST_F(FeaturesTest, CentreWithinTenthOfPixelOfProjectedCentre)
+{
+  for (int i = 0; i < 50; ++i)
+  {
+    const SquarePose pose = randomPose();
+    const ImageFeatures f = extract(pose);
+    ASSERT_TRUE(f.valid) << f.reason;
+    const Eigen::Vector2d truth = fvs::test::projectCentre(pose, k_);
+    EXPECT_NEAR(f.f1, truth.x() - k_.cx, 0.1) << "pose " << i;
+    EXPECT_NEAR(f.f2, truth.y() - k_.cy, 0.1) << "pose " << i;
+  }
+}
+
+TEST_F(FeaturesTest, AreaScalesWithInverseSquareOfDepth)
+{
+  SquarePose pose;
+  pose.centre = Eigen::Vector3d(0.0, 0.0, 0.15);
+  const double reference = extract(pose).f3 * 0.15 * 0.15;
+  for (double z = 0.16; z <= 0.35; z += 0.01)
+  {
+    pose.centre.z() = z;
+    const ImageFeatures f = extract(pose);
+    ASSERT_TRUE(f.valid) << f.reason;
+    EXPECT_NEAR(f.f3 * z * z / reference, 1.0, 0.01) << "z = " << z;
+  }
+}
+
+TEST_F(FeaturesTest, AreaIsTheProjectedQuadrangleArea)
+{
+  for (int i = 0; i < 20; ++i)
+  {
+    const SquarePose pose = randomPose();
+    const auto c = fvs::test::projectCorners(pose, k_);
+    const std::vector<cv::Point2f> outline{ { float(c[0].x()), float(c[0].y()) }, { float(c[1].x()), float(c[1].y()) },
+                                            { float(c[3].x()), float(c[3].y()) }, { float(c[2].x()), float(c[2].y()) } };
+    const ImageFeatures f = extract(pose);
+    ASSERT_TRUE(f.valid) << f.reason;
+    EXPECT_NEAR(f.f3 / cv::contourArea(outline), 1.0, 0.005);
+  }
+}
+
+TEST_F(FeaturesTest, RollFeatureEqualsRollWithinFifthOfDegree)
+{
+  SquarePose pose;
+  for (double roll = -40.0; roll <= 40.0; roll += 4.0)
+  {
+    pose.roll = roll * kDeg;
+    const ImageFeatures f = extract(pose);
+    ASSERT_TRUE(f.valid) << f.reason;
+    EXPECT_NEAR(f.f6, pose.roll, 0.2 * kDeg) << "roll " << roll;
+  }
+}
+
+TEST_F(FeaturesTest, YawFeatureSignFollowsYawSign)
+{
+  for (int i = 0; i < 40; ++i)
+  {
+    SquarePose pose = randomPose();
+    pose.yaw = (i % 2 ? 1.0 : -1.0) * uniform(2.0, 30.0) * kDeg;
+    const ImageFeatures f = extract(pose);
+    ASSERT_TRUE(f.valid) << f.reason;
+    EXPECT_EQ(f.f4 > 0.0, pose.yaw > 0.0) << "yaw " << pose.yaw / kDeg << " F4 " << f.f4;
+    EXPECT_EQ(f.f4_inverse > 0.0, pose.yaw > 0.0);
+  }
+}
+
+TEST_F(FeaturesTest, YawFeatureDoesNotInteractWithDistance)
+{
+  // The paper's central claim for F4: the vanishing point of the horizontal edges depends on the
+  // yaw, not on how far the square is.
+  for (double yaw : { -30.0, -20.0, -10.0, -5.0, 5.0, 10.0, 20.0, 30.0 })
+  {
+    SquarePose near_pose, far_pose;
+    near_pose.yaw = far_pose.yaw = yaw * kDeg;
+    near_pose.centre.z() = 0.15;
+    far_pose.centre.z() = 0.30;
+    const ImageFeatures near_f = extract(near_pose), far_f = extract(far_pose);
+    ASSERT_TRUE(near_f.valid && far_f.valid);
+    EXPECT_LT(std::abs(near_f.f4 / far_f.f4 - 1.0), 0.02) << "yaw " << yaw;
+  }
+}
+
+TEST_F(FeaturesTest, PitchFeatureSignFollowsPitchSign)
+{
+  for (double pitch : { -25.0, -10.0, -3.0, 3.0, 10.0, 25.0 })
+  {
+    SquarePose pose;
+    pose.pitch = pitch * kDeg;
+    const ImageFeatures f = extract(pose);
+    ASSERT_TRUE(f.valid) << f.reason;
+    EXPECT_EQ(f.f5 > 0.0, pitch > 0.0) << "pitch " << pitch << " F5 " << f.f5;
+  }
+}
+
+TEST_F(FeaturesTest, ParallelEdgesGiveSentinelAndZeroInverse)
+{
+  fvs::features::QuadCorners square{ Eigen::Vector2d(100, 100), Eigen::Vector2d(200, 100), Eigen::Vector2d(100, 200),
+                                     Eigen::Vector2d(200, 200) };
+  const ImageFeatures f = fvs::features::computeImageFeatures(square, k_);
+  ASSERT_TRUE(f.valid);
+  EXPECT_EQ(std::abs(f.f4), fvs::features::kParallelEdgesSentinel);
+  EXPECT_EQ(std::abs(f.f5), fvs::features::kParallelEdgesSentinel);
+  EXPECT_EQ(f.f4_inverse, 0.0);
+  EXPECT_EQ(f.f5_inverse, 0.0);
+  EXPECT_EQ(f.vanishing_point_12_34.z(), 0.0);
+  EXPECT_NEAR(f.f3, 100.0 * 100.0, 1e-9);
+}
+
+TEST_F(FeaturesTest, InverseYawFeatureIsContinuousThroughZero)
+{
+  double previous = -1.0;
+  for (double yaw = -2.0; yaw <= 2.0; yaw += 0.25)
+  {
+    SquarePose pose;
+    pose.yaw = yaw * kDeg;
+    const ImageFeatures f = extract(pose);
+    ASSERT_TRUE(f.valid);
+    EXPECT_TRUE(std::isfinite(f.f4_inverse));
+    EXPECT_GT(f.f4_inverse, previous) << "yaw " << yaw;
+    EXPECT_NEAR(f.f4_inverse, std::tan(pose.yaw), 0.01);
+    previous = f.f4_inverse;
+  }
+}
+
+TEST_F(FeaturesTest, NoisyImageStillGivesCornersWithinHalfPixel)
+{
+  for (int i = 0; i < 30; ++i)
+  {
+    const SquarePose pose = randomPose();
+    const ImageFeatures f = extract(pose, 5.0, 100 + i);
+    ASSERT_TRUE(f.valid) << f.reason;
+    const auto truth = fvs::test::projectCorners(pose, k_);
+    for (std::size_t c = 0; c < 4; ++c)
+      EXPECT_LT((f.corners[c] - truth[c]).norm(), 0.5) << "pose " << i << " corner " << c + 1;
+  }
+}
+
+TEST_F(FeaturesTest, ColourImageGivesSameFeaturesAsMono)
+{
+  const SquarePose pose = randomPose();
+  const cv::Mat mono = renderSquare(pose, k_);
+  cv::Mat bgr;
+  cv::cvtColor(mono, bgr, cv::COLOR_GRAY2BGR);
+  const ImageFeatures a = extractor_.extract(mono), b = extractor_.extract(bgr);
+  ASSERT_TRUE(a.valid && b.valid);
+  EXPECT_DOUBLE_EQ(a.f1, b.f1);
+  EXPECT_DOUBLE_EQ(a.f3, b.f3);
+  EXPECT_DOUBLE_EQ(a.f6, b.f6);
+}
+
+TEST(CornerOrder, AnyPermutationGivesFig2Order)
+{
+  const fvs::features::QuadCorners upright{ Eigen::Vector2d(10, 10), Eigen::Vector2d(50, 12), Eigen::Vector2d(9, 48),
+                                            Eigen::Vector2d(52, 51) };
+  std::array<int, 4> perm{ 0, 1, 2, 3 };
+  do
+  {
+    fvs::features::QuadCorners shuffled;
+    for (std::size_t i = 0; i < 4; ++i)
+      shuffled[i] = upright[perm[i]];
+    const auto ordered = fvs::features::orderCorners(shuffled);
+    for (std::size_t i = 0; i < 4; ++i)
+      EXPECT_EQ(ordered[i], upright[i]);
+  } while (std::next_permutation(perm.begin(), perm.end()));
+}
+
+class InvalidImageTest : public FeaturesTest
+{
+protected:
+  void expectInvalid(const cv::Mat& image, const std::string& reason)
+  {
+    const ImageFeatures f = extractor_.extract(image);
+    EXPECT_FALSE(f.valid);
+    EXPECT_EQ(f.reason.rfind(reason, 0), 0u) << f.reason;
+    for (double v : { f.f1, f.f2, f.f3, f.f4, f.f5, f.f6, f.f4_inverse, f.f5_inverse })
+      EXPECT_FALSE(std::isnan(v));
+  }
+  cv::Mat dark() const { return cv::Mat(k_.height, k_.width, CV_8UC1, cv::Scalar(20)); }
+};
+
+TEST_F(InvalidImageTest, DarkImageHasNoBlob)
+{
+  expectInvalid(dark(), "no_blob");
+}
+
+TEST_F(InvalidImageTest, EmptyImageIsRejected)
+{
+  expectInvalid(cv::Mat(), "empty_image");
+  expectInvalid(cv::Mat(480, 640, CV_16UC1, cv::Scalar(0)), "empty_image");
+}
+
+TEST_F(InvalidImageTest, SquareCutByBorder)
+{
+  SquarePose pose;
+  pose.centre = Eigen::Vector3d(0.115, 0.0, 0.25);  // right edge beyond the image
+  expectInvalid(renderSquare(pose, k_), "cut_by_border");
+}
+
+TEST_F(InvalidImageTest, DiscAndTriangleAreNotQuadrilaterals)
+{
+  cv::Mat disc = dark();
+  cv::circle(disc, cv::Point(320, 240), 60, cv::Scalar(235), cv::FILLED, cv::LINE_AA);
+  expectInvalid(disc, "not_quadrilateral");
+  cv::Mat triangle = dark();
+  const std::vector<cv::Point> t{ { 250, 300 }, { 390, 300 }, { 320, 170 } };
+  cv::fillConvexPoly(triangle, t, cv::Scalar(235), cv::LINE_AA);
+  expectInvalid(triangle, "not_quadrilateral");
+}
+
+TEST_F(InvalidImageTest, TwoSimilarSquaresAreAmbiguous)
+{
+  cv::Mat two = dark();
+  cv::rectangle(two, cv::Rect(100, 150, 100, 100), cv::Scalar(235), cv::FILLED);
+  cv::rectangle(two, cv::Rect(400, 150, 90, 90), cv::Scalar(235), cv::FILLED);
+  expectInvalid(two, "ambiguous");
+}
+
+TEST_F(InvalidImageTest, SmallSpeckBesideTheSquareIsIgnored)
+{
+  cv::Mat image = renderSquare(SquarePose(), k_);
+  cv::rectangle(image, cv::Rect(30, 30, 6, 6), cv::Scalar(235), cv::FILLED);
+  EXPECT_TRUE(extractor_.extract(image).valid);
+}
+
+}  // namespace
