@@ -44,6 +44,12 @@ add_library(${PROJECT_NAME}_core
   src/features/feature_overlay.cpp
   src/features/image_features.cpp
   src/features/quad_detector.cpp
+  src/fuzzy/takagi_sugeno_table.cpp
+  src/fuzzy/triangular_partition.cpp
+  src/io/fll_export.cpp
+  src/io/provenance.cpp
+  src/io/rule_table_file.cpp
+  src/io/yaml_io.cpp
   src/sim/camera_renderer.cpp
   src/sim/polygon_rasterizer.cpp
 )
@@ -90,6 +96,22 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_features ${PROJECT_NAME}_core gtest_main)
   target_compile_options(test_features PRIVATE ${FVS_WARNINGS})
 
+  foreach(t fuzzy_takagi_sugeno_table fuzzy_triangular_partition io_rule_table_file io_yaml_io)
+    catkin_add_gtest(test_${t} test/core/test_${t}.cpp)
+    target_link_libraries(test_${t} ${PROJECT_NAME}_core gtest_main)
+    target_compile_options(test_${t} PRIVATE ${FVS_WARNINGS})
+  endforeach()
+
+  # Cross-check against fuzzylite itself (test-only dependency). Debian's libfuzzylite.so
+  # exports a main(), so the test defines its own.
+  find_library(FUZZYLITE_LIBRARY fuzzylite)
+  if(NOT FUZZYLITE_LIBRARY)
+    message(FATAL_ERROR "libfuzzylite not found: install libfuzzylite-dev (scripts/debian_packages.txt)")
+  endif()
+  catkin_add_gtest(test_io_fll_export test/core/test_io_fll_export.cpp)
+  target_link_libraries(test_io_fll_export ${PROJECT_NAME}_core ${FUZZYLITE_LIBRARY})
+  target_compile_options(test_io_fll_export PRIVATE ${FVS_WARNINGS})
+
   catkin_add_gtest(test_extract_features_tool
     test/core/render_support.cpp
     test/core/test_extract_features_tool.cpp)
@@ -110,5 +132,8 @@ if(CATKIN_ENABLE_TESTING)
   add_executable(bench_features bench/bench_features.cpp test/core/render_support.cpp)
   target_link_libraries(bench_features ${PROJECT_NAME}_core benchmark::benchmark)
   target_compile_options(bench_features PRIVATE ${FVS_WARNINGS})
-  install(TARGETS bench_features RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  add_executable(bench_fuzzy bench/bench_fuzzy.cpp)
+  target_link_libraries(bench_fuzzy ${PROJECT_NAME}_core benchmark::benchmark)
+  target_compile_options(bench_fuzzy PRIVATE ${FVS_WARNINGS})
+  install(TARGETS bench_features bench_fuzzy RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()

@@ -1,0 +1,41 @@
+#ifndef FUZZY_VISUAL_SERVO_IO_PROVENANCE_H
+#define FUZZY_VISUAL_SERVO_IO_PROVENANCE_H
+
+#include <map>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "fuzzy_visual_servo/io/yaml_io.h"
+
+namespace fuzzy_visual_servo
+{
+namespace io
+{
+/// Where a data file came from: the `provenance` block every file of the package carries,
+///   provenance: {tool: ..., parameters: {name: scalar, ...}, scenario: ..., date: ...}
+struct Provenance
+{
+  std::string tool;                               ///< program (and version) that wrote the file
+  std::map<std::string, std::string> parameters;  ///< its parameters, as YAML scalar text
+  std::string scenario;                           ///< what was measured or simulated
+  std::string date;  ///< ISO 8601, set by the caller so that writing stays deterministic
+
+  /// Stores a numeric parameter at full precision (formatDouble()).
+  void setParameter(const std::string& key, double value);
+
+  bool operator==(const Provenance& other) const;
+  bool operator!=(const Provenance& other) const { return !(*this == other); }
+};
+
+/// Reads a provenance block; every member is required, parameters may be an empty map.
+/// @throws FileFormatError naming the field.
+Provenance readProvenance(const YamlField& field);
+
+/// Emits a provenance block as the value of the current key.
+void emitProvenance(YAML::Emitter& out, const Provenance& provenance);
+
+}  // namespace io
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_IO_PROVENANCE_H
