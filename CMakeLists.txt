@@ -9,38 +9,53 @@ endif()
 
 find_package(catkin REQUIRED COMPONENTS
   cv_bridge dynamic_reconfigure geometry_msgs image_transport message_generation nodelet pluginlib roscpp
-  sensor_msgs std_msgs std_srvs)
+  rosgraph_msgs roslib sensor_msgs std_msgs std_srvs tf2_eigen tf2_ros)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
+find_package(Bullet REQUIRED)
+find_package(urdfdom REQUIRED)
 # yaml-cpp's CMake config names its variables differently across versions; catkin_package's
 # DEPENDS wants <NAME>_INCLUDE_DIRS / _LIBRARIES.
 set(YAML_CPP_INCLUDE_DIRS ${YAML_CPP_INCLUDE_DIR})
 
 
 add_message_files(FILES
+  CameraMotion.msg
   ImageFeatures.msg
+  PoseEstimate.msg
+)
+add_service_files(FILES
+  LinearMove.srv
+  ResetCamera.srv
+  SetObjectMotion.srv
 )
 generate_messages(DEPENDENCIES geometry_msgs sensor_msgs std_msgs)
 
 generate_dynamic_reconfigure_options(
   cfg/FeatureExtractor.cfg
+  cfg/FuzzyEstimator.cfg
+  cfg/ScaraSim.cfg
 )
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
   CATKIN_DEPENDS cv_bridge dynamic_reconfigure geometry_msgs image_transport message_runtime nodelet roscpp
-                 sensor_msgs std_msgs std_srvs
-  DEPENDS EIGEN3 OpenCV YAML_CPP
+                 rosgraph_msgs roslib sensor_msgs std_msgs std_srvs tf2_eigen tf2_ros
+  DEPENDS BULLET EIGEN3 OpenCV YAML_CPP urdfdom
 )
 
 set(FVS_WARNINGS -Wall -Wextra -Werror)
 include_directories(include)
-include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS})
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS}
+  ${urdfdom_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS})
 
 # --- ROS-free core: mathematics, simulation, learning ----------------------------------------
 add_library(${PROJECT_NAME}_core
+  src/estimation/calibration.cpp
+  src/estimation/fuzzy_pose_estimator.cpp
+  src/estimation/sim_calibration.cpp
   src/features/feature_overlay.cpp
   src/features/image_features.cpp
   src/features/quad_detector.cpp
@@ -50,15 +65,24 @@ add_library(${PROJECT_NAME}_core
   src/io/provenance.cpp
   src/io/rule_table_file.cpp
   src/io/yaml_io.cpp
+  src/sim/bullet_scara.cpp
   src/sim/camera_renderer.cpp
+  src/sim/linear_move.cpp
   src/sim/polygon_rasterizer.cpp
+  src/sim/scara_model.cpp
+  src/sim/scara_simulator.cpp
+  src/sim/scenario.cpp
+  src/sim/target_object.cpp
 )
-target_link_libraries(${PROJECT_NAME}_core PUBLIC ${OpenCV_LIBS} ${YAML_CPP_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_core PUBLIC ${BULLET_LIBRARIES} ${OpenCV_LIBS} ${urdfdom_LIBRARIES}
+  ${YAML_CPP_LIBRARIES})
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${FVS_WARNINGS})
 
 # --- nodelets and ROS glue ------------------------------------------------------------------
 add_library(${PROJECT_NAME}_nodelets
   src/nodelets/feature_extractor_nodelet.cpp
+  src/nodelets/fuzzy_estimator_nodelet.cpp
+  src/nodelets/scara_sim_nodelet.cpp
   src/ros/message_conversions.cpp
 )
 target_link_libraries(${PROJECT_NAME}_nodelets PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES})
@@ -69,6 +93,11 @@ add_dependencies(${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} ${
 add_executable(extract_features src/tools/extract_features.cpp)
 target_link_libraries(extract_features ${PROJECT_NAME}_core)
 target_compile_options(extract_features PRIVATE ${FVS_WARNINGS})
+foreach(tool calibrate estimator_accuracy)
+  add_executable(${tool} src/tools/${tool}.cpp)
+  target_link_libraries(${tool} ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+  target_compile_options(${tool} PRIVATE ${FVS_WARNINGS})
+endforeach()
 add_executable(feature_demo src/tools/feature_demo.cpp)
 target_link_libraries(feature_demo ${PROJECT_NAME}_core)
 target_compile_options(feature_demo PRIVATE ${FVS_WARNINGS})
@@ -78,11 +107,11 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS extract_features feature_demo
+install(TARGETS calibrate estimator_accuracy extract_features feature_demo
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config launch
+install(DIRECTORY config launch urdf
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -95,6 +124,30 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_features.cpp)
   target_link_libraries(test_features ${PROJECT_NAME}_core gtest_main)
   target_compile_options(test_features PRIVATE ${FVS_WARNINGS})
+
+  catkin_add_gtest(test_estimation
+    test/core/render_support.cpp
+    test/core/test_estimation.cpp)
+  target_link_libraries(test_estimation ${PROJECT_NAME}_core gtest_main)
+  target_compile_options(test_estimation PRIVATE ${FVS_WARNINGS})
+
+  catkin_add_gtest(test_sim
+    test/core/test_sim_camera_renderer.cpp
+    test/core/test_sim_motion.cpp
+    test/core/test_sim_polygon_rasterizer.cpp
+    test/core/test_sim_scara_model.cpp
+    test/core/test_sim_scara_simulator.cpp
+    test/core/test_sim_scenario.cpp)
+  target_link_libraries(test_sim ${PROJECT_NAME}_core gtest_main)
+  target_compile_definitions(test_sim PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(test_sim PRIVATE ${FVS_WARNINGS})
+
+  catkin_add_gtest(test_estimation_sim test/core/test_estimation_sim.cpp)
+  target_link_libraries(test_estimation_sim ${PROJECT_NAME}_core gtest_main)
+  target_compile_definitions(test_estimation_sim PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CALIBRATE_TOOL="$<TARGET_FILE:calibrate>")
+  target_compile_options(test_estimation_sim PRIVATE ${FVS_WARNINGS})
+  add_dependencies(test_estimation_sim calibrate)
 
   foreach(t fuzzy_takagi_sugeno_table fuzzy_triangular_partition io_rule_table_file io_yaml_io)
     catkin_add_gtest(test_${t} test/core/test_${t}.cpp)
@@ -127,6 +180,18 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_feature_extractor_nodelet PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_feature_extractor_nodelet ${PROJECT_NAME}_nodelets)
 
+  add_rostest_gtest(test_fuzzy_estimator_nodelet test/ros/fuzzy_estimator.test
+    test/core/render_support.cpp
+    test/ros/test_fuzzy_estimator_nodelet.cpp)
+  target_link_libraries(test_fuzzy_estimator_nodelet ${PROJECT_NAME}_nodelets)
+  target_compile_options(test_fuzzy_estimator_nodelet PRIVATE ${FVS_WARNINGS})
+  add_dependencies(test_fuzzy_estimator_nodelet ${PROJECT_NAME}_nodelets)
+
+  add_rostest_gtest(test_scara_sim_nodelet test/ros/scara_sim.test test/ros/test_scara_sim_nodelet.cpp)
+  target_link_libraries(test_scara_sim_nodelet ${catkin_LIBRARIES})
+  target_compile_options(test_scara_sim_nodelet PRIVATE ${FVS_WARNINGS})
+  add_dependencies(test_scara_sim_nodelet ${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
+
   # Benchmarks (Google Benchmark), run by `make bench`; not tests, so never timed against a limit.
   find_package(benchmark REQUIRED)
   add_executable(bench_features bench/bench_features.cpp test/core/render_support.cpp)
@@ -135,5 +200,9 @@ if(CATKIN_ENABLE_TESTING)
   add_executable(bench_fuzzy bench/bench_fuzzy.cpp)
   target_link_libraries(bench_fuzzy ${PROJECT_NAME}_core benchmark::benchmark)
   target_compile_options(bench_fuzzy PRIVATE ${FVS_WARNINGS})
-  install(TARGETS bench_features bench_fuzzy RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  add_executable(bench_sim bench/bench_sim.cpp)
+  target_link_libraries(bench_sim ${PROJECT_NAME}_core benchmark::benchmark)
+  target_compile_definitions(bench_sim PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(bench_sim PRIVATE ${FVS_WARNINGS})
+  install(TARGETS bench_features bench_fuzzy bench_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()

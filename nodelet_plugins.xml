@@ -6,4 +6,20 @@
       on features, with a lazily drawn overlay on features/debug_image.
     </description>
   </class>
+  <class name="fuzzy_visual_servo/FuzzyEstimator" type="fuzzy_visual_servo::FuzzyEstimatorNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>
+      Estimates the relative yaw, pitch, roll and distance of the square and the gaze angles from
+      features with the fuzzy rule tables of Eq. (2), (17), (18); publishes estimate. The
+      reload_tables service swaps in new table files only when all of them are valid.
+    </description>
+  </class>
+  <class name="fuzzy_visual_servo/ScaraSim" type="fuzzy_visual_servo::ScaraSimNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>
+      Bullet-simulated four-axis SCARA with an eye-in-hand camera and the white square: drives
+      /clock, publishes joint_states, TF, camera images and ground truth, executes camera_motion,
+      and offers reset, linear_move and set_object_motion.
+    </description>
+  </class>
 </library>

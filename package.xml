@@ -28,6 +28,13 @@
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
   <depend>yaml-cpp</depend>
+  <depend>bullet</depend>
+  <depend>urdfdom</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>roslib</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_eigen</depend>
+  <exec_depend>robot_state_publisher</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>

@@ -56,6 +56,37 @@ features::ImageFeatures fromMsg(const ImageFeatures& msg)
   return f;
 }
 
+PoseEstimate toMsg(const estimation::PoseEstimate& e, const std_msgs::Header& header)
+{
+  PoseEstimate msg;
+  msg.header = header;
+  msg.valid = e.valid;
+  msg.reason = e.reason;
+  msg.alpha = e.alpha;
+  msg.beta = e.beta;
+  msg.gamma = e.gamma;
+  msg.z = e.z;
+  msg.f3_hat = e.f3_hat;
+  msg.g_alpha = e.g_alpha;
+  msg.g_beta = e.g_beta;
+  return msg;
+}
+
+estimation::PoseEstimate fromMsg(const PoseEstimate& msg)
+{
+  estimation::PoseEstimate e;
+  e.valid = msg.valid;
+  e.reason = msg.reason;
+  e.alpha = msg.alpha;
+  e.beta = msg.beta;
+  e.gamma = msg.gamma;
+  e.z = msg.z;
+  e.f3_hat = msg.f3_hat;
+  e.g_alpha = msg.g_alpha;
+  e.g_beta = msg.g_beta;
+  return e;
+}
+
 CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info)
 {
   if (!(info.K[0] > 0.0) || !(info.K[4] > 0.0))
@@ -69,6 +100,19 @@ CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info)
   k.width = int(info.width);
   k.height = int(info.height);
   return k;
+}
+
+sensor_msgs::CameraInfo cameraInfoFromIntrinsics(const CameraIntrinsics& k)
+{
+  sensor_msgs::CameraInfo info;
+  info.width = std::uint32_t(k.width);
+  info.height = std::uint32_t(k.height);
+  info.distortion_model = "plumb_bob";
+  info.D.assign(5, 0.0);
+  info.K = { k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0 };
+  info.R = { 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0 };
+  info.P = { k.fx, 0.0, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0 };
+  return info;
 }
 
 }  // namespace fuzzy_visual_servo

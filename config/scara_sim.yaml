@@ -1,0 +1,13 @@
+# ScaraSim nodelet (fuzzy_visual_servo/ScaraSim): private parameters. scenario_file and
+# urdf_file are set by launch/sim.launch (defaults: config/scenario_paper.yaml, urdf/scara.urdf).
+# The rest are also dynamic_reconfigure parameters (cfg/ScaraSim.cfg).
+
+# Additive Gaussian image noise [grey level]; overrides render.noise_sigma of the scenario.
+noise_sigma: 2.0
+# Gaussian blur of the rendered image [px]; 0 = off.
+blur_sigma: 0.0
+# Simulated seconds per wall-clock second; 0 = as fast as possible.
+real_time_factor: 0.0
+# While a controller publishes camera_motion, each image waits this long (wall time) for the
+# motion stamped with it before the simulation goes on without it [s]; 0 = never wait.
+command_timeout: 1.0

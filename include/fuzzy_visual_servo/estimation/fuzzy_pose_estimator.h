@@ -1,0 +1,98 @@
+#ifndef FUZZY_VISUAL_SERVO_ESTIMATION_FUZZY_POSE_ESTIMATOR_H
+#define FUZZY_VISUAL_SERVO_ESTIMATION_FUZZY_POSE_ESTIMATOR_H
+
+#include <memory>
+#include <string>
+
+#include "fuzzy_visual_servo/features/image_features.h"
+#include "fuzzy_visual_servo/io/rule_table_file.h"
+
+namespace fuzzy_visual_servo
+{
+namespace estimation
+{
+/// What the fuzzy rules of paper §2 and §4 estimate from one set of features.
+struct PoseEstimate
+{
+  bool valid = false;
+  std::string reason;    ///< why not valid; empty when valid
+  double alpha = 0.0;    ///< relative pitch, Eq. (2) with F5 [rad]
+  double beta = 0.0;     ///< relative yaw, Eq. (2) with F4 [rad]
+  double gamma = 0.0;    ///< relative roll from F6 and its scale factor [rad]
+  double z = 0.0;        ///< estimated camera-object distance Z_c*, Eq. (18) [m]
+  double f3_hat = 0.0;   ///< area corrected for the relative angles, Eq. (17) [px^2]
+  double g_alpha = 0.0;  ///< gaze pitch angle, Eq. (15) [rad]
+  double g_beta = 0.0;   ///< gaze yaw angle, Eq. (14) [rad]
+};
+
+/// The rule tables of the estimator, as calibrated by the `calibrate` tool.
+struct EstimatorTables
+{
+  io::RuleTable yaw;    ///< input: k_s f / (F4 + F1) [1], output: beta [rad]
+  io::RuleTable pitch;  ///< input: k_s f / (F5 + F2) [1], output: alpha [rad]
+  io::RuleTable range;  ///< input: F3_hat [px^2], output: Z_c* [m]
+};
+
+/// Names the table files of an estimator are loaded from.
+struct EstimatorTablePaths
+{
+  std::string yaw, pitch, range;
+};
+
+/// Loads and validates all three tables, including that each has the variables its role needs;
+/// throws (naming the file and field) before anything is returned, so a caller's existing
+/// tables survive a bad file.
+std::shared_ptr<const EstimatorTables> loadEstimatorTables(const EstimatorTablePaths& paths);
+
+/// Throws std::invalid_argument, prefixed with `source`, unless the tables have the variables
+/// their roles need (yaw: tan_yaw_feature -> beta, pitch: tan_pitch_feature -> alpha,
+/// range: F3_hat -> Z).
+void checkEstimatorTables(const EstimatorTables& tables, const std::string& source);
+
+/// Input of the yaw rules, k_s f / (F4 + F1): F4 + F1 is the vanishing point's x relative to the
+/// principal point (the paper's R_vp), so this is tan of the yaw relative to the optical axis and
+/// stays right off-axis; continuous (zero) through parallel edges.
+double yawRuleInput(const features::ImageFeatures& f, double focal_px);
+/// Input of the pitch rules, k_s f / (F5 + F2).
+double pitchRuleInput(const features::ImageFeatures& f, double focal_px);
+
+/// The estimator's tunables besides its tables.
+struct EstimatorParameters
+{
+  double focal_x = 750.0;    ///< k_s f of Eq. (13)-(15) along image x [px]
+  double focal_y = 750.0;    ///< k_s f along image y [px]
+  double roll_scale = 1.0;   ///< factor from F6 to the relative roll (paper §2) [1]
+  /// true: correct F3 for the tilt as seen along the line of sight to the square (exact to first
+  /// order off-axis); false: the paper's Eq. (17), F3 / (cos alpha cos beta), exact on the axis.
+  bool perspective_size_correction = true;
+};
+
+/// The factor by which a square tilted by alpha, beta [rad], seen along gaze angles g_alpha,
+/// g_beta [rad], appears smaller than fronto-parallel at the same depth: the cosine between its
+/// normal and the line of sight, scaled to depth. Equals cos(alpha) cos(beta), Eq. (17), when the
+/// square is on the optical axis.
+double foreshortening(double alpha, double beta, double g_alpha, double g_beta);
+
+/// Fuzzy estimation of the relative pose from the features (paper §2, §4). Cheap to build: the
+/// tables are shared, so a caller can swap tables or parameters between two estimates.
+class FuzzyPoseEstimator
+{
+public:
+  /// @throws std::invalid_argument when the tables' variables are not the expected ones or a
+  ///         focal length is not positive.
+  FuzzyPoseEstimator(std::shared_ptr<const EstimatorTables> tables, const EstimatorParameters& parameters);
+
+  PoseEstimate estimate(const features::ImageFeatures& features) const;
+
+  const std::shared_ptr<const EstimatorTables>& tables() const { return tables_; }
+  const EstimatorParameters& parameters() const { return parameters_; }
+
+private:
+  std::shared_ptr<const EstimatorTables> tables_;
+  EstimatorParameters parameters_;
+};
+
+}  // namespace estimation
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_ESTIMATION_FUZZY_POSE_ESTIMATOR_H

@@ -1,0 +1,122 @@
+#ifndef FUZZY_VISUAL_SERVO_SIM_SCENARIO_H
+#define FUZZY_VISUAL_SERVO_SIM_SCENARIO_H
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fuzzy_visual_servo/common/camera_intrinsics.h"
+#include "fuzzy_visual_servo/sim/camera_renderer.h"
+#include "fuzzy_visual_servo/sim/scara_model.h"
+
+namespace fuzzy_visual_servo
+{
+namespace sim
+{
+/// Clocks of the simulation (paper Sec. 5).
+struct TimingConfig
+{
+  double physics_step = 0.001;    ///< [s]
+  double control_period = 0.040;  ///< [s] joint set points; an integer multiple of physics_step
+  double visual_period = 0.160;   ///< [s] images and commands; an integer multiple of control_period
+  int command_delay_samples = 1;  ///< [samples] from the image a command answers to its execution
+};
+
+/// Cartesian behaviour of the camera (paper Sec. 3 and 5).
+struct MotionConfig
+{
+  double lag_pole = 6.5;                     ///< translation lag a in a/(s + a) [1/s]
+  double rotation_lag_pole = 6.5;            ///< heading lag [1/s]
+  double max_translation_per_sample = 0.011; ///< per axis per visual sample [m]
+  double max_rotation_per_sample = 0.0873;   ///< g_βm, heading change per visual sample [rad]
+  double linear_move_acceleration = 0.25;    ///< [m/s^2]
+  double arrival_position_tolerance = 1e-5;  ///< [m]
+  double arrival_yaw_tolerance = 1e-5;       ///< [rad]
+};
+
+/// Joint servos: computed torque with critically damped (by default) error dynamics.
+struct ServoConfig
+{
+  double bandwidth = 200.0;  ///< natural frequency of the joint error [rad/s]
+  double damping_ratio = 1.0;
+  Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);  ///< [m/s^2], robot frame
+  JointVector home_joints = JointVector(1.8, -1.6, 0.3, 0.0);  ///< posture before the first reset
+};
+
+/// Pinhole camera from lens and sensor data.
+struct CameraConfig
+{
+  double focal_length = 0.0075;   ///< [m]
+  double sensor_width = 0.0064;   ///< [m]
+  double sensor_height = 0.0048;  ///< [m]
+  int width = 640;                ///< [px]
+  int height = 480;               ///< [px]
+
+  CameraIntrinsics intrinsics() const
+  {
+    return CameraIntrinsics::fromSensor(focal_length, sensor_width, sensor_height, width, height);
+  }
+};
+
+/// The square target at rest.
+struct ObjectConfig
+{
+  double side = 0.04;                                          ///< [m]
+  Eigen::Vector3d centre = Eigen::Vector3d(0.500, 0.558, 0.108);  ///< [m], robot frame
+  double yaw = 0.0;                                            ///< [rad]
+  double pitch = 0.0;                                          ///< [rad]
+};
+
+/// Points of the paper's experiments, robot frame [m].
+struct PaperPoints
+{
+  Eigen::Vector3d target = Eigen::Vector3d(0.253, 0.558, 0.108);  ///< T
+  std::vector<Eigen::Vector3d> learning_starts;                   ///< L1..L4
+  std::vector<Eigen::Vector3d> test_starts;                       ///< A1..A4
+};
+
+/// The moving-object experiment of Fig. 11.
+struct TrackingConfig
+{
+  Eigen::Vector3d object_start = Eigen::Vector3d(0.430, 0.558, 0.430);  ///< [m]
+  Eigen::Vector3d object_end = Eigen::Vector3d(0.447, 0.552, 0.412);    ///< [m]
+  double object_speed = 0.003;                                          ///< [m/s]
+  double object_yaw = 0.0;                                              ///< [rad]
+  Eigen::Vector3d camera_start = Eigen::Vector3d(0.390, 0.800, 0.390);  ///< [m]
+};
+
+/// Everything the simulator and the headless experiments read from config/scenario_paper.yaml.
+struct Scenario
+{
+  std::string source;  ///< file (or label) it was read from, for messages
+  TimingConfig timing;
+  MotionConfig motion;
+  ServoConfig servo;
+  CameraConfig camera;
+  RenderSettings render;
+  std::uint64_t seed = 1;
+  ObjectConfig object;
+  CameraPose start;  ///< camera pose after construction and reset()
+  PaperPoints points;
+  TrackingConfig tracking;
+};
+
+/// Reads and validates a scenario file.
+/// @throws std::runtime_error naming the file when it cannot be read or is not YAML;
+///         std::invalid_argument naming the file and the field (e.g. "timing.control_period")
+///         when a field is missing, of the wrong type or out of range.
+Scenario loadScenario(const std::string& path);
+
+/// Same, from YAML text; `source` names it in messages.
+Scenario parseScenario(const std::string& yaml_text, const std::string& source);
+
+/// Checks the ranges and relations of all fields.
+/// @throws std::invalid_argument "<source>: field '<name>' ..." for the first bad field.
+void validateScenario(const Scenario& scenario);
+
+}  // namespace sim
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_SIM_SCENARIO_H

@@ -1,0 +1,20 @@
+<launch>
+  <!-- The simulated SCARA and camera in an existing nodelet manager, plus robot_state_publisher
+       for the link TF. The manager must run with /use_sim_time true: the simulator drives /clock. -->
+  <arg name="manager" doc="name of the nodelet manager to load into"/>
+  <arg name="bond" default="true" doc="false in rostests: Debian's nodelet aborts at teardown with bond"/>
+  <arg name="scenario" default="$(find fuzzy_visual_servo)/config/scenario_paper.yaml"/>
+  <arg name="urdf" default="$(find fuzzy_visual_servo)/urdf/scara.urdf"/>
+  <arg name="real_time_factor" default="0.0" doc="simulated seconds per wall second; 0 = as fast as possible"/>
+  <arg name="params" default="$(find fuzzy_visual_servo)/config/scara_sim.yaml"/>
+  <arg name="bond_flag" value="$(eval '' if str(arg('bond')).lower() == 'true' else '--no-bond')"/>
+
+  <param name="robot_description" textfile="$(arg urdf)"/>
+  <node pkg="nodelet" type="nodelet" name="scara_sim" args="load fuzzy_visual_servo/ScaraSim $(arg manager) $(arg bond_flag)">
+    <rosparam command="load" file="$(arg params)"/>
+    <param name="scenario_file" value="$(arg scenario)"/>
+    <param name="urdf_file" value="$(arg urdf)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+  </node>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+</launch>

@@ -1,0 +1,103 @@
+#include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace fuzzy_visual_servo
+{
+namespace estimation
+{
+namespace
+{
+/// k_s f / (vanishing-point distance + centre offset) with the sentinel read as "at infinity".
+double ruleInput(double vanishing_feature, double centre, double focal_px)
+{
+  if (std::abs(vanishing_feature) >= features::kParallelEdgesSentinel)
+    return 0.0;
+  const double offset = vanishing_feature + centre;
+  return offset == 0.0 ? 0.0 : focal_px / offset;
+}
+
+void expectVariables(const io::RuleTable& t, const std::string& source, const char* input, const char* output)
+{
+  if (t.input.name != input || t.output.name != output)
+    throw std::invalid_argument(source + ": table '" + t.name + "': expected input.name " + input +
+                                " and output.name " + output + ", found " + t.input.name + " -> " + t.output.name);
+}
+}  // namespace
+
+double foreshortening(double alpha, double beta, double g_alpha, double g_beta)
+{
+  // The image area of a small planar patch at P with normal n is f^2 A |n . P| / Z^3. With
+  // n = (-sin b cos a, -sin a, cos b cos a) in the optical frame and P / Z = (tan g_b, tan g_a, 1):
+  return std::cos(alpha) * std::cos(beta) - std::sin(beta) * std::cos(alpha) * std::tan(g_beta) -
+         std::sin(alpha) * std::tan(g_alpha);
+}
+
+double yawRuleInput(const features::ImageFeatures& f, double focal_px)
+{
+  return ruleInput(f.f4, f.f1, focal_px);
+}
+
+double pitchRuleInput(const features::ImageFeatures& f, double focal_px)
+{
+  return ruleInput(f.f5, f.f2, focal_px);
+}
+
+void checkEstimatorTables(const EstimatorTables& t, const std::string& source)
+{
+  expectVariables(t.yaw, source + " (yaw)", "tan_yaw_feature", "beta");
+  expectVariables(t.pitch, source + " (pitch)", "tan_pitch_feature", "alpha");
+  expectVariables(t.range, source + " (range)", "F3_hat", "Z");
+}
+
+std::shared_ptr<const EstimatorTables> loadEstimatorTables(const EstimatorTablePaths& paths)
+{
+  auto t = std::make_shared<EstimatorTables>(
+      EstimatorTables{ io::loadRuleTable(paths.yaw), io::loadRuleTable(paths.pitch), io::loadRuleTable(paths.range) });
+  expectVariables(t->yaw, paths.yaw, "tan_yaw_feature", "beta");
+  expectVariables(t->pitch, paths.pitch, "tan_pitch_feature", "alpha");
+  expectVariables(t->range, paths.range, "F3_hat", "Z");
+  return t;
+}
+
+FuzzyPoseEstimator::FuzzyPoseEstimator(std::shared_ptr<const EstimatorTables> tables,
+                                       const EstimatorParameters& parameters)
+  : tables_(std::move(tables)), parameters_(parameters)
+{
+  if (!tables_)
+    throw std::invalid_argument("estimator built without tables");
+  checkEstimatorTables(*tables_, "estimator");
+  if (!(parameters_.focal_x > 0.0) || !(parameters_.focal_y > 0.0))
+    throw std::invalid_argument("estimator: focal lengths must be positive");
+}
+
+PoseEstimate FuzzyPoseEstimator::estimate(const features::ImageFeatures& f) const
+{
+  PoseEstimate e;
+  if (!f.valid)
+  {
+    e.reason = f.reason.empty() ? "features not valid" : f.reason;
+    return e;
+  }
+  // Eq. (2): "if F4 is NEAR J4^i then beta is NEAR Omega^i", on the continuous form of F4.
+  e.beta = tables_->yaw.table.evaluate(yawRuleInput(f, parameters_.focal_x));
+  e.alpha = tables_->pitch.table.evaluate(pitchRuleInput(f, parameters_.focal_y));
+  e.gamma = parameters_.roll_scale * f.f6;
+  // Eq. (14), (15): gaze angles from the centre's offset.
+  e.g_beta = std::atan(f.f1 / parameters_.focal_x);
+  e.g_alpha = std::atan(f.f2 / parameters_.focal_y);
+  // Eq. (17): the square's image shrinks by cos(alpha) cos(beta) when it is tilted; off the
+  // optical axis the line of sight, not the axis, sets the foreshortening.
+  e.f3_hat = f.f3 / (parameters_.perspective_size_correction ? foreshortening(e.alpha, e.beta, e.g_alpha, e.g_beta) :
+                                                                 std::cos(e.alpha) * std::cos(e.beta));
+  // Eq. (18): "if F3 is near F3i then Z_c* is near Z_T + d_DTi".
+  e.z = tables_->range.table.evaluate(e.f3_hat);
+  e.valid = std::isfinite(e.alpha) && std::isfinite(e.beta) && std::isfinite(e.z) && e.z > 0.0;
+  if (!e.valid)
+    e.reason = "estimate not finite";
+  return e;
+}
+
+}  // namespace estimation
+}  // namespace fuzzy_visual_servo

@@ -1,0 +1,169 @@
+#include "fuzzy_visual_servo/estimation/sim_calibration.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+
+namespace fuzzy_visual_servo
+{
+namespace estimation
+{
+namespace
+{
+/// Unit vector from the object's centre toward a viewer in front of it, for object yaw `yaw`.
+Eigen::Vector3d frontNormal(double yaw)
+{
+  return Eigen::Vector3d(-std::cos(yaw), -std::sin(yaw), 0.0);
+}
+
+/// Relative yaw about the vertical of the object frame seen from the optical frame: the object
+/// frame is an optical frame rotated about the camera's -y (up) axis by this angle.
+double relativeYaw(const Eigen::Matrix3d& camera_to_object)
+{
+  return std::atan2(-camera_to_object(0, 2), camera_to_object(2, 2));
+}
+}  // namespace
+
+EstimatorTables calibrateInSimulator(sim::ScaraSimulator& simulator, const CalibrationSettings& settings,
+                                     const io::Provenance& provenance)
+{
+  const sim::Scenario& scenario = simulator.scenario();
+  const Eigen::Vector3d centre = scenario.object.centre;
+  const double object_yaw = scenario.object.yaw, object_pitch = scenario.object.pitch;
+  const double target_distance = (scenario.points.target - centre).norm();
+  const features::FeatureExtractor extractor(settings.detector, simulator.intrinsics());
+  const auto look = [&] { return extractor.extract(simulator.renderImage()); };
+  const auto placeCamera = [&](double distance) {
+    simulator.reset(centre + distance * frontNormal(object_yaw), object_yaw);
+  };
+
+  placeCamera(target_distance);
+  io::RuleTable yaw = calibrateYawTable(
+      [&](double beta) {
+        simulator.setObjectOrientation(object_yaw + beta, object_pitch);
+        return look();
+      },
+      settings.yaw, simulator.intrinsics().fx, provenance);
+  placeCamera(target_distance);
+  io::RuleTable pitch = calibratePitchTable(
+      [&](double alpha) {
+        simulator.setObjectOrientation(object_yaw, object_pitch + alpha);
+        return look();
+      },
+      settings.pitch, simulator.intrinsics().fy, provenance);
+  io::RuleTable range = calibrateRangeTable(
+      [&](double distance) {
+        placeCamera(distance);
+        return look();
+      },
+      settings.range, provenance);
+  simulator.reset(scenario.start.position, scenario.start.yaw);
+  return EstimatorTables{ std::move(yaw), std::move(pitch), std::move(range) };
+}
+
+ErrorStatistics errorStatistics(std::vector<double> errors)
+{
+  ErrorStatistics s;
+  if (errors.empty())
+    return s;
+  std::sort(errors.begin(), errors.end());
+  const auto rank = [&](double q) { return errors[std::min(errors.size() - 1, std::size_t(std::ceil(q * errors.size())) - 1)]; };
+  s.median = errors.size() % 2 ? errors[errors.size() / 2] :
+                                 0.5 * (errors[errors.size() / 2 - 1] + errors[errors.size() / 2]);
+  s.p95 = rank(0.95);
+  s.max = errors.back();
+  return s;
+}
+
+std::vector<ViewPose> accuracyGrid(double max_yaw, double near, double far, int steps)
+{
+  steps = std::max(2, steps);
+  const auto at = [steps](double lo, double hi, int i) { return lo + (hi - lo) * i / (steps - 1); };
+  // Bearings across most of the horizontal field of view (+-23 deg) and heights across the
+  // vertical one, so that the square stays whole in the image at the near distance.
+  const double max_bearing = 15.0 * M_PI / 180.0;
+  std::vector<ViewPose> grid;
+  for (int y = 0; y < steps; ++y)
+    for (int d = 0; d < steps; ++d)
+      for (int b = 0; b < steps; ++b)
+        for (double height : { -0.015, 0.0, 0.015 })
+          grid.push_back(ViewPose{ at(near, far, d), at(-max_yaw, max_yaw, y), at(-max_bearing, max_bearing, b), height });
+  return grid;
+}
+
+AccuracyReport measureAccuracy(sim::ScaraSimulator& simulator, const std::shared_ptr<const EstimatorTables>& tables,
+                               const std::vector<ViewPose>& views, const features::QuadDetectorConfig& detector)
+{
+  const sim::Scenario& scenario = simulator.scenario();
+  const CameraIntrinsics& k = simulator.intrinsics();
+  const features::FeatureExtractor extractor(detector, k);
+  EstimatorParameters parameters;
+  parameters.focal_x = k.fx;
+  parameters.focal_y = k.fy;
+  const FuzzyPoseEstimator estimator(tables, parameters);
+  parameters.perspective_size_correction = false;
+  const FuzzyPoseEstimator paper_estimator(tables, parameters);
+  const double h = 0.5 * scenario.object.side;
+  // SOLVEPNP_IPPE_SQUARE's corner order, in our object frame (x right, y down): bottom-left,
+  // bottom-right, top-right, top-left, i.e. Fig. 2 corners 3, 4, 2, 1.
+  const std::vector<cv::Point3d> square{ { -h, h, 0 }, { h, h, 0 }, { h, -h, 0 }, { -h, -h, 0 } };
+  const std::array<int, 4> pnp_order{ 2, 3, 1, 0 };
+  const cv::Mat camera_matrix = (cv::Mat_<double>(3, 3) << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+
+  std::vector<double> fuzzy_yaw, fuzzy_range, paper_range, pnp_yaw, pnp_range;
+  for (const ViewPose& v : views)
+  {
+    // Camera heading 0 (robot +X); the square at `bearing` to the right, turned by `yaw`.
+    const double range = v.distance / std::cos(v.bearing);
+    const Eigen::Vector3d camera = scenario.object.centre - range * Eigen::Vector3d(std::cos(-v.bearing),
+                                                                                     std::sin(-v.bearing), 0.0) -
+                                   Eigen::Vector3d(0.0, 0.0, v.height);
+    try
+    {
+      simulator.reset(camera, 0.0);
+    }
+    catch (const std::invalid_argument&)
+    {
+      continue;  // outside the arm's reach: not a view this robot can have
+    }
+    simulator.setObjectOrientation(v.yaw, scenario.object.pitch);
+    const features::ImageFeatures f = extractor.extract(simulator.renderImage());
+    if (!f.valid)
+      continue;
+    const Eigen::Isometry3d camera_to_object = simulator.cameraOpticalPose().inverse() * simulator.objectPose();
+    const double true_yaw = relativeYaw(camera_to_object.linear());
+    const double true_depth = camera_to_object.translation().z();
+
+    const PoseEstimate e = estimator.estimate(f);
+    if (!e.valid)
+      continue;
+    fuzzy_yaw.push_back(std::abs(e.beta - true_yaw) * 180.0 / M_PI);
+    fuzzy_range.push_back(100.0 * std::abs(e.z / true_depth - 1.0));
+    paper_range.push_back(100.0 * std::abs(paper_estimator.estimate(f).z / true_depth - 1.0));
+
+    std::vector<cv::Point2d> image_points;
+    for (int i : pnp_order)
+      image_points.emplace_back(f.corners[i].x(), f.corners[i].y());
+    cv::Mat rvec, tvec, r;
+    cv::solvePnP(square, image_points, camera_matrix, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_IPPE_SQUARE);
+    cv::Rodrigues(rvec, r);
+    Eigen::Matrix3d rotation;
+    cv::cv2eigen(r, rotation);
+    pnp_yaw.push_back(std::abs(relativeYaw(rotation) - true_yaw) * 180.0 / M_PI);
+    pnp_range.push_back(100.0 * std::abs(tvec.at<double>(2) / true_depth - 1.0));
+  }
+  simulator.reset(scenario.start.position, scenario.start.yaw);
+  AccuracyReport report;
+  report.views = fuzzy_yaw.size();
+  report.fuzzy_yaw_deg = errorStatistics(fuzzy_yaw);
+  report.fuzzy_range_percent = errorStatistics(fuzzy_range);
+  report.paper_range_percent = errorStatistics(paper_range);
+  report.pnp_yaw_deg = errorStatistics(pnp_yaw);
+  report.pnp_range_percent = errorStatistics(pnp_range);
+  return report;
+}
+
+}  // namespace estimation
+}  // namespace fuzzy_visual_servo

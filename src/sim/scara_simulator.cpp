@@ -1,0 +1,396 @@
+#include "fuzzy_visual_servo/sim/scara_simulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace fuzzy_visual_servo
+{
+namespace sim
+{
+namespace
+{
+const Scenario& validated(const Scenario& scenario)
+{
+  validateScenario(scenario);
+  return scenario;
+}
+
+std::uint64_t stepsIn(double period, double step)
+{
+  return static_cast<std::uint64_t>(std::llround(period / step));
+}
+
+/// Fig. 6: each actuated axis responds as a/(s + a) (a = 6.5 1/s in the paper).
+/// Exact discretisation of dy/dt = a (r - y) over h for a reference that changes linearly from
+/// r0 to r1 within the period (first-order hold; a step at the start is r0 = r1).
+double lagStep(double y, double r0, double r1, double a, double h)
+{
+  const double decay = std::exp(-a * h);
+  const double gain = 1.0 - decay;
+  return decay * y + gain * r0 + (r1 - r0) * (1.0 - gain / (a * h));
+}
+
+std::string describe(const CameraPose& pose)
+{
+  std::ostringstream s;
+  s << "(" << pose.position.x() << ", " << pose.position.y() << ", " << pose.position.z() << ") m, yaw "
+    << pose.yaw << " rad";
+  return s.str();
+}
+
+}  // namespace
+
+ScaraSimulator::ScaraSimulator(const Scenario& scenario, const std::string& urdf_path)
+  : scenario_(validated(scenario))
+  , model_(ScaraModel::fromUrdfFile(urdf_path))
+  , bullet_(new BulletScara(model_, scenario.servo.gravity))
+  , renderer_(scenario.camera.intrinsics(), scenario.render, scenario.seed)
+  , object_(scenario.object.side, scenario.object.centre, scenario.object.yaw, scenario.object.pitch)
+  , dt_(scenario.timing.physics_step)
+  , control_period_(scenario.timing.control_period)
+  , steps_per_control_(stepsIn(scenario.timing.control_period, scenario.timing.physics_step))
+  , steps_per_visual_(stepsIn(scenario.timing.visual_period, scenario.timing.physics_step))
+  , kp_(scenario.servo.bandwidth * scenario.servo.bandwidth)
+  , kd_(2.0 * scenario.servo.damping_ratio * scenario.servo.bandwidth)
+{
+  q_to_ = scenario.servo.home_joints;
+  reset(scenario.start.position, scenario.start.yaw);
+}
+
+void ScaraSimulator::reset(const Eigen::Vector3d& camera_position, double yaw)
+{
+  CameraPose pose;
+  pose.position = camera_position;
+  pose.yaw = yaw;
+  JointVector q;
+  if (!model_.inverse(pose, q_to_, &q))
+    throw std::invalid_argument("ScaraSimulator::reset: camera pose " + describe(pose) + " is out of reach");
+  step_ = 0;
+  bullet_->setJointState(q, JointVector::Zero());
+  q_from_ = q_to_ = q;
+  segment_start_ = 0;
+  inertia_ = model_.massMatrix(q);
+  gravity_effort_ = model_.gravityCompensation(q, scenario_.servo.gravity);
+  // The lag state is the exact pose asked for, not the float joint state read back.
+  goal_ = tick_pose_ = pose;
+  pending_.clear();
+  move_.reset();
+  move_info_.reset();
+  stats_ = CommandStatistics();
+  object_.setCentre(scenario_.object.centre);
+  object_.setOrientation(scenario_.object.yaw, scenario_.object.pitch);
+  renderer_.reseed(scenario_.seed);
+}
+
+bool ScaraSimulator::command(const CameraIncrement& increment)
+{
+  const std::uint64_t due = step_ / steps_per_visual_ + static_cast<std::uint64_t>(scenario_.timing.command_delay_samples);
+  if (!increment.allFinite())
+  {
+    ++stats_.rejected_non_finite;
+    pending_.push_back({ due, CameraIncrement(), true });
+    return false;
+  }
+  pending_.push_back({ due, increment, false });
+  return true;
+}
+
+const LinearMoveInfo& ScaraSimulator::startLinearMove(const Eigen::Vector3d& target)
+{
+  CameraPose pose;
+  pose.position = target;
+  pose.yaw = tick_pose_.yaw;
+  return beginMove(pose);
+}
+
+const LinearMoveInfo& ScaraSimulator::startLinearMove(const Eigen::Vector3d& target, double yaw)
+{
+  CameraPose pose;
+  pose.position = target;
+  pose.yaw = yaw;
+  return beginMove(pose);
+}
+
+double ScaraSimulator::nextTickTime() const
+{
+  const std::uint64_t tick = (step_ + steps_per_control_ - 1) / steps_per_control_;
+  return static_cast<double>(tick * steps_per_control_) * dt_;
+}
+
+const LinearMoveInfo& ScaraSimulator::beginMove(const CameraPose& target)
+{
+  JointVector q;
+  if (!target.position.allFinite() || !std::isfinite(target.yaw) || !model_.inverse(target, q_to_, &q))
+    throw std::invalid_argument("ScaraSimulator::startLinearMove: target " + describe(target) + " is out of reach");
+  pending_.clear();
+  const MotionConfig& m = scenario_.motion;
+  const double visual_period = scenario_.timing.visual_period;
+  const double start_time = nextTickTime();
+  move_.emplace(tick_pose_, target, start_time, m.max_translation_per_sample / visual_period,
+                m.linear_move_acceleration, m.max_rotation_per_sample / visual_period);
+
+  LinearMoveInfo info;
+  info.start = move_->start();
+  info.target = move_->target();
+  info.start_time = start_time;
+  info.acceleration_end_time = move_->accelerationEndTime();
+  info.deceleration_start_time = move_->decelerationStartTime();
+  info.reference_end_time = move_->endTime();
+  info.reference_a = move_->reference(info.acceleration_end_time).position;
+  info.reference_d = move_->reference(info.deceleration_start_time).position;
+  info.active = true;
+  // Run the same lag over the control ticks to find where the camera will be at t_A and t_D;
+  // between ticks the set points, and so the camera, move linearly.
+  CameraPose y = tick_pose_;
+  const auto interpolate = [&](double t, double t0, const CameraPose& y0, const CameraPose& y1) {
+    return y0.position + (t - t0) / control_period_ * (y1.position - y0.position);
+  };
+  bool have_a = false;
+  for (double t = start_time; !(have_a && t > info.deceleration_start_time); t += control_period_)
+  {
+    const CameraPose next = lag(y, move_->reference(t), move_->reference(t + control_period_));
+    if (!have_a && info.acceleration_end_time <= t + control_period_)
+    {
+      info.a = interpolate(info.acceleration_end_time, t, y, next);
+      have_a = true;
+    }
+    if (info.deceleration_start_time >= t && info.deceleration_start_time <= t + control_period_)
+      info.d = interpolate(info.deceleration_start_time, t, y, next);
+    y = next;
+  }
+  move_info_ = info;
+  return *move_info_;
+}
+
+void ScaraSimulator::cancelMove()
+{
+  if (!move_)
+    return;
+  goal_ = move_->reference(time());
+  move_.reset();
+  if (move_info_)
+  {
+    move_info_->active = false;
+    move_info_->cancelled = true;
+  }
+}
+
+void ScaraSimulator::setObjectMotion(const Eigen::Vector3d& start, const Eigen::Vector3d& end, double speed)
+{
+  object_.setMotion(start, end, speed, time());
+}
+
+void ScaraSimulator::setObjectCentre(const Eigen::Vector3d& centre)
+{
+  object_.setCentre(centre);
+}
+
+void ScaraSimulator::setObjectOrientation(double yaw, double pitch)
+{
+  object_.setOrientation(yaw, pitch);
+}
+
+void ScaraSimulator::advance()
+{
+  if (step_ % steps_per_visual_ == 0)
+    onVisualSample(step_ / steps_per_visual_);
+  if (step_ % steps_per_control_ == 0)
+    onControlTick();
+
+  // Computed torque: the joint error obeys e'' + kd e' + kp e = 0 up to the neglected Coriolis
+  // terms, with inertia and gravity from the URDF model at the period's start posture.
+  const double fraction = static_cast<double>(step_ - segment_start_) / static_cast<double>(steps_per_control_);
+  const JointVector q_ref = q_from_ + fraction * (q_to_ - q_from_);
+  const JointVector qd_ref = (q_to_ - q_from_) / control_period_;
+  const JointVector q = bullet_->jointPositions();
+  const JointVector qd = bullet_->jointVelocities();
+  JointVector effort = inertia_ * (kp_ * (q_ref - q) + kd_ * (qd_ref - qd)) + gravity_effort_;
+  for (int j = 0; j < 4; ++j)
+  {
+    const JointInfo& joint = model_.joints()[j];
+    effort[j] = std::max(-joint.effort, std::min(joint.effort, effort[j] + joint.damping * qd_ref[j]));
+  }
+  bullet_->step(effort, dt_);
+  ++step_;
+}
+
+VisualSample ScaraSimulator::stepVisualSample()
+{
+  do
+    advance();
+  while (step_ % steps_per_visual_ != 0);
+  VisualSample sample;
+  sample.time = time();
+  sample.camera = cameraPose();
+  sample.image = renderImage();
+  return sample;
+}
+
+cv::Mat ScaraSimulator::renderImage()
+{
+  const auto corners = objectCornersInCamera();
+  return renderer_.render(std::vector<Eigen::Vector3d>(corners.begin(), corners.end()));
+}
+
+void ScaraSimulator::onVisualSample(std::uint64_t sample)
+{
+  while (!pending_.empty() && pending_.front().due_sample <= sample)
+  {
+    const Pending p = pending_.front();
+    pending_.pop_front();
+    if (p.hold)
+      hold();
+    else
+      applyIncrement(p.increment);
+  }
+}
+
+void ScaraSimulator::hold()
+{
+  cancelMove();
+  // The lag output at this tick: with the reference there, the camera stops here.
+  goal_ = tick_pose_;
+}
+
+void ScaraSimulator::applyIncrement(const CameraIncrement& increment)
+{
+  const MotionConfig& m = scenario_.motion;
+  Eigen::Vector3d translation = increment.translation;
+  const Eigen::Vector3d limit = Eigen::Vector3d::Constant(m.max_translation_per_sample);
+  translation = translation.cwiseMax(-limit).cwiseMin(limit);
+  const double turn = std::max(-m.max_rotation_per_sample, std::min(m.max_rotation_per_sample, increment.rotation.y()));
+  if (translation != increment.translation || turn != increment.rotation.y())
+    ++stats_.saturated;
+  if (increment.rotation.x() != 0.0 || increment.rotation.z() != 0.0)
+    ++stats_.unactuated;
+  ++stats_.applied;
+  cancelMove();
+  // The increment is expressed in the camera frame of the image it answers, i.e. the camera as
+  // it is now; a turn about camera +y (pointing down) lowers the heading.
+  goal_.position += ScaraModel::opticalRotation(cameraPose().yaw) * translation;
+  goal_.yaw -= turn;
+}
+
+CameraPose ScaraSimulator::referenceAt(double t) const
+{
+  return move_ ? move_->reference(t) : goal_;
+}
+
+CameraPose ScaraSimulator::lag(const CameraPose& y, const CameraPose& r_now, const CameraPose& r_next) const
+{
+  const double a = scenario_.motion.lag_pole;
+  CameraPose out;
+  for (int i = 0; i < 3; ++i)
+    out.position[i] = lagStep(y.position[i], r_now.position[i], r_next.position[i], a, control_period_);
+  out.yaw = lagStep(y.yaw, r_now.yaw, r_next.yaw, scenario_.motion.rotation_lag_pole, control_period_);
+  return out;
+}
+
+bool ScaraSimulator::feasible(const CameraPose& pose, JointVector* q) const
+{
+  if (!model_.inverse(pose, q_to_, q))
+    return false;
+  for (int j = 0; j < 4; ++j)
+    if (std::fabs((*q)[j] - q_to_[j]) > model_.joints()[j].velocity * control_period_)
+      return false;
+  return true;
+}
+
+void ScaraSimulator::onControlTick()
+{
+  const double now = time();
+  CameraPose next = lag(tick_pose_, referenceAt(now), referenceAt(now + control_period_));
+  JointVector q;
+  if (!feasible(next, &q))
+  {
+    // Bisect for the farthest feasible point toward the lag's next pose and stop there.
+    const CameraPose from = tick_pose_;
+    double lo = 0.0, hi = 1.0;
+    JointVector q_lo = q_to_;
+    for (int i = 0; i < 40; ++i)
+    {
+      const double mid = 0.5 * (lo + hi);
+      CameraPose p;
+      p.position = from.position + mid * (next.position - from.position);
+      p.yaw = from.yaw + mid * (next.yaw - from.yaw);
+      JointVector q_mid;
+      if (feasible(p, &q_mid))
+      {
+        lo = mid;
+        q_lo = q_mid;
+      }
+      else
+        hi = mid;
+    }
+    next.position = from.position + lo * (next.position - from.position);
+    next.yaw = from.yaw + lo * (next.yaw - from.yaw);
+    q = q_lo;
+    cancelMove();
+    goal_ = next;
+    ++stats_.workspace_limited;
+  }
+  q_from_ = q_to_;
+  q_to_ = q;
+  segment_start_ = step_;
+  inertia_ = model_.massMatrix(q_from_);
+  gravity_effort_ = model_.gravityCompensation(q_from_, scenario_.servo.gravity);
+  tick_pose_ = next;
+
+  if (move_ && now + control_period_ >= move_->endTime())
+  {
+    const CameraPose& target = move_->target();
+    if ((next.position - target.position).norm() <= scenario_.motion.arrival_position_tolerance &&
+        std::fabs(next.yaw - target.yaw) <= scenario_.motion.arrival_yaw_tolerance)
+    {
+      goal_ = target;
+      move_.reset();
+      move_info_->active = false;
+      move_info_->done = true;
+    }
+  }
+}
+
+JointVector ScaraSimulator::jointSetpoint() const
+{
+  const double fraction = static_cast<double>(step_ - segment_start_) / static_cast<double>(steps_per_control_);
+  return q_from_ + std::min(1.0, fraction) * (q_to_ - q_from_);
+}
+
+CameraPose ScaraSimulator::cameraPose() const
+{
+  return model_.forward(jointPositions());
+}
+
+Eigen::Isometry3d ScaraSimulator::cameraLinkPose() const
+{
+  return model_.linkPose(jointPositions(), ScaraModel::kCameraLink);
+}
+
+Eigen::Isometry3d ScaraSimulator::cameraOpticalPose() const
+{
+  return model_.opticalFramePose(jointPositions());
+}
+
+CameraPose ScaraSimulator::cameraGoal() const
+{
+  return referenceAt(time());
+}
+
+Eigen::Isometry3d ScaraSimulator::objectPose() const
+{
+  return object_.pose(time());
+}
+
+std::array<Eigen::Vector3d, 4> ScaraSimulator::objectCornersInCamera() const
+{
+  const Eigen::Isometry3d world_to_camera = cameraOpticalPose().inverse();
+  std::array<Eigen::Vector3d, 4> corners = object_.corners(time());
+  for (auto& c : corners)
+    c = world_to_camera * c;
+  return corners;
+}
+
+}  // namespace sim
+}  // namespace fuzzy_visual_servo

@@ -1,0 +1,296 @@
+#include "fuzzy_visual_servo/sim/scenario.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+namespace fuzzy_visual_servo
+{
+namespace sim
+{
+namespace
+{
+/// Reads dotted field paths ("timing.physics_step") and names the file and field in every error.
+class FieldReader
+{
+public:
+  FieldReader(const YAML::Node& root, const std::string& source) : root_(root), source_(source) {}
+
+  double number(const std::string& field) const
+  {
+    const YAML::Node node = find(field);
+    try
+    {
+      const double value = node.as<double>();
+      if (!std::isfinite(value))
+        fail(field, "must be a finite number");
+      return value;
+    }
+    catch (const YAML::Exception&)
+    {
+      fail(field, "must be a number");
+    }
+  }
+
+  long long integer(const std::string& field) const
+  {
+    const YAML::Node node = find(field);
+    try
+    {
+      return node.as<long long>();
+    }
+    catch (const YAML::Exception&)
+    {
+      fail(field, "must be an integer");
+    }
+  }
+
+  template <int N>
+  Eigen::Matrix<double, N, 1> vector(const std::string& field) const
+  {
+    return vectorOf<N>(find(field), field);
+  }
+
+  std::vector<Eigen::Vector3d> points(const std::string& field, std::size_t count) const
+  {
+    const YAML::Node node = find(field);
+    if (!node.IsSequence() || node.size() != count)
+      fail(field, "must be a list of " + std::to_string(count) + " [x, y, z] points");
+    std::vector<Eigen::Vector3d> out;
+    for (std::size_t i = 0; i < count; ++i)
+      out.push_back(vectorOf<3>(node[i], field + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+
+  [[noreturn]] void fail(const std::string& field, const std::string& what) const
+  {
+    throw std::invalid_argument(source_ + ": field '" + field + "' " + what);
+  }
+
+private:
+  YAML::Node find(const std::string& field) const
+  {
+    // Copies, never assignments: assigning a yaml-cpp node writes through to the tree.
+    std::vector<YAML::Node> chain{ root_ };
+    std::stringstream path(field);
+    std::string key;
+    while (std::getline(path, key, '.'))
+    {
+      const YAML::Node& parent = chain.back();
+      if (!parent.IsMap())
+        fail(field, "is missing");
+      const YAML::Node child = parent[key];
+      if (!child.IsDefined() || child.IsNull())
+        fail(field, "is missing");
+      chain.push_back(child);
+    }
+    return chain.back();
+  }
+
+  template <int N>
+  Eigen::Matrix<double, N, 1> vectorOf(const YAML::Node& node, const std::string& field) const
+  {
+    if (!node.IsSequence() || node.size() != static_cast<std::size_t>(N))
+      fail(field, "must be a list of " + std::to_string(N) + " numbers");
+    Eigen::Matrix<double, N, 1> v;
+    for (int i = 0; i < N; ++i)
+    {
+      try
+      {
+        v[i] = node[i].as<double>();
+      }
+      catch (const YAML::Exception&)
+      {
+        fail(field, "must be a list of " + std::to_string(N) + " numbers");
+      }
+      if (!std::isfinite(v[i]))
+        fail(field, "must hold finite numbers");
+    }
+    return v;
+  }
+
+  YAML::Node root_;
+  std::string source_;
+};
+
+bool isMultiple(double period, double step)
+{
+  const double ratio = period / step;
+  return ratio >= 1.0 - 1e-9 && std::fabs(ratio - std::round(ratio)) < 1e-6;
+}
+
+}  // namespace
+
+Scenario parseScenario(const std::string& yaml_text, const std::string& source)
+{
+  YAML::Node root;
+  try
+  {
+    root = YAML::Load(yaml_text);
+  }
+  catch (const YAML::Exception& e)
+  {
+    throw std::runtime_error(source + ": not valid YAML: " + e.what());
+  }
+  if (!root.IsMap())
+    throw std::runtime_error(source + ": expected a YAML mapping at the top level");
+  const FieldReader r(root, source);
+
+  Scenario s;
+  s.source = source;
+  s.timing.physics_step = r.number("timing.physics_step");
+  s.timing.control_period = r.number("timing.control_period");
+  s.timing.visual_period = r.number("timing.visual_period");
+  const long long delay = r.integer("timing.command_delay_samples");
+  if (delay < 0 || delay > 1000)
+    r.fail("timing.command_delay_samples", "must be between 0 and 1000");
+  s.timing.command_delay_samples = static_cast<int>(delay);
+
+  s.motion.lag_pole = r.number("motion.lag_pole");
+  s.motion.rotation_lag_pole = r.number("motion.rotation_lag_pole");
+  s.motion.max_translation_per_sample = r.number("motion.max_translation_per_sample");
+  s.motion.max_rotation_per_sample = r.number("motion.max_rotation_per_sample");
+  s.motion.linear_move_acceleration = r.number("motion.linear_move_acceleration");
+  s.motion.arrival_position_tolerance = r.number("motion.arrival_position_tolerance");
+  s.motion.arrival_yaw_tolerance = r.number("motion.arrival_yaw_tolerance");
+
+  s.servo.bandwidth = r.number("servo.bandwidth");
+  s.servo.damping_ratio = r.number("servo.damping_ratio");
+  s.servo.gravity = r.vector<3>("servo.gravity");
+  s.servo.home_joints = r.vector<4>("servo.home_joints");
+
+  s.camera.focal_length = r.number("camera.focal_length");
+  s.camera.sensor_width = r.number("camera.sensor_width");
+  s.camera.sensor_height = r.number("camera.sensor_height");
+  const long long width = r.integer("camera.width");
+  const long long height = r.integer("camera.height");
+  if (width < 1 || width > 100000)
+    r.fail("camera.width", "must be between 1 and 100000");
+  if (height < 1 || height > 100000)
+    r.fail("camera.height", "must be between 1 and 100000");
+  s.camera.width = static_cast<int>(width);
+  s.camera.height = static_cast<int>(height);
+
+  s.render.background = r.number("render.background");
+  s.render.foreground = r.number("render.foreground");
+  s.render.noise_sigma = r.number("render.noise_sigma");
+  s.render.blur_sigma = r.number("render.blur_sigma");
+  const long long seed = r.integer("seed");
+  if (seed < 0)
+    r.fail("seed", "must be >= 0");
+  s.seed = static_cast<std::uint64_t>(seed);
+
+  s.object.side = r.number("object.side");
+  s.object.centre = r.vector<3>("object.centre");
+  s.object.yaw = r.number("object.yaw");
+  s.object.pitch = r.number("object.pitch");
+
+  s.start.position = r.vector<3>("start.camera_position");
+  s.start.yaw = r.number("start.camera_yaw");
+
+  s.points.target = r.vector<3>("points.target");
+  s.points.learning_starts = r.points("points.learning_starts", 4);
+  s.points.test_starts = r.points("points.test_starts", 4);
+
+  s.tracking.object_start = r.vector<3>("tracking.object_start");
+  s.tracking.object_end = r.vector<3>("tracking.object_end");
+  s.tracking.object_speed = r.number("tracking.object_speed");
+  s.tracking.object_yaw = r.number("tracking.object_yaw");
+  s.tracking.camera_start = r.vector<3>("tracking.camera_start");
+
+  validateScenario(s);
+  return s;
+}
+
+Scenario loadScenario(const std::string& path)
+{
+  std::ifstream file(path);
+  if (!file)
+    throw std::runtime_error(path + ": cannot open scenario file");
+  std::stringstream text;
+  text << file.rdbuf();
+  return parseScenario(text.str(), path);
+}
+
+void validateScenario(const Scenario& s)
+{
+  const auto fail = [&s](const std::string& field, const std::string& what) {
+    throw std::invalid_argument(s.source + ": field '" + field + "' " + what);
+  };
+  const auto positive = [&fail](double value, const std::string& field) {
+    if (!(value > 0.0) || !std::isfinite(value))
+      fail(field, "must be positive");
+  };
+  const auto non_negative = [&fail](double value, const std::string& field) {
+    if (!(value >= 0.0) || !std::isfinite(value))
+      fail(field, "must be >= 0");
+  };
+
+  positive(s.timing.physics_step, "timing.physics_step");
+  positive(s.timing.control_period, "timing.control_period");
+  positive(s.timing.visual_period, "timing.visual_period");
+  if (!isMultiple(s.timing.control_period, s.timing.physics_step))
+    fail("timing.control_period", "must be a whole multiple of timing.physics_step");
+  if (!isMultiple(s.timing.visual_period, s.timing.control_period))
+    fail("timing.visual_period", "must be a whole multiple of timing.control_period");
+  if (s.timing.command_delay_samples < 0)
+    fail("timing.command_delay_samples", "must be >= 0");
+
+  positive(s.motion.lag_pole, "motion.lag_pole");
+  positive(s.motion.rotation_lag_pole, "motion.rotation_lag_pole");
+  positive(s.motion.max_translation_per_sample, "motion.max_translation_per_sample");
+  positive(s.motion.max_rotation_per_sample, "motion.max_rotation_per_sample");
+  if (s.motion.max_rotation_per_sample > M_PI)
+    fail("motion.max_rotation_per_sample", "must be at most pi");
+  positive(s.motion.linear_move_acceleration, "motion.linear_move_acceleration");
+  positive(s.motion.arrival_position_tolerance, "motion.arrival_position_tolerance");
+  positive(s.motion.arrival_yaw_tolerance, "motion.arrival_yaw_tolerance");
+
+  positive(s.servo.bandwidth, "servo.bandwidth");
+  positive(s.servo.damping_ratio, "servo.damping_ratio");
+  // The explicit integration of a stiff servo stays stable and accurate well inside this bound.
+  if (s.servo.bandwidth * s.timing.physics_step > 0.5)
+    fail("servo.bandwidth", "times timing.physics_step must be at most 0.5 for a stable servo");
+  if (!s.servo.gravity.allFinite())
+    fail("servo.gravity", "must be finite");
+  if (!s.servo.home_joints.allFinite())
+    fail("servo.home_joints", "must be finite");
+
+  positive(s.camera.focal_length, "camera.focal_length");
+  positive(s.camera.sensor_width, "camera.sensor_width");
+  positive(s.camera.sensor_height, "camera.sensor_height");
+  if (s.camera.width < 1)
+    fail("camera.width", "must be positive");
+  if (s.camera.height < 1)
+    fail("camera.height", "must be positive");
+
+  if (!std::isfinite(s.render.background))
+    fail("render.background", "must be finite");
+  if (!std::isfinite(s.render.foreground))
+    fail("render.foreground", "must be finite");
+  non_negative(s.render.noise_sigma, "render.noise_sigma");
+  non_negative(s.render.blur_sigma, "render.blur_sigma");
+
+  positive(s.object.side, "object.side");
+  if (!s.object.centre.allFinite())
+    fail("object.centre", "must be finite");
+  if (!std::isfinite(s.object.yaw))
+    fail("object.yaw", "must be finite");
+  if (!std::isfinite(s.object.pitch))
+    fail("object.pitch", "must be finite");
+  if (!s.start.position.allFinite())
+    fail("start.camera_position", "must be finite");
+  if (!std::isfinite(s.start.yaw))
+    fail("start.camera_yaw", "must be finite");
+  if (s.points.learning_starts.size() != 4)
+    fail("points.learning_starts", "must hold 4 points");
+  if (s.points.test_starts.size() != 4)
+    fail("points.test_starts", "must hold 4 points");
+  non_negative(s.tracking.object_speed, "tracking.object_speed");
+}
+
+}  // namespace sim
+}  // namespace fuzzy_visual_servo

@@ -1,0 +1,66 @@
+// estimator_accuracy: sweeps a grid of views in the headless simulator (image noise of the
+// scenario) and prints the error of the fuzzy estimator beside cv::solvePnP (IPPE_SQUARE) on the
+// same corners: median, p95 and max of the relative yaw and of the distance.
+#include <cstdio>
+#include <iostream>
+
+#include "fuzzy_visual_servo/estimation/sim_calibration.h"
+#include "tool_support.h"
+
+namespace fvs = fuzzy_visual_servo;
+
+namespace
+{
+const char* const kUsage =
+    "usage: estimator_accuracy [--rules-dir DIR] [--scenario FILE] [--urdf FILE] [--max-yaw RAD]\n"
+    "                          [--near M] [--far M] [--steps N]\n"
+    "Rule tables DIR/yaw.yaml, pitch.yaml, range.yaml (default: the package's config/rules).\n"
+    "Grid: yaw within +-max-yaw (0.349 rad = 20 deg), depth near..far (0.15..0.35 m), bearings\n"
+    "within +-15 deg, heights -1.5/0/+1.5 cm; N values of each (default 7).\n";
+}
+
+int main(int argc, char** argv)
+{
+  try
+  {
+    const fvs::tools::Options o(argc, argv,
+                                { "--rules-dir", "--scenario", "--urdf", "--max-yaw", "--near", "--far", "--steps" },
+                                { "--help" });
+    if (o.has("--help"))
+    {
+      std::cout << kUsage;
+      return 0;
+    }
+    const std::string dir = o.path("--rules-dir", "config/rules");
+    const auto tables = fvs::estimation::loadEstimatorTables({ dir + "/yaw.yaml", dir + "/pitch.yaml", dir + "/range.yaml" });
+    fvs::sim::ScaraSimulator simulator(
+        fvs::sim::loadScenario(o.path("--scenario", "config/scenario_paper.yaml")),
+        o.path("--urdf", "urdf/scara.urdf"));
+    const auto grid = fvs::estimation::accuracyGrid(o.number("--max-yaw", 20.0 * M_PI / 180.0), o.number("--near", 0.15),
+                                                    o.number("--far", 0.35), int(o.number("--steps", 7)));
+    const fvs::estimation::AccuracyReport r =
+        fvs::estimation::measureAccuracy(simulator, tables, grid, fvs::features::QuadDetectorConfig());
+    std::printf("estimator_accuracy: %zu of %zu views (noise sigma %.1f grey levels)\n", r.views, grid.size(),
+                simulator.scenario().render.noise_sigma);
+    std::printf("%-34s %9s %9s %9s\n", "error", "median", "p95", "max");
+    const auto row = [](const char* name, const fvs::estimation::ErrorStatistics& s) {
+      std::printf("%-34s %9.3f %9.3f %9.3f\n", name, s.median, s.p95, s.max);
+    };
+    row("yaw [deg], fuzzy rules", r.fuzzy_yaw_deg);
+    row("yaw [deg], solvePnP IPPE_SQ", r.pnp_yaw_deg);
+    row("distance [%], fuzzy rules", r.fuzzy_range_percent);
+    row("distance [%], Eq. (17) as printed", r.paper_range_percent);
+    row("distance [%], solvePnP", r.pnp_range_percent);
+    return r.views > 0 ? 0 : 1;
+  }
+  catch (const fvs::tools::UsageError& e)
+  {
+    std::cerr << "estimator_accuracy: " << e.what() << "\n" << kUsage;
+    return 2;
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "estimator_accuracy: " << e.what() << "\n";
+    return 1;
+  }
+}

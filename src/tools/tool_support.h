@@ -1,0 +1,113 @@
+#ifndef FUZZY_VISUAL_SERVO_TOOLS_TOOL_SUPPORT_H
+#define FUZZY_VISUAL_SERVO_TOOLS_TOOL_SUPPORT_H
+
+// Command-line plumbing shared by the package's tools: --key value options with typed reads,
+// and the default locations of the package's files.
+#include <cstdlib>
+#include <ctime>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <ros/package.h>
+
+namespace fuzzy_visual_servo
+{
+namespace tools
+{
+/// A file of this package (source or install space), e.g. packageFile("config/scenario_paper.yaml").
+inline std::string packageFile(const std::string& relative)
+{
+  const std::string root = ros::package::getPath("fuzzy_visual_servo");
+  if (root.empty())
+    throw std::runtime_error("cannot find package fuzzy_visual_servo (source devel/setup.bash) to locate " + relative);
+  return root + "/" + relative;
+}
+
+/// A command line that does not parse; tools answer it with their usage and exit status 2.
+struct UsageError : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
+/// `--key value` and `--flag` options; anything else is a positional argument. Unknown keys and
+/// malformed values throw UsageError naming the option.
+class Options
+{
+public:
+  Options(int argc, char** argv, const std::set<std::string>& valued, const std::set<std::string>& flags = {})
+  {
+    for (int i = 1; i < argc; ++i)
+    {
+      const std::string a = argv[i];
+      if (a.rfind("--", 0) != 0)
+        positional_.push_back(a);
+      else if (flags.count(a))
+        values_[a].push_back("");
+      else if (valued.count(a))
+      {
+        if (i + 1 >= argc)
+          throw UsageError(a + " needs a value");
+        values_[a].push_back(argv[++i]);
+      }
+      else
+        throw UsageError("unknown option " + a);
+    }
+  }
+
+  bool has(const std::string& key) const { return values_.count(key) > 0; }
+  std::string get(const std::string& key, const std::string& fallback) const
+  {
+    return has(key) ? values_.at(key).back() : fallback;
+  }
+  /// The option's value, or this package's file `relative` (looked up only when needed).
+  std::string path(const std::string& key, const std::string& relative) const
+  {
+    return has(key) ? values_.at(key).back() : packageFile(relative);
+  }
+  std::vector<std::string> all(const std::string& key) const
+  {
+    return has(key) ? values_.at(key) : std::vector<std::string>{};
+  }
+  double number(const std::string& key, double fallback) const
+  {
+    if (!has(key))
+      return fallback;
+    const std::string& text = values_.at(key).back();
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0')
+      throw UsageError(key + ": not a number: '" + text + "'");
+    return v;
+  }
+  const std::vector<std::string>& positional() const { return positional_; }
+
+private:
+  std::map<std::string, std::vector<std::string>> values_;
+  std::vector<std::string> positional_;
+};
+
+/// Provenance date: $SOURCE_DATE_EPOCH when set (reproducible builds), else today, UTC.
+inline std::string provenanceDate()
+{
+  std::time_t t = std::time(nullptr);
+  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"))
+    t = std::time_t(std::strtoll(epoch, nullptr, 10));
+  char buffer[16];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%d", std::gmtime(&t));
+  return buffer;
+}
+
+/// The last path component.
+inline std::string baseName(const std::string& path)
+{
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+}  // namespace tools
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_TOOLS_TOOL_SUPPORT_H

@@ -1,0 +1,56 @@
+// The estimator against the simulator: the shipped tables are what the calibrate tool makes,
+// byte for byte, and estimates on the simulator's noisy images meet the accuracy goals.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "fuzzy_visual_servo/estimation/sim_calibration.h"
+
+namespace fvs = fuzzy_visual_servo;
+namespace fs = std::filesystem;
+
+namespace
+{
+const std::string kSource = FVS_SOURCE_DIR;
+
+std::string slurp(const fs::path& p)
+{
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(EstimationInSimulator, CalibrateToolReproducesShippedTablesByteForByte)
+{
+  const fs::path out = fs::temp_directory_path() / ("fvs_calibrate_" + std::to_string(::getpid()));
+  fs::create_directories(out);
+  const std::string date = fvs::io::loadRuleTable(kSource + "/config/rules/yaw.yaml").provenance.date;
+  const std::string command = std::string(CALIBRATE_TOOL) + " --fll --out-dir " + out.string() + " --date " + date +
+                              " --scenario " + kSource + "/config/scenario_paper.yaml --urdf " + kSource +
+                              "/urdf/scara.urdf > /dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  for (const char* file : { "yaw.yaml", "pitch.yaml", "range.yaml", "yaw.fll", "pitch.fll", "range.fll" })
+    EXPECT_EQ(slurp(out / file), slurp(fs::path(kSource) / "config/rules" / file)) << file;
+  fs::remove_all(out);
+}
+
+TEST(EstimationInSimulator, ShippedTablesMeetAccuracyGoalsOnNoisyImages)
+{
+  fvs::sim::ScaraSimulator simulator(fvs::sim::loadScenario(kSource + "/config/scenario_paper.yaml"),
+                                     kSource + "/urdf/scara.urdf");
+  ASSERT_GT(simulator.scenario().render.noise_sigma, 0.0);
+  const std::string rules = kSource + "/config/rules/";
+  const auto tables = fvs::estimation::loadEstimatorTables({ rules + "yaw.yaml", rules + "pitch.yaml", rules + "range.yaml" });
+  const auto grid = fvs::estimation::accuracyGrid(20.0 * M_PI / 180.0, 0.15, 0.35, 4);
+  const auto report = fvs::estimation::measureAccuracy(simulator, tables, grid, fvs::features::QuadDetectorConfig());
+  EXPECT_EQ(report.views, grid.size());  // every view of the grid is reachable and seen
+  EXPECT_LE(report.fuzzy_yaw_deg.median, 0.5);
+  EXPECT_LE(report.fuzzy_range_percent.median, 1.0);
+  // The off-axis size correction is what makes the range goal: the printed Eq. (17) misses it.
+  EXPECT_LT(report.fuzzy_range_percent.p95, report.paper_range_percent.p95);
+}
+
+}  // namespace

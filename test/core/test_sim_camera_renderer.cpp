@@ -1,0 +1,312 @@
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include "fuzzy_visual_servo/sim/camera_renderer.h"
+#include "fuzzy_visual_servo/sim/polygon_rasterizer.h"
+
+namespace fuzzy_visual_servo
+{
+namespace sim
+{
+namespace
+{
+constexpr double EPS = 0.05;  ///< corner tolerance [px]
+
+struct SquareView
+{
+  Eigen::Matrix3d rotation;     ///< square frame -> optical frame
+  Eigen::Vector3d centre;       ///< [m], optical frame
+  double side = 0.04;           ///< [m]
+
+  /// Corners in the square's own frame, cyclic order.
+  std::vector<Eigen::Vector3d> local() const
+  {
+    const double h = 0.5 * side;
+    return { { -h, -h, 0.0 }, { h, -h, 0.0 }, { h, h, 0.0 }, { -h, h, 0.0 } };
+  }
+  std::vector<Eigen::Vector3d> inCamera() const
+  {
+    std::vector<Eigen::Vector3d> out;
+    for (const auto& p : local())
+      out.push_back(rotation * p + centre);
+    return out;
+  }
+};
+
+class CameraRendererTest : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    intrinsics_ = CameraIntrinsics::fromSensor(0.0075, 0.0064, 0.0048, 640, 480);
+    clean_.noise_sigma = 0.0;
+    const auto view = [](double yaw, double pitch, double roll, Eigen::Vector3d centre) {
+      SquareView v;
+      v.rotation = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) *
+                    Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()) *
+                    Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()))
+                       .toRotationMatrix();
+      v.centre = centre;
+      return v;
+    };
+    views_.push_back(view(0.35, 0.17, 0.26, { 0.01, -0.005, 0.25 }));
+    views_.push_back(view(-0.4, -0.2, -0.5, { -0.03, 0.02, 0.20 }));
+    views_.push_back(view(0.1, 0.3, 0.7, { 0.02, 0.01, 0.35 }));
+  }
+
+  /// Reference projection of a view's corners with OpenCV, independent of the renderer.
+  std::vector<Eigen::Vector2d> projectWithOpenCv(const SquareView& view) const
+  {
+    std::vector<cv::Point3d> object;
+    for (const auto& p : view.local())
+      object.emplace_back(p.x(), p.y(), p.z());
+    cv::Mat r, rvec;
+    cv::eigen2cv(view.rotation, r);
+    cv::Rodrigues(r, rvec);
+    const cv::Mat tvec = (cv::Mat_<double>(3, 1) << view.centre.x(), view.centre.y(), view.centre.z());
+    const cv::Mat k = (cv::Mat_<double>(3, 3) << intrinsics_.fx, 0, intrinsics_.cx, 0, intrinsics_.fy,
+                       intrinsics_.cy, 0, 0, 1);
+    std::vector<cv::Point2d> image;
+    cv::projectPoints(object, rvec, tvec, k, cv::noArray(), image);
+    std::vector<Eigen::Vector2d> out;
+    for (const auto& p : image)
+      out.emplace_back(p.x, p.y);
+    return out;
+  }
+
+  /// Coverage fraction per pixel recovered from a noise-free image.
+  cv::Mat coverageOf(const cv::Mat& image) const
+  {
+    cv::Mat c;
+    image.convertTo(c, CV_64FC1, 1.0 / (clean_.foreground - clean_.background),
+                    -clean_.background / (clean_.foreground - clean_.background));
+    return c;
+  }
+
+  /// Fits each edge as a line through sub-pixel edge positions measured from the image alone and
+  /// intersects neighbouring edges. In one pixel row (or column) the covered area inside a short
+  /// window straddling a straight edge is the window's far end minus the edge position at the
+  /// row centre, so each row gives an exact edge sample. `guess` only picks the windows.
+  std::vector<Eigen::Vector2d> cornersFromImage(const cv::Mat& coverage, const std::vector<Eigen::Vector2d>& guess) const
+  {
+    constexpr int kHalfWindow = 3;
+    constexpr double kCornerMargin = 6.0;
+    const std::size_t n = guess.size();
+    Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+    for (const auto& g : guess)
+      centroid += g / n;
+    std::vector<Eigen::Vector3d> lines;  // a x + b y + c = 0
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const Eigen::Vector2d a = guess[i], b = guess[(i + 1) % n], d = b - a;
+      const bool steep = std::fabs(d.y()) > std::fabs(d.x());
+      // Along the edge's major axis t, the edge position s(t) along the minor axis.
+      const double t0 = steep ? std::min(a.y(), b.y()) : std::min(a.x(), b.x());
+      const double t1 = steep ? std::max(a.y(), b.y()) : std::max(a.x(), b.x());
+      Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
+      Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+      for (int t = static_cast<int>(std::ceil(t0 + kCornerMargin)); t <= static_cast<int>(t1 - kCornerMargin); ++t)
+      {
+        const double s_guess = steep ? a.x() + (t - a.y()) / d.y() * d.x() : a.y() + (t - a.x()) / d.x() * d.y();
+        const int lo = static_cast<int>(std::lround(s_guess)) - kHalfWindow;
+        const int hi = lo + 2 * kHalfWindow;
+        double covered = 0.0;
+        for (int s = lo; s <= hi; ++s)
+          covered += steep ? coverage.at<double>(t, s) : coverage.at<double>(s, t);
+        const bool inside_above = (steep ? centroid.x() : centroid.y()) > s_guess;
+        const double s_edge = inside_above ? (hi + 0.5) - covered : (lo - 0.5) + covered;
+        // Least squares s = p + q t.
+        normal += (Eigen::Matrix2d() << 1.0, t, t, double(t) * t).finished();
+        rhs += Eigen::Vector2d(s_edge, s_edge * t);
+      }
+      const Eigen::Vector2d pq = normal.ldlt().solve(rhs);
+      // steep: x = p + q y  ->  x - q y - p = 0;  shallow: y = p + q x  ->  q x - y + p = 0.
+      lines.push_back(steep ? Eigen::Vector3d(1.0, -pq.y(), -pq.x()) : Eigen::Vector3d(pq.y(), -1.0, pq.x()));
+    }
+    std::vector<Eigen::Vector2d> corners;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const Eigen::Vector3d p = lines[(i + n - 1) % n].cross(lines[i]);
+      corners.emplace_back(p.x() / p.z(), p.y() / p.z());
+    }
+    return corners;
+  }
+
+  CameraIntrinsics intrinsics_;
+  RenderSettings clean_;
+  std::vector<SquareView> views_;
+};
+
+TEST_F(CameraRendererTest, RenderedCornersMatchProjectPoints)
+{
+  CameraRenderer renderer(intrinsics_, clean_, 1);
+  for (const auto& view : views_)
+  {
+    const auto expected = projectWithOpenCv(view);
+    const auto found = cornersFromImage(coverageOf(renderer.render(view.inCamera())), expected);
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      EXPECT_LT((found[i] - expected[i]).norm(), EPS) << "corner " << i;
+  }
+}
+
+TEST_F(CameraRendererTest, CoverageAreaAndCentroidMatchTheExactPolygon)
+{
+  CameraRenderer renderer(intrinsics_, clean_, 1);
+  for (const auto& view : views_)
+  {
+    const auto corners = projectWithOpenCv(view);
+    const cv::Mat coverage = coverageOf(renderer.render(view.inCamera()));
+    double area = 0.0;
+    Eigen::Vector2d moment = Eigen::Vector2d::Zero();
+    for (int v = 0; v < coverage.rows; ++v)
+      for (int u = 0; u < coverage.cols; ++u)
+      {
+        area += coverage.at<double>(v, u);
+        moment += coverage.at<double>(v, u) * Eigen::Vector2d(u, v);
+      }
+    // Polygon centroid from the shoelace decomposition.
+    double twice_area = 0.0;
+    Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+    for (std::size_t i = 0; i < corners.size(); ++i)
+    {
+      const Eigen::Vector2d& a = corners[i];
+      const Eigen::Vector2d& b = corners[(i + 1) % corners.size()];
+      const double cross = a.x() * b.y() - b.x() * a.y();
+      twice_area += cross;
+      centroid += (a + b) * cross;
+    }
+    centroid /= 3.0 * twice_area;
+    EXPECT_NEAR(area, polygonArea(corners), 1e-3 * area);
+    EXPECT_LT((moment / area - centroid).norm(), 0.01);
+  }
+}
+
+TEST_F(CameraRendererTest, AreaScalesWithInverseSquareOfDepth)
+{
+  CameraRenderer renderer(intrinsics_, clean_, 1);
+  SquareView near_view;
+  near_view.rotation.setIdentity();
+  near_view.centre = Eigen::Vector3d(0.0, 0.0, 0.2);
+  SquareView far_view = near_view;
+  far_view.centre.z() = 0.4;
+  const double near_area = cv::sum(coverageOf(renderer.render(near_view.inCamera())))[0];
+  const double far_area = cv::sum(coverageOf(renderer.render(far_view.inCamera())))[0];
+  EXPECT_NEAR(near_area / far_area, 4.0, 4.0 * 1e-3);
+}
+
+TEST_F(CameraRendererTest, SameSeedGivesIdenticalImages)
+{
+  CameraRenderer first(intrinsics_, RenderSettings(), 42);
+  CameraRenderer second(intrinsics_, RenderSettings(), 42);
+  CameraRenderer other(intrinsics_, RenderSettings(), 43);
+  for (const auto& view : views_)
+  {
+    const cv::Mat a = first.render(view.inCamera());
+    const cv::Mat b = second.render(view.inCamera());
+    const cv::Mat c = other.render(view.inCamera());
+    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+    EXPECT_GT(cv::norm(a, c, cv::NORM_INF), 0.0);
+  }
+}
+
+TEST_F(CameraRendererTest, ReseedRestartsTheNoiseSequence)
+{
+  CameraRenderer renderer(intrinsics_, RenderSettings(), 5);
+  const cv::Mat first = renderer.render(views_[0].inCamera());
+  renderer.render(views_[1].inCamera());
+  renderer.reseed(9);
+  renderer.render(views_[1].inCamera());
+  renderer.reseed(5);
+  const cv::Mat again = renderer.render(views_[0].inCamera());
+  EXPECT_EQ(cv::norm(first, again, cv::NORM_INF), 0.0);
+}
+
+TEST_F(CameraRendererTest, ConsecutiveFramesGetDifferentNoise)
+{
+  CameraRenderer renderer(intrinsics_, RenderSettings(), 5);
+  const cv::Mat a = renderer.render(views_[0].inCamera());
+  const cv::Mat b = renderer.render(views_[0].inCamera());
+  EXPECT_GT(cv::norm(a, b, cv::NORM_L1) / a.total(), 0.5);
+}
+
+TEST_F(CameraRendererTest, NothingIsDrawnBehindTheCamera)
+{
+  CameraRenderer clean(intrinsics_, clean_, 1);
+  SquareView behind = views_[0];
+  behind.centre.z() = -0.25;
+  const cv::Mat image = clean.render(behind.inCamera());
+  EXPECT_EQ(cv::countNonZero(image != static_cast<int>(clean_.background)), 0);
+
+  CameraRenderer noisy(intrinsics_, RenderSettings(), 3);
+  CameraRenderer twin(intrinsics_, RenderSettings(), 3);
+  EXPECT_EQ(cv::norm(noisy.render(behind.inCamera()), twin.render({}), cv::NORM_INF), 0.0);
+}
+
+TEST_F(CameraRendererTest, PolygonCrossingTheCameraPlaneIsClippedAtTheNearPlane)
+{
+  CameraRenderer renderer(intrinsics_, clean_, 1);
+  // A floor-like quad below the camera that runs from behind it to 1 m ahead.
+  const std::vector<Eigen::Vector3d> corners{ { -0.1, 0.05, -0.5 }, { 0.1, 0.05, -0.5 }, { 0.1, 0.05, 1.0 },
+                                              { -0.1, 0.05, 1.0 } };
+  const auto clipped = renderer.projectClipped(corners);
+  ASSERT_GE(clipped.size(), 4u);
+  const cv::Mat coverage = coverageOf(renderer.render(corners));
+  EXPECT_GT(cv::sum(coverage)[0], 1000.0);
+  // The near image of the quad fills the bottom rows; nothing appears above the horizon.
+  EXPECT_EQ(cv::countNonZero(coverage.rowRange(0, 240) > 1e-3), 0);
+}
+
+TEST_F(CameraRendererTest, NoiseHasTheRequestedStandardDeviation)
+{
+  RenderSettings settings;
+  settings.noise_sigma = 4.0;
+  CameraRenderer renderer(intrinsics_, settings, 11);
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(renderer.render({}), mean, stddev);
+  EXPECT_NEAR(mean[0], settings.background, 0.05);
+  // Rounding to grey levels adds a variance of 1/12.
+  EXPECT_NEAR(stddev[0], std::sqrt(16.0 + 1.0 / 12.0), 0.05 * settings.noise_sigma);
+}
+
+TEST_F(CameraRendererTest, BlurKeepsTheTotalIntensity)
+{
+  RenderSettings blurred = clean_;
+  blurred.blur_sigma = 1.5;
+  CameraRenderer sharp_renderer(intrinsics_, clean_, 1);
+  CameraRenderer blur_renderer(intrinsics_, blurred, 1);
+  const double sharp = cv::sum(coverageOf(sharp_renderer.render(views_[0].inCamera())))[0];
+  const double soft = cv::sum(coverageOf(blur_renderer.render(views_[0].inCamera())))[0];
+  EXPECT_NEAR(soft, sharp, 2e-3 * sharp);
+}
+
+TEST_F(CameraRendererTest, RejectsBadSettingsAndNonFiniteCorners)
+{
+  RenderSettings bad;
+  bad.noise_sigma = -1.0;
+  EXPECT_THROW(CameraRenderer(intrinsics_, bad, 1), std::invalid_argument);
+  bad = RenderSettings();
+  bad.blur_sigma = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(CameraRenderer(intrinsics_, bad, 1), std::invalid_argument);
+  CameraIntrinsics empty = intrinsics_;
+  empty.width = 0;
+  EXPECT_THROW(CameraRenderer(empty, RenderSettings(), 1), std::invalid_argument);
+
+  CameraRenderer renderer(intrinsics_, RenderSettings(), 1);
+  bad = RenderSettings();
+  bad.background = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(renderer.setSettings(bad), std::invalid_argument);
+  auto corners = views_[0].inCamera();
+  corners[2].x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(renderer.render(corners), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sim
+}  // namespace fuzzy_visual_servo

@@ -1,0 +1,144 @@
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include "fuzzy_visual_servo/sim/scenario.h"
+
+namespace fuzzy_visual_servo
+{
+namespace sim
+{
+namespace
+{
+constexpr double EPS = 1e-12;
+
+class ScenarioTest : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    path_ = std::string(FVS_SOURCE_DIR) + "/config/scenario_paper.yaml";
+    std::ifstream file(path_);
+    std::stringstream text;
+    text << file.rdbuf();
+    text_ = text.str();
+  }
+
+  /// The paper scenario with one edit applied, as YAML text.
+  std::string edited(const std::function<void(YAML::Node&)>& edit) const
+  {
+    YAML::Node root = YAML::Load(text_);
+    edit(root);
+    YAML::Emitter out;
+    out << root;
+    return out.c_str();
+  }
+
+  /// Message of the std::invalid_argument thrown for the text; empty when nothing is thrown.
+  static std::string rejection(const std::string& yaml)
+  {
+    try
+    {
+      parseScenario(yaml, "edited.yaml");
+    }
+    catch (const std::invalid_argument& e)
+    {
+      return e.what();
+    }
+    return "";
+  }
+
+  std::string path_;
+  std::string text_;
+};
+
+TEST_F(ScenarioTest, PaperScenarioHoldsThePapersNumbers)
+{
+  const Scenario s = loadScenario(path_);
+  EXPECT_EQ(s.source, path_);
+  EXPECT_NEAR(s.timing.control_period, 0.040, EPS);
+  EXPECT_NEAR(s.timing.visual_period, 0.160, EPS);
+  EXPECT_NEAR(s.motion.lag_pole, 6.5, EPS);
+  EXPECT_NEAR(s.motion.max_translation_per_sample, 0.011, EPS);
+  EXPECT_LT((s.points.target - Eigen::Vector3d(0.253, 0.558, 0.108)).norm(), EPS);
+  ASSERT_EQ(s.points.learning_starts.size(), 4u);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_LT((s.points.learning_starts[i] - Eigen::Vector3d(0.130 + 0.02 * i, 0.558, 0.108)).norm(), EPS);
+  ASSERT_EQ(s.points.test_starts.size(), 4u);
+  EXPECT_LT((s.points.test_starts[2] - Eigen::Vector3d(0.130, 0.6396, 0.108)).norm(), EPS);
+  const CameraIntrinsics k = s.camera.intrinsics();
+  EXPECT_NEAR(k.fx, 750.0, 1e-9);
+  EXPECT_NEAR(k.fy, 750.0, 1e-9);
+  EXPECT_NEAR(k.cx, 319.5, EPS);
+  // T sits 24.7 cm in front of the object, on its line of sight.
+  EXPECT_NEAR((s.object.centre - s.points.target).norm(), 0.247, 1e-9);
+  EXPECT_NEAR(s.tracking.object_speed, 0.003, EPS);
+}
+
+TEST_F(ScenarioTest, BadFieldsAreRejectedNamingTheFileAndField)
+{
+  struct Case
+  {
+    std::string field;
+    std::function<void(YAML::Node&)> edit;
+  };
+  const Case cases[] = {
+    { "timing.control_period", [](YAML::Node& r) { r["timing"]["control_period"] = 0.0415; } },
+    { "timing.visual_period", [](YAML::Node& r) { r["timing"]["visual_period"] = 0.150; } },
+    { "timing.physics_step", [](YAML::Node& r) { r["timing"]["physics_step"] = -0.001; } },
+    { "timing.command_delay_samples", [](YAML::Node& r) { r["timing"]["command_delay_samples"] = "one"; } },
+    { "motion.lag_pole", [](YAML::Node& r) { r["motion"].remove("lag_pole"); } },
+    { "motion.max_translation_per_sample", [](YAML::Node& r) { r["motion"]["max_translation_per_sample"] = 0.0; } },
+    { "servo.bandwidth", [](YAML::Node& r) { r["servo"]["bandwidth"] = 2000.0; } },
+    { "servo.home_joints", [](YAML::Node& r) { r["servo"]["home_joints"].push_back(1.0); } },
+    { "camera.width", [](YAML::Node& r) { r["camera"]["width"] = 0; } },
+    { "render.noise_sigma", [](YAML::Node& r) { r["render"]["noise_sigma"] = -2.0; } },
+    { "seed", [](YAML::Node& r) { r["seed"] = -1; } },
+    { "object.centre", [](YAML::Node& r) { r["object"]["centre"] = "middle"; } },
+    { "object.side", [](YAML::Node& r) { r["object"]["side"] = ".nan"; } },
+    { "points.learning_starts", [](YAML::Node& r) { r["points"]["learning_starts"].remove(0); } },
+    { "points.test_starts[1]", [](YAML::Node& r) { r["points"]["test_starts"][1][2] = "high"; } },
+    { "tracking", [](YAML::Node& r) { r.remove("tracking"); } },
+  };
+  for (const Case& c : cases)
+  {
+    const std::string message = rejection(edited(c.edit));
+    EXPECT_NE(message.find("edited.yaml"), std::string::npos) << c.field << ": " << message;
+    EXPECT_NE(message.find(c.field), std::string::npos) << c.field << ": " << message;
+  }
+}
+
+TEST_F(ScenarioTest, UnreadableOrMalformedFilesAreRejectedNamingTheFile)
+{
+  try
+  {
+    loadScenario(path_ + ".missing");
+    FAIL() << "no exception";
+  }
+  catch (const std::runtime_error& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("scenario_paper.yaml.missing"), std::string::npos);
+  }
+  EXPECT_THROW(parseScenario("timing: [unclosed", "broken.yaml"), std::runtime_error);
+  EXPECT_THROW(parseScenario("- just\n- a list\n", "list.yaml"), std::runtime_error);
+}
+
+TEST_F(ScenarioTest, ValidationCatchesBadValuesSetInCode)
+{
+  Scenario s = loadScenario(path_);
+  s.motion.rotation_lag_pole = 0.0;
+  EXPECT_THROW(validateScenario(s), std::invalid_argument);
+  s = loadScenario(path_);
+  s.render.blur_sigma = std::nan("");
+  EXPECT_THROW(validateScenario(s), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sim
+}  // namespace fuzzy_visual_servo
