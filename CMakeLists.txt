@@ -176,7 +176,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_feature_extractor_nodelet test/ros/feature_extractor.test
     test/core/render_support.cpp
     test/ros/test_feature_extractor_nodelet.cpp)
-  target_link_libraries(test_feature_extractor_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+  target_link_libraries(test_feature_extractor_nodelet ${PROJECT_NAME}_nodelets)
   target_compile_options(test_feature_extractor_nodelet PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_feature_extractor_nodelet ${PROJECT_NAME}_nodelets)
 

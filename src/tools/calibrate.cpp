@@ -22,67 +22,56 @@ const char* const kUsage =
 
 int main(int argc, char** argv)
 {
-  try
+  return fvs::tools::runTool("calibrate", kUsage, [&] {
+  const fvs::tools::Options o(argc, argv,
+                              { "--out-dir", "--scenario", "--urdf", "--date", "--beta-max", "--beta-step",
+                                "--angle-frames", "--range-near", "--range-far", "--range-rules", "--range-frames" },
+                              { "--fll", "--help" });
+  if (o.has("--help"))
   {
-    const fvs::tools::Options o(argc, argv,
-                                { "--out-dir", "--scenario", "--urdf", "--date", "--beta-max", "--beta-step",
-                                  "--angle-frames", "--range-near", "--range-far", "--range-rules", "--range-frames" },
-                                { "--fll", "--help" });
-    if (o.has("--help"))
-    {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (!o.positional().empty())
-      throw fvs::tools::UsageError("unexpected argument " + o.positional().front());
-    const std::string scenario_file = o.path("--scenario", "config/scenario_paper.yaml");
-    const std::string urdf_file = o.path("--urdf", "urdf/scara.urdf");
-    const std::string out_dir = o.get("--out-dir", ".");
-
-    fvs::estimation::CalibrationSettings s;
-    s.yaw.max_angle = s.pitch.max_angle = o.number("--beta-max", s.yaw.max_angle);
-    s.yaw.step = s.pitch.step = o.number("--beta-step", s.yaw.step);
-    s.yaw.frames = s.pitch.frames = int(o.number("--angle-frames", s.yaw.frames));
-    s.range.near_distance = o.number("--range-near", s.range.near_distance);
-    s.range.far_distance = o.number("--range-far", s.range.far_distance);
-    s.range.rules = int(o.number("--range-rules", s.range.rules));
-    s.range.frames = int(o.number("--range-frames", s.range.frames));
-
-    fvs::io::Provenance provenance;
-    provenance.tool = "fuzzy_visual_servo/calibrate";
-    provenance.scenario = fvs::tools::baseName(scenario_file);
-    provenance.date = o.get("--date", fvs::tools::provenanceDate());
-    provenance.setParameter("beta_max", s.yaw.max_angle);
-    provenance.setParameter("beta_step", s.yaw.step);
-    provenance.setParameter("angle_frames", s.yaw.frames);
-    provenance.setParameter("range_near", s.range.near_distance);
-    provenance.setParameter("range_far", s.range.far_distance);
-    provenance.setParameter("range_sample_step", s.range.sample_step);
-    provenance.setParameter("range_rules", s.range.rules);
-    provenance.setParameter("range_frames", s.range.frames);
-
-    fvs::sim::ScaraSimulator simulator(fvs::sim::loadScenario(scenario_file), urdf_file);
-    const fvs::estimation::EstimatorTables tables = fvs::estimation::calibrateInSimulator(simulator, s, provenance);
-    for (const auto& [file, table] : { std::make_pair("yaw", &tables.yaw), std::make_pair("pitch", &tables.pitch),
-                                       std::make_pair("range", &tables.range) })
-    {
-      const std::string path = out_dir + "/" + file + ".yaml";
-      fvs::io::saveRuleTable(*table, path);
-      std::cout << "calibrate: wrote " << path << " (" << table->table.size() << " rules, " << table->input.name
-                << " -> " << table->output.name << ")\n";
-      if (o.has("--fll"))
-        fvs::io::exportRuleTableFll(*table, out_dir + "/" + file + ".fll");
-    }
+    std::cout << kUsage;
     return 0;
   }
-  catch (const fvs::tools::UsageError& e)
+  if (!o.positional().empty())
+    throw fvs::tools::UsageError("unexpected argument " + o.positional().front());
+  const std::string scenario_file = o.path("--scenario", "config/scenario_paper.yaml");
+  const std::string urdf_file = o.path("--urdf", "urdf/scara.urdf");
+  const std::string out_dir = o.get("--out-dir", ".");
+
+  fvs::estimation::CalibrationSettings s;
+  s.yaw.max_angle = s.pitch.max_angle = o.number("--beta-max", s.yaw.max_angle);
+  s.yaw.step = s.pitch.step = o.number("--beta-step", s.yaw.step);
+  s.yaw.frames = s.pitch.frames = int(o.number("--angle-frames", s.yaw.frames));
+  s.range.near_distance = o.number("--range-near", s.range.near_distance);
+  s.range.far_distance = o.number("--range-far", s.range.far_distance);
+  s.range.rules = int(o.number("--range-rules", s.range.rules));
+  s.range.frames = int(o.number("--range-frames", s.range.frames));
+
+  fvs::io::Provenance provenance;
+  provenance.tool = "fuzzy_visual_servo/calibrate";
+  provenance.scenario = fvs::tools::baseName(scenario_file);
+  provenance.date = o.get("--date", fvs::tools::provenanceDate());
+  provenance.setParameter("beta_max", s.yaw.max_angle);
+  provenance.setParameter("beta_step", s.yaw.step);
+  provenance.setParameter("angle_frames", s.yaw.frames);
+  provenance.setParameter("range_near", s.range.near_distance);
+  provenance.setParameter("range_far", s.range.far_distance);
+  provenance.setParameter("range_sample_step", s.range.sample_step);
+  provenance.setParameter("range_rules", s.range.rules);
+  provenance.setParameter("range_frames", s.range.frames);
+
+  fvs::sim::ScaraSimulator simulator(fvs::sim::loadScenario(scenario_file), urdf_file);
+  const fvs::estimation::EstimatorTables tables = fvs::estimation::calibrateInSimulator(simulator, s, provenance);
+  for (const auto& [file, table] : { std::make_pair("yaw", &tables.yaw), std::make_pair("pitch", &tables.pitch),
+                                     std::make_pair("range", &tables.range) })
   {
-    std::cerr << "calibrate: " << e.what() << "\n" << kUsage;
-    return 2;
+    const std::string path = out_dir + "/" + file + ".yaml";
+    fvs::io::saveRuleTable(*table, path);
+    std::cout << "calibrate: wrote " << path << " (" << table->table.size() << " rules, " << table->input.name
+              << " -> " << table->output.name << ")\n";
+    if (o.has("--fll"))
+      fvs::io::exportRuleTableFll(*table, out_dir + "/" + file + ".fll");
   }
-  catch (const std::exception& e)
-  {
-    std::cerr << "calibrate: " << e.what() << "\n";
-    return 1;
-  }
+  return 0;
+  });
 }

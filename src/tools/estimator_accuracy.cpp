@@ -21,46 +21,35 @@ const char* const kUsage =
 
 int main(int argc, char** argv)
 {
-  try
+  return fvs::tools::runTool("estimator_accuracy", kUsage, [&] {
+  const fvs::tools::Options o(argc, argv,
+                              { "--rules-dir", "--scenario", "--urdf", "--max-yaw", "--near", "--far", "--steps" },
+                              { "--help" });
+  if (o.has("--help"))
   {
-    const fvs::tools::Options o(argc, argv,
-                                { "--rules-dir", "--scenario", "--urdf", "--max-yaw", "--near", "--far", "--steps" },
-                                { "--help" });
-    if (o.has("--help"))
-    {
-      std::cout << kUsage;
-      return 0;
-    }
-    const std::string dir = o.path("--rules-dir", "config/rules");
-    const auto tables = fvs::estimation::loadEstimatorTables({ dir + "/yaw.yaml", dir + "/pitch.yaml", dir + "/range.yaml" });
-    fvs::sim::ScaraSimulator simulator(
-        fvs::sim::loadScenario(o.path("--scenario", "config/scenario_paper.yaml")),
-        o.path("--urdf", "urdf/scara.urdf"));
-    const auto grid = fvs::estimation::accuracyGrid(o.number("--max-yaw", 20.0 * M_PI / 180.0), o.number("--near", 0.15),
-                                                    o.number("--far", 0.35), int(o.number("--steps", 7)));
-    const fvs::estimation::AccuracyReport r =
-        fvs::estimation::measureAccuracy(simulator, tables, grid, fvs::features::QuadDetectorConfig());
-    std::printf("estimator_accuracy: %zu of %zu views (noise sigma %.1f grey levels)\n", r.views, grid.size(),
-                simulator.scenario().render.noise_sigma);
-    std::printf("%-34s %9s %9s %9s\n", "error", "median", "p95", "max");
-    const auto row = [](const char* name, const fvs::estimation::ErrorStatistics& s) {
-      std::printf("%-34s %9.3f %9.3f %9.3f\n", name, s.median, s.p95, s.max);
-    };
-    row("yaw [deg], fuzzy rules", r.fuzzy_yaw_deg);
-    row("yaw [deg], solvePnP IPPE_SQ", r.pnp_yaw_deg);
-    row("distance [%], fuzzy rules", r.fuzzy_range_percent);
-    row("distance [%], Eq. (17) as printed", r.paper_range_percent);
-    row("distance [%], solvePnP", r.pnp_range_percent);
-    return r.views > 0 ? 0 : 1;
+    std::cout << kUsage;
+    return 0;
   }
-  catch (const fvs::tools::UsageError& e)
-  {
-    std::cerr << "estimator_accuracy: " << e.what() << "\n" << kUsage;
-    return 2;
-  }
-  catch (const std::exception& e)
-  {
-    std::cerr << "estimator_accuracy: " << e.what() << "\n";
-    return 1;
-  }
+  const std::string dir = o.path("--rules-dir", "config/rules");
+  const auto tables = fvs::estimation::loadEstimatorTables({ dir + "/yaw.yaml", dir + "/pitch.yaml", dir + "/range.yaml" });
+  fvs::sim::ScaraSimulator simulator(
+      fvs::sim::loadScenario(o.path("--scenario", "config/scenario_paper.yaml")),
+      o.path("--urdf", "urdf/scara.urdf"));
+  const auto grid = fvs::estimation::accuracyGrid(o.number("--max-yaw", 20.0 * M_PI / 180.0), o.number("--near", 0.15),
+                                                  o.number("--far", 0.35), int(o.number("--steps", 7)));
+  const fvs::estimation::AccuracyReport r =
+      fvs::estimation::measureAccuracy(simulator, tables, grid, fvs::features::QuadDetectorConfig());
+  std::printf("estimator_accuracy: %zu of %zu views (noise sigma %.1f grey levels)\n", r.views, grid.size(),
+              simulator.scenario().render.noise_sigma);
+  std::printf("%-34s %9s %9s %9s\n", "error", "median", "p95", "max");
+  const auto row = [](const char* name, const fvs::estimation::ErrorStatistics& s) {
+    std::printf("%-34s %9.3f %9.3f %9.3f\n", name, s.median, s.p95, s.max);
+  };
+  row("yaw [deg], fuzzy rules", r.fuzzy_yaw_deg);
+  row("yaw [deg], solvePnP IPPE_SQ", r.pnp_yaw_deg);
+  row("distance [%], fuzzy rules", r.fuzzy_range_percent);
+  row("distance [%], Eq. (17) as printed", r.paper_range_percent);
+  row("distance [%], solvePnP", r.pnp_range_percent);
+  return r.views > 0 ? 0 : 1;
+  });
 }

@@ -5,6 +5,7 @@
 // and the default locations of the package's files.
 #include <cstdlib>
 #include <ctime>
+#include <iostream>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -88,6 +89,27 @@ private:
   std::map<std::string, std::vector<std::string>> values_;
   std::vector<std::string> positional_;
 };
+
+/// Runs a tool's body: usage errors print the message and the usage and give exit status 2,
+/// other exceptions the message and status 1; otherwise the body's status.
+template <class Body>
+int runTool(const char* name, const char* usage, Body body)
+{
+  try
+  {
+    return body();
+  }
+  catch (const UsageError& e)
+  {
+    std::cerr << name << ": " << e.what() << "\n" << usage;
+    return 2;
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << name << ": " << e.what() << "\n";
+    return 1;
+  }
+}
 
 /// Provenance date: $SOURCE_DATE_EPOCH when set (reproducible builds), else today, UTC.
 inline std::string provenanceDate()

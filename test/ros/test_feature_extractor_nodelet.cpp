@@ -8,25 +8,13 @@
 #include <ros/ros.h>
 
 #include "fuzzy_visual_servo/ImageFeatures.h"
+#include "fuzzy_visual_servo/ros/message_conversions.h"
 #include "../core/render_support.h"
 
 namespace fvs = fuzzy_visual_servo;
 
 namespace
 {
-sensor_msgs::CameraInfo cameraInfo(const fvs::CameraIntrinsics& k)
-{
-  sensor_msgs::CameraInfo info;
-  info.width = k.width;
-  info.height = k.height;
-  info.distortion_model = "plumb_bob";
-  info.D.assign(5, 0.0);
-  info.K = { k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1 };
-  info.R = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
-  info.P = { k.fx, 0, k.cx, 0, 0, k.fy, k.cy, 0, 0, 0, 1, 0 };
-  return info;
-}
-
 fvs::ImageFeatures::ConstPtr publishUntilAnswered(ros::NodeHandle& nh, const cv::Mat& image,
                                                  const fvs::CameraIntrinsics& k)
 {
@@ -41,7 +29,7 @@ fvs::ImageFeatures::ConstPtr publishUntilAnswered(ros::NodeHandle& nh, const cv:
     std_msgs::Header header;
     header.stamp = ros::Time::now();
     header.frame_id = "camera_optical_frame";
-    sensor_msgs::CameraInfo info = cameraInfo(k);
+    sensor_msgs::CameraInfo info = fvs::cameraInfoFromIntrinsics(k);
     info.header = header;
     pub.publish(*cv_bridge::CvImage(header, "mono8", image).toImageMsg(), info);
     ros::WallDuration(0.1).sleep();
