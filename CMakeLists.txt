@@ -65,6 +65,13 @@ add_library(${PROJECT_NAME}_core
   src/io/provenance.cpp
   src/io/rule_table_file.cpp
   src/io/yaml_io.cpp
+  src/learning/class_keys.cpp
+  src/learning/desired_trajectory.cpp
+  src/learning/fmfnn.cpp
+  src/learning/fmfnn_file.cpp
+  src/learning/fmfnn_trainer.cpp
+  src/learning/learning_file_support.cpp
+  src/learning/trajectory_library_file.cpp
   src/sim/bullet_scara.cpp
   src/sim/camera_renderer.cpp
   src/sim/linear_move.cpp
@@ -149,7 +156,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_estimation_sim PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_estimation_sim calibrate)
 
-  foreach(t fuzzy_takagi_sugeno_table fuzzy_triangular_partition io_rule_table_file io_yaml_io)
+  foreach(t fuzzy_takagi_sugeno_table fuzzy_triangular_partition io_rule_table_file io_yaml_io
+            learning_approach learning_desired_trajectory learning_files learning_fmfnn learning_trainer)
     catkin_add_gtest(test_${t} test/core/test_${t}.cpp)
     target_link_libraries(test_${t} ${PROJECT_NAME}_core gtest_main)
     target_compile_options(test_${t} PRIVATE ${FVS_WARNINGS})
@@ -204,5 +212,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(bench_sim ${PROJECT_NAME}_core benchmark::benchmark)
   target_compile_definitions(bench_sim PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(bench_sim PRIVATE ${FVS_WARNINGS})
-  install(TARGETS bench_features bench_fuzzy bench_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  add_executable(bench_learning bench/bench_learning.cpp)
+  target_link_libraries(bench_learning ${PROJECT_NAME}_core benchmark::benchmark)
+  target_compile_options(bench_learning PRIVATE ${FVS_WARNINGS})
+  install(TARGETS bench_features bench_fuzzy bench_learning bench_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()

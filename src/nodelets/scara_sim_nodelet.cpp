@@ -202,7 +202,7 @@ private:
 
   void motionCb(const CameraMotion& m)
   {
-    sim::CameraIncrement increment;
+    CameraIncrement increment;
     increment.translation = Eigen::Vector3d(m.translation.x, m.translation.y, m.translation.z);
     increment.rotation = Eigen::Vector3d(m.rotation.x, m.rotation.y, m.rotation.z);
     bool accepted;

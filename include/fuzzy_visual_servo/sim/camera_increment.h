@@ -3,27 +3,12 @@
 
 #include <cstddef>
 
-#include <Eigen/Core>
+#include "fuzzy_visual_servo/common/camera_increment.h"
 
 namespace fuzzy_visual_servo
 {
 namespace sim
 {
-/// Camera motion commanded for one visual sampling period, δX1..δX6 of the paper, in the camera
-/// optical frame (REP 103: x right, y down, z forward) at the instant the command is applied.
-///
-/// On the SCARA the line of sight stays horizontal, so only δX1, δX2, δX3 and δX5 are actuable:
-/// δX5 > 0 turns the line of sight toward camera +x (to the right, clockwise seen from above),
-/// i.e. the camera heading decreases by δX5. δX4 (pitch, about x) and δX6 (roll, about z) cannot
-/// be executed; non-zero values are counted (CommandStatistics::unactuated) and ignored.
-struct CameraIncrement
-{
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();  ///< δX1, δX2, δX3 along camera x, y, z [m]
-  Eigen::Vector3d rotation = Eigen::Vector3d::Zero();     ///< δX4, δX5, δX6 about camera x, y, z [rad]
-
-  bool allFinite() const { return translation.allFinite() && rotation.allFinite(); }
-};
-
 /// What happened to the commands given to the simulator since its last reset.
 struct CommandStatistics
 {

@@ -1,0 +1,115 @@
+#ifndef FUZZY_VISUAL_SERVO_LEARNING_DESIRED_TRAJECTORY_H
+#define FUZZY_VISUAL_SERVO_LEARNING_DESIRED_TRAJECTORY_H
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "fuzzy_visual_servo/learning/class_keys.h"
+
+namespace fuzzy_visual_servo
+{
+namespace learning
+{
+/// Desired feature trajectory F3^R(t) of §3: the image area of the square measured at every
+/// visual sample while the robot's own linear move carries the camera from D (where the move
+/// starts to decelerate) to the target T. Sample t is t visual samples after D, so F3^R(0) is
+/// measured at D. Different start positions L_i reach D with different speeds; δF3 at D tells
+/// them apart.
+struct DesiredTrajectory
+{
+  double delta_f3_at_d = 0.0;  ///< δF3 = F3(t_D) − F3(t_D − 1) [px²/sample], > 0
+  double f3_at_d = 0.0;        ///< F3^D, area at D [px²], normally f3[0]
+  double f3_at_t = 0.0;        ///< F3^T, area at the target [px²], > F3^D; the set point
+  std::vector<double> f3;      ///< F3^R(0..N−1) [px²], N >= 2, each finite and > 0
+  /// Distance from the camera to T at each sample [m], each >= 0; empty when not measured.
+  std::vector<double> distance_to_target;
+
+  /// Number of samples N.
+  std::size_t size() const { return f3.size(); }
+
+  /// F3^R(t) [px²]; after the last sample the trajectory holds its last value, the camera being
+  /// at rest at T.
+  double reference(std::size_t t) const { return t < f3.size() ? f3[t] : f3.back(); }
+
+  /// Distance covered in the first visual sample after D [m], distance_to_target[0] −
+  /// distance_to_target[1]: the speed with which the move leaves D, from which the initial
+  /// network of Eq. (3) starts.
+  /// @throws std::logic_error when no distances were recorded.
+  double approachStepAtD() const;
+
+  /// The first field that breaks the invariant stated at it, if any.
+  std::optional<FieldProblem> findProblem() const;
+
+  /// @throws std::invalid_argument "DesiredTrajectory: <field>: <problem>" for findProblem().
+  void validate() const;
+
+  /// Cuts the desired trajectory out of the samples of one linear move, §3: the samples from D
+  /// on whose area is at least F3^D ("F3's larger than F3^D are memorized"), up to the first one
+  /// below it, which only an approach that has turned back produces. F3^T is the last sample
+  /// kept, the camera being at rest at T when the recording ends.
+  /// @param f3_series F3 at every visual sample of the move [px²].
+  /// @param distance_to_target distance to T at the same samples [m], or empty.
+  /// @param index_of_d sample D, >= 1 so that δF3 at D exists, e.g. from findDecelerationStart()
+  ///        for the move from L_1 and from findSampleReaching() for moves from L_i passing the
+  ///        same D.
+  /// @throws std::invalid_argument when the series do not allow it (sizes, D out of range, an
+  ///         area not growing at D, fewer than two samples kept, a non-finite value).
+  static DesiredTrajectory fromLinearMove(const std::vector<double>& f3_series,
+                                          const std::vector<double>& distance_to_target, std::size_t index_of_d);
+
+  bool operator==(const DesiredTrajectory& other) const;
+  bool operator!=(const DesiredTrajectory& other) const { return !(*this == other); }
+};
+
+/// Sample D of a linear move: the last sample reached at top speed, after which the robot
+/// decelerates (t_D in Fig. 6). With s_k = d_k − d_{k+1} the distance covered between samples k
+/// and k + 1 and s_max the largest, D = k* + 1 for the last k* with s_{k*} >= (1 − tolerance)
+/// s_max, so that F3(D) − F3(D − 1) is the area change at top speed.
+/// @param distance_to_target distance to T at every visual sample [m], at least 3 samples.
+/// @param speed_tolerance relative speed drop [1] in [0, 1) that counts as deceleration; it
+///        absorbs the ripple of the speed at cruise.
+/// @throws std::invalid_argument for fewer than 3 samples, non-finite distances, a tolerance
+///         out of range, or a series that never approaches T.
+std::size_t findDecelerationStart(const std::vector<double>& distance_to_target, double speed_tolerance = 0.01);
+
+/// First sample whose area reaches f3_threshold, e.g. F3^D, for a move from L_i that passes the
+/// same D as the move from L_1.
+/// @throws std::invalid_argument when no sample does, or when it is sample 0 (δF3 would not
+///         exist there).
+std::size_t findSampleReaching(const std::vector<double>& f3_series, double f3_threshold);
+
+/// Desired trajectories of one linear path, one per start position L_i, keyed by δF3 at D, and
+/// the visual sampling period they were recorded with.
+class TrajectoryLibrary
+{
+public:
+  /// @param sample_period visual sampling period [s], > 0 (160 ms in the paper).
+  /// @param trajectories at least one, each valid, in strictly increasing order of
+  ///        delta_f3_at_d.
+  /// @throws std::invalid_argument "TrajectoryLibrary: trajectories[i].<field>: <problem>".
+  TrajectoryLibrary(double sample_period, std::vector<DesiredTrajectory> trajectories);
+
+  double samplePeriod() const { return sample_period_; }
+  std::size_t size() const { return trajectories_.size(); }
+  const std::vector<DesiredTrajectory>& trajectories() const { return trajectories_; }
+  const DesiredTrajectory& trajectory(std::size_t i) const { return trajectories_.at(i); }
+  /// δF3 keys, one per trajectory, strictly increasing [px²/sample].
+  const std::vector<double>& deltaF3Keys() const { return keys_; }
+
+  /// The pair of trajectories whose δF3 brackets a measured one, Eq. (12).
+  ClassBracket bracket(double delta_f3) const { return bracketClass(keys_, delta_f3); }
+
+  bool operator==(const TrajectoryLibrary& other) const;
+  bool operator!=(const TrajectoryLibrary& other) const { return !(*this == other); }
+
+private:
+  double sample_period_;
+  std::vector<DesiredTrajectory> trajectories_;
+  std::vector<double> keys_;
+};
+
+}  // namespace learning
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_LEARNING_DESIRED_TRAJECTORY_H

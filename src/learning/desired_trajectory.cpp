@@ -1,0 +1,184 @@
+#include "fuzzy_visual_servo/learning/desired_trajectory.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "fuzzy_visual_servo/io/yaml_io.h"
+
+namespace fuzzy_visual_servo
+{
+namespace learning
+{
+namespace
+{
+[[noreturn]] void fail(const std::string& owner, const std::string& field, const std::string& message)
+{
+  throw std::invalid_argument(owner + ": " + field + ": " + message);
+}
+
+// Number in a message; formatDouble() refuses the non-finite values a message may have to show.
+std::string text(double value)
+{
+  return std::isfinite(value) ? io::formatDouble(value) : std::to_string(value);
+}
+
+std::string indexed(const std::string& field, std::size_t i)
+{
+  return field + "[" + std::to_string(i) + "]";
+}
+
+void requireFinite(const std::vector<double>& values, const std::string& owner, const std::string& field)
+{
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (!std::isfinite(values[i]))
+      fail(owner, indexed(field, i), "not a finite number");
+}
+
+}  // namespace
+
+double DesiredTrajectory::approachStepAtD() const
+{
+  if (distance_to_target.size() < 2)
+    throw std::logic_error("DesiredTrajectory: distance_to_target: not recorded, so the step at D is unknown");
+  return distance_to_target[0] - distance_to_target[1];
+}
+
+std::optional<FieldProblem> DesiredTrajectory::findProblem() const
+{
+  if (!std::isfinite(delta_f3_at_d) || !(delta_f3_at_d > 0.0))
+    return FieldProblem{ "delta_f3_at_d", "must be a finite number > 0 (the area grows on an approach), not " +
+                                              text(delta_f3_at_d) };
+  if (!std::isfinite(f3_at_d) || !(f3_at_d > 0.0))
+    return FieldProblem{ "f3_at_d", "must be a finite area > 0, not " + text(f3_at_d) };
+  if (!std::isfinite(f3_at_t) || !(f3_at_t > f3_at_d))
+    return FieldProblem{ "f3_at_t", "must be a finite area greater than f3_at_d = " + text(f3_at_d) + ", not " +
+                                        text(f3_at_t) };
+  if (f3.size() < 2)
+    return FieldProblem{ "f3", std::to_string(f3.size()) + " samples given, at least 2 are needed" };
+  for (std::size_t i = 0; i < f3.size(); ++i)
+    if (!std::isfinite(f3[i]) || !(f3[i] > 0.0))
+      return FieldProblem{ indexed("f3", i), "must be a finite area > 0, not " + text(f3[i]) };
+  if (!distance_to_target.empty() && distance_to_target.size() != f3.size())
+    return FieldProblem{ "distance_to_target", std::to_string(distance_to_target.size()) +
+                                                   " distances given for " + std::to_string(f3.size()) +
+                                                   " samples; give one per sample or none" };
+  for (std::size_t i = 0; i < distance_to_target.size(); ++i)
+    if (!std::isfinite(distance_to_target[i]) || distance_to_target[i] < 0.0)
+      return FieldProblem{ indexed("distance_to_target", i),
+                           "must be a finite distance >= 0, not " + text(distance_to_target[i]) };
+  return std::nullopt;
+}
+
+void DesiredTrajectory::validate() const
+{
+  if (const auto problem = findProblem())
+    fail("DesiredTrajectory", problem->field, problem->message);
+}
+
+DesiredTrajectory DesiredTrajectory::fromLinearMove(const std::vector<double>& f3_series,
+                                                    const std::vector<double>& distance_to_target,
+                                                    std::size_t index_of_d)
+{
+  const std::string owner = "DesiredTrajectory::fromLinearMove";
+  if (!distance_to_target.empty() && distance_to_target.size() != f3_series.size())
+    fail(owner, "distance_to_target",
+         std::to_string(distance_to_target.size()) + " distances given for " + std::to_string(f3_series.size()) +
+             " areas");
+  if (index_of_d == 0 || index_of_d + 1 >= f3_series.size())
+    fail(owner, "index_of_d",
+         std::to_string(index_of_d) + " must have a sample before it and one after it among " +
+             std::to_string(f3_series.size()));
+  requireFinite(f3_series, owner, "f3_series");
+  requireFinite(distance_to_target, owner, "distance_to_target");
+
+  DesiredTrajectory trajectory;
+  trajectory.f3_at_d = f3_series[index_of_d];
+  trajectory.delta_f3_at_d = f3_series[index_of_d] - f3_series[index_of_d - 1];
+  if (!(trajectory.delta_f3_at_d > 0.0))
+    fail(owner, "f3_series", "the area does not grow at D (sample " + std::to_string(index_of_d) +
+                                 "), so the camera is not approaching there");
+  // §3: "F3's larger than F3^D are memorized for the feature trajectory".
+  std::size_t end = index_of_d;
+  while (end < f3_series.size() && f3_series[end] >= trajectory.f3_at_d)
+    ++end;
+  trajectory.f3.assign(f3_series.begin() + static_cast<std::ptrdiff_t>(index_of_d),
+                       f3_series.begin() + static_cast<std::ptrdiff_t>(end));
+  if (!distance_to_target.empty())
+    trajectory.distance_to_target.assign(distance_to_target.begin() + static_cast<std::ptrdiff_t>(index_of_d),
+                                         distance_to_target.begin() + static_cast<std::ptrdiff_t>(end));
+  trajectory.f3_at_t = trajectory.f3.back();
+  if (trajectory.f3.size() < 2 || !(trajectory.f3_at_t > trajectory.f3_at_d))
+    fail(owner, "f3_series", "the area after D does not grow beyond F3^D, so there is no approach to learn");
+  trajectory.validate();
+  return trajectory;
+}
+
+bool DesiredTrajectory::operator==(const DesiredTrajectory& other) const
+{
+  return delta_f3_at_d == other.delta_f3_at_d && f3_at_d == other.f3_at_d && f3_at_t == other.f3_at_t &&
+         f3 == other.f3 && distance_to_target == other.distance_to_target;
+}
+
+std::size_t findDecelerationStart(const std::vector<double>& distance_to_target, double speed_tolerance)
+{
+  const std::string owner = "findDecelerationStart";
+  if (distance_to_target.size() < 3)
+    fail(owner, "distance_to_target", std::to_string(distance_to_target.size()) + " samples, at least 3 are needed");
+  requireFinite(distance_to_target, owner, "distance_to_target");
+  if (!(speed_tolerance >= 0.0 && speed_tolerance < 1.0))
+    fail(owner, "speed_tolerance", "must be in [0, 1), not " + text(speed_tolerance));
+
+  double top_speed = 0.0;
+  for (std::size_t k = 0; k + 1 < distance_to_target.size(); ++k)
+    top_speed = std::max(top_speed, distance_to_target[k] - distance_to_target[k + 1]);
+  if (!(top_speed > 0.0))
+    fail(owner, "distance_to_target", "never decreases, so the camera never approaches the target");
+
+  const double cruise_speed = (1.0 - speed_tolerance) * top_speed;
+  std::size_t last_at_top = 0;
+  for (std::size_t k = 0; k + 1 < distance_to_target.size(); ++k)
+    if (distance_to_target[k] - distance_to_target[k + 1] >= cruise_speed)
+      last_at_top = k;
+  return last_at_top + 1;
+}
+
+std::size_t findSampleReaching(const std::vector<double>& f3_series, double f3_threshold)
+{
+  const auto reached =
+      std::find_if(f3_series.begin(), f3_series.end(), [f3_threshold](double f3) { return f3 >= f3_threshold; });
+  if (reached == f3_series.end())
+    fail("findSampleReaching", "f3_series", "no sample reaches " + text(f3_threshold));
+  if (reached == f3_series.begin())
+    fail("findSampleReaching", "f3_series",
+         "sample 0 already reaches " + text(f3_threshold) + ", so δF3 there is unknown");
+  return static_cast<std::size_t>(reached - f3_series.begin());
+}
+
+TrajectoryLibrary::TrajectoryLibrary(double sample_period, std::vector<DesiredTrajectory> trajectories)
+  : sample_period_(sample_period), trajectories_(std::move(trajectories))
+{
+  const std::string owner = "TrajectoryLibrary";
+  if (!std::isfinite(sample_period_) || !(sample_period_ > 0.0))
+    fail(owner, "sample_period", "must be a finite period > 0 [s], not " + text(sample_period_));
+  if (trajectories_.empty())
+    fail(owner, "trajectories", "empty, at least one trajectory is needed");
+  for (std::size_t i = 0; i < trajectories_.size(); ++i)
+  {
+    if (const auto problem = trajectories_[i].findProblem())
+      fail(owner, indexed("trajectories", i) + "." + problem->field, problem->message);
+    keys_.push_back(trajectories_[i].delta_f3_at_d);
+  }
+  if (const auto problem = findClassKeyProblem(keys_))
+    fail(owner, "trajectories" + problem->field + ".delta_f3_at_d", problem->message);
+}
+
+bool TrajectoryLibrary::operator==(const TrajectoryLibrary& other) const
+{
+  return sample_period_ == other.sample_period_ && trajectories_ == other.trajectories_;
+}
+
+}  // namespace learning
+}  // namespace fuzzy_visual_servo

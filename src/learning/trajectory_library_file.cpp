@@ -1,0 +1,114 @@
+#include "fuzzy_visual_servo/learning/trajectory_library_file.h"
+
+#include <utility>
+#include <vector>
+
+#include "fuzzy_visual_servo/io/yaml_io.h"
+#include "learning_file_support.h"
+
+namespace fuzzy_visual_servo
+{
+namespace learning
+{
+namespace
+{
+DesiredTrajectory readTrajectory(const io::YamlField& entry)
+{
+  entry.allowOnlyKeys({ "delta_f3_at_d", "f3_at_d", "f3_at_t", "distance_to_target", "f3" });
+  DesiredTrajectory trajectory;
+  trajectory.delta_f3_at_d = entry.child("delta_f3_at_d").asDouble();
+  trajectory.f3_at_d = entry.child("f3_at_d").asDouble();
+  trajectory.f3_at_t = entry.child("f3_at_t").asDouble();
+  if (entry.has("distance_to_target"))
+    trajectory.distance_to_target = entry.child("distance_to_target").asDoubles();
+  trajectory.f3 = entry.child("f3").asDoubles();
+  if (const auto problem = trajectory.findProblem())
+    file_support::failAt(entry, ".", *problem);
+  return trajectory;
+}
+
+TrajectoryLibraryFile readLibrary(const io::YamlField& root)
+{
+  // The version decides what the other fields mean, so it is checked first.
+  io::checkSchemaVersion(root, kTrajectoryLibrarySchemaVersion);
+  root.allowOnlyKeys({ "schema_version", "name", "provenance", "sample_period", "trajectory_count", "trajectories" });
+  std::string name = file_support::readName(root);
+  io::Provenance provenance = io::readProvenance(root.child("provenance"));
+  const io::YamlField period_field = root.child("sample_period");
+  const double sample_period = period_field.asDouble();
+  if (!(sample_period > 0.0))
+    period_field.fail("a sampling period must be > 0 [s]");
+
+  const io::YamlField list = file_support::readCountedSequence(root, "trajectory_count", "trajectories");
+  std::vector<DesiredTrajectory> trajectories;
+  std::vector<double> keys;
+  for (std::size_t i = 0; i < list.sequenceSize(); ++i)
+  {
+    trajectories.push_back(readTrajectory(list.element(i)));
+    keys.push_back(trajectories.back().delta_f3_at_d);
+  }
+  if (const auto problem = findClassKeyProblem(keys))
+    file_support::failAt(list, "", { problem->field + ".delta_f3_at_d", problem->message });
+  return TrajectoryLibraryFile{ std::move(name), std::move(provenance),
+                                TrajectoryLibrary(sample_period, std::move(trajectories)) };
+}
+
+}  // namespace
+
+TrajectoryLibraryFile loadTrajectoryLibrary(const std::string& path)
+{
+  return readLibrary(io::YamlField::loadFile(path));
+}
+
+TrajectoryLibraryFile parseTrajectoryLibrary(const std::string& text, const std::string& source)
+{
+  return readLibrary(io::YamlField::parse(text, source));
+}
+
+std::string formatTrajectoryLibrary(const TrajectoryLibraryFile& file)
+{
+  file_support::requireIdentifier(file.name, "trajectory library");
+  const TrajectoryLibrary& library = file.library;
+  YAML::Emitter out;
+  out << YAML::Comment("Desired feature trajectories F3^R(t) [px^2] from D to T, one per start position, "
+                       "keyed by delta F3 at D [px^2/sample]");
+  out << YAML::BeginMap;
+  out << YAML::Key << "schema_version" << YAML::Value << kTrajectoryLibrarySchemaVersion;
+  out << YAML::Key << "name" << YAML::Value << file.name;
+  out << YAML::Key << "provenance" << YAML::Value;
+  io::emitProvenance(out, file.provenance);
+  out << YAML::Key << "sample_period" << YAML::Value;
+  io::emitDouble(out, library.samplePeriod());
+  out << YAML::Key << "trajectory_count" << YAML::Value << library.size();
+  out << YAML::Key << "trajectories" << YAML::Value << YAML::BeginSeq;
+  for (const DesiredTrajectory& trajectory : library.trajectories())
+  {
+    out << YAML::BeginMap;
+    out << YAML::Key << "delta_f3_at_d" << YAML::Value;
+    io::emitDouble(out, trajectory.delta_f3_at_d);
+    out << YAML::Key << "f3_at_d" << YAML::Value;
+    io::emitDouble(out, trajectory.f3_at_d);
+    out << YAML::Key << "f3_at_t" << YAML::Value;
+    io::emitDouble(out, trajectory.f3_at_t);
+    if (!trajectory.distance_to_target.empty())
+    {
+      out << YAML::Key << "distance_to_target" << YAML::Value;
+      io::emitDoubles(out, trajectory.distance_to_target);
+    }
+    // f3 is last, a flow sequence: a file cut inside this trajectory no longer parses or lacks it.
+    out << YAML::Key << "f3" << YAML::Value;
+    io::emitDoubles(out, trajectory.f3);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  out << YAML::EndMap;
+  return io::emittedText(out);
+}
+
+void saveTrajectoryLibrary(const TrajectoryLibraryFile& file, const std::string& path)
+{
+  io::writeFileAtomically(path, formatTrajectoryLibrary(file));
+}
+
+}  // namespace learning
+}  // namespace fuzzy_visual_servo

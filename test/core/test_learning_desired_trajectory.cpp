@@ -1,0 +1,245 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fuzzy_visual_servo/learning/desired_trajectory.h"
+
+namespace fuzzy_visual_servo
+{
+namespace learning
+{
+namespace
+{
+constexpr double EPS = 1e-15;
+
+// Distance to T of an ideal (lag-free) trapezoidal move sampled at whole samples: 3 samples of
+// acceleration, `cruise` at 10 mm per sample, then 3 of deceleration and 2 at rest.
+std::vector<double> trapezoidDistances(int cruise)
+{
+  std::vector<double> steps{ 0.002, 0.005, 0.008 };
+  steps.insert(steps.end(), static_cast<std::size_t>(cruise), 0.010);
+  for (double step : { 0.008, 0.005, 0.002, 0.0, 0.0 })
+    steps.push_back(step);
+  // Summed from T backwards, so that the last distance is exactly zero.
+  std::vector<double> distances{ 0.0 };
+  for (auto step = steps.rbegin(); step != steps.rend(); ++step)
+    distances.insert(distances.begin(), distances.front() + *step);
+  return distances;
+}
+
+std::vector<double> areasAt(const std::vector<double>& distances)
+{
+  std::vector<double> areas;
+  for (double d : distances)
+    areas.push_back(900.0 / ((0.25 + d) * (0.25 + d)));
+  return areas;
+}
+
+class DesiredTrajectoryTest : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    distances = trapezoidDistances(5);
+    areas = areasAt(distances);
+  }
+
+  DesiredTrajectory valid() const { return DesiredTrajectory::fromLinearMove(areas, distances, 9); }
+
+  void expectInvalid(DesiredTrajectory trajectory, const std::string& field) const
+  {
+    try
+    {
+      trajectory.validate();
+      ADD_FAILURE() << "accepted a trajectory with a bad " << field;
+    }
+    catch (const std::invalid_argument& e)
+    {
+      EXPECT_EQ(std::string(e.what()).find("DesiredTrajectory: " + field + ":"), 0u) << e.what();
+    }
+  }
+
+  std::vector<double> distances;
+  std::vector<double> areas;
+};
+
+TEST_F(DesiredTrajectoryTest, DecelerationStartsAfterTheLastSampleAtTopSpeed)
+{
+  // Steps 0..2 accelerate, 3..7 cruise, 8 is the first slower one: D is sample 8.
+  EXPECT_EQ(findDecelerationStart(distances), 8u);
+  for (int cruise : { 1, 2, 7 })
+    EXPECT_EQ(findDecelerationStart(trapezoidDistances(cruise)), static_cast<std::size_t>(3 + cruise));
+}
+
+TEST_F(DesiredTrajectoryTest, CruiseRippleWithinToleranceIsStillCruise)
+{
+  std::vector<double> rippled = distances;
+  rippled[6] += 0.00005;  // step 5 shorter by 0.5 %, step 6 longer by 0.5 %
+  EXPECT_EQ(findDecelerationStart(rippled, 0.01), 8u);
+  EXPECT_EQ(findDecelerationStart(rippled, 0.001), 7u);  // step 6 is now the only top speed
+}
+
+TEST_F(DesiredTrajectoryTest, ExtractionKeepsTheSamplesFromDOn)
+{
+  const std::size_t d = findDecelerationStart(distances);
+  const DesiredTrajectory trajectory = DesiredTrajectory::fromLinearMove(areas, distances, d);
+  EXPECT_EQ(trajectory.f3_at_d, areas[d]);
+  EXPECT_EQ(trajectory.delta_f3_at_d, areas[d] - areas[d - 1]);
+  EXPECT_EQ(trajectory.f3_at_t, areas.back());
+  ASSERT_EQ(trajectory.size(), areas.size() - d);
+  for (std::size_t t = 0; t < trajectory.size(); ++t)
+  {
+    EXPECT_GE(trajectory.f3[t], trajectory.f3_at_d);
+    EXPECT_EQ(trajectory.reference(t), areas[d + t]);
+  }
+  EXPECT_EQ(trajectory.reference(trajectory.size() + 5), areas.back());
+  EXPECT_NEAR(trajectory.approachStepAtD(), distances[d] - distances[d + 1], EPS);
+  EXPECT_EQ(trajectory.distance_to_target.size(), trajectory.size());
+}
+
+TEST_F(DesiredTrajectoryTest, ExtractionStopsWhereTheAreaFallsBelowFThreeD)
+{
+  // An approach that turns back: the samples after it dropped below F3^D are not kept.
+  std::vector<double> turned = areas;
+  turned.push_back(areas[9] - 1.0);
+  turned.push_back(areas.back());
+  const DesiredTrajectory trajectory = DesiredTrajectory::fromLinearMove(turned, {}, 9);
+  EXPECT_EQ(trajectory.size(), areas.size() - 9);
+  EXPECT_TRUE(trajectory.distance_to_target.empty());
+  EXPECT_THROW(trajectory.approachStepAtD(), std::logic_error);
+}
+
+TEST_F(DesiredTrajectoryTest, SampleReachingAThresholdIsTheFirstAtOrAboveIt)
+{
+  EXPECT_EQ(findSampleReaching(areas, areas[6]), 6u);
+  EXPECT_EQ(findSampleReaching(areas, 0.5 * (areas[5] + areas[6])), 6u);
+  EXPECT_THROW(findSampleReaching(areas, 2.0 * areas.back()), std::invalid_argument);
+  EXPECT_THROW(findSampleReaching(areas, areas[0]), std::invalid_argument);
+}
+
+TEST_F(DesiredTrajectoryTest, BadMovesAreRejected)
+{
+  EXPECT_THROW(DesiredTrajectory::fromLinearMove(areas, distances, 0), std::invalid_argument);
+  EXPECT_THROW(DesiredTrajectory::fromLinearMove(areas, distances, areas.size() - 1), std::invalid_argument);
+  EXPECT_THROW(DesiredTrajectory::fromLinearMove(areas, { 0.1, 0.0 }, 9), std::invalid_argument);
+  std::vector<double> receding(areas.rbegin(), areas.rend());
+  EXPECT_THROW(DesiredTrajectory::fromLinearMove(receding, {}, 5), std::invalid_argument);
+  // At rest from D on: nothing beyond F3^D to learn.
+  EXPECT_THROW(DesiredTrajectory::fromLinearMove(areas, distances, areas.size() - 2), std::invalid_argument);
+  std::vector<double> broken = areas;
+  broken[12] = std::nan("");
+  EXPECT_THROW(DesiredTrajectory::fromLinearMove(broken, {}, 9), std::invalid_argument);
+  EXPECT_THROW(findDecelerationStart({ 0.1, 0.0 }), std::invalid_argument);
+  EXPECT_THROW(findDecelerationStart({ 0.0, 0.0, 0.0 }), std::invalid_argument);
+  EXPECT_THROW(findDecelerationStart(distances, 1.0), std::invalid_argument);
+  EXPECT_THROW(findDecelerationStart({ 0.2, INFINITY, 0.0 }), std::invalid_argument);
+}
+
+TEST_F(DesiredTrajectoryTest, InvalidTrajectoriesNameTheField)
+{
+  DesiredTrajectory t = valid();
+  t.delta_f3_at_d = 0.0;
+  expectInvalid(t, "delta_f3_at_d");
+  t = valid();
+  t.f3_at_d = -1.0;
+  expectInvalid(t, "f3_at_d");
+  t = valid();
+  t.f3_at_t = t.f3_at_d;
+  expectInvalid(t, "f3_at_t");
+  t = valid();
+  t.f3.resize(1);
+  t.distance_to_target.resize(1);
+  expectInvalid(t, "f3");
+  t = valid();
+  t.f3[2] = std::nan("");
+  expectInvalid(t, "f3[2]");
+  t = valid();
+  t.distance_to_target.pop_back();
+  expectInvalid(t, "distance_to_target");
+  t = valid();
+  t.distance_to_target[1] = -0.001;
+  expectInvalid(t, "distance_to_target[1]");
+}
+
+TEST_F(DesiredTrajectoryTest, LibraryBracketsAMeasuredDeltaFThree)
+{
+  std::vector<DesiredTrajectory> trajectories;
+  for (double delta : { 300.0, 500.0, 900.0 })
+  {
+    DesiredTrajectory t = valid();
+    t.delta_f3_at_d = delta;
+    trajectories.push_back(t);
+  }
+  const TrajectoryLibrary library(0.16, trajectories);
+  EXPECT_EQ(library.deltaF3Keys(), (std::vector<double>{ 300.0, 500.0, 900.0 }));
+  ClassBracket b = library.bracket(600.0);
+  EXPECT_EQ(b.lower, 1u);
+  EXPECT_EQ(b.upper, 2u);
+  EXPECT_DOUBLE_EQ(b.upper_weight, 0.25);
+  b = library.bracket(500.0);
+  EXPECT_EQ(b.lower, 1u);
+  EXPECT_EQ(b.upper_weight, 0.0);
+  b = library.bracket(900.0);
+  EXPECT_EQ(b.upper, 2u);
+  EXPECT_EQ(b.upper_weight, 1.0);
+  b = library.bracket(100.0);
+  EXPECT_EQ(b.lower, 0u);
+  EXPECT_EQ(b.upper_weight, 0.0);
+  b = library.bracket(5000.0);
+  EXPECT_EQ(b.upper, 2u);
+  EXPECT_EQ(b.upper_weight, 1.0);
+  EXPECT_TRUE(std::isnan(library.bracket(std::nan("")).upper_weight));
+
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> delta(300.0, 900.0);
+  for (int i = 0; i < 200; ++i)
+  {
+    const double measured = delta(rng);
+    b = library.bracket(measured);
+    EXPECT_LE(library.deltaF3Keys()[b.lower], measured);
+    EXPECT_GE(library.deltaF3Keys()[b.upper], measured);
+    EXPECT_GE(b.upper_weight, 0.0);
+    EXPECT_LE(b.upper_weight, 1.0);
+  }
+  const TrajectoryLibrary single(0.16, { trajectories[0] });
+  b = single.bracket(800.0);
+  EXPECT_EQ(b.lower, 0u);
+  EXPECT_EQ(b.upper, 0u);
+}
+
+TEST_F(DesiredTrajectoryTest, LibraryRejectsUnorderedKeysAndBadTrajectoriesNamingThem)
+{
+  std::vector<DesiredTrajectory> trajectories(2, valid());
+  trajectories[1].delta_f3_at_d = trajectories[0].delta_f3_at_d;
+  try
+  {
+    TrajectoryLibrary(0.16, trajectories);
+    ADD_FAILURE() << "accepted equal keys";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_EQ(std::string(e.what()).find("TrajectoryLibrary: trajectories[1].delta_f3_at_d:"), 0u) << e.what();
+  }
+  trajectories[1].delta_f3_at_d += 1.0;
+  trajectories[1].f3[3] = -5.0;
+  try
+  {
+    TrajectoryLibrary(0.16, trajectories);
+    ADD_FAILURE() << "accepted a negative area";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_EQ(std::string(e.what()).find("TrajectoryLibrary: trajectories[1].f3[3]:"), 0u) << e.what();
+  }
+  EXPECT_THROW(TrajectoryLibrary(0.16, {}), std::invalid_argument);
+  EXPECT_THROW(TrajectoryLibrary(0.0, { valid() }), std::invalid_argument);
+  EXPECT_THROW(TrajectoryLibrary(std::nan(""), { valid() }), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace learning
+}  // namespace fuzzy_visual_servo
