@@ -53,6 +53,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS} ${EIGEN
 
 # --- ROS-free core: mathematics, simulation, learning ----------------------------------------
 add_library(${PROJECT_NAME}_core
+  src/control/servo_controller.cpp
   src/estimation/calibration.cpp
   src/estimation/fuzzy_pose_estimator.cpp
   src/estimation/sim_calibration.cpp
@@ -155,6 +156,10 @@ if(CATKIN_ENABLE_TESTING)
     CALIBRATE_TOOL="$<TARGET_FILE:calibrate>")
   target_compile_options(test_estimation_sim PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_estimation_sim calibrate)
+
+  catkin_add_gtest(test_control test/core/test_control.cpp)
+  target_link_libraries(test_control ${PROJECT_NAME}_core gtest_main)
+  target_compile_options(test_control PRIVATE ${FVS_WARNINGS})
 
   foreach(t fuzzy_takagi_sugeno_table fuzzy_triangular_partition io_rule_table_file io_yaml_io
             learning_approach learning_desired_trajectory learning_files learning_fmfnn learning_trainer)

@@ -1,0 +1,141 @@
+#ifndef FUZZY_VISUAL_SERVO_CONTROL_SERVO_CONTROLLER_H
+#define FUZZY_VISUAL_SERVO_CONTROL_SERVO_CONTROLLER_H
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "fuzzy_visual_servo/common/camera_increment.h"
+#include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
+#include "fuzzy_visual_servo/learning/fmfnn.h"
+
+namespace fuzzy_visual_servo
+{
+namespace control
+{
+/// The phases of the two-policy servo of paper §1 and §4 (Fig. 1).
+enum class ServoPhase
+{
+  Idle,     ///< not started, or stopped: no motion
+  AToD,     ///< F3 < F3^D: along the line of sight at full speed, holding the gaze
+  DToT,     ///< F3 >= F3^D: along the straight line to T, step from the FMFNN
+  Arrived,  ///< at T within the tolerances: no motion (tracking mode keeps servoing)
+  Lost      ///< the features are not valid: no motion until the square is seen again
+};
+
+/// "IDLE", "A_TO_D", "D_TO_T", "ARRIVED", "LOST", as in ServoState.msg.
+const char* phaseName(ServoPhase phase);
+
+/// Parameters of the control law, in the units of the paper's §4 and §5.
+struct ServoParameters
+{
+  double approach_step = 0.011;      ///< A->D translation per visual sample, the maximum speed [m]
+  double max_translation = 0.011;    ///< largest translation per axis per visual sample (§5) [m]
+  double max_rotation = 0.0872664625997165;  ///< g_beta_m, largest rotation per visual sample [rad]
+  double f3_at_d = 1.0;              ///< F3^D: the area at which D->T begins [px^2]
+  double target_distance = 0.247;    ///< Z_T: T lies this far in front of the square on its normal [m]
+  double kp = 0.7;                   ///< gain on the predicted gaze error, Eq. (23), (24); 0 < kp <= 1 [1]
+  double roll_gain = 0.5;            ///< deltaX6 = roll_gain (0 - gamma) where roll is actuated [1]
+  double position_tolerance = 3e-4;  ///< arrival: estimated distance to T [m]
+  double angle_tolerance = 0.0035;   ///< arrival: relative yaw and gaze angle [rad]
+  bool pitch_and_roll_actuated = false;  ///< false on the SCARA: deltaX4 = deltaX6 = 0
+  bool track = false;                ///< keep servoing at T (moving object, Fig. 11) instead of stopping
+  /// Robot model used to predict the motion already commanded but not yet seen in the image.
+  double lag_pole = 6.5;             ///< each axis follows its commands as a/(s + a) (Fig. 6) [1/s]
+  double sample_period = 0.16;       ///< visual sampling period [s]
+  bool predict = true;               ///< false: act on the image as it is (the paper's law, delayed)
+};
+
+/// What the controller knows after a sample, for ServoState and the experiments.
+struct ServoStatus
+{
+  ServoPhase phase = ServoPhase::Idle;
+  std::size_t samples_in_phase = 0;  ///< visual samples since the phase began (0 on its first)
+  double f3 = 0.0;                   ///< measured area [px^2]
+  double f3_equivalent = 0.0;        ///< the area the L path shows at this distance to T [px^2]
+  double delta_f3 = 0.0;             ///< F3 change per sample; frozen at D once in D->T [px^2/sample]
+  double approach_step = 0.0;        ///< Psi of Eq. (12) used in D->T [m]
+  double position_error = 0.0;       ///< estimated distance to T [m]
+  double yaw_error = 0.0;            ///< estimated relative yaw beta [rad]
+  double gaze_error = 0.0;           ///< gaze angle g_beta [rad]
+};
+
+struct ServoCommand
+{
+  CameraIncrement increment;  ///< to execute from the next visual sample
+  ServoStatus status;
+};
+
+/// Replaces the FMFNN's step in D->T (used by training, where an FmfnnTrainer learns it):
+/// called once per D->T sample with the measured F3 [px^2]; returns deltaX3 [m].
+using ApproachStepSource = std::function<double(double f3)>;
+
+/// The two-phase visual servo of paper §4 (Fig. 1) on the fuzzy estimates:
+///
+/// A->D: turn toward the square (Eq. 14, at most g_beta_m per sample), then approach it along the
+///       line of sight at full speed while holding the gaze.
+/// D->T: estimate T in the camera frame from Z_c*, alpha, beta, g_alpha, g_beta (Eq. 17-19), move
+///       along the line to it by Psi (Eq. 12, 20) and turn by E_beta + kp g_beta (Eq. 22, 24).
+///
+/// With `predict`, the law acts on where the camera will be when its command starts: the robot
+/// executes a command one visual sample after the image it answers and follows it through the
+/// lag a/(s + a), so the controller keeps the part of its earlier commands not yet executed
+/// (a world-fixed displacement and heading change) and plans from there: it cancels the part of
+/// that motion across the desired line and adds its new step along it (docs/paper_notes.md).
+class ServoController
+{
+public:
+  /// @param networks the learned G_i and their delta_F3 keys (Eq. 12)
+  /// @param range_table the estimator's F3_hat -> Z table, inverted to the area the L path shows
+  ///        at a given distance
+  ServoController(learning::FmfnnSet networks, const io::RuleTable& range_table, const ServoParameters& parameters);
+
+  /// Begins a servo: A->D, or D->T at once if the square is already larger than F3^D.
+  void start();
+  /// Stops: Idle, no motion. The motion model keeps running.
+  void stop();
+
+  /// One visual sample: the features and the fuzzy estimate of one image. Returns the increment
+  /// to execute from the next sample (zero when Idle, Arrived or Lost).
+  ServoCommand update(const features::ImageFeatures& features, const estimation::PoseEstimate& estimate,
+                      const ApproachStepSource& approach_step = nullptr);
+
+  ServoPhase phase() const { return status_.phase; }
+  const ServoStatus& status() const { return status_; }
+  const ServoParameters& parameters() const { return parameters_; }
+  void setParameters(const ServoParameters& parameters);
+  const learning::FmfnnSet& networks() const { return networks_; }
+  void setNetworks(learning::FmfnnSet networks) { networks_ = std::move(networks); }
+
+private:
+  struct Geometry;
+  void advanceModel();
+  Geometry predictedGeometry(const estimation::PoseEstimate& e) const;
+  CameraIncrement approachAlongLineOfSight(const Geometry& g) const;
+  CameraIncrement approachTarget(const Geometry& g, double step) const;
+  double gazeRotation(const Geometry& g, const Eigen::Vector3d& translation, double gain) const;
+  CameraIncrement limit(CameraIncrement c) const;
+  void enter(ServoPhase phase);
+  void remember(const CameraIncrement& c);
+
+  learning::FmfnnSet networks_;
+  fuzzy::TakagiSugenoTable area_at_distance_;  ///< Z [m] -> F3 [px^2], the range table inverted
+  ServoParameters parameters_;
+  ServoStatus status_;
+  ServoPhase resume_phase_ = ServoPhase::AToD;  ///< where Lost returns to
+  double previous_f3_ = 0.0;
+  bool have_previous_f3_ = false;
+  // Motion commanded but not yet executed, in the frame of the last image: the remainder right
+  // after the last applied command and the command that will be applied next.
+  Eigen::Vector3d pending_translation_ = Eigen::Vector3d::Zero();  ///< [m]
+  double pending_yaw_ = 0.0;                                        ///< about camera y [rad]
+  CameraIncrement queued_;                                          ///< last command, not yet applied
+};
+
+}  // namespace control
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_CONTROL_SERVO_CONTROLLER_H
