@@ -67,6 +67,9 @@ struct ServoController::Geometry
 {
   Eigen::Vector3d object = Eigen::Vector3d::Zero();  ///< the square's centre [m]
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< T [m]
+  Eigen::Vector3d target_now = Eigen::Vector3d::Zero();  ///< T in the frame of the image itself [m]
+  Eigen::Vector3d move = Eigen::Vector3d::Zero();  ///< camera displacement until the next image [m]
+  double turn = 0.0;                               ///< camera turn until the next image [rad]
   Eigen::Vector3d pending = Eigen::Vector3d::Zero(); ///< translation commanded, not yet executed [m]
   double pending_yaw = 0.0;                          ///< rotation about camera y not yet executed [rad]
   double distance_to_target_now = 0.0;               ///< at the image [m]
@@ -102,6 +105,8 @@ void ServoController::setParameters(const ServoParameters& p)
 void ServoController::start()
 {
   have_previous_f3_ = false;
+  expected_target_.reset();
+  target_motion_.setZero();
   enter(ServoPhase::AToD);
   resume_phase_ = ServoPhase::AToD;
 }
@@ -155,6 +160,9 @@ ServoController::Geometry ServoController::predictedGeometry(const estimation::P
   const double turn = pending_yaw_ * (1.0 - keep);
   Geometry g;
   g.distance_to_target_now = target.norm();
+  g.target_now = target;
+  g.move = move;
+  g.turn = turn;
   g.object = turned(object - move, turn);
   g.target = turned(target - move, turn);
   g.pending = turned(pending_translation_ * keep, turn);
@@ -198,6 +206,45 @@ CameraIncrement ServoController::approachTarget(const Geometry& g, double step) 
     const double along = g.pending.dot(u);
     c.translation = step * u - (g.pending - along * u);
   }
+  c.rotation.y() = gazeRotation(g, c.translation, parameters_.kp);
+  return c;
+}
+
+void ServoController::estimateTargetMotion(Geometry& g)
+{
+  // An alpha-beta tracker of T: the last image's prediction for this one (its filtered T moved
+  // into this frame by the robot model, plus one sample of motion) against what this image
+  // sees. Its position smooths the estimate's noise, its velocity is the square's motion.
+  Eigen::Vector3d position = g.target_now;
+  if (expected_target_)
+  {
+    const Eigen::Vector3d residual = g.target_now - *expected_target_;
+    position = *expected_target_ + parameters_.target_position_gain * residual;
+    target_motion_ += parameters_.target_velocity_gain * residual;
+  }
+  target_motion_ = turned(target_motion_, g.turn);  // into the next frame, with everything else
+  const Eigen::Vector3d next = turned(position - g.move, g.turn);
+  expected_target_ = next + target_motion_;
+  if (parameters_.track && parameters_.predict_target_motion)
+    g.target = next;
+}
+
+CameraIncrement ServoController::followTarget(const Geometry& g) const
+{
+  // Put the reference on T (where it will be, with the motion prediction): the pending motion
+  // already takes the camera part of the way.
+  Eigen::Vector3d aim = g.target;
+  if (parameters_.predict_target_motion)
+  {
+    // T moves on during the sample before the command starts; then a lag a/(s + a) fed a
+    // reference held over each sample ends a sample with y = r - (r - y0) e, e = exp(-a T), so a
+    // ramp is followed without error at the sample instants when the reference leads the
+    // target by T / (1 - e): lead by both.
+    const double lead = 1.0 + 1.0 / (1.0 - std::exp(-parameters_.lag_pole * parameters_.sample_period));
+    aim += lead * target_motion_;
+  }
+  CameraIncrement c;
+  c.translation = aim - g.pending;
   c.rotation.y() = gazeRotation(g, c.translation, parameters_.kp);
   return c;
 }
@@ -247,7 +294,9 @@ ServoCommand ServoController::update(const features::ImageFeatures& f, const est
   if (status_.phase == ServoPhase::Lost)
     enter(resume_phase_);
 
-  const Geometry g = predictedGeometry(e);
+  Geometry g = predictedGeometry(e);
+  estimateTargetMotion(g);
+  status_.target_motion = target_motion_;
   status_.position_error = g.distance_to_target_now;
   status_.yaw_error = e.beta;
   status_.gaze_error = e.g_beta;
@@ -272,19 +321,24 @@ ServoCommand ServoController::update(const features::ImageFeatures& f, const est
       out.status = status_;
       return out;
     }
-    double step;
-    if (approach_step)
-      step = approach_step(f.f3);
+    if (parameters_.track && !approach_step)
+      c = followTarget(g);
     else
     {
-      // Eq. (12): Psi from the networks of the two nearest trajectory classes, on the area the
-      // learning path shows at this distance to T (F3 itself off the learning path).
-      step = networks_.step(status_.f3_equivalent, status_.delta_f3);
-      // Never more than what is left to T once the motion under way has run out.
-      step = std::min(step, g.target.norm() - g.pending.dot(g.target.normalized()));
+      double step;
+      if (approach_step)
+        step = approach_step(f.f3);
+      else
+      {
+        // Eq. (12): Psi from the networks of the two nearest trajectory classes, on the area the
+        // learning path shows at this distance to T (F3 itself off the learning path).
+        step = networks_.step(status_.f3_equivalent, status_.delta_f3);
+        // Never more than what is left to T once the motion under way has run out.
+        step = std::min(step, g.target.norm() - g.pending.dot(g.target.normalized()));
+      }
+      status_.approach_step = step;
+      c = approachTarget(g, step);
     }
-    status_.approach_step = step;
-    c = approachTarget(g, step);
   }
   if (parameters_.pitch_and_roll_actuated)
     c.rotation.z() = parameters_.roll_gain * (0.0 - e.gamma);

@@ -79,7 +79,7 @@ TEST_F(EstimationTest, YawSweepGivesThePapersElevenRules)
 {
   EXPECT_EQ(tables_->yaw.table.size(), 11u);
   EXPECT_EQ(tables_->pitch.table.size(), 11u);
-  EXPECT_EQ(tables_->range.table.size(), 41u);
+  EXPECT_EQ(tables_->range.table.size(), std::size_t(fvs::estimation::RangeSweep().rules));
 }
 
 TEST_F(EstimationTest, EstimatesMeetAccuracyGoalsOnNoisyOffAxisViews)

@@ -42,7 +42,14 @@ struct ServoParameters
   double position_tolerance = 3e-4;  ///< arrival: estimated distance to T [m]
   double angle_tolerance = 0.0035;   ///< arrival: relative yaw and gaze angle [rad]
   bool pitch_and_roll_actuated = false;  ///< false on the SCARA: deltaX4 = deltaX6 = 0
-  bool track = false;                ///< keep servoing at T (moving object, Fig. 11) instead of stopping
+  /// Keep servoing at T (moving object, Fig. 11) instead of stopping: past D the reference is
+  /// put on T each sample (the FMFNN's step vanishes at the set point, so it cannot follow).
+  bool track = false;
+  /// In tracking, predict the square's motion from successive images and aim where T will be,
+  /// which removes the lag the one-sample delay and the robot's lag would leave (Fig. 11).
+  bool predict_target_motion = false;
+  double target_position_gain = 0.25;  ///< alpha of the alpha-beta tracker of T, (0, 1] [1]
+  double target_velocity_gain = 0.05;  ///< beta of the alpha-beta tracker of T, (0, 1] [1]
   /// Robot model used to predict the motion already commanded but not yet seen in the image.
   double lag_pole = 6.5;             ///< each axis follows its commands as a/(s + a) (Fig. 6) [1/s]
   double sample_period = 0.16;       ///< visual sampling period [s]
@@ -58,6 +65,7 @@ struct ServoStatus
   double f3_equivalent = 0.0;        ///< the area the L path shows at this distance to T [px^2]
   double delta_f3 = 0.0;             ///< F3 change per sample; frozen at D once in D->T [px^2/sample]
   double approach_step = 0.0;        ///< Psi of Eq. (12) used in D->T [m]
+  Eigen::Vector3d target_motion = Eigen::Vector3d::Zero();  ///< T's estimated motion per sample, camera frame [m]
   double position_error = 0.0;       ///< estimated distance to T [m]
   double yaw_error = 0.0;            ///< estimated relative yaw beta [rad]
   double gaze_error = 0.0;           ///< gaze angle g_beta [rad]
@@ -116,6 +124,8 @@ private:
   Geometry predictedGeometry(const estimation::PoseEstimate& e) const;
   CameraIncrement approachAlongLineOfSight(const Geometry& g) const;
   CameraIncrement approachTarget(const Geometry& g, double step) const;
+  CameraIncrement followTarget(const Geometry& g) const;
+  void estimateTargetMotion(Geometry& g);
   double gazeRotation(const Geometry& g, const Eigen::Vector3d& translation, double gain) const;
   CameraIncrement limit(CameraIncrement c) const;
   void enter(ServoPhase phase);
@@ -133,6 +143,8 @@ private:
   Eigen::Vector3d pending_translation_ = Eigen::Vector3d::Zero();  ///< [m]
   double pending_yaw_ = 0.0;                                        ///< about camera y [rad]
   CameraIncrement queued_;                                          ///< last command, not yet applied
+  std::optional<Eigen::Vector3d> expected_target_;  ///< T as the last image predicted it for this one
+  Eigen::Vector3d target_motion_ = Eigen::Vector3d::Zero();          ///< filtered, per sample [m]
 };
 
 }  // namespace control

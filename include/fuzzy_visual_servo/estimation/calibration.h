@@ -19,7 +19,7 @@ struct AngleSweep
 {
   double max_angle = 0.436332312998582;  ///< beta_max [rad] (25 deg)
   double step = 0.0872664625997165;      ///< beta_step [rad] (5 deg): 11 rules, as the paper used for yaw
-  int frames = 4;                        ///< frames averaged per angle against image noise [1]
+  int frames = 16;                       ///< frames averaged per angle against image noise [1]
 };
 
 /// The range sweep (Eq. 16-18): F3 recorded with zero relative angles from near to far; the
@@ -29,8 +29,10 @@ struct RangeSweep
   double near_distance = 0.14;  ///< closest camera-object distance calibrated [m]
   double far_distance = 0.38;   ///< farthest [m]
   double sample_step = 0.001;   ///< spacing of the recorded distances [m]
-  int rules = 41;               ///< n of Eq. (16) [1]
-  int frames = 2;               ///< frames averaged per distance [1]
+  /// n of Eq. (16) [1]. Linear interpolation between centres overestimates the convex Z(F3); at
+  /// 121 rules the error at T is below 0.01 mm (41 rules: 0.05 mm).
+  int rules = 121;
+  int frames = 8;               ///< frames averaged per distance [1]
 };
 
 /// Eq. (2) for yaw: probe(beta) must show the square at angle beta with the camera's line of
