@@ -150,10 +150,9 @@ ServoController::Geometry ServoController::predictedGeometry(const estimation::P
   // The square and T in the camera frame of the image (Eq. 17-19): the centre lies along the
   // gaze angles at depth Z_c*; T lies Z_T in front of the face, whose normal the estimated
   // relative yaw beta and pitch alpha give.
-  const Eigen::Vector3d object = e.z * Eigen::Vector3d(std::tan(e.g_beta), std::tan(e.g_alpha), 1.0);
-  const Eigen::Vector3d into_face(-std::sin(e.beta) * std::cos(e.alpha), -std::sin(e.alpha),
-                                  std::cos(e.beta) * std::cos(e.alpha));
-  const Eigen::Vector3d target = object - parameters_.target_distance * into_face;
+  const Eigen::Isometry3d square = estimation::objectPoseInCamera(e);
+  const Eigen::Vector3d object = square.translation();
+  const Eigen::Vector3d target = square * Eigen::Vector3d(0.0, 0.0, -parameters_.target_distance);
   // ... and in the frame of the next image, when the new command is applied.
   const double keep = std::exp(-parameters_.lag_pole * parameters_.sample_period);
   const Eigen::Vector3d move = pending_translation_ * (1.0 - keep);

@@ -26,6 +26,16 @@ void expectVariables(const io::RuleTable& t, const std::string& source, const ch
 }
 }  // namespace
 
+Eigen::Isometry3d objectPoseInCamera(const PoseEstimate& e)
+{
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = e.z * Eigen::Vector3d(std::tan(e.g_beta), std::tan(e.g_alpha), 1.0);
+  pose.linear() = (Eigen::AngleAxisd(-e.beta, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(e.alpha, Eigen::Vector3d::UnitX()) *
+                   Eigen::AngleAxisd(e.gamma, Eigen::Vector3d::UnitZ()))
+                      .toRotationMatrix();
+  return pose;
+}
+
 double foreshortening(double alpha, double beta, double g_alpha, double g_beta)
 {
   // The image area of a small planar patch at P with normal n is f^2 A |n . P| / Z^3. With

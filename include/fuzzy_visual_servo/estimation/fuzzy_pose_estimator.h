@@ -4,6 +4,8 @@
 #include <memory>
 #include <string>
 
+#include <Eigen/Geometry>
+
 #include "fuzzy_visual_servo/features/image_features.h"
 #include "fuzzy_visual_servo/io/rule_table_file.h"
 
@@ -24,6 +26,12 @@ struct PoseEstimate
   double g_alpha = 0.0;  ///< gaze pitch angle, Eq. (15) [rad]
   double g_beta = 0.0;   ///< gaze yaw angle, Eq. (14) [rad]
 };
+
+/// The square's pose in the camera's optical frame that an estimate describes: its centre at
+/// depth z along the gaze angles, P = z (tan g_beta, tan g_alpha, 1), turned by the relative yaw
+/// (about the camera's -y, the upward vertical), pitch and roll. The object frame is the one the
+/// simulator and the calibration use: x right, y down, z into the face.
+Eigen::Isometry3d objectPoseInCamera(const PoseEstimate& estimate);
 
 /// The rule tables of the estimator, as calibrated by the `calibrate` tool.
 struct EstimatorTables
