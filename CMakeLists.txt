@@ -57,6 +57,11 @@ add_library(${PROJECT_NAME}_core
   src/estimation/calibration.cpp
   src/estimation/fuzzy_pose_estimator.cpp
   src/estimation/sim_calibration.cpp
+  src/experiments/experiment_rig.cpp
+  src/experiments/report.cpp
+  src/experiments/servo_runner.cpp
+  src/experiments/tracking.cpp
+  src/experiments/training.cpp
   src/features/feature_overlay.cpp
   src/features/image_features.cpp
   src/features/quad_detector.cpp
@@ -101,7 +106,7 @@ add_dependencies(${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} ${
 add_executable(extract_features src/tools/extract_features.cpp)
 target_link_libraries(extract_features ${PROJECT_NAME}_core)
 target_compile_options(extract_features PRIVATE ${FVS_WARNINGS})
-foreach(tool calibrate estimator_accuracy)
+foreach(tool calibrate estimator_accuracy experiment)
   add_executable(${tool} src/tools/${tool}.cpp)
   target_link_libraries(${tool} ${PROJECT_NAME}_core ${catkin_LIBRARIES})
   target_compile_options(${tool} PRIVATE ${FVS_WARNINGS})
@@ -115,7 +120,7 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS calibrate estimator_accuracy extract_features feature_demo
+install(TARGETS calibrate estimator_accuracy experiment extract_features feature_demo
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -160,6 +165,13 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_control test/core/test_control.cpp)
   target_link_libraries(test_control ${PROJECT_NAME}_core gtest_main)
   target_compile_options(test_control PRIVATE ${FVS_WARNINGS})
+
+  catkin_add_gtest(test_experiments test/core/test_experiments.cpp)
+  target_link_libraries(test_experiments ${PROJECT_NAME}_core gtest_main)
+  target_compile_definitions(test_experiments PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    EXPERIMENT_TOOL="$<TARGET_FILE:experiment>")
+  target_compile_options(test_experiments PRIVATE ${FVS_WARNINGS})
+  add_dependencies(test_experiments experiment)
 
   foreach(t fuzzy_takagi_sugeno_table fuzzy_triangular_partition io_rule_table_file io_yaml_io
             learning_approach learning_desired_trajectory learning_files learning_fmfnn learning_trainer)
@@ -220,5 +232,9 @@ if(CATKIN_ENABLE_TESTING)
   add_executable(bench_learning bench/bench_learning.cpp)
   target_link_libraries(bench_learning ${PROJECT_NAME}_core benchmark::benchmark)
   target_compile_options(bench_learning PRIVATE ${FVS_WARNINGS})
-  install(TARGETS bench_features bench_fuzzy bench_learning bench_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  add_executable(bench_control bench/bench_control.cpp)
+  target_link_libraries(bench_control ${PROJECT_NAME}_core benchmark::benchmark)
+  target_compile_definitions(bench_control PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(bench_control PRIVATE ${FVS_WARNINGS})
+  install(TARGETS bench_control bench_features bench_fuzzy bench_learning bench_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()

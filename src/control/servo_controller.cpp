@@ -104,6 +104,10 @@ void ServoController::setParameters(const ServoParameters& p)
 
 void ServoController::start()
 {
+  // The robot is at rest when a servo begins (after a reset or an arrival): nothing pending.
+  pending_translation_.setZero();
+  pending_yaw_ = 0.0;
+  queued_ = CameraIncrement();
   have_previous_f3_ = false;
   expected_target_.reset();
   target_motion_.setZero();
@@ -195,16 +199,17 @@ CameraIncrement ServoController::approachAlongLineOfSight(const Geometry& g) con
 
 CameraIncrement ServoController::approachTarget(const Geometry& g, double step) const
 {
-  // Eq. (19), (20): along the unit vector to T; what is already under way across that line is
-  // taken back, what is under way along it counts toward the step.
-  CameraIncrement c;
+  // Eq. (19), (20): along the unit vector to T.
   const double distance = g.target.norm();
-  if (distance > 0.0)
-  {
-    const Eigen::Vector3d u = g.target / distance;
-    const double along = g.pending.dot(u);
-    c.translation = step * u - (g.pending - along * u);
-  }
+  return approachAlongLine(g, distance > 0.0 ? Eigen::Vector3d(g.target / distance) : Eigen::Vector3d::Zero(), step);
+}
+
+CameraIncrement ServoController::approachAlongLine(const Geometry& g, const Eigen::Vector3d& u, double step) const
+{
+  // What is already under way across the line is taken back, what is under way along it counts
+  // toward the step.
+  CameraIncrement c;
+  c.translation = step * u - (g.pending - g.pending.dot(u) * u);
   c.rotation.y() = gazeRotation(g, c.translation, parameters_.kp);
   return c;
 }
@@ -309,8 +314,9 @@ ServoCommand ServoController::update(const features::ImageFeatures& f, const est
     c = approachAlongLineOfSight(g);
   else
   {
-    const bool settled = g.pending.norm() < 0.5 * parameters_.position_tolerance &&
-                         std::abs(g.pending_yaw) < 0.5 * parameters_.angle_tolerance;
+    // At rest: all that was commanded, the command applied at this image included, has run out.
+    const bool settled = pending_translation_.norm() < 0.5 * parameters_.position_tolerance &&
+                         std::abs(pending_yaw_) < 0.5 * parameters_.angle_tolerance;
     if (!parameters_.track && !approach_step && settled &&
         g.distance_to_target_now < parameters_.position_tolerance &&
         std::abs(e.beta) < parameters_.angle_tolerance && std::abs(e.g_beta) < parameters_.angle_tolerance)
@@ -336,7 +342,9 @@ ServoCommand ServoController::update(const features::ImageFeatures& f, const est
         step = std::min(step, g.target.norm() - g.pending.dot(g.target.normalized()));
       }
       status_.approach_step = step;
-      c = approachTarget(g, step);
+      // A learning trial's step is the paper's deltaX3, toward the square along the line of
+      // sight (Eq. 4): past T the line to T would point away and flip the sign Eq. (11) needs.
+      c = approach_step ? approachAlongLine(g, g.object.normalized(), step) : approachTarget(g, step);
     }
   }
   if (parameters_.pitch_and_roll_actuated)

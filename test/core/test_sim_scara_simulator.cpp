@@ -169,8 +169,10 @@ TEST_F(ScaraSimulatorTest, LinearMoveFollowsTheStraightLineAndEndsAtItsTarget)
 
 TEST_F(ScaraSimulatorTest, LinearMoveCruisesAtTheMaximumSpeed)
 {
-  sim_->reset(scenario_.points.learning_starts[0], 0.0);
-  const LinearMoveInfo info = sim_->startLinearMove(scenario_.points.target);
+  // Corner to corner of the workspace box: long enough to cruise at the scenario's acceleration
+  // (L1 -> T is chosen to only just reach the maximum speed, see the scenario).
+  sim_->reset(Eigen::Vector3d(0.085, 0.46, 0.108), 0.0);
+  const LinearMoveInfo info = sim_->startLinearMove(Eigen::Vector3d(0.395, 0.71, 0.108));
   const double v_max = scenario_.motion.max_translation_per_sample / visual_period_;
   // After five time constants of cruising, the lagged camera moves at the reference's speed.
   const double t1 = info.acceleration_end_time + 5.0 * tau_;

@@ -101,7 +101,8 @@ public:
   ///        at a given distance
   ServoController(learning::FmfnnSet networks, const io::RuleTable& range_table, const ServoParameters& parameters);
 
-  /// Begins a servo: A->D, or D->T at once if the square is already larger than F3^D.
+  /// Begins a servo with the robot at rest (the motion model starts empty): A->D, or D->T at once
+  /// if the square is already larger than F3^D.
   void start();
   /// Stops: Idle, no motion. The motion model keeps running.
   void stop();
@@ -124,6 +125,7 @@ private:
   Geometry predictedGeometry(const estimation::PoseEstimate& e) const;
   CameraIncrement approachAlongLineOfSight(const Geometry& g) const;
   CameraIncrement approachTarget(const Geometry& g, double step) const;
+  CameraIncrement approachAlongLine(const Geometry& g, const Eigen::Vector3d& direction, double step) const;
   CameraIncrement followTarget(const Geometry& g) const;
   void estimateTargetMotion(Geometry& g);
   double gazeRotation(const Geometry& g, const Eigen::Vector3d& translation, double gain) const;

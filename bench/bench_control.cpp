@@ -1,0 +1,86 @@
+// The control law per visual sample, with the shipped tables, on a simulator image taken in D->T:
+// ServoController::update alone (goal <= 20 us), and features + fuzzy estimate + control on the
+// 640x480 frame (goal <= 0.2 ms).
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "fuzzy_visual_servo/experiments/experiment_rig.h"
+#include "fuzzy_visual_servo/experiments/training.h"
+#include "fuzzy_visual_servo/learning/fmfnn_file.h"
+#include "fuzzy_visual_servo/learning/trajectory_library_file.h"
+
+namespace fvs = fuzzy_visual_servo;
+
+namespace
+{
+const std::string kSource = FVS_SOURCE_DIR;
+const std::string kRules = kSource + "/config/rules/";
+
+/// The rig with the shipped tables, the camera 4 cm before T and 1 cm aside, turned a little:
+/// a view of the D->T phase.
+struct ControlSetup
+{
+  ControlSetup()
+    : rig(fvs::sim::loadScenario(kSource + "/config/scenario_paper.yaml"), kSource + "/urdf/scara.urdf",
+          fvs::estimation::loadEstimatorTables({ kRules + "yaw.yaml", kRules + "pitch.yaml", kRules + "range.yaml" }))
+    , networks(fvs::learning::loadFmfnnSet(kRules + "fmfnn.yaml").set)
+  {
+    const fvs::learning::TrajectoryLibrary library = fvs::learning::loadTrajectoryLibrary(kRules + "trajectories.yaml").library;
+    f3_at_d = library.trajectory(fvs::experiments::fullSpeedClass(library)).f3_at_d;
+    rig.placeCamera(rig.scenario().points.target + Eigen::Vector3d(-0.04, 0.01, 0.0), -0.05);
+    image = rig.simulator().renderImage();
+  }
+
+  fvs::control::ServoController controller() const
+  {
+    fvs::control::ServoController c(networks, rig.tables().range, rig.servoParameters(f3_at_d));
+    c.start();
+    return c;
+  }
+
+  fvs::experiments::ExperimentRig rig;
+  fvs::learning::FmfnnSet networks;
+  double f3_at_d = 0.0;
+  cv::Mat image;
+};
+
+void BM_ControlStep(benchmark::State& state)
+{
+  const ControlSetup setup;
+  const fvs::features::ImageFeatures f = setup.rig.extractor().extract(setup.image);
+  const fvs::estimation::PoseEstimate e = setup.rig.estimator().estimate(f);
+  if (!f.valid || !e.valid)
+  {
+    state.SkipWithError("the square is not seen in the benchmark view");
+    return;
+  }
+  fvs::control::ServoController controller = setup.controller();
+  for (auto _ : state)
+  {
+    const fvs::control::ServoCommand c = controller.update(f, e);
+    benchmark::DoNotOptimize(c.increment.translation.data());
+  }
+  if (controller.phase() != fvs::control::ServoPhase::DToT)
+    state.SkipWithError("the benchmark view is not in D->T");
+}
+BENCHMARK(BM_ControlStep)->Unit(benchmark::kMicrosecond);
+
+void BM_FeaturesEstimateControl640x480(benchmark::State& state)
+{
+  const ControlSetup setup;
+  fvs::control::ServoController controller = setup.controller();
+  for (auto _ : state)
+  {
+    const fvs::features::ImageFeatures f = setup.rig.extractor().extract(setup.image);
+    const fvs::estimation::PoseEstimate e = setup.rig.estimator().estimate(f);
+    const fvs::control::ServoCommand c = controller.update(f, e);
+    benchmark::DoNotOptimize(c.increment.translation.data());
+  }
+  if (controller.phase() != fvs::control::ServoPhase::DToT)
+    state.SkipWithError("the benchmark view is not in D->T");
+}
+BENCHMARK(BM_FeaturesEstimateControl640x480)->Unit(benchmark::kMicrosecond);
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,81 @@
+#ifndef FUZZY_VISUAL_SERVO_EXPERIMENTS_EXPERIMENT_RIG_H
+#define FUZZY_VISUAL_SERVO_EXPERIMENTS_EXPERIMENT_RIG_H
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "fuzzy_visual_servo/control/servo_controller.h"
+#include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
+#include "fuzzy_visual_servo/features/image_features.h"
+#include "fuzzy_visual_servo/sim/scara_simulator.h"
+
+namespace fuzzy_visual_servo
+{
+namespace experiments
+{
+/// What one visual sample gives the control loop: the image and where the camera was (the
+/// robot's own kinematics), and what the feature extractor and the fuzzy estimator made of it.
+struct Observation
+{
+  sim::VisualSample sample;
+  features::ImageFeatures features;
+  estimation::PoseEstimate estimate;
+};
+
+/// The headless set-up of the paper's §5 with the same core objects the nodelets chain
+/// (ScaraSim -> FeatureExtractor -> FuzzyEstimator): the simulator, the feature extractor with
+/// the scenario's intrinsics, and the fuzzy estimator on a set of rule tables.
+class ExperimentRig
+{
+public:
+  /// @throws as sim::ScaraSimulator and estimation::FuzzyPoseEstimator.
+  ExperimentRig(const sim::Scenario& scenario, const std::string& urdf_path,
+                std::shared_ptr<const estimation::EstimatorTables> tables,
+                const features::QuadDetectorConfig& detector = features::QuadDetectorConfig());
+
+  sim::ScaraSimulator& simulator() { return simulator_; }
+  const sim::ScaraSimulator& simulator() const { return simulator_; }
+  const sim::Scenario& scenario() const { return simulator_.scenario(); }
+  const estimation::EstimatorTables& tables() const { return *estimator_.tables(); }
+  const features::FeatureExtractor& extractor() const { return extractor_; }
+  const estimation::FuzzyPoseEstimator& estimator() const { return estimator_; }
+
+  /// Z_T: how far T of the scenario lies in front of the square [m].
+  double targetDistance() const;
+
+  /// Where the camera should be now: Z_T in front of the square's centre along the normal of its
+  /// face, looking at it (for the resting square of the scenario, T itself).
+  sim::CameraPose desiredCameraPose() const;
+
+  /// Puts the camera at rest at `position` [m] with heading `yaw` [rad] (sim::ScaraSimulator::
+  /// reset), then lets `arrange_scene` place or move the square, then checks that the whole
+  /// square is in front of the camera and inside the image.
+  /// @throws std::invalid_argument "start (x, y, z) m, yaw Y rad: ..." naming the reason: out of
+  ///         reach of the robot, or the square not in view.
+  void placeCamera(const Eigen::Vector3d& position, double yaw,
+                   const std::function<void(sim::ScaraSimulator&)>& arrange_scene = nullptr);
+
+  /// Runs the simulator to the next visual sample and passes its image through the extractor
+  /// and the estimator.
+  Observation observe();
+
+  /// The control law's parameters for this scenario: maximum speed and rotation per sample, Z_T,
+  /// the robot's lag and the visual sampling period; F3^D as given [px^2], the rest defaults.
+  control::ServoParameters servoParameters(double f3_at_d) const;
+
+private:
+  sim::ScaraSimulator simulator_;
+  features::FeatureExtractor extractor_;
+  estimation::FuzzyPoseEstimator estimator_;
+};
+
+/// "(x, y, z) m, yaw Y rad", for messages.
+std::string describePose(const Eigen::Vector3d& position, double yaw);
+
+}  // namespace experiments
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_EXPERIMENTS_EXPERIMENT_RIG_H

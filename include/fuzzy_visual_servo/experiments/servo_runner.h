@@ -1,0 +1,128 @@
+#ifndef FUZZY_VISUAL_SERVO_EXPERIMENTS_SERVO_RUNNER_H
+#define FUZZY_VISUAL_SERVO_EXPERIMENTS_SERVO_RUNNER_H
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fuzzy_visual_servo/control/servo_controller.h"
+#include "fuzzy_visual_servo/experiments/experiment_rig.h"
+#include "fuzzy_visual_servo/learning/fmfnn.h"
+
+namespace fuzzy_visual_servo
+{
+namespace experiments
+{
+/// One visual sample of an experiment: the time series row written for plots.
+struct ServoSample
+{
+  std::size_t index = 0;  ///< visual samples since the camera was placed, from 1
+  double time = 0.0;      ///< sim time of the image [s]
+  bool features_valid = false;
+  control::ServoStatus status;           ///< phase, F3, delta_F3, Psi, estimated errors after the update
+  sim::CameraPose camera;                ///< ground truth at the image
+  Eigen::Vector3d object_centre = Eigen::Vector3d::Zero();  ///< ground truth at the image [m]
+  sim::CameraPose desired;               ///< T relative to the square at the image (ExperimentRig::desiredCameraPose)
+  std::optional<double> f3_reference;    ///< F3^R(t) while training [px^2]
+  CameraIncrement command;               ///< sent to the robot
+
+  /// Ground-truth distance between the camera and where it should be [m].
+  double positionError() const { return (camera.position - desired.position).norm(); }
+};
+
+/// The closed loop of the ROS pipeline without ROS, one visual sample per step():
+/// simulator image -> FeatureExtractor -> FuzzyPoseEstimator -> ServoController::update ->
+/// ScaraSimulator::command, executed from the next sample on, as ScaraSim does it in lockstep.
+/// Deterministic for a given scenario (its seed fixes the image noise).
+class ServoRunner
+{
+public:
+  ServoRunner(ExperimentRig& rig, learning::FmfnnSet networks, const control::ServoParameters& parameters);
+
+  /// Places the camera at rest (ExperimentRig::placeCamera) and starts a new controller, whose
+  /// motion model begins with the robot at rest.
+  /// @throws std::invalid_argument for a start out of reach or without the square in view.
+  void begin(const Eigen::Vector3d& position, double yaw,
+             const std::function<void(sim::ScaraSimulator&)>& arrange_scene = nullptr);
+
+  /// One visual sample. approach_step replaces the FMFNN in D->T (training).
+  /// @throws std::logic_error before begin().
+  ServoSample step(const control::ApproachStepSource& approach_step = nullptr);
+
+  /// @throws std::logic_error before begin().
+  control::ServoController& controller();
+  ExperimentRig& rig() { return rig_; }
+  const control::ServoParameters& parameters() const { return parameters_; }
+
+private:
+  ExperimentRig& rig_;
+  learning::FmfnnSet networks_;
+  control::ServoParameters parameters_;
+  std::unique_ptr<control::ServoController> controller_;
+  std::size_t index_ = 0;
+};
+
+/// How long a servo from a start may take.
+struct ServoRunOptions
+{
+  std::size_t max_samples = 300;   ///< give up (arrived = false) after this many samples
+  std::size_t settle_samples = 6;  ///< recorded after ARRIVED, while the robot's lag runs out
+};
+
+/// What Fig. 10 shows of one servo, from the ground truth.
+struct ServoMetrics
+{
+  bool arrived = false;
+  std::size_t samples_to_arrive = 0;  ///< visual samples from the start to ARRIVED (0 when not)
+  std::size_t samples_a_to_d = 0;     ///< visual samples in A->D
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();  ///< start [m]
+  Eigen::Vector3d d = Eigen::Vector3d::Zero();  ///< camera when the robot begins the first D->T command [m]
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();  ///< desired camera position at the end [m]
+  double final_error = 0.0;       ///< camera to T at the last sample [m]
+  double final_yaw_error = 0.0;   ///< heading error at the last sample [rad]
+  double dt_path_error_mean = 0.0;  ///< mean distance of the D->T samples from the segment D-T [m]
+  double dt_path_error_max = 0.0;   ///< largest such distance [m]
+  double ad_path_ratio = 0.0;     ///< A->D path length (sample to sample) / |D - A| [1]
+  /// The same with D at the image on which the controller switched to D->T, one command delay
+  /// earlier: the camera then still runs on along the line of sight for a sample, so the
+  /// segment from there to T is not the path the D->T commands can follow.
+  Eigen::Vector3d d_switch = Eigen::Vector3d::Zero();  ///< [m]
+  double dt_path_error_mean_from_switch = 0.0;         ///< [m]
+  double dt_path_error_max_from_switch = 0.0;          ///< [m]
+};
+
+/// Metrics of a servo that started at rest at `a` [m]. The controller switches to D->T on an
+/// image; the robot executes that command `command_delay_samples` later, and the camera's
+/// position then is D. The D->T samples are those from D on (up to arrival when it arrived),
+/// the A->D path runs from a to D.
+/// @throws std::invalid_argument when the series is empty or never reached D->T.
+ServoMetrics servoMetrics(const std::vector<ServoSample>& samples, const Eigen::Vector3d& a,
+                          std::size_t command_delay_samples);
+
+/// Distance of p from the segment a-b [m] (from a when the segment is a point).
+double distanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+/// One servo of Fig. 10.
+struct ServoRun
+{
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();
+  double start_yaw = 0.0;
+  std::vector<ServoSample> samples;
+  ServoMetrics metrics;
+};
+
+/// Servos from a start at rest to T with the learnt networks until ARRIVED (plus
+/// settle_samples) or max_samples.
+/// @throws std::invalid_argument for a start out of reach or without the square in view, or a
+///         servo that never reached D->T.
+ServoRun runServo(ServoRunner& runner, const Eigen::Vector3d& start, double yaw,
+                  const ServoRunOptions& options = ServoRunOptions());
+
+}  // namespace experiments
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_EXPERIMENTS_SERVO_RUNNER_H

@@ -1,0 +1,105 @@
+#include "fuzzy_visual_servo/experiments/experiment_rig.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace fuzzy_visual_servo
+{
+namespace experiments
+{
+namespace
+{
+estimation::EstimatorParameters estimatorParameters(const CameraIntrinsics& k)
+{
+  estimation::EstimatorParameters p;
+  p.focal_x = k.fx;
+  p.focal_y = k.fy;
+  return p;
+}
+}  // namespace
+
+std::string describePose(const Eigen::Vector3d& position, double yaw)
+{
+  std::ostringstream s;
+  s << "(" << position.x() << ", " << position.y() << ", " << position.z() << ") m, yaw " << yaw << " rad";
+  return s.str();
+}
+
+ExperimentRig::ExperimentRig(const sim::Scenario& scenario, const std::string& urdf_path,
+                             std::shared_ptr<const estimation::EstimatorTables> tables,
+                             const features::QuadDetectorConfig& detector)
+  : simulator_(scenario, urdf_path)
+  , extractor_(detector, simulator_.intrinsics())
+  , estimator_(std::move(tables), estimatorParameters(simulator_.intrinsics()))
+{
+}
+
+double ExperimentRig::targetDistance() const
+{
+  return (scenario().points.target - scenario().object.centre).norm();
+}
+
+sim::CameraPose ExperimentRig::desiredCameraPose() const
+{
+  const Eigen::Isometry3d object = simulator_.objectPose();
+  // The object's z axis points into the face; the viewer stands on the other side.
+  const Eigen::Vector3d into_face = object.linear().col(2);
+  sim::CameraPose pose;
+  pose.position = object.translation() - targetDistance() * into_face;
+  pose.yaw = std::atan2(into_face.y(), into_face.x());
+  return pose;
+}
+
+void ExperimentRig::placeCamera(const Eigen::Vector3d& position, double yaw,
+                                const std::function<void(sim::ScaraSimulator&)>& arrange_scene)
+{
+  const std::string start = "start " + describePose(position, yaw);
+  if (!position.allFinite() || !std::isfinite(yaw))
+    throw std::invalid_argument(start + ": not a finite pose");
+  try
+  {
+    simulator_.reset(position, yaw);
+  }
+  catch (const std::invalid_argument&)
+  {
+    throw std::invalid_argument(start + ": outside the workspace (out of reach of the robot)");
+  }
+  if (arrange_scene)
+    arrange_scene(simulator_);
+  const CameraIntrinsics& k = simulator_.intrinsics();
+  for (const Eigen::Vector3d& corner : simulator_.objectCornersInCamera())
+  {
+    Eigen::Vector2d pixel;
+    // One pixel of margin: the detector refuses a square that touches the border.
+    if (!k.project(corner, &pixel) || pixel.x() < 1.0 || pixel.y() < 1.0 || pixel.x() > k.width - 2.0 ||
+        pixel.y() > k.height - 2.0)
+      throw std::invalid_argument(start + ": the target is not in view (the square is not wholly inside the image)");
+  }
+}
+
+Observation ExperimentRig::observe()
+{
+  Observation o;
+  o.sample = simulator_.stepVisualSample();
+  o.features = extractor_.extract(o.sample.image);
+  o.estimate = estimator_.estimate(o.features);
+  return o;
+}
+
+control::ServoParameters ExperimentRig::servoParameters(double f3_at_d) const
+{
+  const sim::Scenario& s = scenario();
+  control::ServoParameters p;
+  p.approach_step = s.motion.max_translation_per_sample;
+  p.max_translation = s.motion.max_translation_per_sample;
+  p.max_rotation = s.motion.max_rotation_per_sample;
+  p.f3_at_d = f3_at_d;
+  p.target_distance = targetDistance();
+  p.lag_pole = s.motion.lag_pole;
+  p.sample_period = s.timing.visual_period;
+  return p;
+}
+
+}  // namespace experiments
+}  // namespace fuzzy_visual_servo

@@ -1,0 +1,277 @@
+#include "fuzzy_visual_servo/experiments/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "fuzzy_visual_servo/io/yaml_io.h"
+
+namespace fuzzy_visual_servo
+{
+namespace experiments
+{
+namespace
+{
+constexpr double kMillimetre = 1000.0;  // [mm/m]
+
+/// An emitter whose output is JSON: flow collections, lower-case true/false/null; keys and
+/// texts are double-quoted one by one (key(), text()) so that numbers stay plain scalars in
+/// io::formatDouble(), which JSON accepts ("1.0e-07", "2.0").
+void configureForJson(YAML::Emitter& out)
+{
+  out.SetMapFormat(YAML::Flow);
+  out.SetSeqFormat(YAML::Flow);
+  out.SetBoolFormat(YAML::TrueFalseBool);
+  out.SetBoolFormat(YAML::LowerCase);
+  out.SetNullFormat(YAML::LowerNull);
+}
+
+YAML::Emitter& key(YAML::Emitter& out, const std::string& name)
+{
+  return out << YAML::Key << YAML::DoubleQuoted << name << YAML::Value;
+}
+
+void text(YAML::Emitter& out, const std::string& value)
+{
+  out << YAML::DoubleQuoted << value;
+}
+
+void number(YAML::Emitter& out, const char* name, double value)
+{
+  key(out, name);
+  if (std::isfinite(value))
+    io::emitDouble(out, value);
+  else
+    out << YAML::Null;
+}
+
+void count(YAML::Emitter& out, const char* name, std::size_t value)
+{
+  key(out, name) << static_cast<unsigned long long>(value);
+}
+
+/// A count, or null when there is none (0).
+void optionalCount(YAML::Emitter& out, const char* name, std::size_t value)
+{
+  key(out, name);
+  if (value > 0)
+    out << static_cast<unsigned long long>(value);
+  else
+    out << YAML::Null;
+}
+
+void vector3(YAML::Emitter& out, const char* name, const Eigen::Vector3d& v)
+{
+  key(out, name);
+  io::emitDoubles(out, { v.x(), v.y(), v.z() });
+}
+
+void settingsBlock(YAML::Emitter& out, const char* experiment, const RunSettings& settings)
+{
+  key(out, "experiment");
+  text(out, experiment);
+  key(out, "settings") << YAML::BeginMap;
+  for (const auto& [name, value] : settings)
+  {
+    key(out, name);
+    text(out, value);
+  }
+  out << YAML::EndMap;
+}
+
+/// Full precision for the time series (shortest text that reads back exactly).
+std::string cell(double value)
+{
+  return std::isfinite(value) ? io::formatDouble(value) : std::string();
+}
+
+std::string labelColumns(const std::vector<std::pair<std::string, std::string>>& labels, bool names)
+{
+  std::string s;
+  for (const auto& [name, value] : labels)
+    s += (names ? name : value) + ",";
+  return s;
+}
+}  // namespace
+
+std::string formatSeriesCsvRows(const std::vector<ServoSample>& samples,
+                                const std::vector<std::pair<std::string, std::string>>& labels)
+{
+  std::ostringstream out;
+  const std::string prefix = labelColumns(labels, false);
+  for (const ServoSample& s : samples)
+  {
+    const control::ServoStatus& st = s.status;
+    out << prefix << s.index << "," << cell(s.time) << "," << control::phaseName(st.phase) << ","
+        << (s.features_valid ? 1 : 0) << "," << cell(s.camera.position.x()) << "," << cell(s.camera.position.y())
+        << "," << cell(s.camera.position.z()) << "," << cell(s.camera.yaw) << "," << cell(s.object_centre.x()) << ","
+        << cell(s.object_centre.y()) << "," << cell(s.object_centre.z()) << "," << cell(s.desired.position.x())
+        << "," << cell(s.desired.position.y()) << "," << cell(s.desired.position.z()) << ","
+        << cell(s.desired.yaw) << "," << cell(s.positionError()) << "," << cell(st.f3) << ","
+        << cell(st.f3_equivalent) << "," << (s.f3_reference ? cell(*s.f3_reference) : std::string()) << ","
+        << cell(st.delta_f3) << "," << cell(st.approach_step) << "," << cell(st.position_error) << ","
+        << cell(st.yaw_error) << "," << cell(st.gaze_error) << "," << cell(s.command.translation.x()) << ","
+        << cell(s.command.translation.y()) << "," << cell(s.command.translation.z()) << ","
+        << cell(s.command.rotation.y()) << "\n";
+  }
+  return out.str();
+}
+
+std::string formatSeriesCsv(const std::vector<ServoSample>& samples,
+                            const std::vector<std::pair<std::string, std::string>>& labels)
+{
+  return labelColumns(labels, true) +
+         "sample,time,phase,features_valid,camera_x,camera_y,camera_z,camera_yaw,object_x,object_y,object_z,"
+         "desired_x,desired_y,desired_z,desired_yaw,position_error,f3,f3_equivalent,f3_reference,delta_f3,"
+         "approach_step,estimated_distance_to_t,yaw_error,gaze_error,dx1,dx2,dx3,dx5\n" +
+         formatSeriesCsvRows(samples, labels);
+}
+
+std::string formatLinearMovesCsv(const std::vector<LinearMoveRecording>& recordings)
+{
+  std::ostringstream out;
+  out << "start_x,start_y,start_z,sample,time,camera_x,camera_y,camera_z,distance_to_t,f3,is_d,in_reference\n";
+  for (const LinearMoveRecording& r : recordings)
+    for (std::size_t k = 0; k < r.f3.size(); ++k)
+    {
+      const bool in_reference = k >= r.index_of_d && k < r.index_of_d + r.trajectory.size();
+      out << cell(r.start.x()) << "," << cell(r.start.y()) << "," << cell(r.start.z()) << "," << k << ","
+          << cell(r.time[k]) << "," << cell(r.camera[k].x()) << "," << cell(r.camera[k].y()) << ","
+          << cell(r.camera[k].z()) << "," << cell(r.distance_to_target[k]) << "," << cell(r.f3[k]) << ","
+          << (k == r.index_of_d ? 1 : 0) << "," << (in_reference ? 1 : 0) << "\n";
+    }
+  return out.str();
+}
+
+std::string servoSummaryJson(const std::vector<ServoRun>& runs, const std::vector<std::string>& series_files,
+                             double f3_at_d, const RunSettings& settings)
+{
+  YAML::Emitter out;
+  configureForJson(out);
+  out << YAML::BeginMap;
+  settingsBlock(out, "servo", settings);
+  number(out, "f3_at_d", f3_at_d);
+  bool all_arrived = true;
+  double worst_final = 0.0, worst_mean = 0.0, worst_max = 0.0, worst_ratio = 0.0;
+  key(out, "runs") << YAML::BeginSeq;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+  {
+    const ServoMetrics& m = runs[i].metrics;
+    out << YAML::BeginMap;
+    vector3(out, "start", runs[i].start);
+    number(out, "start_yaw", runs[i].start_yaw);
+    key(out, "arrived") << m.arrived;
+    optionalCount(out, "samples_to_arrive", m.arrived ? m.samples_to_arrive : 0);
+    count(out, "samples_a_to_d", m.samples_a_to_d);
+    number(out, "final_error_mm", m.final_error * kMillimetre);
+    number(out, "final_yaw_error_deg", m.final_yaw_error * 180.0 / M_PI);
+    number(out, "dt_path_error_mean_mm", m.dt_path_error_mean * kMillimetre);
+    number(out, "dt_path_error_max_mm", m.dt_path_error_max * kMillimetre);
+    number(out, "ad_path_ratio", m.ad_path_ratio);
+    vector3(out, "d", m.d);
+    vector3(out, "t", m.t);
+    vector3(out, "d_switch", m.d_switch);
+    number(out, "dt_path_error_mean_from_switch_mm", m.dt_path_error_mean_from_switch * kMillimetre);
+    number(out, "dt_path_error_max_from_switch_mm", m.dt_path_error_max_from_switch * kMillimetre);
+    if (i < series_files.size())
+    {
+      key(out, "series");
+      text(out, series_files[i]);
+    }
+    out << YAML::EndMap;
+    all_arrived = all_arrived && m.arrived;
+    worst_final = std::max(worst_final, m.final_error);
+    worst_mean = std::max(worst_mean, m.dt_path_error_mean);
+    worst_max = std::max(worst_max, m.dt_path_error_max);
+    worst_ratio = std::max(worst_ratio, m.ad_path_ratio);
+  }
+  out << YAML::EndSeq;
+  key(out, "worst") << YAML::BeginMap;
+  key(out, "all_arrived") << all_arrived;
+  number(out, "final_error_mm", worst_final * kMillimetre);
+  number(out, "dt_path_error_mean_mm", worst_mean * kMillimetre);
+  number(out, "dt_path_error_max_mm", worst_max * kMillimetre);
+  number(out, "ad_path_ratio", worst_ratio);
+  out << YAML::EndMap << YAML::EndMap;
+  return io::emittedText(out);
+}
+
+std::string trainingSummaryJson(const TrainingResult& result, const std::vector<LinearMoveRecording>& classes,
+                                const RunSettings& settings)
+{
+  YAML::Emitter out;
+  configureForJson(out);
+  out << YAML::BeginMap;
+  settingsBlock(out, "train", settings);
+  optionalCount(out, "trials_to_converge", result.trials_to_converge);
+  const std::size_t trials = result.classes.empty() ? 0 : result.classes.front().trials.size();
+  std::vector<double> overall;
+  for (std::size_t t = 0; t < trials; ++t)
+  {
+    double squared = 0.0;
+    for (const ClassTraining& c : result.classes)
+      squared += c.trials[t].rms_f3_error * c.trials[t].rms_f3_error;
+    overall.push_back(std::sqrt(squared / static_cast<double>(result.classes.size())));
+  }
+  key(out, "rms_f3_error");
+  io::emitDoubles(out, overall);
+  key(out, "classes") << YAML::BeginSeq;
+  for (std::size_t c = 0; c < result.classes.size(); ++c)
+  {
+    const ClassTraining& training = result.classes[c];
+    const LinearMoveRecording& r = classes.at(c);
+    std::vector<double> rms, final_error;
+    for (const TrialResult& t : training.trials)
+    {
+      rms.push_back(t.rms_f3_error);
+      final_error.push_back(t.final_f3_error);
+    }
+    out << YAML::BeginMap;
+    count(out, "class", c);
+    vector3(out, "start", r.start);
+    number(out, "delta_f3_at_d", r.trajectory.delta_f3_at_d);
+    number(out, "f3_at_d", r.trajectory.f3_at_d);
+    number(out, "f3_at_t", r.trajectory.f3_at_t);
+    number(out, "speed_at_d_mm_s", r.speed_at_d * kMillimetre);
+    vector3(out, "d", r.camera.at(r.index_of_d));
+    count(out, "reference_samples", r.trajectory.size());
+    optionalCount(out, "trials_to_converge", training.trials_to_converge);
+    key(out, "rms_f3_error");
+    io::emitDoubles(out, rms);
+    key(out, "final_f3_error");
+    io::emitDoubles(out, final_error);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
+  return io::emittedText(out);
+}
+
+std::string trackingSummaryJson(const TrackingResult& result, const TrackingOptions& options,
+                                const std::string& series_file, const RunSettings& settings)
+{
+  YAML::Emitter out;
+  configureForJson(out);
+  out << YAML::BeginMap;
+  settingsBlock(out, "track", settings);
+  key(out, "predict_target") << options.predict_target;
+  vector3(out, "object_start", options.object_start);
+  vector3(out, "object_end", options.object_end);
+  number(out, "speed", options.speed);
+  number(out, "object_yaw", options.object_yaw);
+  vector3(out, "camera_start", result.camera_start);
+  number(out, "camera_start_yaw", result.camera_start_yaw);
+  number(out, "motion_duration", result.motion_duration);
+  number(out, "steady_state_error_mm", result.steady_state_error * kMillimetre);
+  number(out, "steady_state_error_max_mm", result.steady_state_error_max * kMillimetre);
+  count(out, "steady_state_samples", result.steady_state_samples);
+  count(out, "lost_samples", result.lost_samples);
+  key(out, "series");
+  text(out, series_file);
+  out << YAML::EndMap;
+  return io::emittedText(out);
+}
+
+}  // namespace experiments
+}  // namespace fuzzy_visual_servo

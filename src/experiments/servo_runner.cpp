@@ -1,0 +1,147 @@
+#include "fuzzy_visual_servo/experiments/servo_runner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <tuple>
+#include <utility>
+
+namespace fuzzy_visual_servo
+{
+namespace experiments
+{
+ServoRunner::ServoRunner(ExperimentRig& rig, learning::FmfnnSet networks, const control::ServoParameters& parameters)
+  : rig_(rig), networks_(std::move(networks)), parameters_(parameters)
+{
+}
+
+void ServoRunner::begin(const Eigen::Vector3d& position, double yaw,
+                        const std::function<void(sim::ScaraSimulator&)>& arrange_scene)
+{
+  rig_.placeCamera(position, yaw, arrange_scene);
+  // A fresh controller: its model of the motion still under way must start from a robot at rest.
+  controller_ = std::make_unique<control::ServoController>(networks_, rig_.tables().range, parameters_);
+  controller_->start();
+  index_ = 0;
+}
+
+control::ServoController& ServoRunner::controller()
+{
+  if (!controller_)
+    throw std::logic_error("ServoRunner: begin() was not called");
+  return *controller_;
+}
+
+ServoSample ServoRunner::step(const control::ApproachStepSource& approach_step)
+{
+  control::ServoController& controller = this->controller();
+  const Observation o = rig_.observe();
+  const control::ServoCommand command = controller.update(o.features, o.estimate, approach_step);
+  ServoSample s;
+  s.index = ++index_;
+  s.time = o.sample.time;
+  s.features_valid = o.features.valid;
+  s.status = command.status;
+  s.camera = o.sample.camera;
+  s.object_centre = rig_.simulator().objectPose().translation();
+  s.desired = rig_.desiredCameraPose();
+  s.command = command.increment;
+  rig_.simulator().command(s.command);
+  return s;
+}
+
+double distanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b)
+{
+  const Eigen::Vector3d ab = b - a;
+  const double length_squared = ab.squaredNorm();
+  if (length_squared == 0.0)
+    return (p - a).norm();
+  const double s = std::clamp((p - a).dot(ab) / length_squared, 0.0, 1.0);
+  return (p - (a + s * ab)).norm();
+}
+
+namespace
+{
+/// Mean and largest distance of the samples [from, to) from the segment d-t.
+std::pair<double, double> pathError(std::vector<ServoSample>::const_iterator from,
+                                    std::vector<ServoSample>::const_iterator to, const Eigen::Vector3d& d,
+                                    const Eigen::Vector3d& t)
+{
+  double sum = 0.0, largest = 0.0;
+  for (auto it = from; it != to; ++it)
+  {
+    const double e = distanceToSegment(it->camera.position, d, t);
+    sum += e;
+    largest = std::max(largest, e);
+  }
+  return { to > from ? sum / static_cast<double>(to - from) : 0.0, largest };
+}
+}  // namespace
+
+ServoMetrics servoMetrics(const std::vector<ServoSample>& samples, const Eigen::Vector3d& a,
+                          std::size_t command_delay_samples)
+{
+  if (samples.empty())
+    throw std::invalid_argument("servoMetrics: no samples");
+  const auto first_dt = std::find_if(samples.begin(), samples.end(), [](const ServoSample& s) {
+    return s.status.phase == control::ServoPhase::DToT;
+  });
+  if (first_dt == samples.end())
+    throw std::invalid_argument("servoMetrics: the servo never reached D->T (F3 stayed below F3^D)");
+  const auto d = first_dt + std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(command_delay_samples),
+                                                     samples.end() - 1 - first_dt);
+  const auto arrival = std::find_if(first_dt, samples.end(), [](const ServoSample& s) {
+    return s.status.phase == control::ServoPhase::Arrived;
+  });
+
+  ServoMetrics m;
+  m.a = a;
+  m.d = d->camera.position;
+  m.d_switch = first_dt->camera.position;
+  m.t = samples.back().desired.position;
+  m.samples_a_to_d = static_cast<std::size_t>(first_dt - samples.begin());
+  m.arrived = arrival != samples.end();
+  m.samples_to_arrive = m.arrived ? arrival->index : 0;
+  m.final_error = samples.back().positionError();
+  m.final_yaw_error = std::abs(std::remainder(samples.back().camera.yaw - samples.back().desired.yaw, 2.0 * M_PI));
+
+  double length = 0.0;
+  Eigen::Vector3d previous = a;
+  for (auto it = samples.begin(); it != d + 1; ++it)
+  {
+    length += (it->camera.position - previous).norm();
+    previous = it->camera.position;
+  }
+  const double straight = (m.d - a).norm();
+  m.ad_path_ratio = straight > 0.0 ? length / straight : 1.0;
+
+  const auto dt_end = m.arrived ? std::max(arrival + 1, d + 1) : samples.end();
+  std::tie(m.dt_path_error_mean, m.dt_path_error_max) = pathError(d, dt_end, m.d, m.t);
+  std::tie(m.dt_path_error_mean_from_switch, m.dt_path_error_max_from_switch) =
+      pathError(first_dt, dt_end, m.d_switch, m.t);
+  return m;
+}
+
+ServoRun runServo(ServoRunner& runner, const Eigen::Vector3d& start, double yaw, const ServoRunOptions& options)
+{
+  ServoRun run;
+  run.start = start;
+  run.start_yaw = yaw;
+  runner.begin(start, yaw);
+  std::size_t settling = 0;
+  while (run.samples.size() < options.max_samples)
+  {
+    run.samples.push_back(runner.step());
+    const ServoSample& s = run.samples.back();
+    if (s.index == 1 && !s.features_valid)
+      throw std::invalid_argument("start " + describePose(start, yaw) + ": the target is not detected in the first image");
+    if (s.status.phase == control::ServoPhase::Arrived && settling++ >= options.settle_samples)
+      break;
+  }
+  run.metrics = servoMetrics(run.samples, start,
+                             static_cast<std::size_t>(runner.rig().scenario().timing.command_delay_samples));
+  return run;
+}
+
+}  // namespace experiments
+}  // namespace fuzzy_visual_servo
