@@ -9,7 +9,7 @@ endif()
 
 find_package(catkin REQUIRED COMPONENTS
   cv_bridge dynamic_reconfigure geometry_msgs image_transport message_generation nodelet pluginlib roscpp
-  rosgraph_msgs roslib sensor_msgs std_msgs std_srvs tf2_eigen tf2_ros)
+  rosgraph_msgs roslib sensor_msgs std_msgs std_srvs tf2_eigen tf2_ros visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
@@ -22,8 +22,10 @@ set(YAML_CPP_INCLUDE_DIRS ${YAML_CPP_INCLUDE_DIR})
 
 add_message_files(FILES
   CameraMotion.msg
+  FeatureTrajectorySample.msg
   ImageFeatures.msg
   PoseEstimate.msg
+  ServoState.msg
 )
 add_service_files(FILES
   LinearMove.srv
@@ -36,13 +38,14 @@ generate_dynamic_reconfigure_options(
   cfg/FeatureExtractor.cfg
   cfg/FuzzyEstimator.cfg
   cfg/ScaraSim.cfg
+  cfg/ServoController.cfg
 )
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
   CATKIN_DEPENDS cv_bridge dynamic_reconfigure geometry_msgs image_transport message_runtime nodelet roscpp
-                 rosgraph_msgs roslib sensor_msgs std_msgs std_srvs tf2_eigen tf2_ros
+                 rosgraph_msgs roslib sensor_msgs std_msgs std_srvs tf2_eigen tf2_ros visualization_msgs
   DEPENDS BULLET EIGEN3 OpenCV YAML_CPP urdfdom
 )
 
@@ -96,6 +99,8 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/feature_extractor_nodelet.cpp
   src/nodelets/fuzzy_estimator_nodelet.cpp
   src/nodelets/scara_sim_nodelet.cpp
+  src/nodelets/servo_controller_nodelet.cpp
+  src/nodelets/servo_markers_nodelet.cpp
   src/ros/message_conversions.cpp
 )
 target_link_libraries(${PROJECT_NAME}_nodelets PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES})
@@ -114,17 +119,22 @@ endforeach()
 add_executable(feature_demo src/tools/feature_demo.cpp)
 target_link_libraries(feature_demo ${PROJECT_NAME}_core)
 target_compile_options(feature_demo PRIVATE ${FVS_WARNINGS})
+add_executable(demo_supervisor src/tools/demo_supervisor.cpp)
+target_link_libraries(demo_supervisor ${PROJECT_NAME}_nodelets)
+target_compile_options(demo_supervisor PRIVATE ${FVS_WARNINGS})
+add_dependencies(demo_supervisor ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
 # --- install --------------------------------------------------------------------------------
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS calibrate estimator_accuracy experiment extract_features feature_demo
+install(TARGETS calibrate demo_supervisor estimator_accuracy experiment extract_features feature_demo
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config launch urdf
+catkin_install_python(PROGRAMS scripts/plot_experiment DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY config launch rviz urdf
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -216,6 +226,18 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_scara_sim_nodelet ${catkin_LIBRARIES})
   target_compile_options(test_scara_sim_nodelet PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_scara_sim_nodelet ${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
+
+  add_rostest_gtest(test_servo_controller_nodelet test/ros/servo_controller.test
+    test/core/render_support.cpp
+    test/ros/test_servo_controller_nodelet.cpp)
+  target_link_libraries(test_servo_controller_nodelet ${PROJECT_NAME}_nodelets)
+  target_compile_options(test_servo_controller_nodelet PRIVATE ${FVS_WARNINGS})
+  add_dependencies(test_servo_controller_nodelet ${PROJECT_NAME}_nodelets)
+
+  add_rostest_gtest(test_servo_demo test/ros/demo_servo.test test/ros/test_servo_demo.cpp)
+  target_link_libraries(test_servo_demo ${PROJECT_NAME}_nodelets)
+  target_compile_options(test_servo_demo PRIVATE ${FVS_WARNINGS})
+  add_dependencies(test_servo_demo ${PROJECT_NAME}_nodelets)
 
   # Benchmarks (Google Benchmark), run by `make bench`; not tests, so never timed against a limit.
   find_package(benchmark REQUIRED)

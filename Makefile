@@ -29,8 +29,15 @@ build: deps $(WS)/src/fuzzy_visual_servo
 	@echo "building in $(WS) (log: $(WS)/build.log)"
 	@$(CATKIN) > $(WS)/build.log 2>&1 || { grep -E -A5 'error|Error' $(WS)/build.log | head -60; exit 1; }
 
+# roslaunch exits 0 whatever its required supervisor did, so the verdict comes from the summary.
 demo: build
-	@$(SETUP) && rosrun fuzzy_visual_servo feature_demo
+	@rm -f $(WS)/demo_summary.txt
+	@echo "running launch/demo.launch headless (log: $(WS)/demo.log)"
+	@$(SETUP) && roslaunch fuzzy_visual_servo demo.launch summary_file:=$(WS)/demo_summary.txt \
+	  > $(WS)/demo.log 2>&1 || true
+	@test -s $(WS)/demo_summary.txt || { tail -40 $(WS)/demo.log; echo "demo: no summary, see $(WS)/demo.log"; exit 1; }
+	@cat $(WS)/demo_summary.txt
+	@grep -qx 'all arrived: yes' $(WS)/demo_summary.txt
 
 lint: deps $(WS)/src/fuzzy_visual_servo
 	@/usr/bin/python3 scripts/check_debian_packages.py

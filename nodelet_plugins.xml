@@ -22,4 +22,20 @@
       and offers reset, linear_move and set_object_motion.
     </description>
   </class>
+  <class name="fuzzy_visual_servo/ServoController" type="fuzzy_visual_servo::ServoControllerNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>
+      The two-phase fuzzy visual servo of Suh and Kim (§4): pairs features and estimate by stamp,
+      publishes camera_motion answering every image (zero when idle, arrived or lost), servo_state,
+      and trajectory_samples during D-&gt;T; start, stop and reload_tables services.
+    </description>
+  </class>
+  <class name="fuzzy_visual_servo/ServoMarkers" type="fuzzy_visual_servo::ServoMarkersNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>
+      rviz markers of the servo on servo_markers (target T, point D, the line D->T, the camera's
+      path, the square's face, the phase) and the estimated square as the TF frame
+      object_estimate; works from a live pipeline or a played bag.
+    </description>
+  </class>
 </library>

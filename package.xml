@@ -35,6 +35,9 @@
   <depend>tf2_ros</depend>
   <depend>tf2_eigen</depend>
   <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <depend>visualization_msgs</depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>

@@ -58,8 +58,9 @@ private:
     camera_pub_ = it_->advertiseCamera("camera/image_raw", 2);
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
     joint_pub_ = nh.advertise<sensor_msgs::JointState>("joint_states", 10);
-    camera_truth_pub_ = nh.advertise<geometry_msgs::PoseStamped>("ground_truth/camera_pose", 10);
-    object_truth_pub_ = nh.advertise<geometry_msgs::PoseStamped>("ground_truth/object_pose", 10);
+    // Deep queues: a recorder or a slow subscriber must not miss the truth of an image.
+    camera_truth_pub_ = nh.advertise<geometry_msgs::PoseStamped>("ground_truth/camera_pose", 100);
+    object_truth_pub_ = nh.advertise<geometry_msgs::PoseStamped>("ground_truth/object_pose", 100);
     motion_sub_ = nh.subscribe<CameraMotion>("camera_motion", 10,
                                              [this](const CameraMotion::ConstPtr& m) { motionCb(*m); });
     reset_srv_ = nh.advertiseService<ResetCamera::Request, ResetCamera::Response>(
@@ -119,7 +120,11 @@ private:
         t = sim_->time();
         publishState(t);
         if (sim_->physicsSteps() % steps_per_visual == 0)
+        {
           image = sim_->renderImage();
+          std::lock_guard<std::mutex> command_lock(command_mutex_);  // sim, then command: one order
+          last_image_stamp_ = t;
+        }
       }
       if (!image.empty())
       {
@@ -227,19 +232,21 @@ private:
 
   bool resetCb(ResetCamera::Request& req, ResetCamera::Response& res)
   {
+    std::lock_guard<std::mutex> lock(sim_mutex_);
     try
     {
-      std::lock_guard<std::mutex> lock(sim_mutex_);
       sim_->reset(Eigen::Vector3d(req.position.x, req.position.y, req.position.z), req.yaw);
       res.success = true;
     }
     catch (const std::exception& e)
     {
       res.message = e.what();
+      return true;
     }
     // The clock restarted at zero: nothing recorded before is an answer to what comes next.
-    std::lock_guard<std::mutex> lock(command_mutex_);
+    std::lock_guard<std::mutex> command_lock(command_mutex_);
     last_command_stamp_ = -1.0;
+    last_image_stamp_ = -1.0;
     return true;
   }
 
@@ -294,6 +301,7 @@ private:
   std::mutex command_mutex_;
   std::condition_variable command_cv_;
   double last_command_stamp_ = -1.0;
+  double last_image_stamp_ = -1.0;  ///< sim time of the last image published since the reset [s]
 
   std::atomic<bool> running_{ false };
   std::thread thread_;

@@ -87,6 +87,130 @@ estimation::PoseEstimate fromMsg(const PoseEstimate& msg)
   return e;
 }
 
+CameraMotion toMsg(const CameraIncrement& c, const std_msgs::Header& header)
+{
+  CameraMotion msg;
+  msg.header = header;
+  msg.translation.x = c.translation.x();
+  msg.translation.y = c.translation.y();
+  msg.translation.z = c.translation.z();
+  msg.rotation.x = c.rotation.x();
+  msg.rotation.y = c.rotation.y();
+  msg.rotation.z = c.rotation.z();
+  return msg;
+}
+
+CameraIncrement fromMsg(const CameraMotion& msg)
+{
+  CameraIncrement c;
+  c.translation = Eigen::Vector3d(msg.translation.x, msg.translation.y, msg.translation.z);
+  c.rotation = Eigen::Vector3d(msg.rotation.x, msg.rotation.y, msg.rotation.z);
+  return c;
+}
+
+namespace
+{
+std::uint8_t phaseConstant(control::ServoPhase phase)
+{
+  switch (phase)
+  {
+    case control::ServoPhase::Idle:
+      return ServoState::IDLE;
+    case control::ServoPhase::AToD:
+      return ServoState::A_TO_D;
+    case control::ServoPhase::DToT:
+      return ServoState::D_TO_T;
+    case control::ServoPhase::Arrived:
+      return ServoState::ARRIVED;
+    case control::ServoPhase::Lost:
+      return ServoState::LOST;
+  }
+  throw std::invalid_argument("ServoState: phase " + std::to_string(int(phase)) + " has no constant");
+}
+}  // namespace
+
+ServoState toMsg(const control::ServoStatus& s, std::size_t trial, double f3_reference, const std_msgs::Header& header)
+{
+  ServoState msg;
+  msg.header = header;
+  msg.phase = phaseConstant(s.phase);
+  msg.phase_name = control::phaseName(s.phase);
+  msg.trial = std::uint32_t(trial);
+  msg.samples_in_phase = std::uint32_t(s.samples_in_phase);
+  msg.f3 = s.f3;
+  msg.f3_reference = f3_reference;
+  msg.f3_equivalent = s.f3_equivalent;
+  msg.delta_f3 = s.delta_f3;
+  msg.approach_step = s.approach_step;
+  msg.position_error = s.position_error;
+  msg.yaw_error = s.yaw_error;
+  msg.gaze_error = s.gaze_error;
+  return msg;
+}
+
+control::ServoStatus fromMsg(const ServoState& msg)
+{
+  control::ServoStatus s;
+  switch (msg.phase)
+  {
+    case ServoState::IDLE:
+      s.phase = control::ServoPhase::Idle;
+      break;
+    case ServoState::A_TO_D:
+      s.phase = control::ServoPhase::AToD;
+      break;
+    case ServoState::D_TO_T:
+      s.phase = control::ServoPhase::DToT;
+      break;
+    case ServoState::ARRIVED:
+      s.phase = control::ServoPhase::Arrived;
+      break;
+    case ServoState::LOST:
+      s.phase = control::ServoPhase::Lost;
+      break;
+    default:
+      throw std::invalid_argument("ServoState: phase " + std::to_string(int(msg.phase)) + " is none of the constants");
+  }
+  s.samples_in_phase = msg.samples_in_phase;
+  s.f3 = msg.f3;
+  s.f3_equivalent = msg.f3_equivalent;
+  s.delta_f3 = msg.delta_f3;
+  s.approach_step = msg.approach_step;
+  s.position_error = msg.position_error;
+  s.yaw_error = msg.yaw_error;
+  s.gaze_error = msg.gaze_error;
+  return s;
+}
+
+FeatureTrajectorySample toMsg(const learning::TrajectorySample& s, const std_msgs::Header& header)
+{
+  FeatureTrajectorySample msg;
+  msg.header = header;
+  msg.trial = s.trial;
+  msg.trajectory_class = s.trajectory_class;
+  msg.t = s.t;
+  msg.time_since_d = s.time_since_d;
+  msg.f3 = s.f3;
+  msg.f3_reference = s.f3_reference;
+  msg.delta_f3 = s.delta_f3_at_d;
+  msg.commanded_dx3 = s.commanded_dx3;
+  return msg;
+}
+
+learning::TrajectorySample fromMsg(const FeatureTrajectorySample& msg)
+{
+  learning::TrajectorySample s;
+  s.trial = msg.trial;
+  s.trajectory_class = msg.trajectory_class;
+  s.t = msg.t;
+  s.time_since_d = msg.time_since_d;
+  s.f3 = msg.f3;
+  s.f3_reference = msg.f3_reference;
+  s.delta_f3_at_d = msg.delta_f3;
+  s.commanded_dx3 = msg.commanded_dx3;
+  return s;
+}
+
 CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info)
 {
   if (!(info.K[0] > 0.0) || !(info.K[4] > 0.0))

@@ -3,11 +3,17 @@
 
 #include <sensor_msgs/CameraInfo.h>
 
+#include "fuzzy_visual_servo/CameraMotion.h"
+#include "fuzzy_visual_servo/FeatureTrajectorySample.h"
 #include "fuzzy_visual_servo/ImageFeatures.h"
 #include "fuzzy_visual_servo/PoseEstimate.h"
+#include "fuzzy_visual_servo/ServoState.h"
+#include "fuzzy_visual_servo/common/camera_increment.h"
 #include "fuzzy_visual_servo/common/camera_intrinsics.h"
+#include "fuzzy_visual_servo/control/servo_controller.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 #include "fuzzy_visual_servo/features/image_features.h"
+#include "fuzzy_visual_servo/learning/fmfnn_trainer.h"
 
 /// Translations between the ROS-free core types and this package's messages; the only place
 /// where both kinds meet.
@@ -18,6 +24,21 @@ features::ImageFeatures fromMsg(const ImageFeatures& msg);
 
 PoseEstimate toMsg(const estimation::PoseEstimate& estimate, const std_msgs::Header& header);
 estimation::PoseEstimate fromMsg(const PoseEstimate& msg);
+
+CameraMotion toMsg(const CameraIncrement& increment, const std_msgs::Header& header);
+CameraIncrement fromMsg(const CameraMotion& msg);
+
+/// ServoState of a controller status; trial and f3_reference are what the nodelet adds to it.
+ServoState toMsg(const control::ServoStatus& status, std::size_t trial, double f3_reference,
+                 const std_msgs::Header& header);
+/// The controller status a ServoState carries (target_motion is not in the message: zero).
+/// @throws std::invalid_argument for a phase that is none of the constants.
+control::ServoStatus fromMsg(const ServoState& msg);
+
+/// Field for field and lossless both ways, so that a bag of these messages replays to the same
+/// weights as the online trial that recorded it.
+FeatureTrajectorySample toMsg(const learning::TrajectorySample& sample, const std_msgs::Header& header);
+learning::TrajectorySample fromMsg(const FeatureTrajectorySample& msg);
 
 /// Intrinsics from the K matrix and size of a CameraInfo; throws std::invalid_argument when K
 /// has no positive focal lengths.

@@ -1,0 +1,46 @@
+# ServoController nodelet (fuzzy_visual_servo/ServoController): private parameters.
+# fmfnn_file, trajectory_library_file and range_table (paths of table files) are set by
+# launch/servo_controller.launch from its rules_dir argument; change them and call
+# ~reload_tables (while the servo is idle or arrived) to swap tables at run time.
+# The first group is read at start-up and on ~reload_tables; the second is also dynamically
+# reconfigurable (cfg/ServoController.cfg).
+
+# --- read at start-up ---------------------------------------------------------------------
+# Not set here, so that they follow the trajectory library; set them to override:
+#   f3_at_d [px^2]: F3^D, the area at which D->T begins; by default F3^D of the trajectory class
+#     that passes D at full speed (the largest approach step at D), as the `experiment` tool does.
+#   sample_period [s]: visual period of the robot model and of time_since_d; by default the
+#     library's sample_period (0.16 s, paper Sec. 5).
+# Z_T: T lies this far in front of the square, on its normal [m] (scenario: 24.7 cm).
+target_distance: 0.247
+# Pole a of the robot's lag a/(s + a) per axis, for predicting commanded motion not yet seen in
+# the image [1/s] (paper Fig. 6: 6.5).
+lag_pole: 6.5
+# false on the SCARA: deltaX4 (pitch) and deltaX6 (roll) are never commanded.
+pitch_and_roll_actuated: false
+
+# --- dynamically reconfigurable -------------------------------------------------------------
+# Gain k_p on the gaze error in D->T, Eq. (23), (24); 0 < k_p <= 1 [1].
+kp: 0.7
+# Arrival: largest estimated distance from the camera to T [m].
+position_tolerance: 3.0e-4
+# Arrival: largest relative yaw beta and gaze angle g_beta [rad] (0.2 deg).
+angle_tolerance: 0.0035
+# A->D translation per visual sample along the line of sight, the maximum speed [m] (11 mm).
+approach_step: 0.011
+# Largest commanded translation per axis per visual sample [m] (paper Sec. 5: 11 mm).
+max_translation: 0.011
+# g_beta_m, largest commanded rotation per visual sample [rad] (5 deg).
+max_rotation: 0.0872664625997165
+# deltaX6 = roll_gain (0 - gamma), only where roll is actuated [1].
+roll_gain: 0.5
+# true: act on where the camera will be when the command starts (the one-sample delay and the
+# lag predicted); false: act on the image as it is, the paper's law.
+predict: true
+# true: keep servoing at T to follow a moving square (Fig. 11) instead of stopping.
+track: false
+# In tracking, estimate the square's motion from successive images and aim where T will be.
+predict_target_motion: false
+# alpha and beta of the alpha-beta tracker of T when predicting its motion, each in (0, 1] [1].
+target_position_gain: 0.25
+target_velocity_gain: 0.05

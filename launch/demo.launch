@@ -1,0 +1,46 @@
+<launch>
+  <!-- The whole pipeline in one nodelet manager under simulated time: the simulated SCARA, the
+       feature extractor, the fuzzy estimator and the servo controller with the shipped learned
+       tables. demo_supervisor servos from A1..A4 in turn, prints a summary table and exits
+       (0 iff every start arrived), which ends the launch. -->
+  <arg name="rviz" default="false" doc="reserved for an rviz view; ignored for now"/>
+  <arg name="real_time_factor" default="0.0" doc="simulated seconds per wall second; 0 = as fast as possible"/>
+  <arg name="bond" default="false" doc="the manager lives and dies with this launch, so no bond is needed"/>
+  <arg name="rules_dir" default="$(find fuzzy_visual_servo)/config/rules"
+       doc="folder of the estimator's tables and the learned fmfnn.yaml, trajectories.yaml"/>
+  <arg name="learned_dir" default="$(arg rules_dir)" doc="folder of fmfnn.yaml and trajectories.yaml"/>
+  <arg name="scenario" default="$(find fuzzy_visual_servo)/config/scenario_paper.yaml"/>
+  <arg name="start_count" default="4" doc="servo from the first this many test starts A_i"/>
+  <arg name="summary_file" default="" doc="also write the summary table here (make demo reads its verdict)"/>
+  <arg name="manager" value="fvs_manager"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
+  <include file="$(find fuzzy_visual_servo)/launch/sim.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="bond" value="$(arg bond)"/>
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+  </include>
+  <include file="$(find fuzzy_visual_servo)/launch/feature_extractor.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="bond" value="$(arg bond)"/>
+  </include>
+  <include file="$(find fuzzy_visual_servo)/launch/fuzzy_estimator.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="bond" value="$(arg bond)"/>
+    <arg name="rules_dir" value="$(arg rules_dir)"/>
+  </include>
+  <include file="$(find fuzzy_visual_servo)/launch/servo_controller.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="bond" value="$(arg bond)"/>
+    <arg name="fmfnn_file" value="$(arg learned_dir)/fmfnn.yaml"/>
+    <arg name="trajectory_library_file" value="$(arg learned_dir)/trajectories.yaml"/>
+    <arg name="range_table" value="$(arg rules_dir)/range.yaml"/>
+  </include>
+  <node pkg="fuzzy_visual_servo" type="demo_supervisor" name="demo_supervisor" required="true" output="screen">
+    <param name="scenario_file" value="$(arg scenario)"/>
+    <param name="start_count" value="$(arg start_count)"/>
+    <param name="summary_file" value="$(arg summary_file)"/>
+  </node>
+</launch>

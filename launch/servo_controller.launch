@@ -1,0 +1,22 @@
+<launch>
+  <!-- Loads the ServoController nodelet into an existing manager.
+       features + estimate -> camera_motion, servo_state, trajectory_samples -->
+  <arg name="manager" doc="name of the nodelet manager to load into"/>
+  <arg name="bond" default="true" doc="false in rostests: Debian's nodelet aborts at teardown with bond"/>
+  <arg name="rules_dir" default="$(find fuzzy_visual_servo)/config/rules"
+       doc="folder of fmfnn.yaml, trajectories.yaml and the estimator's range.yaml"/>
+  <arg name="fmfnn_file" default="$(arg rules_dir)/fmfnn.yaml" doc="learned FMFNN set (Eq. 4, 12)"/>
+  <arg name="trajectory_library_file" default="$(arg rules_dir)/trajectories.yaml"
+       doc="desired feature trajectories keyed by delta_F3 (Sec. 3)"/>
+  <arg name="range_table" default="$(arg rules_dir)/range.yaml" doc="the estimator's F3_hat -> Z table (Eq. 18)"/>
+  <arg name="params" default="$(find fuzzy_visual_servo)/config/servo_controller.yaml"/>
+  <arg name="bond_flag" value="$(eval '' if str(arg('bond')).lower() == 'true' else '--no-bond')"/>
+
+  <node pkg="nodelet" type="nodelet" name="servo_controller"
+        args="load fuzzy_visual_servo/ServoController $(arg manager) $(arg bond_flag)">
+    <rosparam command="load" file="$(arg params)"/>
+    <param name="fmfnn_file" value="$(arg fmfnn_file)"/>
+    <param name="trajectory_library_file" value="$(arg trajectory_library_file)"/>
+    <param name="range_table" value="$(arg range_table)"/>
+  </node>
+</launch>

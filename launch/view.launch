@@ -1,0 +1,16 @@
+<launch>
+  <!-- rviz on a running system or a playing bag (rosbag play -\-clock with /use_sim_time true):
+       robot model, TF (the simulator's object beside the estimator's object_estimate), the
+       feature overlay and the servo markers. Starts the ServoMarkers nodelet unless told not to
+       (demo.launch runs it in its own manager). -->
+  <arg name="markers" default="true" doc="start the ServoMarkers nodelet here (false when the pipeline already runs it)"/>
+  <arg name="use_sim_time" default="true"/>
+  <arg name="urdf" default="$(find fuzzy_visual_servo)/urdf/scara.urdf"/>
+  <arg name="config" default="$(find fuzzy_visual_servo)/rviz/fuzzy_visual_servo.rviz"/>
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
+  <param name="robot_description" textfile="$(arg urdf)"/>
+
+  <node if="$(arg markers)" pkg="nodelet" type="nodelet" name="servo_markers"
+        args="standalone fuzzy_visual_servo/ServoMarkers"/>
+  <node pkg="rviz" type="rviz" name="rviz" args="-d $(arg config)" required="true"/>
+</launch>

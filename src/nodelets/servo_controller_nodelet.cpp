@@ -1,0 +1,312 @@
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <type_traits>
+
+#include <dynamic_reconfigure/server.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+
+#include "fuzzy_visual_servo/CameraMotion.h"
+#include "fuzzy_visual_servo/FeatureTrajectorySample.h"
+#include "fuzzy_visual_servo/ImageFeatures.h"
+#include "fuzzy_visual_servo/PoseEstimate.h"
+#include "fuzzy_visual_servo/ServoControllerConfig.h"
+#include "fuzzy_visual_servo/ServoState.h"
+#include "fuzzy_visual_servo/control/servo_controller.h"
+#include "fuzzy_visual_servo/experiments/training.h"
+#include "fuzzy_visual_servo/io/rule_table_file.h"
+#include "fuzzy_visual_servo/learning/fmfnn_file.h"
+#include "fuzzy_visual_servo/learning/trajectory_library_file.h"
+#include "fuzzy_visual_servo/ros/message_conversions.h"
+
+namespace fuzzy_visual_servo
+{
+/// features + estimate of the same image -> camera_motion (stamped with that image, which is what
+/// the simulator's lockstep waits for), servo_state, and trajectory_samples while in D->T.
+/// Every image is answered, with zero motion when idle, arrived or lost.
+class ServoControllerNodelet : public nodelet::Nodelet
+{
+  /// The three files the controller runs on, loaded and checked together.
+  struct Tables
+  {
+    learning::FmfnnSetFile fmfnn;
+    learning::TrajectoryLibraryFile trajectories;
+    io::RuleTable range;
+  };
+
+  /// Unpaired messages kept per topic; in lockstep there is at most one in flight.
+  static constexpr std::size_t kPairingQueue = 8;
+
+  void onInit() override
+  {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    // Bad files at start-up are fatal: there is nothing older to fall back on.
+    tables_ = loadTables();
+    parameters_ = fixedParameters(*tables_);
+    reconfigure_ = std::make_unique<dynamic_reconfigure::Server<ServoControllerConfig>>(pnh);
+    reconfigure_->setCallback([this](ServoControllerConfig& c, uint32_t) { configure(c); });
+    controller_ = makeController(*tables_, parameters_);
+
+    motion_pub_ = nh.advertise<CameraMotion>("camera_motion", 10);
+    state_pub_ = nh.advertise<ServoState>("servo_state", 10);
+    sample_pub_ = nh.advertise<FeatureTrajectorySample>("trajectory_samples", 100);
+    features_sub_ = nh.subscribe<ImageFeatures>("features", 10, [this](const ImageFeatures::ConstPtr& m) {
+      arrive(m, &features_, &estimates_, &last_features_stamp_);
+    });
+    estimate_sub_ = nh.subscribe<PoseEstimate>("estimate", 10, [this](const PoseEstimate::ConstPtr& m) {
+      arrive(m, &estimates_, &features_, &last_estimate_stamp_);
+    });
+    using Trigger = std_srvs::Trigger;
+    start_srv_ = pnh.advertiseService<Trigger::Request, Trigger::Response>(
+        "start", [this](Trigger::Request&, Trigger::Response& res) {
+          res.success = start(&res.message);
+          return true;
+        });
+    stop_srv_ = pnh.advertiseService<Trigger::Request, Trigger::Response>(
+        "stop", [this](Trigger::Request&, Trigger::Response& res) {
+          res.success = stop(&res.message);
+          return true;
+        });
+    reload_srv_ = pnh.advertiseService<Trigger::Request, Trigger::Response>(
+        "reload_tables", [this](Trigger::Request&, Trigger::Response& res) {
+          res.success = reload(&res.message);
+          return true;
+        });
+  }
+
+  std::string requiredPath(const std::string& name) const
+  {
+    std::string path;
+    if (!getPrivateNodeHandle().getParam(name, path))
+      throw std::runtime_error(getPrivateNodeHandle().resolveName(name) + ": parameter not set (path of a table file)");
+    return path;
+  }
+
+  std::shared_ptr<const Tables> loadTables() const
+  {
+    auto tables = std::make_shared<const Tables>(
+        Tables{ learning::loadFmfnnSet(requiredPath("fmfnn_file")),
+                learning::loadTrajectoryLibrary(requiredPath("trajectory_library_file")),
+                io::loadRuleTable(requiredPath("range_table")) });
+    if (tables->fmfnn.set.size() != tables->trajectories.library.size())
+      throw std::invalid_argument(requiredPath("fmfnn_file") + " has " + std::to_string(tables->fmfnn.set.size()) +
+                                  " networks but " + requiredPath("trajectory_library_file") + " has " +
+                                  std::to_string(tables->trajectories.library.size()) +
+                                  " trajectory classes: the files do not belong together");
+    return tables;
+  }
+
+  /// The parameters that are not dynamically reconfigurable; F3^D and the sampling period
+  /// default to what the trajectory library was recorded with.
+  control::ServoParameters fixedParameters(const Tables& tables) const
+  {
+    const ros::NodeHandle& pnh = getPrivateNodeHandle();
+    const learning::TrajectoryLibrary& library = tables.trajectories.library;
+    control::ServoParameters p = parameters_;
+    // As the headless experiments: F3^D of the class that passes D at full speed, where an
+    // approach at full speed has to begin braking.
+    p.f3_at_d = pnh.param("f3_at_d", library.trajectory(experiments::fullSpeedClass(library)).f3_at_d);
+    p.sample_period = pnh.param("sample_period", library.samplePeriod());
+    p.target_distance = pnh.param("target_distance", p.target_distance);
+    p.lag_pole = pnh.param("lag_pole", p.lag_pole);
+    p.pitch_and_roll_actuated = pnh.param("pitch_and_roll_actuated", p.pitch_and_roll_actuated);
+    return p;
+  }
+
+  static std::unique_ptr<control::ServoController> makeController(const Tables& tables,
+                                                                  const control::ServoParameters& parameters)
+  {
+    return std::make_unique<control::ServoController>(tables.fmfnn.set, tables.range, parameters);
+  }
+
+  void configure(const ServoControllerConfig& c)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    control::ServoParameters p = parameters_;
+    p.kp = c.kp;
+    p.position_tolerance = c.position_tolerance;
+    p.angle_tolerance = c.angle_tolerance;
+    p.approach_step = c.approach_step;
+    p.max_translation = c.max_translation;
+    p.max_rotation = c.max_rotation;
+    p.roll_gain = c.roll_gain;
+    p.predict = c.predict;
+    p.track = c.track;
+    p.predict_target_motion = c.predict_target_motion;
+    p.target_position_gain = c.target_position_gain;
+    p.target_velocity_gain = c.target_velocity_gain;
+    try
+    {
+      if (controller_)
+        controller_->setParameters(p);
+      parameters_ = p;
+    }
+    catch (const std::exception& e)
+    {
+      NODELET_ERROR("parameters unchanged: %s", e.what());
+    }
+  }
+
+  bool start(std::string* message)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    controller_->start();
+    ++trial_;
+    in_d_to_t_ = false;
+    *message = "trial " + std::to_string(trial_);
+    NODELET_INFO("servo started, %s", message->c_str());
+    return true;
+  }
+
+  bool stop(std::string* message)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    controller_->stop();
+    in_d_to_t_ = false;
+    *message = "stopped in trial " + std::to_string(trial_);
+    NODELET_INFO("servo %s", message->c_str());
+    return true;
+  }
+
+  bool reload(std::string* message)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const control::ServoPhase phase = controller_->phase();
+    if (phase != control::ServoPhase::Idle && phase != control::ServoPhase::Arrived)
+    {
+      *message = std::string("tables unchanged: the servo is in ") + control::phaseName(phase) +
+                 "; call stop first, a servo keeps the tables it started with";
+      NODELET_ERROR("reload_tables: %s", message->c_str());
+      return false;
+    }
+    try
+    {
+      auto fresh = loadTables();
+      const control::ServoParameters parameters = fixedParameters(*fresh);
+      auto controller = makeController(*fresh, parameters);
+      tables_ = fresh;
+      parameters_ = parameters;
+      controller_ = std::move(controller);
+      *message = "loaded " + requiredPath("fmfnn_file") + ", " + requiredPath("trajectory_library_file") + ", " +
+                 requiredPath("range_table");
+      NODELET_INFO("%s", message->c_str());
+      return true;
+    }
+    catch (const std::exception& e)
+    {
+      *message = std::string("tables unchanged: ") + e.what();
+      NODELET_ERROR("reload_tables: %s", message->c_str());
+      return false;
+    }
+  }
+
+  /// Exact-stamp pairing of features and estimate, the estimate carrying its features' header.
+  /// Each topic arrives in order, so once a stamp is paired everything older is dead; a stamp
+  /// older than the last one of its topic means the simulator was reset and its clock restarted.
+  template <class Mine, class Other>
+  void arrive(const boost::shared_ptr<const Mine>& msg, std::map<ros::Time, boost::shared_ptr<const Mine>>* mine,
+              std::map<ros::Time, boost::shared_ptr<const Other>>* other, ros::Time* last_stamp)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::Time stamp = msg->header.stamp;
+    if (stamp < *last_stamp)
+    {
+      mine->clear();
+      in_d_to_t_ = false;
+    }
+    *last_stamp = stamp;
+    const auto match = other->find(stamp);
+    if (match == other->end())
+    {
+      (*mine)[stamp] = msg;
+      if (mine->size() > kPairingQueue)
+      {
+        NODELET_WARN_THROTTLE(5.0, "%s at t = %.3f s was never paired, dropped",
+                              ros::message_traits::DataType<Mine>::value(), mine->begin()->first.toSec());
+        mine->erase(mine->begin());
+      }
+      return;
+    }
+    const boost::shared_ptr<const Other> partner = match->second;
+    other->erase(other->begin(), std::next(match));
+    mine->erase(mine->begin(), mine->lower_bound(stamp));
+    if constexpr (std::is_same_v<Mine, ImageFeatures>)
+      answer(*msg, *partner);
+    else
+      answer(*partner, *msg);
+  }
+
+  /// One visual sample; called with mutex_ held.
+  void answer(const ImageFeatures& features, const PoseEstimate& estimate)
+  {
+    const control::ServoCommand command = controller_->update(fromMsg(features), fromMsg(estimate));
+    const control::ServoStatus& status = command.status;
+    const std_msgs::Header& header = features.header;
+    motion_pub_.publish(toMsg(command.increment, header));
+
+    if (status.phase == control::ServoPhase::DToT && !in_d_to_t_)
+    {
+      // D: the deltaF3 measured here picks the desired trajectory F3^R(t) for this approach.
+      in_d_to_t_ = true;
+      stamp_at_d_ = header.stamp;
+      const learning::ClassBracket b = tables_->trajectories.library.bracket(status.delta_f3);
+      trajectory_class_ = b.upper_weight >= 0.5 ? b.upper : b.lower;
+    }
+    else if (status.phase != control::ServoPhase::DToT && status.phase != control::ServoPhase::Lost)
+      in_d_to_t_ = false;
+
+    double f3_reference = 0.0;
+    if (in_d_to_t_)
+    {
+      // Counted on the clock rather than per message, so that samples lost to an invisible
+      // square leave a gap in t, as the trainer's replay expects.
+      const double period = parameters_.sample_period;
+      const auto t = std::size_t(std::max(0LL, std::llround((header.stamp - stamp_at_d_).toSec() / period)));
+      f3_reference = tables_->trajectories.library.trajectory(trajectory_class_).reference(t);
+      if (status.phase == control::ServoPhase::DToT)
+      {
+        learning::TrajectorySample sample;
+        sample.trial = trial_;
+        sample.trajectory_class = trajectory_class_;
+        sample.t = t;
+        sample.time_since_d = double(t) * period;
+        sample.f3 = status.f3;
+        sample.f3_reference = f3_reference;
+        sample.delta_f3_at_d = status.delta_f3;
+        sample.commanded_dx3 = status.approach_step;
+        sample_pub_.publish(toMsg(sample, header));
+      }
+    }
+    state_pub_.publish(toMsg(status, trial_, f3_reference, header));
+  }
+
+  std::mutex mutex_;
+  std::shared_ptr<const Tables> tables_;
+  control::ServoParameters parameters_;
+  std::unique_ptr<control::ServoController> controller_;
+  std::size_t trial_ = 0;
+  bool in_d_to_t_ = false;
+  ros::Time stamp_at_d_;
+  std::size_t trajectory_class_ = 0;
+
+  std::map<ros::Time, ImageFeatures::ConstPtr> features_;
+  std::map<ros::Time, PoseEstimate::ConstPtr> estimates_;
+  ros::Time last_features_stamp_, last_estimate_stamp_;
+
+  std::unique_ptr<dynamic_reconfigure::Server<ServoControllerConfig>> reconfigure_;
+  ros::Publisher motion_pub_, state_pub_, sample_pub_;
+  ros::Subscriber features_sub_, estimate_sub_;
+  ros::ServiceServer start_srv_, stop_srv_, reload_srv_;
+};
+
+}  // namespace fuzzy_visual_servo
+
+PLUGINLIB_EXPORT_CLASS(fuzzy_visual_servo::ServoControllerNodelet, nodelet::Nodelet)
