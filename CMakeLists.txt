@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS
-  cv_bridge dynamic_reconfigure geometry_msgs image_transport message_generation nodelet pluginlib roscpp
+  cv_bridge dynamic_reconfigure geometry_msgs image_transport message_generation nodelet pluginlib rosbag roscpp
   rosgraph_msgs roslib sensor_msgs std_msgs std_srvs tf2_eigen tf2_ros visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
@@ -25,6 +25,8 @@ add_message_files(FILES
   FeatureTrajectorySample.msg
   ImageFeatures.msg
   PoseEstimate.msg
+  ReferenceTrajectories.msg
+  ReferenceTrajectory.msg
   ServoState.msg
 )
 add_service_files(FILES
@@ -44,7 +46,7 @@ generate_dynamic_reconfigure_options(
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
-  CATKIN_DEPENDS cv_bridge dynamic_reconfigure geometry_msgs image_transport message_runtime nodelet roscpp
+  CATKIN_DEPENDS cv_bridge dynamic_reconfigure geometry_msgs image_transport message_runtime nodelet rosbag roscpp
                  rosgraph_msgs roslib sensor_msgs std_msgs std_srvs tf2_eigen tf2_ros visualization_msgs
   DEPENDS BULLET EIGEN3 OpenCV YAML_CPP urdfdom
 )
@@ -80,6 +82,7 @@ add_library(${PROJECT_NAME}_core
   src/learning/fmfnn_file.cpp
   src/learning/fmfnn_trainer.cpp
   src/learning/learning_file_support.cpp
+  src/learning/retraining.cpp
   src/learning/trajectory_library_file.cpp
   src/sim/bullet_scara.cpp
   src/sim/camera_renderer.cpp
@@ -101,6 +104,7 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/scara_sim_nodelet.cpp
   src/nodelets/servo_controller_nodelet.cpp
   src/nodelets/servo_markers_nodelet.cpp
+  src/ros/bag_io.cpp
   src/ros/message_conversions.cpp
 )
 target_link_libraries(${PROJECT_NAME}_nodelets PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES})
@@ -123,13 +127,18 @@ add_executable(demo_supervisor src/tools/demo_supervisor.cpp)
 target_link_libraries(demo_supervisor ${PROJECT_NAME}_nodelets)
 target_compile_options(demo_supervisor PRIVATE ${FVS_WARNINGS})
 add_dependencies(demo_supervisor ${${PROJECT_NAME}_EXPORTED_TARGETS})
+# Reads bags (src/ros/bag_io.cpp, in the nodelet library, which links rosbag).
+add_executable(retrain src/tools/retrain.cpp)
+target_link_libraries(retrain ${PROJECT_NAME}_nodelets)
+target_compile_options(retrain PRIVATE ${FVS_WARNINGS})
+add_dependencies(retrain ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
 # --- install --------------------------------------------------------------------------------
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS calibrate demo_supervisor estimator_accuracy experiment extract_features feature_demo
+install(TARGETS calibrate demo_supervisor estimator_accuracy experiment extract_features feature_demo retrain
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -184,7 +193,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_experiments experiment)
 
   foreach(t fuzzy_takagi_sugeno_table fuzzy_triangular_partition io_rule_table_file io_yaml_io
-            learning_approach learning_desired_trajectory learning_files learning_fmfnn learning_trainer)
+            learning_approach learning_desired_trajectory learning_files learning_fmfnn learning_retraining
+            learning_trainer)
     catkin_add_gtest(test_${t} test/core/test_${t}.cpp)
     target_link_libraries(test_${t} ${PROJECT_NAME}_core gtest_main)
     target_compile_options(test_${t} PRIVATE ${FVS_WARNINGS})
@@ -234,10 +244,40 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_servo_controller_nodelet PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_servo_controller_nodelet ${PROJECT_NAME}_nodelets)
 
+  # rviz with the package's config under Xvfb against the pipeline (test/ros/rviz_view_check.py).
+  add_rostest(test/ros/rviz_view.test)
+
   add_rostest_gtest(test_servo_demo test/ros/demo_servo.test test/ros/test_servo_demo.cpp)
   target_link_libraries(test_servo_demo ${PROJECT_NAME}_nodelets)
   target_compile_options(test_servo_demo PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_servo_demo ${PROJECT_NAME}_nodelets)
+
+  # Bags of D->T feature trajectories and the retrain tool; no ROS master needed.
+  catkin_add_gtest(test_retrain_bags test/ros/test_retrain_bags.cpp)
+  target_link_libraries(test_retrain_bags ${PROJECT_NAME}_nodelets gtest_main)
+  target_compile_definitions(test_retrain_bags PRIVATE RETRAIN_TOOL="$<TARGET_FILE:retrain>")
+  target_compile_options(test_retrain_bags PRIVATE ${FVS_WARNINGS})
+  add_dependencies(test_retrain_bags retrain ${${PROJECT_NAME}_EXPORTED_TARGETS})
+  catkin_add_gtest(test_retrain_closed_loop test/ros/test_retrain_closed_loop.cpp)
+  target_link_libraries(test_retrain_closed_loop ${PROJECT_NAME}_nodelets gtest_main)
+  target_compile_definitions(test_retrain_closed_loop PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    RETRAIN_TOOL="$<TARGET_FILE:retrain>" EXPERIMENT_TOOL="$<TARGET_FILE:experiment>"
+    MAKE_PLAYBACK_BAG="$<TARGET_FILE:make_retrain_playback_bag>")
+  target_compile_options(test_retrain_closed_loop PRIVATE ${FVS_WARNINGS})
+  add_dependencies(test_retrain_closed_loop retrain experiment make_retrain_playback_bag
+    ${${PROJECT_NAME}_EXPORTED_TARGETS})
+  # The committed recording the playback rostest plays: test/data/retrain_playback.bag and the
+  # tables it was made with, regenerated by this program (see its header and docs/record_retrain.md).
+  add_executable(make_retrain_playback_bag test/data/make_retrain_playback_bag.cpp)
+  target_include_directories(make_retrain_playback_bag PRIVATE src/tools)
+  target_link_libraries(make_retrain_playback_bag ${PROJECT_NAME}_nodelets)
+  target_compile_options(make_retrain_playback_bag PRIVATE ${FVS_WARNINGS})
+  add_dependencies(make_retrain_playback_bag ${${PROJECT_NAME}_EXPORTED_TARGETS})
+  install(TARGETS make_retrain_playback_bag RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  add_rostest_gtest(test_retrain_playback test/ros/retrain_playback.test test/ros/test_retrain_playback.cpp)
+  target_link_libraries(test_retrain_playback ${PROJECT_NAME}_nodelets)
+  target_compile_options(test_retrain_playback PRIVATE ${FVS_WARNINGS})
+  add_dependencies(test_retrain_playback ${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
   # Benchmarks (Google Benchmark), run by `make bench`; not tests, so never timed against a limit.
   find_package(benchmark REQUIRED)
@@ -258,5 +298,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(bench_control ${PROJECT_NAME}_core benchmark::benchmark)
   target_compile_definitions(bench_control PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(bench_control PRIVATE ${FVS_WARNINGS})
-  install(TARGETS bench_control bench_features bench_fuzzy bench_learning bench_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  add_executable(bench_retrain bench/bench_retrain.cpp)
+  target_link_libraries(bench_retrain ${PROJECT_NAME}_nodelets benchmark::benchmark)
+  target_compile_options(bench_retrain PRIVATE ${FVS_WARNINGS})
+  add_dependencies(bench_retrain ${${PROJECT_NAME}_EXPORTED_TARGETS})
+  install(TARGETS bench_control bench_features bench_fuzzy bench_learning bench_retrain bench_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()

@@ -17,6 +17,7 @@
 
   <depend>roscpp</depend>
   <depend>nodelet</depend>
+  <depend>rosbag</depend>
   <depend>pluginlib</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>

@@ -1,10 +1,11 @@
 <launch>
   <!-- The whole pipeline in one nodelet manager under simulated time: the simulated SCARA, the
        feature extractor, the fuzzy estimator and the servo controller with the shipped learned
-       tables. demo_supervisor servos from A1..A4 in turn, prints a summary table and exits
-       (0 iff every start arrived), which ends the launch. -->
-  <arg name="rviz" default="false" doc="reserved for an rviz view; ignored for now"/>
-  <arg name="real_time_factor" default="0.0" doc="simulated seconds per wall second; 0 = as fast as possible"/>
+       tables, and the rviz markers. demo_supervisor servos from A1..A4 in turn, prints a summary
+       table and exits (0 iff every start arrived), which ends the launch (rviz:=false). -->
+  <arg name="rviz" default="false" doc="true: open rviz (rviz/fuzzy_visual_servo.rviz), run at real time, stay open until rviz is closed"/>
+  <arg name="real_time_factor" default="$(eval 1.0 if str(arg('rviz')).lower() == 'true' else 0.0)"
+       doc="simulated seconds per wall second; 0 = as fast as possible (default 1 with rviz, else 0)"/>
   <arg name="bond" default="false" doc="the manager lives and dies with this launch, so no bond is needed"/>
   <arg name="rules_dir" default="$(find fuzzy_visual_servo)/config/rules"
        doc="folder of the estimator's tables and the learned fmfnn.yaml, trajectories.yaml"/>
@@ -12,6 +13,8 @@
   <arg name="scenario" default="$(find fuzzy_visual_servo)/config/scenario_paper.yaml"/>
   <arg name="start_count" default="4" doc="servo from the first this many test starts A_i"/>
   <arg name="summary_file" default="" doc="also write the summary table here (make demo reads its verdict)"/>
+  <arg name="supervisor_required" default="$(eval str(arg('rviz')).lower() != 'true')"
+       doc="the supervisor's end ends the launch (default: unless rviz is open)"/>
   <arg name="manager" value="fvs_manager"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -38,7 +41,16 @@
     <arg name="trajectory_library_file" value="$(arg learned_dir)/trajectories.yaml"/>
     <arg name="range_table" value="$(arg rules_dir)/range.yaml"/>
   </include>
-  <node pkg="fuzzy_visual_servo" type="demo_supervisor" name="demo_supervisor" required="true" output="screen">
+  <arg name="bond_flag" value="$(eval '' if str(arg('bond')).lower() == 'true' else '--no-bond')"/>
+  <node pkg="nodelet" type="nodelet" name="servo_markers"
+        args="load fuzzy_visual_servo/ServoMarkers $(arg manager) $(arg bond_flag)"/>
+  <include if="$(arg rviz)" file="$(find fuzzy_visual_servo)/launch/view.launch">
+    <arg name="markers" value="false"/>
+  </include>
+
+  <!-- Without rviz the supervisor's end ends the launch; with rviz, closing rviz does. -->
+  <node pkg="fuzzy_visual_servo" type="demo_supervisor" name="demo_supervisor" output="screen"
+        required="$(arg supervisor_required)">
     <param name="scenario_file" value="$(arg scenario)"/>
     <param name="start_count" value="$(arg start_count)"/>
     <param name="summary_file" value="$(arg summary_file)"/>

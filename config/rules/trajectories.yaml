@@ -5,6 +5,10 @@ provenance:
   tool: fuzzy_visual_servo/experiment train
   parameters:
     linear_move_acceleration: 0.04
+    start_0: 0.19,0.558,0.108
+    start_1: 0.17,0.558,0.108
+    start_2: 0.15,0.558,0.108
+    start_3: 0.13,0.558,0.108
     starts: learning_starts
   scenario: scenario_paper.yaml
   date: 2026-12-13

@@ -24,6 +24,7 @@
 #include "fuzzy_visual_servo/io/rule_table_file.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
+#include "fuzzy_visual_servo/ros/bag_io.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 
 namespace fuzzy_visual_servo
@@ -58,6 +59,9 @@ class ServoControllerNodelet : public nodelet::Nodelet
     motion_pub_ = nh.advertise<CameraMotion>("camera_motion", 10);
     state_pub_ = nh.advertise<ServoState>("servo_state", 10);
     sample_pub_ = nh.advertise<FeatureTrajectorySample>("trajectory_samples", 100);
+    // Latched, so that a bag recorded at any time holds the desired trajectories retraining needs.
+    reference_pub_ = nh.advertise<ReferenceTrajectories>("reference_trajectories", 1, true);
+    publishReferenceTrajectories();
     features_sub_ = nh.subscribe<ImageFeatures>("features", 10, [this](const ImageFeatures::ConstPtr& m) {
       arrive(m, &features_, &estimates_, &last_features_stamp_);
     });
@@ -80,6 +84,13 @@ class ServoControllerNodelet : public nodelet::Nodelet
           res.success = reload(&res.message);
           return true;
         });
+  }
+
+  void publishReferenceTrajectories()
+  {
+    std_msgs::Header header;
+    header.stamp = ros::Time::now();
+    reference_pub_.publish(bag_io::toMsg(tables_->trajectories, requiredPath("trajectory_library_file"), header));
   }
 
   std::string requiredPath(const std::string& name) const
@@ -195,6 +206,7 @@ class ServoControllerNodelet : public nodelet::Nodelet
       tables_ = fresh;
       parameters_ = parameters;
       controller_ = std::move(controller);
+      publishReferenceTrajectories();
       *message = "loaded " + requiredPath("fmfnn_file") + ", " + requiredPath("trajectory_library_file") + ", " +
                  requiredPath("range_table");
       NODELET_INFO("%s", message->c_str());
@@ -302,7 +314,7 @@ class ServoControllerNodelet : public nodelet::Nodelet
   ros::Time last_features_stamp_, last_estimate_stamp_;
 
   std::unique_ptr<dynamic_reconfigure::Server<ServoControllerConfig>> reconfigure_;
-  ros::Publisher motion_pub_, state_pub_, sample_pub_;
+  ros::Publisher motion_pub_, state_pub_, sample_pub_, reference_pub_;
   ros::Subscriber features_sub_, estimate_sub_;
   ros::ServiceServer start_srv_, stop_srv_, reload_srv_;
 };

@@ -16,6 +16,7 @@
 #include "fuzzy_visual_servo/io/yaml_io.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
+#include "fuzzy_visual_servo/learning/retraining.h"
 #include "tool_support.h"
 
 namespace fvs = fuzzy_visual_servo;
@@ -189,6 +190,7 @@ int train(const fvs::tools::Options& o)
   fvs::io::Provenance library_provenance = provenance;
   library_provenance.setParameter("linear_move_acceleration", rig.scenario().motion.linear_move_acceleration);
   library_provenance.parameters["starts"] = "learning_starts";
+  fvs::learning::recordStarts(starts, &library_provenance);  // closed-loop retraining servos from them
   fvs::learning::saveTrajectoryLibrary({ "approach_l1_to_l4", library_provenance, library },
                                        (tables_out / "trajectories.yaml").string());
   fvs::learning::recordTraining(options.layout, options.slope, options.learning, options.trials, &provenance);

@@ -1,0 +1,153 @@
+#ifndef FUZZY_VISUAL_SERVO_ROS_BAG_IO_H
+#define FUZZY_VISUAL_SERVO_ROS_BAG_IO_H
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <rosbag/bag.h>
+#include <std_msgs/Header.h>
+
+#include "fuzzy_visual_servo/ReferenceTrajectories.h"
+#include "fuzzy_visual_servo/learning/desired_trajectory.h"
+#include "fuzzy_visual_servo/learning/retraining.h"
+#include "fuzzy_visual_servo/learning/trajectory_library_file.h"
+
+/// Recordings of D->T feature trajectories in rosbag files: the reference_trajectories message
+/// and its conversions, reading everything retraining needs from bags (validated before any of
+/// it is used), and writing bags of the same topics and types.
+namespace fuzzy_visual_servo
+{
+namespace bag_io
+{
+/// Topics of a recording, as launch/record.launch records them. A relative name also matches
+/// the global one ("trajectory_samples" matches "/trajectory_samples", what rosbag record
+/// writes).
+struct BagTopics
+{
+  std::string trajectory_samples = "trajectory_samples";          ///< FeatureTrajectorySample, D->T only
+  std::string reference_trajectories = "reference_trajectories";  ///< ReferenceTrajectories, latched
+  std::string servo_state = "servo_state";                        ///< ServoState, every image
+};
+
+/// A trajectory library as the reference_trajectories message carries it: the library, its
+/// name, the file it came from and the start L_i of each class where known.
+struct ReferenceLibrary
+{
+  std::string name;
+  std::string source;
+  learning::TrajectoryLibrary library;
+  std::vector<std::optional<Eigen::Vector3d>> starts;  ///< one per class
+
+  bool operator==(const ReferenceLibrary& other) const;
+  bool operator!=(const ReferenceLibrary& other) const { return !(*this == other); }
+};
+
+/// Field for field and lossless: fromMsg(toMsg(x)) == x.
+/// @param starts one per class of the library, or empty when none is known.
+/// @throws std::invalid_argument when starts is neither empty nor one per class.
+ReferenceTrajectories toMsg(const learning::TrajectoryLibrary& library,
+                            const std::vector<std::optional<Eigen::Vector3d>>& starts, const std::string& name,
+                            const std::string& source, const std_msgs::Header& header);
+
+/// The message for a library file, with the starts its provenance records
+/// (learning::recordedStarts()): what the ServoController publishes on reference_trajectories.
+/// @param path the file it was loaded from. @throws std::invalid_argument for malformed starts.
+ReferenceTrajectories toMsg(const learning::TrajectoryLibraryFile& file, const std::string& path,
+                            const std_msgs::Header& header);
+
+/// Validates and converts a message.
+/// @param where names the message in errors, e.g. "run.bag, topic reference_trajectories".
+/// @throws std::invalid_argument "<where>: trajectories[i].<field>: ..." (or sample_period).
+ReferenceLibrary fromMsg(const ReferenceTrajectories& msg, const std::string& where);
+
+/// How many messages a bag holds on the recording's topics, from its index.
+struct BagInventory
+{
+  std::string path;
+  std::size_t trajectory_samples = 0;
+  std::size_t reference_trajectories = 0;
+  std::size_t servo_states = 0;
+};
+
+/// Opens each bag and counts the messages of the topics from the index, checking what can be
+/// checked without reading the messages: a missing, truncated, corrupt or unindexed file and
+/// the message types, as readRetrainingBags() does. E.g. to choose the retraining mode.
+/// @throws std::runtime_error as readRetrainingBags().
+std::vector<BagInventory> inspectBags(const std::vector<std::string>& paths, const BagTopics& topics = BagTopics());
+
+/// Which topics each bag must hold.
+struct BagRequirements
+{
+  bool trajectory_samples = true;       ///< open-loop retraining
+  bool reference_trajectories = false;  ///< closed-loop retraining (at least one of the bags)
+};
+
+/// What a set of bags holds for retraining.
+struct RetrainingInput
+{
+  /// D->T segments (learning::splitIntoSegments()) in the order of the bags, then as recorded;
+  /// their source is "<bag>, topic <trajectory_samples topic>". A trial that servo_state shows
+  /// in D_TO_T without a single trajectory sample is an empty segment, which
+  /// learning::validateSegments() refuses.
+  std::vector<learning::RecordedSegment> segments;
+  std::size_t samples = 0;
+  /// The library of the reference_trajectories messages, which all bags holding it must agree
+  /// on, and the bag it was first read from.
+  std::optional<ReferenceLibrary> library;
+  std::string library_bag;
+};
+
+/// Reads the bags with rosbag::View, one TopicQuery per topic, and checks every failure mode
+/// before returning anything. Each error is a std::runtime_error naming the bag, and the topic
+/// and field where there is one:
+/// - a missing file; a truncated or corrupt bag (rosbag::BagException);
+/// - an unindexed bag, what a crashed `rosbag record` leaves as *.bag.active: `rosbag reindex`
+///   makes it readable;
+/// - a required topic missing or without messages;
+/// - a topic holding another message type than expected, or an older definition of it
+///   (connection datatype and MD5 sum);
+/// - reference_trajectories that do not validate, differ within a bag (tables reloaded during
+///   the recording) or between bags.
+/// The values of the samples are checked by learning::validateSegments() against the library.
+RetrainingInput readRetrainingBags(const std::vector<std::string>& paths, const BagRequirements& requirements,
+                                   const BagTopics& topics = BagTopics());
+
+/// Writes a bag of the recording's topics: to `path`.active while open (as rosbag record does),
+/// renamed to path by close(). A writer destroyed without close() removes its file, so a failed
+/// run leaves nothing that looks finished.
+class BagWriter
+{
+public:
+  /// @throws std::runtime_error naming the file when it cannot be created.
+  explicit BagWriter(const std::string& path);
+  ~BagWriter();
+  BagWriter(const BagWriter&) = delete;
+  BagWriter& operator=(const BagWriter&) = delete;
+
+  /// A message received at `time` (normally its header stamp) on `topic`.
+  template <class Message>
+  void write(const std::string& topic, const ros::Time& time, const Message& msg)
+  {
+    bag_.write(topic, time, msg);
+  }
+
+  /// Writes the index and renames the file to its final path.
+  /// @throws std::runtime_error naming the file.
+  void close();
+
+  const std::string& path() const { return path_; }
+
+private:
+  std::string path_;
+  std::string active_path_;
+  rosbag::Bag bag_;
+  bool closed_ = false;
+};
+
+}  // namespace bag_io
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_ROS_BAG_IO_H

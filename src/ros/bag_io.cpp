@@ -1,0 +1,394 @@
+#include "fuzzy_visual_servo/ros/bag_io.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <system_error>
+#include <utility>
+
+#include <rosbag/exceptions.h>
+#include <rosbag/query.h>
+#include <rosbag/view.h>
+
+#include "fuzzy_visual_servo/FeatureTrajectorySample.h"
+#include "fuzzy_visual_servo/ServoState.h"
+#include "fuzzy_visual_servo/ros/message_conversions.h"
+
+namespace fuzzy_visual_servo
+{
+namespace bag_io
+{
+namespace
+{
+const std::string kActiveSuffix = ".active";
+
+std::string unindexedMessage(const std::string& path)
+{
+  return path + ": unindexed bag: the recording did not finish (a killed or crashed rosbag record leaves its bag as " +
+         "*.bag.active). Run `rosbag reindex " + path + "` to rebuild the index, then retrain from it";
+}
+
+/// The names a topic may have in a bag: a relative name also as rosbag record writes it.
+std::vector<std::string> topicNames(const std::string& topic)
+{
+  if (!topic.empty() && topic[0] != '/')
+    return { topic, "/" + topic };
+  return { topic };
+}
+
+std::string topicList(const rosbag::Bag& bag)
+{
+  rosbag::View all(bag);
+  std::map<std::string, std::string> types;
+  for (const rosbag::ConnectionInfo* c : all.getConnections())
+    types[c->topic] = c->datatype;
+  if (types.empty())
+    return "no messages at all";
+  std::string list;
+  for (const auto& [topic, type] : types)
+  {
+    rosbag::View one(bag, rosbag::TopicQuery(topic));
+    list += (list.empty() ? "" : ", ") + topic + " (" + type + ", " + std::to_string(one.size()) + " messages)";
+  }
+  return list;
+}
+
+/// Every connection of the topic must carry Message with this build's definition; instantiate()
+/// would otherwise give null, or the fields of another layout.
+template <class Message>
+void requireType(rosbag::View& view, const std::string& bag)
+{
+  const std::string expected = ros::message_traits::DataType<Message>::value();
+  const std::string md5 = ros::message_traits::MD5Sum<Message>::value();
+  for (const rosbag::ConnectionInfo* c : view.getConnections())
+  {
+    if (c->datatype != expected)
+      throw std::runtime_error(bag + ": topic " + c->topic + ": holds " + c->datatype + " messages, expected " + expected);
+    if (c->md5sum != md5)
+      throw std::runtime_error(bag + ": topic " + c->topic + ": recorded with another definition of " + expected +
+                               " (MD5 " + c->md5sum + ", this build has " + md5 +
+                               "); convert the bag with rosbag fix or record it again");
+  }
+}
+
+template <class Message>
+std::vector<typename Message::ConstPtr> readTopic(const rosbag::Bag& bag, const std::string& path,
+                                                  const std::string& topic)
+{
+  rosbag::View view(bag, rosbag::TopicQuery(topicNames(topic)));
+  requireType<Message>(view, path);
+  std::vector<typename Message::ConstPtr> messages;
+  messages.reserve(view.size());
+  for (const rosbag::MessageInstance& m : view)
+  {
+    typename Message::ConstPtr msg = m.instantiate<Message>();
+    if (!msg)
+      throw std::runtime_error(path + ": topic " + m.getTopic() + ": message at t = " + std::to_string(m.getTime().toSec()) +
+                               " s is no " + ros::message_traits::DataType<Message>::value());
+    messages.push_back(std::move(msg));
+  }
+  return messages;
+}
+
+template <class Message>
+[[noreturn]] void failMissing(const rosbag::Bag& bag, const std::string& path, const std::string& topic,
+                              const std::string& why)
+{
+  throw std::runtime_error(path + ": no messages on topic " + topic + " (" +
+                           ros::message_traits::DataType<Message>::value() + "), " + why + "; the bag holds " +
+                           topicList(bag));
+}
+
+/// What one bag holds, read and type-checked.
+struct BagContents
+{
+  std::vector<FeatureTrajectorySample::ConstPtr> samples;
+  std::vector<ReferenceTrajectories::ConstPtr> references;
+  std::vector<ServoState::ConstPtr> states;
+};
+
+/// Runs body on the opened bag, turning rosbag's exceptions, which can also come from reading
+/// a message of a damaged chunk, into errors naming the bag.
+template <class Body>
+auto withBag(const std::string& path, Body body)
+{
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error))
+    throw std::runtime_error(path + ": no such bag file");
+  try
+  {
+    rosbag::Bag bag;
+    bag.open(path, rosbag::bagmode::Read);
+    return body(bag);
+  }
+  catch (const rosbag::BagUnindexedException&)
+  {
+    throw std::runtime_error(unindexedMessage(path));
+  }
+  catch (const rosbag::BagException& e)
+  {
+    throw std::runtime_error(path + ": not a readable bag (truncated or corrupt): " + e.what());
+  }
+}
+
+template <class Message>
+std::size_t countTopic(const rosbag::Bag& bag, const std::string& path, const std::string& topic)
+{
+  rosbag::View view(bag, rosbag::TopicQuery(topicNames(topic)));
+  requireType<Message>(view, path);
+  return view.size();
+}
+
+BagContents readBag(const std::string& path, const BagRequirements& requirements, const BagTopics& topics,
+                    bool reference_required_here)
+{
+  return withBag(path, [&](const rosbag::Bag& bag) {
+    BagContents contents;
+    contents.samples = readTopic<FeatureTrajectorySample>(bag, path, topics.trajectory_samples);
+    contents.references = readTopic<ReferenceTrajectories>(bag, path, topics.reference_trajectories);
+    contents.states = readTopic<ServoState>(bag, path, topics.servo_state);
+    if (requirements.trajectory_samples && contents.samples.empty())
+      failMissing<FeatureTrajectorySample>(bag, path, topics.trajectory_samples,
+                                           "so it holds no D->T samples to retrain from open loop (record the "
+                                           "controller's trajectory_samples, e.g. with launch/record.launch)");
+    if (reference_required_here && contents.references.empty())
+      failMissing<ReferenceTrajectories>(bag, path, topics.reference_trajectories,
+                                         "so it holds no reference trajectories to retrain in the simulator (record "
+                                         "the controller's latched reference_trajectories, e.g. with "
+                                         "launch/record.launch)");
+    return contents;
+  });
+}
+
+std::string describeStart(const std::optional<Eigen::Vector3d>& start)
+{
+  if (!start)
+    return "unknown";
+  return "(" + std::to_string(start->x()) + ", " + std::to_string(start->y()) + ", " + std::to_string(start->z()) +
+         ") m";
+}
+
+}  // namespace
+
+bool ReferenceLibrary::operator==(const ReferenceLibrary& other) const
+{
+  return name == other.name && source == other.source && library == other.library && starts == other.starts;
+}
+
+ReferenceTrajectories toMsg(const learning::TrajectoryLibrary& library,
+                            const std::vector<std::optional<Eigen::Vector3d>>& starts, const std::string& name,
+                            const std::string& source, const std_msgs::Header& header)
+{
+  if (!starts.empty() && starts.size() != library.size())
+    throw std::invalid_argument("reference_trajectories: " + std::to_string(starts.size()) + " starts for " +
+                                std::to_string(library.size()) + " trajectory classes");
+  ReferenceTrajectories msg;
+  msg.header = header;
+  msg.name = name;
+  msg.source = source;
+  msg.sample_period = library.samplePeriod();
+  for (std::size_t i = 0; i < library.size(); ++i)
+  {
+    const learning::DesiredTrajectory& t = library.trajectory(i);
+    ReferenceTrajectory r;
+    r.delta_f3_at_d = t.delta_f3_at_d;
+    r.f3_at_d = t.f3_at_d;
+    r.f3_at_t = t.f3_at_t;
+    r.f3 = t.f3;
+    r.distance_to_target = t.distance_to_target;
+    if (!starts.empty() && starts[i])
+    {
+      r.start_known = true;
+      r.start.x = starts[i]->x();
+      r.start.y = starts[i]->y();
+      r.start.z = starts[i]->z();
+    }
+    msg.trajectories.push_back(std::move(r));
+  }
+  return msg;
+}
+
+ReferenceTrajectories toMsg(const learning::TrajectoryLibraryFile& file, const std::string& path,
+                            const std_msgs::Header& header)
+{
+  return toMsg(file.library, learning::recordedStarts(file.provenance, file.library.size()), file.name, path, header);
+}
+
+ReferenceLibrary fromMsg(const ReferenceTrajectories& msg, const std::string& where)
+{
+  std::vector<learning::DesiredTrajectory> trajectories;
+  std::vector<std::optional<Eigen::Vector3d>> starts;
+  for (std::size_t i = 0; i < msg.trajectories.size(); ++i)
+  {
+    const ReferenceTrajectory& r = msg.trajectories[i];
+    learning::DesiredTrajectory t;
+    t.delta_f3_at_d = r.delta_f3_at_d;
+    t.f3_at_d = r.f3_at_d;
+    t.f3_at_t = r.f3_at_t;
+    t.f3 = r.f3;
+    t.distance_to_target = r.distance_to_target;
+    trajectories.push_back(std::move(t));
+    if (!r.start_known)
+      starts.emplace_back();
+    else if (std::isfinite(r.start.x) && std::isfinite(r.start.y) && std::isfinite(r.start.z))
+      starts.emplace_back(Eigen::Vector3d(r.start.x, r.start.y, r.start.z));
+    else
+      throw std::invalid_argument(where + ": trajectories[" + std::to_string(i) + "].start: not a finite position");
+  }
+  if (trajectories.empty())
+    throw std::invalid_argument(where + ": trajectories: empty, a library needs at least one trajectory");
+  if (!std::isfinite(msg.sample_period) || !(msg.sample_period > 0.0))
+    throw std::invalid_argument(where + ": sample_period: must be a finite period > 0 [s], not " +
+                                std::to_string(msg.sample_period));
+  try
+  {
+    return ReferenceLibrary{ msg.name, msg.source, learning::TrajectoryLibrary(msg.sample_period, std::move(trajectories)),
+                             std::move(starts) };
+  }
+  catch (const std::invalid_argument& e)
+  {
+    // "TrajectoryLibrary: trajectories[i].<field>: ..." names the field of the message too.
+    throw std::invalid_argument(where + ": " + e.what());
+  }
+}
+
+std::vector<BagInventory> inspectBags(const std::vector<std::string>& paths, const BagTopics& topics)
+{
+  std::vector<BagInventory> inventories;
+  for (const std::string& path : paths)
+    inventories.push_back(withBag(path, [&](const rosbag::Bag& bag) {
+      BagInventory inventory;
+      inventory.path = path;
+      inventory.trajectory_samples = countTopic<FeatureTrajectorySample>(bag, path, topics.trajectory_samples);
+      inventory.reference_trajectories = countTopic<ReferenceTrajectories>(bag, path, topics.reference_trajectories);
+      inventory.servo_states = countTopic<ServoState>(bag, path, topics.servo_state);
+      return inventory;
+    }));
+  return inventories;
+}
+
+RetrainingInput readRetrainingBags(const std::vector<std::string>& paths, const BagRequirements& requirements,
+                                   const BagTopics& topics)
+{
+  if (paths.empty())
+    throw std::runtime_error("no bag given");
+  RetrainingInput input;
+  for (std::size_t b = 0; b < paths.size(); ++b)
+  {
+    const std::string& path = paths[b];
+    // With several bags, one holding the library is enough (checked after the loop).
+    const bool reference_required_here = requirements.reference_trajectories && paths.size() == 1;
+    const BagContents contents = readBag(path, requirements, topics, reference_required_here);
+
+    const std::string reference_where = path + ", topic " + topics.reference_trajectories;
+    std::optional<ReferenceLibrary> library;
+    for (std::size_t i = 0; i < contents.references.size(); ++i)
+    {
+      ReferenceLibrary read = fromMsg(*contents.references[i], reference_where + " message " + std::to_string(i));
+      if (!library)
+        library = std::move(read);
+      else if (read != *library)
+        throw std::runtime_error(reference_where + ": message " + std::to_string(i) +
+                                 " differs from the first one (the tables were reloaded during the recording); "
+                                 "split the bag at the reload with rosbag filter and retrain from each part");
+    }
+    if (library)
+    {
+      if (!input.library)
+      {
+        input.library = std::move(library);
+        input.library_bag = path;
+      }
+      else if (library->library != input.library->library)
+        throw std::runtime_error(reference_where + ": another trajectory library than the one in " + input.library_bag +
+                                 "; retrain from the bags of one library at a time");
+      else
+        for (std::size_t i = 0; i < library->starts.size(); ++i)
+          if (library->starts[i] != input.library->starts[i])
+            throw std::runtime_error(reference_where + ": trajectories[" + std::to_string(i) + "].start: " +
+                                     describeStart(library->starts[i]) + ", but " +
+                                     describeStart(input.library->starts[i]) + " in " + input.library_bag);
+    }
+
+    std::vector<learning::TrajectorySample> samples;
+    samples.reserve(contents.samples.size());
+    for (const FeatureTrajectorySample::ConstPtr& m : contents.samples)
+      samples.push_back(fromMsg(*m));
+    const std::string source = path + ", topic " + topics.trajectory_samples;
+    std::vector<learning::RecordedSegment> segments = learning::splitIntoSegments(samples, source);
+
+    // A trial the controller ran in D_TO_T without a recorded sample is a hole in the data.
+    std::set<std::size_t> trials_with_samples;
+    for (const learning::TrajectorySample& s : samples)
+      trials_with_samples.insert(s.trial);
+    std::set<std::size_t> reported;
+    for (const ServoState::ConstPtr& state : contents.states)
+      if (state->phase == ServoState::D_TO_T && !trials_with_samples.count(state->trial) &&
+          reported.insert(state->trial).second)
+        segments.push_back(learning::RecordedSegment{ source + " (servo_state shows the trial in D_TO_T)", state->trial, 0, {} });
+
+    input.samples += samples.size();
+    for (learning::RecordedSegment& s : segments)
+      input.segments.push_back(std::move(s));
+  }
+  if (requirements.reference_trajectories && !input.library)
+  {
+    std::string list;
+    for (const std::string& p : paths)
+      list += (list.empty() ? "" : ", ") + p;
+    throw std::runtime_error("no messages on topic " + topics.reference_trajectories +
+                             " (fuzzy_visual_servo/ReferenceTrajectories) in any of the bags " + list +
+                             ", so there are no reference trajectories to retrain in the simulator");
+  }
+  return input;
+}
+
+BagWriter::BagWriter(const std::string& path) : path_(path), active_path_(path + kActiveSuffix)
+{
+  try
+  {
+    bag_.open(active_path_, rosbag::bagmode::Write);
+  }
+  catch (const rosbag::BagException& e)
+  {
+    throw std::runtime_error(active_path_ + ": cannot create the bag: " + e.what());
+  }
+}
+
+BagWriter::~BagWriter()
+{
+  if (closed_)
+    return;
+  try
+  {
+    bag_.close();
+  }
+  catch (const std::exception&)
+  {
+    // Nothing to report from a destructor; the partial file goes anyway.
+  }
+  std::remove(active_path_.c_str());
+}
+
+void BagWriter::close()
+{
+  try
+  {
+    bag_.close();
+  }
+  catch (const rosbag::BagException& e)
+  {
+    throw std::runtime_error(active_path_ + ": cannot finish the bag: " + e.what());
+  }
+  closed_ = true;
+  std::error_code error;
+  std::filesystem::rename(active_path_, path_, error);
+  if (error)
+    throw std::runtime_error(active_path_ + ": cannot rename to " + path_ + ": " + error.message());
+}
+
+}  // namespace bag_io
+}  // namespace fuzzy_visual_servo

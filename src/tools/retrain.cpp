@@ -1,0 +1,365 @@
+// retrain: retrains the FMFNN tables (§3, Eq. 11) from recorded bags, open loop along the
+// recorded D->T samples or closed loop in the headless simulator along the recorded reference
+// trajectories, and writes the new table atomically, after everything was read and validated.
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <system_error>
+
+#include <ros/init.h>
+
+#include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
+#include "fuzzy_visual_servo/experiments/experiment_rig.h"
+#include "fuzzy_visual_servo/experiments/training.h"
+#include "fuzzy_visual_servo/learning/fmfnn_file.h"
+#include "fuzzy_visual_servo/learning/retraining.h"
+#include "fuzzy_visual_servo/learning/trajectory_library_file.h"
+#include "fuzzy_visual_servo/ros/bag_io.h"
+#include "fuzzy_visual_servo/sim/scenario.h"
+#include "tool_support.h"
+
+namespace fvs = fuzzy_visual_servo;
+namespace fs = std::filesystem;
+
+namespace
+{
+const char* const kUsage =
+    "usage: retrain --bag IN.bag [--bag MORE.bag ...] --table CURRENT.yaml --out NEW.yaml\n"
+    "               [--mode open-loop|closed-loop] [--trajectories FILE] [--date YYYY-MM-DD]\n"
+    "               [--rule paper_sign|membership_weighted] [--eta RATE] [--credit-delay N]\n"
+    "  closed loop: [--trials N] [--seed S] [--hold N] [--start x,y,z ...] [--scenario FILE] [--urdf FILE]\n"
+    "               [--rules-dir DIR]\n"
+    "Retrains the FMFNN set CURRENT.yaml (Eq. 11) from the bags and writes NEW.yaml.\n"
+    "  open-loop   (default when the bags hold trajectory_samples): replays the recorded D->T samples,\n"
+    "              each trial once, starting from CURRENT.yaml's weights; for recordings of a real robot.\n"
+    "  closed-loop (default when the bags hold reference_trajectories but no trajectory_samples): trains\n"
+    "              in the headless simulator along the bags'\n"
+    "              reference_trajectories, as `experiment train` does, for N trials per class (default:\n"
+    "              the trials recorded in CURRENT.yaml, else 10); --seed sets the image noise seed.\n"
+    "The trajectory library comes from the bags' reference_trajectories, or from --trajectories when\n"
+    "they have none. Learning parameters default to those recorded in CURRENT.yaml. Deterministic:\n"
+    "the same bags, table, mode, options and date give byte-identical output; --date defaults to\n"
+    "$SOURCE_DATE_EPOCH or today. NEW.yaml is written atomically and never over an input.\n";
+
+std::string joined(const std::vector<std::string>& items, const char* separator)
+{
+  std::string text;
+  for (const std::string& item : items)
+    text += (text.empty() ? "" : separator) + item;
+  return text;
+}
+
+fs::path canonicalOf(const std::string& path)
+{
+  std::error_code error;
+  const fs::path canonical = fs::weakly_canonical(fs::absolute(path, error), error);
+  return error ? fs::path(path) : canonical;
+}
+
+/// Refuses an output that is one of the inputs, also through another spelling or a link.
+void requireDistinctOutput(const std::string& out, const std::vector<std::string>& inputs)
+{
+  const fs::path target = canonicalOf(out);
+  for (const std::string& input : inputs)
+    if (canonicalOf(input) == target)
+      throw fvs::tools::UsageError("--out " + out + " is the input " + input +
+                                   "; retraining never overwrites its inputs, choose another output file");
+}
+
+Eigen::Vector3d parsePosition(const std::string& text)
+{
+  std::vector<double> values;
+  std::stringstream stream(text);
+  for (std::string part; std::getline(stream, part, ',');)
+  {
+    char* end = nullptr;
+    const double v = std::strtod(part.c_str(), &end);
+    if (part.empty() || *end != '\0' || !std::isfinite(v))
+      throw fvs::tools::UsageError("--start: not a position x,y,z [m]: '" + text + "'");
+    values.push_back(v);
+  }
+  if (values.size() != 3 || text.back() == ',')
+    throw fvs::tools::UsageError("--start: not a position x,y,z [m]: '" + text + "'");
+  return Eigen::Vector3d(values[0], values[1], values[2]);
+}
+
+std::size_t count(const fvs::tools::Options& o, const std::string& key, std::size_t fallback, std::size_t minimum)
+{
+  const double v = o.number(key, double(fallback));
+  if (!(v >= double(minimum)) || v != std::floor(v) || v > 1e9)
+    throw fvs::tools::UsageError(key + ": must be a whole number >= " + std::to_string(minimum));
+  return std::size_t(v);
+}
+
+std::string fixed(double value, int digits)
+{
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << value;
+  return s.str();
+}
+
+/// Everything retraining reads, all of it validated before anything is learnt or written.
+struct Inputs
+{
+  std::vector<std::string> bags;
+  std::string table_path;
+  fvs::learning::FmfnnSetFile table;
+  fvs::bag_io::RetrainingInput recording;
+  fvs::bag_io::ReferenceLibrary reference;
+  std::string library_source;  ///< where the library was read, for messages
+
+  const fvs::learning::TrajectoryLibrary& library() const { return reference.library; }
+};
+
+/// The library of the bags, or of --trajectories when they hold none; both must agree.
+fvs::bag_io::ReferenceLibrary chooseLibrary(const fvs::tools::Options& o, const fvs::bag_io::RetrainingInput& recording)
+{
+  if (!o.has("--trajectories"))
+  {
+    if (!recording.library)
+      throw std::runtime_error("the bags hold no reference_trajectories message (fuzzy_visual_servo/"
+                               "ReferenceTrajectories), so the desired trajectories F3^R are unknown; record "
+                               "reference_trajectories with the run (launch/record.launch) or give --trajectories FILE");
+    return *recording.library;
+  }
+  const std::string path = o.get("--trajectories", "");
+  fvs::learning::TrajectoryLibraryFile file = fvs::learning::loadTrajectoryLibrary(path);
+  fvs::bag_io::ReferenceLibrary library{ file.name, path, file.library,
+                                         fvs::learning::recordedStarts(file.provenance, file.library.size()) };
+  if (recording.library && recording.library->library != library.library)
+    throw std::runtime_error(path + " is another trajectory library than the reference_trajectories of " +
+                             recording.library_bag + "; give the library the bags were recorded with, or none");
+  return library;
+}
+
+fvs::learning::LearningParameters learningParameters(const fvs::tools::Options& o, const fvs::io::Provenance& recorded)
+{
+  fvs::learning::LearningParameters p = fvs::learning::recordedLearningParameters(recorded, {});
+  if (o.has("--rule"))
+  {
+    try
+    {
+      p.rule = fvs::learning::parseLearningRule(o.get("--rule", ""));
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw fvs::tools::UsageError(std::string("--rule: ") + e.what());
+    }
+  }
+  p.eta = o.number("--eta", p.eta);
+  p.credit_delay = count(o, "--credit-delay", p.credit_delay, 1);
+  try
+  {
+    p.validate();
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw fvs::tools::UsageError(e.what());
+  }
+  return p;
+}
+
+fvs::learning::FmfnnSetFile retrainOpenLoop(const Inputs& in, const fvs::learning::LearningParameters& learning)
+{
+  std::size_t done = 0;
+  const std::size_t total = in.recording.segments.size();
+  const fvs::learning::RetrainingResult result = fvs::learning::retrainOpenLoop(
+      in.table.set, in.library(), in.recording.segments, learning, [&](const fvs::learning::SegmentReport& r) {
+        std::cout << "segment " << ++done << "/" << total << ": " << r.source << ", trial " << r.trial << ", class "
+                  << r.trajectory_class << ": " << r.samples << " samples, " << r.updates
+                  << " updates, recorded RMS F3 error " << fixed(r.rms_f3_error, 1) << " px^2, final "
+                  << fixed(r.final_f3_error, 1) << " px^2\n";
+      });
+  const fvs::learning::RetrainingSummary& s = result.summary;
+  std::vector<std::string> per_class;
+  for (std::size_t c = 0; c < s.segments_per_class.size(); ++c)
+    per_class.push_back("class " + std::to_string(c) + ": " + std::to_string(s.segments_per_class[c]));
+  std::cout << "retrained open loop: " << s.samples << " samples used (" << s.updates << " updates of Eq. 11) in "
+            << s.segments.size() << " D->T trajectories (" << joined(per_class, ", ") << ") from " << in.bags.size()
+            << (in.bags.size() == 1 ? " bag\n" : " bags\n")
+            << "recorded RMS F3 error, first -> last trajectory of each class: " << fixed(s.rms_f3_error_first, 1)
+            << " -> " << fixed(s.rms_f3_error_last, 1) << " px^2\n"
+            << "largest change of a rule's step k lambda_i: " << fixed(s.max_step_change * 1e3, 4) << " mm\n";
+
+  fvs::learning::FmfnnSetFile out{ in.table.name, in.table.provenance, result.networks };
+  out.provenance.parameters["learning_rule"] = fvs::learning::toString(learning.rule);
+  out.provenance.setParameter("eta", learning.eta);
+  out.provenance.parameters["credit_delay"] = std::to_string(learning.credit_delay);
+  out.provenance.parameters["retrain_samples"] = std::to_string(s.samples);
+  out.provenance.parameters["retrain_segments"] = std::to_string(s.segments.size());
+  return out;
+}
+
+fvs::learning::FmfnnSetFile retrainClosedLoop(const fvs::tools::Options& o, const Inputs& in,
+                                              const fvs::learning::LearningParameters& learning)
+{
+  const std::string scenario_file = o.path("--scenario", "config/scenario_paper.yaml");
+  const std::string urdf_file = o.path("--urdf", "urdf/scara.urdf");
+  const std::string rules_dir = o.path("--rules-dir", "config/rules");
+  fvs::sim::Scenario scenario = fvs::sim::loadScenario(scenario_file);
+  if (o.has("--seed"))
+    scenario.seed = std::uint64_t(count(o, "--seed", 0, 0));
+  if (std::abs(scenario.timing.visual_period - in.library().samplePeriod()) > 1e-12)
+    throw std::runtime_error(scenario_file + ": timing.visual_period " + std::to_string(scenario.timing.visual_period) +
+                             " s, but the reference trajectories (" + in.library_source + ") were recorded every " +
+                             std::to_string(in.library().samplePeriod()) + " s");
+
+  const std::vector<std::string> given = o.all("--start");
+  std::vector<Eigen::Vector3d> starts;
+  if (!given.empty())
+  {
+    if (given.size() != in.library().size())
+      throw fvs::tools::UsageError(std::to_string(given.size()) + " --start given for " +
+                                   std::to_string(in.library().size()) + " trajectory classes (one per class, in class order)");
+    for (const std::string& s : given)
+      starts.push_back(parsePosition(s));
+  }
+  else
+    for (std::size_t c = 0; c < in.reference.starts.size(); ++c)
+    {
+      if (!in.reference.starts[c])
+        throw std::runtime_error(in.library_source + ": trajectories[" + std::to_string(c) +
+                                 "].start: unknown, so closed-loop retraining does not know where class " +
+                                 std::to_string(c) + " starts; give --start x,y,z once per class");
+      starts.push_back(*in.reference.starts[c]);
+    }
+
+  fvs::experiments::TrainingOptions options;
+  options.learning = learning;
+  options.layout = fvs::learning::recordedLayout(in.table.provenance, options.layout);
+  options.slope = fvs::learning::recordedSlope(in.table.provenance, options.slope);
+  const auto recorded_hold = in.table.provenance.parameters.find("hold_samples");
+  if (recorded_hold != in.table.provenance.parameters.end())
+    options.hold_samples = std::size_t(std::strtoull(recorded_hold->second.c_str(), nullptr, 10));
+  options.hold_samples = count(o, "--hold", options.hold_samples, 0);
+  const auto recorded_trials = in.table.provenance.parameters.find("trials");
+  std::size_t trials = options.trials;
+  if (recorded_trials != in.table.provenance.parameters.end())
+    trials = std::size_t(std::strtoull(recorded_trials->second.c_str(), nullptr, 10));
+  options.trials = count(o, "--trials", trials > 0 ? trials : options.trials, 1);
+
+  const auto tables = fvs::estimation::loadEstimatorTables(
+      { rules_dir + "/yaw.yaml", rules_dir + "/pitch.yaml", rules_dir + "/range.yaml" });
+  fvs::experiments::ExperimentRig rig(scenario, urdf_file, tables);
+  const fvs::experiments::TrainingResult result =
+      fvs::experiments::trainNetworks(rig, in.library(), starts, options, [&](const fvs::experiments::TrialResult& t) {
+        std::cout << "class " << t.trajectory_class << " trial " << t.trial << "/" << options.trials
+                  << ": RMS F3 error " << fixed(t.rms_f3_error, 1) << " px^2, final F3 error "
+                  << fixed(t.final_f3_error, 1) << " px^2\n";
+      });
+  double first = 0.0;
+  double last = 0.0;
+  for (const fvs::experiments::ClassTraining& c : result.classes)
+  {
+    first += c.trials.front().rms_f3_error / double(result.classes.size());
+    last += c.trials.back().rms_f3_error / double(result.classes.size());
+  }
+  std::cout << "retrained closed loop: " << in.library().size() << " trajectory classes x " << options.trials
+            << " trials in the simulator (seed " << scenario.seed << ")\n"
+            << "RMS F3 error, trial 1 -> trial " << options.trials << " (mean over classes): " << fixed(first, 1)
+            << " -> " << fixed(last, 1) << " px^2; "
+            << (result.trials_to_converge > 0 ? "converged from trial " + std::to_string(result.trials_to_converge)
+                                              : std::string("not converged"))
+            << "\n";
+
+  fvs::io::Provenance provenance;
+  fvs::learning::recordTraining(options.layout, options.slope, options.learning, options.trials, &provenance);
+  provenance.parameters["hold_samples"] = std::to_string(options.hold_samples);
+  provenance.parameters["seed"] = std::to_string(scenario.seed);
+  provenance.scenario = fvs::tools::baseName(scenario_file);
+  return fvs::learning::FmfnnSetFile{ in.table.name, provenance, result.networks };
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  // roslaunch (launch/retrain.launch) appends __name:= and __log:= arguments.
+  std::vector<std::string> args;
+  ros::removeROSArgs(argc, argv, args);
+  std::vector<char*> stripped;
+  for (std::string& a : args)
+    stripped.push_back(a.data());
+  return fvs::tools::runTool("retrain", kUsage, [&] {
+    const fvs::tools::Options o(int(stripped.size()), stripped.data(),
+                                { "--bag", "--table", "--out", "--mode", "--trials", "--seed", "--rule", "--eta",
+                                  "--credit-delay", "--trajectories", "--date", "--start", "--hold", "--scenario",
+                                  "--urdf", "--rules-dir" },
+                                { "--help" });
+    if (o.has("--help"))
+    {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (!o.positional().empty())
+      throw fvs::tools::UsageError("unexpected argument " + o.positional().front());
+    const std::vector<std::string> bags = o.all("--bag");
+    if (bags.empty())
+      throw fvs::tools::UsageError("--bag is required");
+    if (!o.has("--table") || !o.has("--out"))
+      throw fvs::tools::UsageError("--table and --out are required");
+    const std::string table_path = o.get("--table", "");
+    const std::string out_path = o.get("--out", "");
+    std::vector<std::string> inputs = bags;
+    inputs.push_back(table_path);
+    for (const char* key : { "--trajectories", "--scenario", "--urdf" })
+      if (o.has(key))
+        inputs.push_back(o.get(key, ""));
+    requireDistinctOutput(out_path, inputs);
+
+    std::string mode = o.get("--mode", "");
+    if (!mode.empty() && mode != "open-loop" && mode != "closed-loop")
+      throw fvs::tools::UsageError("--mode: '" + mode + "' is neither open-loop nor closed-loop");
+
+    // Everything is read and validated before anything is learnt or written.
+    fvs::learning::FmfnnSetFile table = fvs::learning::loadFmfnnSet(table_path);
+    if (mode.empty())
+    {
+      // Closed loop only for bags of reference trajectories alone; a bag with neither is refused
+      // as open-loop input, with the topics it does hold.
+      std::size_t samples = 0, references = 0;
+      for (const fvs::bag_io::BagInventory& b : fvs::bag_io::inspectBags(bags))
+      {
+        samples += b.trajectory_samples;
+        references += b.reference_trajectories;
+      }
+      mode = samples == 0 && references > 0 ? "closed-loop" : "open-loop";
+    }
+    const bool open_loop = mode == "open-loop";
+    if (open_loop)
+      for (const char* key : { "--trials", "--seed", "--start", "--hold", "--scenario", "--urdf", "--rules-dir" })
+        if (o.has(key))
+          throw fvs::tools::UsageError(std::string(key) +
+                                       " applies to closed-loop retraining; open loop replays each recorded trial once");
+    fvs::bag_io::BagRequirements requirements;
+    requirements.trajectory_samples = open_loop;
+    requirements.reference_trajectories = !open_loop && !o.has("--trajectories");
+    fvs::bag_io::RetrainingInput recording = fvs::bag_io::readRetrainingBags(bags, requirements);
+    fvs::bag_io::ReferenceLibrary reference = chooseLibrary(o, recording);
+    const std::string library_source =
+        o.has("--trajectories") ? reference.source : recording.library_bag + ", topic reference_trajectories";
+    const Inputs in{ bags, table_path, std::move(table), std::move(recording), std::move(reference), library_source };
+    fvs::learning::requireMatchingClasses(in.table.set, in.library(),
+                                          in.table_path + " and the trajectory library of " + in.library_source);
+    const fvs::learning::LearningParameters learning = learningParameters(o, in.table.provenance);
+    std::cout << "retrain: " << mode << " from " << joined(in.bags, ", ") << "; table " << in.table_path << " ("
+              << in.table.set.size() << " networks); " << fvs::learning::toString(learning.rule)
+              << ", eta " << learning.eta << ", credit delay " << learning.credit_delay << "\n";
+
+    fvs::learning::FmfnnSetFile out = open_loop ? retrainOpenLoop(in, learning) : retrainClosedLoop(o, in, learning);
+    std::vector<std::string> bag_names;
+    for (const std::string& b : in.bags)
+      bag_names.push_back(fvs::tools::baseName(b));
+    out.provenance.tool = "fuzzy_visual_servo/retrain";
+    out.provenance.parameters["retrain_mode"] = mode;
+    out.provenance.parameters["retrain_bags"] = joined(bag_names, ",");
+    out.provenance.parameters["retrain_table"] = fvs::tools::baseName(in.table_path);
+    out.provenance.date = o.get("--date", fvs::tools::provenanceDate());
+    fvs::learning::saveFmfnnSet(out, out_path);
+    std::cout << "retrain: wrote " << out_path << "\n";
+    return 0;
+  });
+}

@@ -1,0 +1,549 @@
+// Recording D->T feature trajectories to bags and retraining from them: bag_io and the retrain
+// tool on bags written in the fixture (no ROS master needed).
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <std_msgs/String.h>
+
+#include "fuzzy_visual_servo/io/yaml_io.h"
+#include "fuzzy_visual_servo/learning/fmfnn_file.h"
+#include "fuzzy_visual_servo/learning/retraining.h"
+#include "fuzzy_visual_servo/ros/bag_io.h"
+#include "test_retrain_support.h"
+
+namespace fuzzy_visual_servo
+{
+namespace
+{
+namespace fs = std::filesystem;
+using test_support::writeRecording;
+
+constexpr double EPS = 1e-12;  // the issue's bound on replayed weights; the replay is bit-exact
+
+struct CommandResult
+{
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult run(const std::string& command)
+{
+  CommandResult r;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (!pipe)
+    return r;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe))
+    r.output += buffer;
+  const int status = pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string readBytes(const fs::path& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+/// What a recorder killed mid-run leaves: the data written so far, the index never. A child
+/// process writes the bag and ends without closing it.
+void writeCrashedRecording(const std::string& path, const std::vector<learning::TrajectorySample>& records)
+{
+  const pid_t child = ::fork();
+  if (child == 0)
+  {
+    rosbag::Bag crashing;
+    crashing.open(path, rosbag::bagmode::Write);
+    crashing.setChunkThreshold(1024);
+    std_msgs::Header header;
+    for (const learning::TrajectorySample& r : records)
+    {
+      header.stamp += ros::Duration(test_support::kSamplePeriod);
+      crashing.write("/trajectory_samples", header.stamp, toMsg(r, header));
+    }
+    std::fflush(nullptr);
+    ::_exit(0);
+  }
+  int status = 0;
+  if (child > 0)
+    ::waitpid(child, &status, 0);
+}
+
+void expectContains(const std::string& text, const std::vector<std::string>& parts)
+{
+  for (const std::string& part : parts)
+    EXPECT_NE(text.find(part), std::string::npos) << "lacks \"" << part << "\" in:\n" << text;
+}
+
+class RetrainBagTest : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    dir = fs::temp_directory_path() /
+          ("fvs_retrain_" + std::to_string(::getpid()) + "_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+
+    library = std::make_unique<learning::TrajectoryLibrary>(test_support::makeLibrary());
+    learning = test_support::makeLearning();
+    initial = std::make_unique<learning::FmfnnSet>(learning::initialFmfnnSet(*library, learning::FmfnnLayout{}, 0.8));
+    online = std::make_unique<learning::FmfnnSet>(*initial);
+    test_support::trainOnline(*library, learning, 0, 4, online.get(), &records);
+    test_support::trainOnline(*library, learning, 1, 3, online.get(), &records);
+
+    io::Provenance provenance;
+    provenance.tool = "test";
+    provenance.scenario = "synthetic";
+    provenance.date = "2026-01-01";
+    learning::recordTraining(learning::FmfnnLayout{}, 0.8, learning, 0, &provenance);
+    table = (dir / "current.yaml").string();
+    learning::saveFmfnnSet({ "approach_fmfnn", provenance, *initial }, table);
+    bag = (dir / "run.bag").string();
+    writeRecording(bag, *library, records);
+    out = (dir / "new.yaml").string();
+  }
+
+  void TearDown() override { fs::remove_all(dir); }
+
+  bag_io::RetrainingInput read(const std::vector<std::string>& bags, bool samples = true, bool reference = false) const
+  {
+    bag_io::BagRequirements requirements;
+    requirements.trajectory_samples = samples;
+    requirements.reference_trajectories = reference;
+    return bag_io::readRetrainingBags(bags, requirements);
+  }
+
+  void expectReadFails(const std::vector<std::string>& bags, const std::vector<std::string>& parts,
+                       bool samples = true, bool reference = false) const
+  {
+    try
+    {
+      read(bags, samples, reference);
+      FAIL() << "accepted";
+    }
+    catch (const std::runtime_error& e)
+    {
+      expectContains(e.what(), parts);
+    }
+  }
+
+  CommandResult retrain(const std::string& arguments) const { return run(std::string(RETRAIN_TOOL) + " " + arguments); }
+
+  std::string openLoopArguments(const std::string& bag_path) const
+  {
+    return "--bag " + bag_path + " --table " + table + " --out " + out + " --date 2026-02-03";
+  }
+
+  /// The tool fails with a message holding parts, and leaves no output file.
+  void expectToolRefuses(const std::string& arguments, const std::vector<std::string>& parts) const
+  {
+    const CommandResult r = retrain(arguments);
+    EXPECT_NE(r.status, 0) << r.output;
+    expectContains(r.output, parts);
+    EXPECT_FALSE(fs::exists(out)) << "wrote " << out << " although it failed";
+  }
+
+  fs::path dir;
+  std::unique_ptr<learning::TrajectoryLibrary> library;
+  learning::LearningParameters learning;
+  std::unique_ptr<learning::FmfnnSet> initial, online;
+  std::vector<learning::TrajectorySample> records;
+  std::string table, bag, out;
+};
+
+TEST_F(RetrainBagTest, OnlineTrainingRecordedToABagRetrainsToTheSameWeights)
+{
+  const bag_io::RetrainingInput input = read({ bag });
+  EXPECT_EQ(input.samples, records.size());
+  EXPECT_EQ(input.segments.size(), 7u);
+  ASSERT_TRUE(input.library);
+  EXPECT_EQ(input.library->library, *library);
+  EXPECT_EQ(input.library_bag, bag);
+
+  const learning::RetrainingResult result =
+      learning::retrainOpenLoop(*initial, input.library->library, input.segments, learning);
+  ASSERT_NE(*online, *initial);
+  for (std::size_t c = 0; c < online->size(); ++c)
+    for (std::size_t i = 0; i < online->network(c).size(); ++i)
+      EXPECT_NEAR(result.networks.network(c).weights()[i], online->network(c).weights()[i], EPS);
+  EXPECT_EQ(result.networks, *online);  // bit for bit
+}
+
+TEST_F(RetrainBagTest, SamplesReadBackEqualTheRecordsWritten)
+{
+  const bag_io::RetrainingInput input = read({ bag });
+  std::vector<learning::TrajectorySample> back;
+  for (const learning::RecordedSegment& s : input.segments)
+  {
+    EXPECT_EQ(s.source, bag + ", topic trajectory_samples");
+    back.insert(back.end(), s.samples.begin(), s.samples.end());
+  }
+  EXPECT_EQ(back, records);
+}
+
+TEST_F(RetrainBagTest, ReferenceTrajectoriesMessageIsLosslessWithStarts)
+{
+  const std::vector<std::optional<Eigen::Vector3d>> starts = { Eigen::Vector3d(0.19, 0.558, 0.108), std::nullopt };
+  const bag_io::ReferenceLibrary back =
+      bag_io::fromMsg(bag_io::toMsg(*library, starts, "lib", "lib.yaml", std_msgs::Header()), "test");
+  EXPECT_EQ(back.library, *library);
+  EXPECT_EQ(back.starts, starts);
+  EXPECT_EQ(back.name, "lib");
+  EXPECT_EQ(back.source, "lib.yaml");
+
+  // From a library file whose provenance records the starts of its moves.
+  learning::TrajectoryLibraryFile file{ "lib", {}, *library };
+  learning::recordStarts({ Eigen::Vector3d(0.19, 0.558, 0.108), Eigen::Vector3d(1.0 / 3.0, 0.5, 0.1) },
+                         &file.provenance);
+  const ReferenceTrajectories msg = bag_io::toMsg(file, "config/rules/trajectories.yaml", std_msgs::Header());
+  ASSERT_EQ(msg.trajectories.size(), 2u);
+  EXPECT_TRUE(msg.trajectories[1].start_known);
+  EXPECT_EQ(msg.trajectories[1].start.x, 1.0 / 3.0);
+  EXPECT_EQ(msg.source, "config/rules/trajectories.yaml");
+  EXPECT_THROW(bag_io::toMsg(*library, { std::nullopt }, "lib", "", std_msgs::Header()), std::invalid_argument);
+}
+
+TEST_F(RetrainBagTest, InvalidReferenceTrajectoriesMessageNamesTheField)
+{
+  ReferenceTrajectories msg = bag_io::toMsg(*library, {}, "lib", "", std_msgs::Header());
+  msg.trajectories[1].f3[3] = std::numeric_limits<double>::quiet_NaN();
+  try
+  {
+    bag_io::fromMsg(msg, "run.bag, topic reference_trajectories");
+    FAIL() << "accepted";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    expectContains(e.what(), { "run.bag, topic reference_trajectories", "trajectories[1].f3[3]" });
+  }
+  msg = bag_io::toMsg(*library, {}, "lib", "", std_msgs::Header());
+  msg.sample_period = 0.0;
+  EXPECT_THROW(bag_io::fromMsg(msg, "x"), std::invalid_argument);
+  msg.trajectories.clear();
+  EXPECT_THROW(bag_io::fromMsg(msg, "x"), std::invalid_argument);
+}
+
+TEST_F(RetrainBagTest, RosbagInfoReadsOurBags)
+{
+  const CommandResult r = run("/usr/bin/rosbag info " + bag);
+  EXPECT_EQ(r.status, 0) << r.output;
+  expectContains(r.output, { "/trajectory_samples", "fuzzy_visual_servo/FeatureTrajectorySample",
+                             "/reference_trajectories", "fuzzy_visual_servo/ReferenceTrajectories", "/servo_state",
+                             "fuzzy_visual_servo/ServoState", std::to_string(records.size()) + " msgs" });
+}
+
+TEST_F(RetrainBagTest, BagWriterLeavesNothingWhenNotClosed)
+{
+  const std::string path = (dir / "aborted.bag").string();
+  {
+    bag_io::BagWriter writer(path);
+    writer.write("/servo_state", ros::Time(1.0), ServoState());
+    EXPECT_TRUE(fs::exists(path + ".active"));
+  }
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(path + ".active"));
+}
+
+TEST_F(RetrainBagTest, MissingBagIsRefusedNamingIt)
+{
+  expectReadFails({ (dir / "nothing.bag").string() }, { "nothing.bag", "no such bag file" });
+}
+
+TEST_F(RetrainBagTest, TruncatedBagIsRefusedNamingIt)
+{
+  const std::string bytes = readBytes(bag);
+  const std::string cut = (dir / "cut.bag").string();
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  expectReadFails({ cut }, { cut, "truncated or corrupt" });
+}
+
+TEST_F(RetrainBagTest, UnindexedBagOfACrashedRecordingSaysThatReindexFixesIt)
+{
+  const std::string active = (dir / "crashed.bag.active").string();
+  writeCrashedRecording(active, records);
+  ASSERT_TRUE(fs::exists(active));
+  expectReadFails({ active }, { active, "unindexed bag", "rosbag reindex " + active });
+
+  const CommandResult reindex = run("cd " + dir.string() + " && /usr/bin/rosbag reindex " + active);
+  ASSERT_EQ(reindex.status, 0) << reindex.output;
+  const bag_io::RetrainingInput input = read({ active });
+  EXPECT_GT(input.samples, 0u);
+}
+
+TEST_F(RetrainBagTest, BagWithoutTheNeededTopicIsRefusedNamingIt)
+{
+  const std::string states_only = (dir / "states.bag").string();
+  test_support::RecordingContents contents;
+  contents.trajectory_samples = false;
+  contents.reference_trajectories = false;
+  writeRecording(states_only, *library, records, contents);
+  expectReadFails({ states_only },
+                  { states_only, "no messages on topic trajectory_samples", "fuzzy_visual_servo/FeatureTrajectorySample",
+                    "the bag holds /servo_state (fuzzy_visual_servo/ServoState, " + std::to_string(records.size()) +
+                        " messages)" });
+  expectReadFails({ states_only }, { states_only, "no messages on topic reference_trajectories" }, false, true);
+  expectReadFails({ states_only, states_only }, { "in any of the bags", "reference_trajectories" }, false, true);
+}
+
+TEST_F(RetrainBagTest, WrongMessageTypeOnATopicIsRefused)
+{
+  const std::string wrong = (dir / "wrong.bag").string();
+  {
+    bag_io::BagWriter writer(wrong);
+    std_msgs::String text;
+    text.data = "not a sample";
+    writer.write("/trajectory_samples", ros::Time(1.0), text);
+    writer.close();
+  }
+  expectReadFails({ wrong }, { wrong, "topic /trajectory_samples", "holds std_msgs/String messages",
+                               "expected fuzzy_visual_servo/FeatureTrajectorySample" });
+}
+
+TEST_F(RetrainBagTest, TrialInDToTWithoutSamplesIsAnEmptySegment)
+{
+  const std::string holey = (dir / "holey.bag").string();
+  {
+    bag_io::BagWriter writer(holey);
+    std_msgs::Header header;
+    for (const learning::TrajectorySample& r : records)
+    {
+      header.stamp += ros::Duration(test_support::kSamplePeriod);
+      writer.write("/trajectory_samples", header.stamp, toMsg(r, header));
+    }
+    control::ServoStatus status;
+    status.phase = control::ServoPhase::DToT;
+    writer.write("/servo_state", header.stamp, toMsg(status, 9, 0.0, header));
+    writer.close();
+  }
+  const bag_io::RetrainingInput input = read({ holey });
+  try
+  {
+    learning::validateSegments(input.segments, *library, learning);
+    FAIL() << "accepted";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    expectContains(e.what(), { holey, "topic trajectory_samples", "trial 9", "empty D->T segment" });
+  }
+}
+
+TEST_F(RetrainBagTest, ReferenceTrajectoriesThatChangeWithinABagAreRefused)
+{
+  const std::string reloaded = (dir / "reloaded.bag").string();
+  {
+    bag_io::BagWriter writer(reloaded);
+    writer.write("/reference_trajectories", ros::Time(1.0), bag_io::toMsg(*library, {}, "a", "", std_msgs::Header()));
+    const learning::TrajectoryLibrary other(0.16, { library->trajectory(0) });
+    writer.write("/reference_trajectories", ros::Time(2.0), bag_io::toMsg(other, {}, "b", "", std_msgs::Header()));
+    writer.close();
+  }
+  expectReadFails({ reloaded }, { reloaded, "topic reference_trajectories", "message 1", "reloaded" }, false);
+}
+
+TEST_F(RetrainBagTest, BagsOfDifferentLibrariesAreRefused)
+{
+  const std::string other_bag = (dir / "other.bag").string();
+  const learning::TrajectoryLibrary other(0.16, { library->trajectory(1) });
+  writeRecording(other_bag, other, {});
+  expectReadFails({ bag, other_bag }, { other_bag, "another trajectory library than the one in " + bag }, false);
+}
+
+TEST_F(RetrainBagTest, RetrainToolReproducesTheOnlineTrainingFromABag)
+{
+  const CommandResult r = retrain(openLoopArguments(bag));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(learning::loadFmfnnSet(out).set, *online);
+  expectContains(r.output, { "segment 1/7: " + bag + ", topic trajectory_samples, trial 0, class 0",
+                             "segment 7/7", std::to_string(records.size()) + " samples used",
+                             "7 D->T trajectories (class 0: 4, class 1: 3)", "recorded RMS F3 error", "wrote " + out });
+}
+
+TEST_F(RetrainBagTest, RetrainToolOutputIsByteIdenticalForTheSameInputs)
+{
+  const std::string second = (dir / "second.yaml").string();
+  ASSERT_EQ(retrain(openLoopArguments(bag)).status, 0);
+  const CommandResult r = retrain("--bag " + bag + " --table " + table + " --out " + second + " --date 2026-02-03");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(readBytes(out), readBytes(second));
+  const learning::FmfnnSetFile written = learning::loadFmfnnSet(out);
+  EXPECT_EQ(written.provenance.tool, "fuzzy_visual_servo/retrain");
+  EXPECT_EQ(written.provenance.parameters.at("retrain_mode"), "open-loop");
+  EXPECT_EQ(written.provenance.parameters.at("retrain_bags"), "run.bag");
+}
+
+TEST_F(RetrainBagTest, RetrainToolFromSeveralBagsLearnsFromEachInTurn)
+{
+  const std::string second = (dir / "second.bag").string();
+  writeRecording(second, *library, records);
+  ASSERT_EQ(retrain("--bag " + bag + " --bag " + second + " --table " + table + " --out " + out).status, 0);
+  const bag_io::RetrainingInput input = read({ bag, second });
+  EXPECT_EQ(learning::loadFmfnnSet(out).set,
+            learning::retrainOpenLoop(*initial, *library, input.segments, learning).networks);
+  EXPECT_NE(learning::loadFmfnnSet(out).set, *online);
+}
+
+TEST_F(RetrainBagTest, RetrainToolNeverWritesOverAnInput)
+{
+  const std::string before = readBytes(table);
+  const CommandResult r = retrain("--bag " + bag + " --table " + table + " --out " + (dir / "." / "current.yaml").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  expectContains(r.output, { "is the input", "never overwrites" });
+  EXPECT_EQ(readBytes(table), before);
+  EXPECT_EQ(retrain("--bag " + bag + " --table " + table + " --out " + bag).status, 2);
+  EXPECT_GT(fs::file_size(bag), 0u);
+}
+
+TEST_F(RetrainBagTest, RetrainToolRefusesATruncatedBag)
+{
+  const std::string bytes = readBytes(bag);
+  const std::string cut = (dir / "cut.bag").string();
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() * 3 / 4);
+  expectToolRefuses(openLoopArguments(cut), { "retrain: " + cut, "truncated or corrupt" });
+}
+
+TEST_F(RetrainBagTest, RetrainToolRefusesAnUnindexedBag)
+{
+  const std::string active = (dir / "crashed.bag.active").string();
+  writeCrashedRecording(active, records);
+  expectToolRefuses(openLoopArguments(active), { active, "unindexed", "rosbag reindex " + active });
+}
+
+TEST_F(RetrainBagTest, RetrainToolRefusesABagWithoutTrajectorySamples)
+{
+  const std::string states_only = (dir / "states.bag").string();
+  test_support::RecordingContents contents;
+  contents.trajectory_samples = false;
+  writeRecording(states_only, *library, records, contents);
+  expectToolRefuses(openLoopArguments(states_only) + " --mode open-loop",
+                    { states_only, "no messages on topic trajectory_samples" });
+}
+
+TEST_F(RetrainBagTest, RetrainToolRefusesABagWithoutReferenceTrajectories)
+{
+  const std::string no_reference = (dir / "no_reference.bag").string();
+  test_support::RecordingContents contents;
+  contents.reference_trajectories = false;
+  writeRecording(no_reference, *library, records, contents);
+  expectToolRefuses(openLoopArguments(no_reference), { "reference_trajectories", "--trajectories FILE" });
+  // With the library as a file it retrains.
+  const std::string library_file = (dir / "trajectories.yaml").string();
+  learning::saveTrajectoryLibrary({ "lib", io::Provenance{ "test", {}, "synthetic", "2026-01-01" }, *library },
+                                  library_file);
+  const CommandResult r = retrain(openLoopArguments(no_reference) + " --trajectories " + library_file);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(learning::loadFmfnnSet(out).set, *online);
+}
+
+TEST_F(RetrainBagTest, RetrainToolRefusesWrongMessageTypes)
+{
+  const std::string wrong = (dir / "wrong.bag").string();
+  {
+    bag_io::BagWriter writer(wrong);
+    writer.write("/reference_trajectories", ros::Time(1.0), std_msgs::String());
+    writer.write("/trajectory_samples", ros::Time(1.0), toMsg(records.front(), std_msgs::Header()));
+    writer.close();
+  }
+  expectToolRefuses(openLoopArguments(wrong),
+                    { wrong, "topic /reference_trajectories", "holds std_msgs/String messages",
+                      "expected fuzzy_visual_servo/ReferenceTrajectories" });
+}
+
+TEST_F(RetrainBagTest, RetrainToolRefusesEmptyAndTooShortSegments)
+{
+  // Trial 0 of class 0 (9 + 4 samples), then trial 1 cut after its first sample.
+  const std::vector<learning::TrajectorySample> short_trial(records.begin(), records.begin() + 14);
+  const std::string short_bag = (dir / "short.bag").string();
+  writeRecording(short_bag, *library, short_trial);
+  expectToolRefuses(openLoopArguments(short_bag),
+                    { short_bag + ", topic trajectory_samples, trial 1, class 0", "too short: 1 samples" });
+
+  const std::string holey = (dir / "holey.bag").string();
+  {
+    bag_io::BagWriter writer(holey);
+    std_msgs::Header header;
+    writer.write("/reference_trajectories", ros::Time(1.0), bag_io::toMsg(*library, {}, "a", "", header));
+    for (const learning::TrajectorySample& r : records)
+    {
+      header.stamp += ros::Duration(test_support::kSamplePeriod);
+      writer.write("/trajectory_samples", header.stamp, toMsg(r, header));
+    }
+    control::ServoStatus status;
+    status.phase = control::ServoPhase::DToT;
+    writer.write("/servo_state", header.stamp, toMsg(status, 12, 0.0, header));
+    writer.close();
+  }
+  expectToolRefuses(openLoopArguments(holey), { holey, "trial 12", "empty D->T segment" });
+}
+
+TEST_F(RetrainBagTest, RetrainToolRefusesATableThatFailsValidation)
+{
+  std::string text = io::readTextFile(table);
+  text.replace(text.find("weights: ["), 10, "weights: [.nan, ");
+  std::ofstream(table) << text;
+  expectToolRefuses(openLoopArguments(bag), { table, "networks[0].weights" });
+  std::ofstream(table) << "schema_version: 1\n";
+  expectToolRefuses(openLoopArguments(bag), { table });
+}
+
+TEST_F(RetrainBagTest, RetrainToolLeavesAnExistingOutputUnchangedOnFailure)
+{
+  std::ofstream(out) << "precious\n";
+  const std::string cut = (dir / "cut.bag").string();
+  std::ofstream(cut, std::ios::binary) << readBytes(bag).substr(0, 100);
+  const CommandResult r = retrain(openLoopArguments(cut));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_EQ(readBytes(out), "precious\n");
+}
+
+TEST_F(RetrainBagTest, RetrainToolRefusesClosedLoopOptionsInOpenLoop)
+{
+  expectToolRefuses(openLoopArguments(bag) + " --trials 3", { "--trials applies to closed-loop" });
+  expectToolRefuses(openLoopArguments(bag) + " --mode sideways", { "--mode", "sideways" });
+}
+
+TEST_F(RetrainBagTest, RetrainLaunchRunsTheToolOnTheBagsGiven)
+{
+  const std::string second = (dir / "second.bag").string();
+  writeRecording(second, *library, records);
+  const CommandResult args = run("roslaunch --args retrain fuzzy_visual_servo retrain.launch bag:=\"" + bag + " " +
+                                 second + "\" table:=" + table + " out:=" + out + " args:=\"--date 2026-02-03\"");
+  ASSERT_EQ(args.status, 0) << args.output;
+  expectContains(args.output, { "--bag " + bag + " --bag " + second, "--table " + table, "--out " + out, "__name:=" });
+  // The command line roslaunch would run, with its ROS arguments, retrains.
+  const CommandResult r = run(args.output.substr(0, args.output.find_last_not_of("\n") + 1));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out));
+}
+
+TEST_F(RetrainBagTest, RecordLaunchRecordsTheTopicsRetrainingNeeds)
+{
+  const CommandResult args =
+      run("roslaunch --args /record_run fuzzy_visual_servo record.launch bag:=/tmp/run.bag extra_topics:=camera/image_raw");
+  ASSERT_EQ(args.status, 0) << args.output;
+  expectContains(args.output, { "record -O /tmp/run.bag", " trajectory_samples ", " servo_state ", " features ",
+                                " estimate ", " camera_motion ", " reference_trajectories ", " /tf ", " /tf_static ",
+                                " ground_truth/camera_pose ", " ground_truth/object_pose ", " camera/image_raw " });
+  const CommandResult without_truth = run(
+      "roslaunch --args /robot1/record_run fuzzy_visual_servo record.launch bag:=/tmp/run.bag ground_truth:=false ns:=robot1");
+  ASSERT_EQ(without_truth.status, 0) << without_truth.output;
+  EXPECT_EQ(without_truth.output.find("ground_truth"), std::string::npos) << without_truth.output;
+  expectContains(without_truth.output, { "ROS_NAMESPACE=\"/robot1\"" });
+}
+
+}  // namespace
+}  // namespace fuzzy_visual_servo
