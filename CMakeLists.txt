@@ -59,6 +59,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS} ${EIGEN
 # --- ROS-free core: mathematics, simulation, learning ----------------------------------------
 add_library(${PROJECT_NAME}_core
   src/control/servo_controller.cpp
+  src/control/trajectory_sample_recorder.cpp
   src/estimation/calibration.cpp
   src/estimation/fuzzy_pose_estimator.cpp
   src/estimation/sim_calibration.cpp

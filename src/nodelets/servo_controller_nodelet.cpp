@@ -25,6 +25,7 @@
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/ros/bag_io.h"
+#include "fuzzy_visual_servo/control/trajectory_sample_recorder.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 
 namespace fuzzy_visual_servo
@@ -55,6 +56,7 @@ class ServoControllerNodelet : public nodelet::Nodelet
     reconfigure_ = std::make_unique<dynamic_reconfigure::Server<ServoControllerConfig>>(pnh);
     reconfigure_->setCallback([this](ServoControllerConfig& c, uint32_t) { configure(c); });
     controller_ = makeController(*tables_, parameters_);
+    recorder_ = std::make_unique<control::TrajectorySampleRecorder>(tables_->trajectories.library, parameters_.sample_period);
 
     motion_pub_ = nh.advertise<CameraMotion>("camera_motion", 10);
     state_pub_ = nh.advertise<ServoState>("servo_state", 10);
@@ -171,7 +173,7 @@ class ServoControllerNodelet : public nodelet::Nodelet
     std::lock_guard<std::mutex> lock(mutex_);
     controller_->start();
     ++trial_;
-    in_d_to_t_ = false;
+    recorder_->reset();
     *message = "trial " + std::to_string(trial_);
     NODELET_INFO("servo started, %s", message->c_str());
     return true;
@@ -181,7 +183,7 @@ class ServoControllerNodelet : public nodelet::Nodelet
   {
     std::lock_guard<std::mutex> lock(mutex_);
     controller_->stop();
-    in_d_to_t_ = false;
+    recorder_->reset();
     *message = "stopped in trial " + std::to_string(trial_);
     NODELET_INFO("servo %s", message->c_str());
     return true;
@@ -206,6 +208,7 @@ class ServoControllerNodelet : public nodelet::Nodelet
       tables_ = fresh;
       parameters_ = parameters;
       controller_ = std::move(controller);
+      recorder_ = std::make_unique<control::TrajectorySampleRecorder>(tables_->trajectories.library, parameters_.sample_period);
       publishReferenceTrajectories();
       *message = "loaded " + requiredPath("fmfnn_file") + ", " + requiredPath("trajectory_library_file") + ", " +
                  requiredPath("range_table");
@@ -232,7 +235,7 @@ class ServoControllerNodelet : public nodelet::Nodelet
     if (stamp < *last_stamp)
     {
       mine->clear();
-      in_d_to_t_ = false;
+      recorder_->reset();
     }
     *last_stamp = stamp;
     const auto match = other->find(stamp);
@@ -264,39 +267,10 @@ class ServoControllerNodelet : public nodelet::Nodelet
     const std_msgs::Header& header = features.header;
     motion_pub_.publish(toMsg(command.increment, header));
 
-    if (status.phase == control::ServoPhase::DToT && !in_d_to_t_)
-    {
-      // D: the deltaF3 measured here picks the desired trajectory F3^R(t) for this approach.
-      in_d_to_t_ = true;
-      stamp_at_d_ = header.stamp;
-      const learning::ClassBracket b = tables_->trajectories.library.bracket(status.delta_f3);
-      trajectory_class_ = b.upper_weight >= 0.5 ? b.upper : b.lower;
-    }
-    else if (status.phase != control::ServoPhase::DToT && status.phase != control::ServoPhase::Lost)
-      in_d_to_t_ = false;
-
-    double f3_reference = 0.0;
-    if (in_d_to_t_)
-    {
-      // Counted on the clock rather than per message, so that samples lost to an invisible
-      // square leave a gap in t, as the trainer's replay expects.
-      const double period = parameters_.sample_period;
-      const auto t = std::size_t(std::max(0LL, std::llround((header.stamp - stamp_at_d_).toSec() / period)));
-      f3_reference = tables_->trajectories.library.trajectory(trajectory_class_).reference(t);
-      if (status.phase == control::ServoPhase::DToT)
-      {
-        learning::TrajectorySample sample;
-        sample.trial = trial_;
-        sample.trajectory_class = trajectory_class_;
-        sample.t = t;
-        sample.time_since_d = double(t) * period;
-        sample.f3 = status.f3;
-        sample.f3_reference = f3_reference;
-        sample.delta_f3_at_d = status.delta_f3;
-        sample.commanded_dx3 = status.approach_step;
-        sample_pub_.publish(toMsg(sample, header));
-      }
-    }
+    const control::TrajectorySampleRecorder::Record record = recorder_->observe(status, header.stamp.toSec(), trial_);
+    if (record.sample)
+      sample_pub_.publish(toMsg(*record.sample, header));
+    const double f3_reference = record.f3_reference;
     state_pub_.publish(toMsg(status, trial_, f3_reference, header));
   }
 
@@ -305,9 +279,7 @@ class ServoControllerNodelet : public nodelet::Nodelet
   control::ServoParameters parameters_;
   std::unique_ptr<control::ServoController> controller_;
   std::size_t trial_ = 0;
-  bool in_d_to_t_ = false;
-  ros::Time stamp_at_d_;
-  std::size_t trajectory_class_ = 0;
+  std::unique_ptr<control::TrajectorySampleRecorder> recorder_;  ///< over tables_->trajectories
 
   std::map<ros::Time, ImageFeatures::ConstPtr> features_;
   std::map<ros::Time, PoseEstimate::ConstPtr> estimates_;

@@ -25,6 +25,7 @@
 #include "fuzzy_visual_servo/experiments/experiment_rig.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
+#include "fuzzy_visual_servo/control/trajectory_sample_recorder.h"
 #include "fuzzy_visual_servo/ros/bag_io.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 #include "fuzzy_visual_servo/sim/scenario.h"
@@ -102,8 +103,7 @@ int main(int argc, char** argv)
 
     const fs::path bag_path = out_dir / "retrain_playback.bag";
     fvs::bag_io::BagWriter bag(bag_path.string());
-    bool in_d_to_t = false;
-    ros::Time stamp_at_d;
+    fvs::control::TrajectorySampleRecorder recorder(library, parameters.sample_period);
     std::size_t trajectory_class = 0;
     std::size_t samples = 0, d_to_t_samples = 0, settled = 0;
     while (settled < kSettleSamples)
@@ -124,38 +124,15 @@ int main(int argc, char** argv)
       rig.simulator().command(command.increment);
       bag.write("/camera_motion", header.stamp, fvs::toMsg(command.increment, header));
 
-      // The ServoController nodelet's D->T bookkeeping: the class nearest the delta F3 at D, t on
-      // the clock since D.
+      // The ServoController nodelet's D->T bookkeeping.
       const fvs::control::ServoStatus& status = command.status;
-      if (status.phase == fvs::control::ServoPhase::DToT && !in_d_to_t)
+      const auto record = recorder.observe(status, header.stamp.toSec(), trial);
+      const double f3_reference = record.f3_reference;
+      if (record.sample)
       {
-        in_d_to_t = true;
-        stamp_at_d = header.stamp;
-        const fvs::learning::ClassBracket b = library.bracket(status.delta_f3);
-        trajectory_class = b.upper_weight >= 0.5 ? b.upper : b.lower;
-      }
-      else if (status.phase != fvs::control::ServoPhase::DToT && status.phase != fvs::control::ServoPhase::Lost)
-        in_d_to_t = false;
-      double f3_reference = 0.0;
-      if (in_d_to_t)
-      {
-        const double period = parameters.sample_period;
-        const auto t = std::size_t(std::max(0LL, std::llround((header.stamp - stamp_at_d).toSec() / period)));
-        f3_reference = library.trajectory(trajectory_class).reference(t);
-        if (status.phase == fvs::control::ServoPhase::DToT)
-        {
-          fvs::learning::TrajectorySample sample;
-          sample.trial = trial;
-          sample.trajectory_class = trajectory_class;
-          sample.t = t;
-          sample.time_since_d = double(t) * period;
-          sample.f3 = status.f3;
-          sample.f3_reference = f3_reference;
-          sample.delta_f3_at_d = status.delta_f3;
-          sample.commanded_dx3 = status.approach_step;
-          bag.write("/trajectory_samples", header.stamp, fvs::toMsg(sample, header));
-          ++d_to_t_samples;
-        }
+        trajectory_class = record.sample->trajectory_class;
+        bag.write("/trajectory_samples", header.stamp, fvs::toMsg(*record.sample, header));
+        ++d_to_t_samples;
       }
       bag.write("/servo_state", header.stamp, fvs::toMsg(status, trial, f3_reference, header));
       bag.write("/ground_truth/camera_pose", header.stamp, poseMsg(rig.simulator().cameraOpticalPose(), header.stamp));
