@@ -43,7 +43,11 @@ ServoSample ServoRunner::step(const control::ApproachStepSource& approach_step)
   s.features_valid = o.features.valid;
   s.status = command.status;
   s.camera = o.sample.camera;
-  s.object_centre = rig_.simulator().objectPose().translation();
+  s.features = o.features;
+  s.estimate = o.estimate;
+  s.camera_optical = rig_.simulator().cameraOpticalPose();
+  s.object_pose = rig_.simulator().objectPose();
+  s.object_centre = s.object_pose.translation();
   s.desired = rig_.desiredCameraPose();
   s.command = command.increment;
   rig_.simulator().command(s.command);

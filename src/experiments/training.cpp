@@ -145,9 +145,11 @@ TrainingResult trainNetworks(ExperimentRig& rig, const learning::TrajectoryLibra
                                    std::to_string(t.samples.size()) + " visual samples (F3 never reached F3^D " +
                                    std::to_string(trajectory.f3_at_d) + " px^2, or the square was lost)");
         std::optional<double> reference;
+        std::optional<learning::TrajectorySample> learning_sample;
         ServoSample s = runner.step([&](double f3) {
           const learning::TrajectorySample record = trainer.step(f3);
           reference = record.f3_reference;
+          learning_sample = record;
           squared += std::pow(record.f3_reference - record.f3, 2);
           last_f3 = record.f3;
           // delta_X3 of §3: the controller moves it toward the square along the line of sight.
@@ -156,6 +158,7 @@ TrainingResult trainNetworks(ExperimentRig& rig, const learning::TrajectoryLibra
         if (reference)
           ++learnt;
         s.f3_reference = reference;
+        s.learning_sample = learning_sample;
         t.samples.push_back(std::move(s));
       }
       t.rms_f3_error = std::sqrt(squared / static_cast<double>(length));

@@ -17,6 +17,7 @@
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/learning/retraining.h"
+#include "experiment_bag.h"
 #include "tool_support.h"
 
 namespace fvs = fuzzy_visual_servo;
@@ -31,7 +32,7 @@ const char* const kUsage =
     "       experiment servo [--start x,y,z[,yaw]]... [--fmfnn FILE] [--trajectories FILE] [COMMON]\n"
     "       experiment track [--from x,y,z] [--to x,y,z] [--speed V] [--object-yaw RAD] [--predict-target]\n"
     "                        [--fmfnn FILE] [--trajectories FILE] [COMMON]\n"
-    "COMMON: [--out DIR] [--scenario FILE] [--urdf FILE] [--rules-dir DIR]\n"
+    "COMMON: [--out DIR] [--scenario FILE] [--urdf FILE] [--rules-dir DIR] [--bag OUT.bag]\n"
     "train records the linear moves L1..L4 -> T, trains one FMFNN per class for N trials (default 10;\n"
     "  Eq. 11 with d = 1 by default) and writes fmfnn.yaml and trajectories.yaml into --tables-out (default\n"
     "  the output folder). Deterministic: the same options give byte-identical tables.\n"
@@ -40,11 +41,14 @@ const char* const kUsage =
     "track moves the square from --from to --to at --speed [m/s] (default the scenario's tracking block,\n"
     "  Fig. 11) with the camera starting at T relative to it; --predict-target lets the controller\n"
     "  predict the square's motion and aim where T will be.\n"
-    "Output: --out DIR (default a new runs/<subcommand>-<n>) gets summary.json and CSV time series.\n"
+    "Output: --out DIR (default a new runs/<subcommand>-<n>) gets summary.json and CSV time series\n"
+    "  (train also initial_fmfnn.yaml, the networks before learning); --bag OUT.bag also writes the runs\n"
+    "  with the topics record.launch records (features, estimate, camera_motion, servo_state,\n"
+    "  trajectory_samples, ground_truth/*, reference_trajectories).\n"
     "Tables: --rules-dir DIR holds the estimator's yaw.yaml, pitch.yaml, range.yaml (default the package's\n"
     "  config/rules); --fmfnn and --trajectories default to config/rules/fmfnn.yaml, trajectories.yaml.\n";
 
-const std::set<std::string> kCommon = { "--out", "--scenario", "--urdf", "--rules-dir" };
+const std::set<std::string> kCommon = { "--out", "--scenario", "--urdf", "--rules-dir", "--bag" };
 
 std::set<std::string> with(std::set<std::string> a, const std::set<std::string>& b)
 {
@@ -138,6 +142,18 @@ LearntTables loadLearntTables(const fvs::tools::Options& o)
   return { set.set, library.library.trajectory(full_speed).f3_at_d };
 }
 
+/// --bag for servo and track: the runs with the learnt tables' trajectory library.
+template <class Runs>
+void writeBag(const fvs::tools::Options& o, Runs runs)
+{
+  const std::string library_path = o.path("--trajectories", "config/rules/trajectories.yaml");
+  const fvs::learning::TrajectoryLibraryFile library = fvs::learning::loadTrajectoryLibrary(library_path);
+  fvs::tools::ExperimentBag bag(o.get("--bag", ""), library, library_path);
+  runs(bag);
+  bag.close();
+  std::printf("wrote %s\n", o.get("--bag", "").c_str());
+}
+
 int train(const fvs::tools::Options& o)
 {
   Setup setup = makeRig(o);
@@ -196,6 +212,21 @@ int train(const fvs::tools::Options& o)
   fvs::learning::recordTraining(options.layout, options.slope, options.learning, options.trials, &provenance);
   provenance.parameters["hold_samples"] = std::to_string(options.hold_samples);
   fvs::learning::saveFmfnnSet({ "approach_fmfnn", provenance, result.networks }, (tables_out / "fmfnn.yaml").string());
+  // The networks before learning, which open-loop retraining from this run's bag starts from.
+  fvs::learning::saveFmfnnSet({ "approach_fmfnn_initial", provenance,
+                                fvs::learning::initialFmfnnSet(library, options.layout, options.slope) },
+                              (out / "initial_fmfnn.yaml").string());
+  if (o.has("--bag"))
+  {
+    fvs::tools::ExperimentBag bag(o.get("--bag", ""), { "approach_l1_to_l4", library_provenance, library },
+                                  (tables_out / "trajectories.yaml").string());
+    std::size_t trial = 0;
+    for (const ex::ClassTraining& c : result.classes)
+      for (const ex::TrialResult& t : c.trials)
+        bag.writeRun(t.samples, ++trial);
+    bag.close();
+    std::printf("train: wrote %s\n", o.get("--bag", "").c_str());
+  }
 
   std::string csv;
   for (const ex::ClassTraining& c : result.classes)
@@ -266,6 +297,11 @@ int servo(const fvs::tools::Options& o)
                                      { "trajectories", o.path("--trajectories", "config/rules/trajectories.yaml") } };
   write(out / "summary.json", ex::servoSummaryJson(runs, files, learnt.f3_at_d, settings));
   std::printf("servo: wrote %s\n", (out / "summary.json").c_str());
+  if (o.has("--bag"))
+    writeBag(o, [&](fvs::tools::ExperimentBag& bag) {
+      for (std::size_t i = 0; i < runs.size(); ++i)
+        bag.writeRun(runs[i].samples, i + 1);
+    });
   bool all = true;
   for (const ex::ServoRun& r : runs)
     all = all && r.metrics.arrived;
@@ -296,6 +332,8 @@ int track(const fvs::tools::Options& o)
                                      { "fmfnn", o.path("--fmfnn", "config/rules/fmfnn.yaml") },
                                      { "trajectories", o.path("--trajectories", "config/rules/trajectories.yaml") } };
   write(out / "summary.json", ex::trackingSummaryJson(result, options, "track.csv", settings));
+  if (o.has("--bag"))
+    writeBag(o, [&](fvs::tools::ExperimentBag& bag) { bag.writeRun(result.samples, 1); });
   std::printf("track: square from (%.4f, %.4f, %.4f) to (%.4f, %.4f, %.4f) m at %.1f mm/s, %s: steady-state error "
               "%.3f mm (max %.3f mm over %zu samples); wrote %s\n",
               options.object_start.x(), options.object_start.y(), options.object_start.z(), options.object_end.x(),

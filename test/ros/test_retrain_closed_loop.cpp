@@ -126,6 +126,30 @@ TEST_F(RetrainClosedLoopTest, ClosedLoopRetrainingFromABagReproducesExperimentTr
   EXPECT_EQ(fvs::learning::loadFmfnnSet(out).provenance.parameters.at("retrain_mode"), "closed-loop");
 }
 
+TEST_F(RetrainClosedLoopTest, OnlineTrainingInABagRetrainsOpenLoopToTheSameNetworks)
+{
+  // experiment train --bag records its learning trials; replaying them through Eq. (11) from the
+  // networks it started with must give the networks it learned online.
+  const fs::path bag = dir / "online.bag";
+  const CommandResult trained = run(std::string(EXPERIMENT_TOOL) + " train --trials 2 --date 2026-02-03 --tables-out " +
+                                    (dir / "online").string() + " --out " + (dir / "online_run").string() +
+                                    " --bag " + bag.string() + common);
+  ASSERT_EQ(trained.status, 0) << trained.output;
+  const std::string out = (dir / "replayed.yaml").string();
+  const CommandResult r = run(std::string(RETRAIN_TOOL) + " --bag " + bag.string() + " --table " +
+                              (dir / "online_run" / "initial_fmfnn.yaml").string() + " --out " + out +
+                              " --mode open-loop --date 2026-02-03");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fvs::learning::FmfnnSet online = fvs::learning::loadFmfnnSet((dir / "online" / "fmfnn.yaml").string()).set;
+  const fvs::learning::FmfnnSet replayed = fvs::learning::loadFmfnnSet(out).set;
+  ASSERT_EQ(replayed.size(), online.size());
+  for (std::size_t c = 0; c < online.size(); ++c)
+    for (std::size_t i = 0; i < online.network(c).size(); ++i)
+      EXPECT_NEAR(replayed.network(c).weights()[i], online.network(c).weights()[i], EPS);
+  EXPECT_EQ(replayed, online);  // bit for bit
+  EXPECT_EQ(run("/usr/bin/rosbag info " + bag.string()).status, 0);
+}
+
 TEST_F(RetrainClosedLoopTest, ReferenceTrajectoriesWithoutStartsNeedStartsGiven)
 {
   const fvs::learning::TrajectoryLibraryFile library =

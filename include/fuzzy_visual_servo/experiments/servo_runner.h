@@ -12,6 +12,7 @@
 #include "fuzzy_visual_servo/control/servo_controller.h"
 #include "fuzzy_visual_servo/experiments/experiment_rig.h"
 #include "fuzzy_visual_servo/learning/fmfnn.h"
+#include "fuzzy_visual_servo/learning/fmfnn_trainer.h"
 
 namespace fuzzy_visual_servo
 {
@@ -28,6 +29,12 @@ struct ServoSample
   Eigen::Vector3d object_centre = Eigen::Vector3d::Zero();  ///< ground truth at the image [m]
   sim::CameraPose desired;               ///< T relative to the square at the image (ExperimentRig::desiredCameraPose)
   std::optional<double> f3_reference;    ///< F3^R(t) while training [px^2]
+  /// The trainer's record of this sample while training (what a bag's trajectory_samples holds).
+  std::optional<learning::TrajectorySample> learning_sample;
+  features::ImageFeatures features;      ///< of the image, as the controller saw them
+  estimation::PoseEstimate estimate;     ///< of the image
+  Eigen::Isometry3d camera_optical = Eigen::Isometry3d::Identity();  ///< ground truth, robot frame
+  Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();     ///< ground truth, robot frame
   CameraIncrement command;               ///< sent to the robot
 
   /// Ground-truth distance between the camera and where it should be [m].
