@@ -10,4 +10,4 @@ blur_sigma: 0.0
 real_time_factor: 0.0
 # While a controller publishes camera_motion, each image waits this long (wall time) for the
 # motion stamped with it before the simulation goes on without it [s]; 0 = never wait.
-command_timeout: 1.0
+command_timeout: 5.0

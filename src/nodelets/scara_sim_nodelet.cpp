@@ -197,8 +197,10 @@ private:
     if (motion_sub_.getNumPublishers() == 0 || command_timeout_ <= 0.0)
       return;
     std::unique_lock<std::mutex> lock(command_mutex_);
+    const std::uint64_t resets = resets_;
     const bool answered = command_cv_.wait_for(lock, std::chrono::duration<double>(command_timeout_), [&] {
-      return !running_ || last_command_stamp_ >= image_time - 1e-9;
+      // A reset makes the image obsolete: its answer, if it comes, is ignored.
+      return !running_ || resets_ != resets || last_command_stamp_ >= image_time - 1e-9;
     });
     if (!answered)
       NODELET_WARN_THROTTLE(5.0, "no camera_motion answered the image of t = %.3f s within %.2f s", image_time,
@@ -244,9 +246,13 @@ private:
       return true;
     }
     // The clock restarted at zero: nothing recorded before is an answer to what comes next.
-    std::lock_guard<std::mutex> command_lock(command_mutex_);
-    last_command_stamp_ = -1.0;
-    last_image_stamp_ = -1.0;
+    {
+      std::lock_guard<std::mutex> command_lock(command_mutex_);
+      last_command_stamp_ = -1.0;
+      last_image_stamp_ = -1.0;
+      ++resets_;
+    }
+    command_cv_.notify_all();
     return true;
   }
 
@@ -296,12 +302,13 @@ private:
   std::mutex sim_mutex_;
   sensor_msgs::CameraInfo camera_info_;
   std::atomic<double> real_time_factor_{ 0.0 };
-  std::atomic<double> command_timeout_{ 1.0 };
+  std::atomic<double> command_timeout_{ 5.0 };
 
   std::mutex command_mutex_;
   std::condition_variable command_cv_;
   double last_command_stamp_ = -1.0;
   double last_image_stamp_ = -1.0;  ///< sim time of the last image published since the reset [s]
+  std::uint64_t resets_ = 0;         ///< resets so far, to end a wait for an image a reset made obsolete
 
   std::atomic<bool> running_{ false };
   std::thread thread_;

@@ -56,9 +56,12 @@ class ServoMarkersNodelet : public nodelet::Nodelet
     std::optional<Eigen::Vector3d> camera;
     try
     {
-      camera = tf2::transformToEigen(
-                   buffer_.lookupTransform(world_frame_, camera_frame_, state.header.stamp, ros::Duration(0.2)))
-                   .translation();
+      // Never wait for TF here: under /use_sim_time the simulator's clock may itself be waiting
+      // for the pipeline this nodelet shares threads with. The state's stamp when TF has it,
+      // else the latest transform.
+      const ros::Time at = buffer_.canTransform(world_frame_, camera_frame_, state.header.stamp) ? state.header.stamp
+                                                                                               : ros::Time();
+      camera = tf2::transformToEigen(buffer_.lookupTransform(world_frame_, camera_frame_, at)).translation();
     }
     catch (const tf2::TransformException& e)
     {
