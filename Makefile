@@ -9,6 +9,8 @@ export PATH := /usr/bin:/bin:$(PATH)
 export ROS_HOME ?= $(CURDIR)/.ws/ros_home
 
 WS      := $(CURDIR)/.ws
+# More demo.launch arguments, e.g. make demo DEMO_ARGS="rviz:=true"
+DEMO_ARGS ?=
 JOBS    ?= 2
 CATKIN  := catkin_make -C $(WS) -j$(JOBS) -DCMAKE_BUILD_TYPE=Release \
            -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3
@@ -33,7 +35,7 @@ build: deps $(WS)/src/fuzzy_visual_servo
 demo: build
 	@rm -f $(WS)/demo_summary.txt
 	@echo "running launch/demo.launch headless (log: $(WS)/demo.log)"
-	@$(SETUP) && roslaunch fuzzy_visual_servo demo.launch summary_file:=$(WS)/demo_summary.txt \
+	@$(SETUP) && roslaunch fuzzy_visual_servo demo.launch summary_file:=$(WS)/demo_summary.txt $(DEMO_ARGS) \
 	  > $(WS)/demo.log 2>&1 || true
 	@test -s $(WS)/demo_summary.txt || { tail -40 $(WS)/demo.log; echo "demo: no summary, see $(WS)/demo.log"; exit 1; }
 	@cat $(WS)/demo_summary.txt
