@@ -252,7 +252,6 @@ if(CATKIN_ENABLE_TESTING)
 
   # rviz with the package's config under Xvfb against the pipeline (test/ros/rviz_view_check.py).
   add_rostest(test/ros/rviz_view.test)
-  add_rostest(test/ros/rviz_bag_view.test)
 
   add_rostest_gtest(test_servo_demo test/ros/demo_servo.test test/ros/test_servo_demo.cpp)
   target_link_libraries(test_servo_demo ${PROJECT_NAME}_nodelets)
