@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """rostest node: opens rviz with the package's config under its own Xvfb, lets it run against the
-live pipeline for a while, and fails on any display left in the Error state or any ERROR rviz
-logged. The rviz frame runs in this process (python3-rviz), so its displays can be inspected."""
+live pipeline for a while, and fails on any display left in the Error state (still so after a
+grace period) or any ERROR rviz logged. The rviz frame runs in this process (python3-rviz), so its displays can be inspected."""
 import os
 import subprocess
 import sys
@@ -73,10 +73,17 @@ class RvizView(unittest.TestCase):
         while time.time() < deadline and not rospy.is_shutdown():
             QCoreApplication.processEvents()
             time.sleep(0.02)
+        # "Left in error": a display may report an error for a moment while TF catches up after
+        # the simulator's clock restarts (a reset); it fails the test only if it stays so.
+        grace = time.time() + rospy.get_param("~grace", 5.0)
+        statuses = display_statuses(frame)
+        while any(word == "Error" for _, word in statuses) and time.time() < grace and not rospy.is_shutdown():
+            QCoreApplication.processEvents()
+            time.sleep(0.02)
+            statuses = display_statuses(frame)
         screenshot = rospy.get_param("~screenshot", "")
         if screenshot:
             frame.grab().save(screenshot)
-        statuses = display_statuses(frame)
         rospy.loginfo("rviz displays: %s", statuses)
         self.assertGreaterEqual(len(statuses), 5, statuses)
         self.assertTrue(all(word in ("Ok", "Warn", "Error") for _, word in statuses), statuses)
