@@ -1,6 +1,9 @@
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 
+#include <cmath>
 #include <stdexcept>
+
+#include <Eigen/Geometry>
 
 namespace fuzzy_visual_servo
 {
@@ -224,6 +227,16 @@ CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info)
   k.width = int(info.width);
   k.height = int(info.height);
   return k;
+}
+
+sim::CameraPose cameraPoseFromMsg(const geometry_msgs::Pose& pose)
+{
+  const Eigen::Quaterniond q(pose.orientation.w, pose.orientation.x, pose.orientation.y, pose.orientation.z);
+  const Eigen::Vector3d line_of_sight = q * Eigen::Vector3d::UnitZ();
+  sim::CameraPose c;
+  c.position = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  c.yaw = std::atan2(line_of_sight.y(), line_of_sight.x());
+  return c;
 }
 
 sensor_msgs::CameraInfo cameraInfoFromIntrinsics(const CameraIntrinsics& k)

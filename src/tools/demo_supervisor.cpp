@@ -69,7 +69,7 @@ public:
           if (m->header.stamp < last_truth_stamp_)
             truth_.clear();
           last_truth_stamp_ = m->header.stamp;
-          truth_[m->header.stamp] = cameraPose(m->pose);
+          truth_[m->header.stamp] = cameraPoseFromMsg(m->pose);
         });
   }
 
@@ -94,16 +94,6 @@ public:
 
 private:
   /// The optical centre and the heading of the line of sight (optical z) of a camera pose.
-  static sim::CameraPose cameraPose(const geometry_msgs::Pose& pose)
-  {
-    const Eigen::Quaterniond q(pose.orientation.w, pose.orientation.x, pose.orientation.y, pose.orientation.z);
-    const Eigen::Vector3d line_of_sight = q * Eigen::Vector3d::UnitZ();
-    sim::CameraPose c;
-    c.position = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-    c.yaw = std::atan2(line_of_sight.y(), line_of_sight.x());
-    return c;
-  }
-
   static bool allArrived(const std::vector<RunResult>& results)
   {
     return !results.empty() && std::all_of(results.begin(), results.end(), [](const RunResult& r) {

@@ -64,13 +64,7 @@ public:
           if (m->header.stamp < last_truth_stamp_)
             truth_.clear();
           last_truth_stamp_ = m->header.stamp;
-          const Eigen::Quaterniond q(m->pose.orientation.w, m->pose.orientation.x, m->pose.orientation.y,
-                                     m->pose.orientation.z);
-          const Eigen::Vector3d line_of_sight = q * Eigen::Vector3d::UnitZ();
-          fvs::sim::CameraPose c;
-          c.position = Eigen::Vector3d(m->pose.position.x, m->pose.position.y, m->pose.position.z);
-          c.yaw = std::atan2(line_of_sight.y(), line_of_sight.x());
-          truth_[m->header.stamp] = c;
+          truth_[m->header.stamp] = fvs::cameraPoseFromMsg(m->pose);
         });
   }
 

@@ -1,6 +1,7 @@
 #ifndef FUZZY_VISUAL_SERVO_ROS_MESSAGE_CONVERSIONS_H
 #define FUZZY_VISUAL_SERVO_ROS_MESSAGE_CONVERSIONS_H
 
+#include <geometry_msgs/Pose.h>
 #include <sensor_msgs/CameraInfo.h>
 
 #include "fuzzy_visual_servo/CameraMotion.h"
@@ -14,6 +15,7 @@
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 #include "fuzzy_visual_servo/features/image_features.h"
 #include "fuzzy_visual_servo/learning/fmfnn_trainer.h"
+#include "fuzzy_visual_servo/sim/scara_model.h"
 
 /// Translations between the ROS-free core types and this package's messages; the only place
 /// where both kinds meet.
@@ -43,6 +45,10 @@ learning::TrajectorySample fromMsg(const FeatureTrajectorySample& msg);
 /// Intrinsics from the K matrix and size of a CameraInfo; throws std::invalid_argument when K
 /// has no positive focal lengths.
 CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info);
+
+/// The camera pose (optical centre, heading of the line of sight) of a ground_truth/camera_pose
+/// message, whose orientation is that of camera_optical_frame (z along the line of sight).
+sim::CameraPose cameraPoseFromMsg(const geometry_msgs::Pose& pose);
 
 /// CameraInfo of an undistorted pinhole camera (plumb_bob with zero distortion).
 sensor_msgs::CameraInfo cameraInfoFromIntrinsics(const CameraIntrinsics& intrinsics);
