@@ -107,6 +107,7 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/servo_markers_nodelet.cpp
   src/ros/bag_io.cpp
   src/ros/message_conversions.cpp
+  src/ros/servo_session.cpp
 )
 target_link_libraries(${PROJECT_NAME}_nodelets PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${FVS_WARNINGS})

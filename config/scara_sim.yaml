@@ -11,3 +11,6 @@ real_time_factor: 0.0
 # While a controller publishes camera_motion, each image waits this long (wall time) for the
 # motion stamped with it before the simulation goes on without it [s]; 0 = never wait.
 command_timeout: 5.0
+# true: the simulation waits for the unpause_physics service before its first step (demo.launch
+# sets it, and demo_supervisor unpauses once the pipeline is up). Read at start-up only.
+start_paused: false

@@ -13,6 +13,8 @@
   <arg name="scenario" default="$(find fuzzy_visual_servo)/config/scenario_paper.yaml"/>
   <arg name="start_count" default="4" doc="servo from the first this many test starts A_i"/>
   <arg name="summary_file" default="" doc="also write the summary table here (make demo reads its verdict)"/>
+  <arg name="start_delay" default="0.0"
+       doc="[s] of wall time before the simulation starts, e.g. 2 for a record.launch started beside the demo to connect"/>
   <arg name="supervisor_required" default="$(eval str(arg('rviz')).lower() != 'true')"
        doc="the supervisor's end ends the launch (default: unless rviz is open)"/>
   <arg name="manager" value="fvs_manager"/>
@@ -24,6 +26,9 @@
     <arg name="bond" value="$(arg bond)"/>
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <!-- demo_supervisor unpauses it once it is up: so the clock does not race through the
+         start-up of the other nodes, and a recording beside the demo begins with its runs. -->
+    <arg name="start_paused" value="true"/>
   </include>
   <include file="$(find fuzzy_visual_servo)/launch/feature_extractor.launch">
     <arg name="manager" value="$(arg manager)"/>
@@ -54,5 +59,8 @@
     <param name="scenario_file" value="$(arg scenario)"/>
     <param name="start_count" value="$(arg start_count)"/>
     <param name="summary_file" value="$(arg summary_file)"/>
+    <param name="start_delay" value="$(arg start_delay)"/>
+    <!-- after the last run the simulator is paused: the robot stays at T (unpause_physics goes on) -->
+    <param name="pause_when_done" value="true"/>
   </node>
 </launch>

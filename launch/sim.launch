@@ -6,6 +6,7 @@
   <arg name="scenario" default="$(find fuzzy_visual_servo)/config/scenario_paper.yaml"/>
   <arg name="urdf" default="$(find fuzzy_visual_servo)/urdf/scara.urdf"/>
   <arg name="real_time_factor" default="0.0" doc="simulated seconds per wall second; 0 = as fast as possible"/>
+  <arg name="start_paused" default="false" doc="true: the simulation waits for the unpause_physics service before its first step"/>
   <arg name="params" default="$(find fuzzy_visual_servo)/config/scara_sim.yaml"/>
   <arg name="bond_flag" value="$(eval '' if str(arg('bond')).lower() == 'true' else '--no-bond')"/>
 
@@ -15,6 +16,7 @@
     <param name="scenario_file" value="$(arg scenario)"/>
     <param name="urdf_file" value="$(arg urdf)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="start_paused" value="$(arg start_paused)"/>
   </node>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
 </launch>

@@ -225,7 +225,9 @@ class ServoControllerNodelet : public nodelet::Nodelet
 
   /// Exact-stamp pairing of features and estimate, the estimate carrying its features' header.
   /// Each topic arrives in order, so once a stamp is paired everything older is dead; a stamp
-  /// older than the last one of its topic means the simulator was reset and its clock restarted.
+  /// older than the last one of its topic means the clock went back (a bag played in a loop, or a
+  /// simulator whose clock restarts at a reset, which ScaraSim's does not): everything waiting is
+  /// then dropped.
   template <class Mine, class Other>
   void arrive(const boost::shared_ptr<const Mine>& msg, std::map<ros::Time, boost::shared_ptr<const Mine>>* mine,
               std::map<ros::Time, boost::shared_ptr<const Other>>* other, ros::Time* last_stamp)

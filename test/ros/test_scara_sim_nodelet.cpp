@@ -1,10 +1,15 @@
 // The ScaraSim nodelet under /use_sim_time: images with consistent camera_info, a linear move
-// that arrives, and refused requests that say why.
+// that arrives, refused requests that say why, a clock that only goes forward across resets, and
+// a pause that stops it.
+#include <vector>
+
 #include <gtest/gtest.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
+#include <std_srvs/Empty.h>
 
 #include "fuzzy_visual_servo/LinearMove.h"
 #include "fuzzy_visual_servo/ResetCamera.h"
@@ -83,6 +88,61 @@ TEST(ScaraSimNodelet, UnreachableResetIsRefusedWithAReason)
   ASSERT_TRUE(ros::service::call("reset", reset));
   EXPECT_FALSE(reset.response.success);
   EXPECT_FALSE(reset.response.message.empty());
+}
+
+TEST(ScaraSimNodelet, ClockOnlyGoesForwardAcrossResets)
+{
+  ros::NodeHandle nh;
+  ASSERT_TRUE(waitForService("reset"));
+  std::vector<ros::Time> clock;
+  auto clock_sub = nh.subscribe<rosgraph_msgs::Clock>("/clock", 100, [&](const auto& m) { clock.push_back(m->clock); });
+  std::vector<ros::Time> starts;
+  for (const double x : { 0.13, 0.15, 0.17 })  // L1, L2, L3
+  {
+    const std::size_t seen = clock.size();
+    ASSERT_TRUE(spinUntil([&] { return clock.size() > seen + 5; }, 30.0));
+    fvs::ResetCamera reset;
+    reset.request.position.x = x;
+    reset.request.position.y = 0.558;
+    reset.request.position.z = 0.108;
+    ASSERT_TRUE(ros::service::call("reset", reset));
+    ASSERT_TRUE(reset.response.success) << reset.response.message;
+    // Everything published before the reset is older than the new run's time 0.
+    EXPECT_LT(clock.back(), reset.response.start_time);
+    EXPECT_EQ(reset.response.start_time.nsec, 0u) << "runs start on a whole second";
+    starts.push_back(reset.response.start_time);
+  }
+  ASSERT_TRUE(spinUntil([&] { return clock.back() > starts.back() + ros::Duration(0.5); }, 30.0))
+      << "the clock did not go on after the last reset";
+  for (std::size_t k = 1; k < clock.size(); ++k)
+    ASSERT_GT(clock[k], clock[k - 1]) << "the clock went back at message " << k;
+  for (std::size_t k = 1; k < starts.size(); ++k)
+    EXPECT_GE((starts[k] - starts[k - 1]).toSec(), 1.0);
+}
+
+TEST(ScaraSimNodelet, PausedPhysicsPublishNothingUntilUnpaused)
+{
+  ros::NodeHandle nh;
+  ASSERT_TRUE(waitForService("pause_physics"));
+  ASSERT_TRUE(waitForService("unpause_physics"));
+  ros::Time last;
+  std::size_t count = 0;
+  auto clock_sub = nh.subscribe<rosgraph_msgs::Clock>("/clock", 100, [&](const auto& m) {
+    last = m->clock;
+    ++count;
+  });
+  ASSERT_TRUE(spinUntil([&] { return count > 5; }, 30.0));
+  std_srvs::Empty call;
+  ASSERT_TRUE(ros::service::call("pause_physics", call));
+  // What was on its way when the call returned arrives; then nothing.
+  spinUntil([] { return false; }, 0.3);
+  const ros::Time paused_at = last;
+  const std::size_t paused_count = count;
+  spinUntil([] { return false; }, 1.0);
+  EXPECT_EQ(count, paused_count) << "the clock went on while paused";
+  EXPECT_EQ(last, paused_at);
+  ASSERT_TRUE(ros::service::call("unpause_physics", call));
+  EXPECT_TRUE(spinUntil([&] { return last > paused_at + ros::Duration(1.0); }, 30.0)) << "no clock after unpause";
 }
 
 int main(int argc, char** argv)

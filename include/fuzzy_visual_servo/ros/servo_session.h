@@ -1,0 +1,79 @@
+#ifndef FUZZY_VISUAL_SERVO_ROS_SERVO_SESSION_H
+#define FUZZY_VISUAL_SERVO_ROS_SERVO_SESSION_H
+
+#include <cstddef>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ros/ros.h>
+
+#include "fuzzy_visual_servo/ServoState.h"
+#include "fuzzy_visual_servo/experiments/servo_runner.h"
+#include "fuzzy_visual_servo/sim/scenario.h"
+
+namespace fuzzy_visual_servo
+{
+/// How a RosServoSession runs a servo.
+struct RosServoOptions
+{
+  std::string controller = "servo_controller";  ///< the ServoController nodelet's name (its start service)
+  std::size_t max_samples = 300;                ///< give up after this many visual samples
+  std::size_t settle_samples = 6;               ///< recorded after the first ARRIVED
+  double wall_timeout = 300.0;                  ///< [s] of wall time for each wait, should the pipeline stall
+  /// [s] of wall time between the services' appearance and the simulator's first unpause, e.g.
+  /// for a recorder started beside the pipeline to connect to its topics
+  double start_delay = 0.0;
+};
+
+/// A servo through ROS, recorded as the headless runner records one.
+struct RosServoRun
+{
+  std::vector<experiments::ServoSample> samples;  ///< from the first image of the trial
+  std::string failure;                            ///< empty when the run was recorded
+};
+
+/// Servos a running pipeline (ScaraSim, a ServoController) from a start and records the trial as
+/// the headless runner does: with the simulator paused (pause_physics), its reset to the start
+/// and the controller's start, then unpause_physics and every servo_state of the new run with
+/// the simulator's ground truth (ground_truth/camera_pose) at its image, until ARRIVED plus
+/// settle_samples or max_samples.
+/// Spins the global callback queue itself (ros::spinOnce); single-threaded use only.
+class RosServoSession
+{
+public:
+  RosServoSession(ros::NodeHandle nh, const sim::Scenario& scenario, RosServoOptions options);
+
+  /// Waits until the simulator's pause_physics, unpause_physics, reset and the controller's start
+  /// services exist, unpauses the simulator (which may have started paused) and waits until the
+  /// controller answers images.
+  /// @return empty, or what did not appear
+  std::string waitForPipeline();
+
+  /// One servo from the camera at rest at `start` [m] with heading `yaw` [rad]. The samples'
+  /// time is the run's simulation time (its ROS stamp less the reset's start_time).
+  RosServoRun servoFrom(const Eigen::Vector3d& start, double yaw = 0.0);
+
+  /// Pauses the simulator (pause_physics); unpausing is servoFrom's.
+  /// @return whether the call succeeded
+  bool pause();
+
+  /// Where the camera should end: at T, looking at the square's centre.
+  static sim::CameraPose desiredPose(const sim::Scenario& scenario);
+
+private:
+  template <class Done>
+  bool spinUntil(Done done, double wall_seconds);
+
+  ros::NodeHandle nh_;
+  sim::Scenario scenario_;
+  RosServoOptions options_;
+  ros::Subscriber state_sub_, truth_sub_;
+  std::vector<ServoState::ConstPtr> states_;  ///< not yet looked at
+  std::map<ros::Time, sim::CameraPose> truth_;  ///< of the current run
+};
+
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_ROS_SERVO_SESSION_H

@@ -1,0 +1,150 @@
+#include "fuzzy_visual_servo/ros/servo_session.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include <geometry_msgs/PoseStamped.h>
+#include <std_srvs/Empty.h>
+#include <std_srvs/Trigger.h>
+
+#include "fuzzy_visual_servo/ResetCamera.h"
+#include "fuzzy_visual_servo/ros/message_conversions.h"
+
+namespace fuzzy_visual_servo
+{
+RosServoSession::RosServoSession(ros::NodeHandle nh, const sim::Scenario& scenario, RosServoOptions options)
+  : nh_(std::move(nh)), scenario_(scenario), options_(std::move(options))
+{
+  state_sub_ = nh_.subscribe<ServoState>("servo_state", 1000,
+                                         [this](const ServoState::ConstPtr& m) { states_.push_back(m); });
+  truth_sub_ = nh_.subscribe<geometry_msgs::PoseStamped>(
+      "ground_truth/camera_pose", 4000,
+      [this](const geometry_msgs::PoseStamped::ConstPtr& m) { truth_[m->header.stamp] = cameraPoseFromMsg(m->pose); });
+}
+
+sim::CameraPose RosServoSession::desiredPose(const sim::Scenario& scenario)
+{
+  const Eigen::Vector3d to_object = scenario.object.centre - scenario.points.target;
+  sim::CameraPose desired;
+  desired.position = scenario.points.target;
+  desired.yaw = std::atan2(to_object.y(), to_object.x());
+  return desired;
+}
+
+template <class Done>
+bool RosServoSession::spinUntil(Done done, double wall_seconds)
+{
+  // ros::Duration would run on the simulator's clock, which stalls with the pipeline.
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(wall_seconds);
+  while (ros::ok() && !done() && ros::WallTime::now() < deadline)
+  {
+    ros::spinOnce();
+    ros::WallDuration(0.0005).sleep();
+  }
+  return done();
+}
+
+std::string RosServoSession::waitForPipeline()
+{
+  for (const std::string& s : { std::string("pause_physics"), std::string("unpause_physics"), std::string("reset"),
+                                options_.controller + "/start" })
+    if (!spinUntil([&] { return ros::service::exists(nh_.resolveName(s), false); }, options_.wall_timeout))
+      return "service " + nh_.resolveName(s) + " did not appear";
+  // A simulator started paused waits for this. Then answers to a few images: the chain from the
+  // camera to the controller, and this node's subscriptions, are connected; before that, an
+  // image may be lost on the way.
+  spinUntil([] { return false; }, options_.start_delay);
+  std_srvs::Empty unpause;
+  if (!ros::service::call(nh_.resolveName("unpause_physics"), unpause))
+    return "unpause_physics failed";
+  if (!spinUntil([&] { return states_.size() >= 3 && !truth_.empty(); }, options_.wall_timeout))
+    return "no servo_state or ground_truth/camera_pose arrived: is the pipeline running?";
+  states_.clear();
+  return "";
+}
+
+bool RosServoSession::pause()
+{
+  std_srvs::Empty call;
+  return ros::service::call(nh_.resolveName("pause_physics"), call);
+}
+
+RosServoRun RosServoSession::servoFrom(const Eigen::Vector3d& start, double yaw)
+{
+  RosServoRun r;
+  // Paused, the simulator publishes nothing, and every image it published has been answered:
+  // nothing of before the reset is still on its way to the controller. Started while paused,
+  // the trial's first image is the new run's first, as in the headless runner.
+  if (!pause())
+  {
+    r.failure = "pause_physics failed: the simulator did not stop";
+    return r;
+  }
+  ResetCamera reset;
+  reset.request.position.x = start.x();
+  reset.request.position.y = start.y();
+  reset.request.position.z = start.z();
+  reset.request.yaw = yaw;
+  std_srvs::Trigger trigger;
+  const bool was_reset = ros::service::call(nh_.resolveName("reset"), reset) && reset.response.success;
+  const bool started = was_reset && ros::service::call(nh_.resolveName(options_.controller + "/start"), trigger) &&
+                       trigger.response.success;
+  std_srvs::Empty unpause;
+  if (!ros::service::call(nh_.resolveName("unpause_physics"), unpause))
+    r.failure = "unpause_physics failed";
+  if (!was_reset)
+    r.failure = "reset refused: " + reset.response.message;
+  else if (!started)
+    r.failure = "start refused: " + trigger.response.message;
+  if (!r.failure.empty())
+    return r;
+  // Every image of the new run is stamped after its start_time, every earlier one before it.
+  const ros::Time run_start = reset.response.start_time;
+  truth_.erase(truth_.begin(), truth_.lower_bound(run_start));
+
+  std::vector<ServoState::ConstPtr> run;
+  std::size_t arrived_samples = 0;
+  const auto finished = [&] {
+    for (const ServoState::ConstPtr& m : states_)
+      if (m->header.stamp > run_start && run.size() < options_.max_samples && arrived_samples <= options_.settle_samples)
+      {
+        run.push_back(m);
+        arrived_samples += m->phase == ServoState::ARRIVED ? 1 : 0;
+      }
+    states_.clear();
+    return run.size() >= options_.max_samples || arrived_samples > options_.settle_samples;
+  };
+  if (!spinUntil(finished, options_.wall_timeout) && run.empty())
+  {
+    r.failure = "no servo_state of the trial within " + std::to_string(options_.wall_timeout) + " s of wall time";
+    return r;
+  }
+  // Ground truth is published before each image, but on its own connection.
+  const ros::Time last = run.back()->header.stamp;
+  spinUntil([&] { return !truth_.empty() && truth_.rbegin()->first >= last; }, 10.0);
+  const sim::CameraPose desired = desiredPose(scenario_);
+  for (const ServoState::ConstPtr& m : run)
+  {
+    const auto truth = truth_.find(m->header.stamp);
+    if (truth == truth_.end())
+    {
+      r.failure = "no ground_truth/camera_pose at t = " + std::to_string(m->header.stamp.toSec()) +
+                  " s, the image of sample " + std::to_string(r.samples.size() + 1);
+      r.samples.clear();
+      return r;
+    }
+    experiments::ServoSample s;
+    s.index = r.samples.size() + 1;
+    s.time = (m->header.stamp - run_start).toSec();
+    s.features_valid = m->phase != ServoState::LOST;
+    s.status = fromMsg(*m);
+    s.camera = truth->second;
+    s.object_centre = scenario_.object.centre;
+    s.desired = desired;
+    r.samples.push_back(s);
+  }
+  return r;
+}
+
+}  // namespace fuzzy_visual_servo
