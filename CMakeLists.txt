@@ -251,8 +251,10 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_servo_controller_nodelet PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_servo_controller_nodelet ${PROJECT_NAME}_nodelets)
 
-  # rviz with the package's config under Xvfb against the pipeline (test/ros/rviz_view_check.py).
+  # rviz with the package's config under Xvfb against the pipeline and against a recorded run
+  # played back (test/ros/rviz_view_check.py).
   add_rostest(test/ros/rviz_view.test)
+  add_rostest(test/ros/rviz_bag_view.test)
 
   add_rostest_gtest(test_servo_demo test/ros/demo_servo.test test/ros/test_servo_demo.cpp)
   target_link_libraries(test_servo_demo ${PROJECT_NAME}_nodelets)

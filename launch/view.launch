@@ -4,6 +4,7 @@
        feature overlay and the servo markers. Starts the ServoMarkers nodelet unless told not to
        (demo.launch runs it in its own manager). -->
   <arg name="markers" default="true" doc="start the ServoMarkers nodelet here (false when the pipeline already runs it)"/>
+  <arg name="rviz" default="true" doc="false: everything but rviz, for a viewer of your own (the bag-playback test embeds rviz)"/>
   <arg name="use_sim_time" default="true"/>
   <arg name="urdf" default="$(find fuzzy_visual_servo)/urdf/scara.urdf"/>
   <arg name="config" default="$(find fuzzy_visual_servo)/rviz/fuzzy_visual_servo.rviz"/>
@@ -12,5 +13,5 @@
 
   <node if="$(arg markers)" pkg="nodelet" type="nodelet" name="servo_markers"
         args="standalone fuzzy_visual_servo/ServoMarkers"/>
-  <node pkg="rviz" type="rviz" name="rviz" args="-d $(arg config)" required="true"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg config)" required="true"/>
 </launch>
