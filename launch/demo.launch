@@ -13,8 +13,10 @@
   <arg name="scenario" default="$(find fuzzy_visual_servo)/config/scenario_paper.yaml"/>
   <arg name="start_count" default="4" doc="servo from the first this many test starts A_i"/>
   <arg name="summary_file" default="" doc="also write the summary table here (make demo reads its verdict)"/>
-  <arg name="start_delay" default="0.0"
-       doc="[s] of wall time before the simulation starts, e.g. 2 for a record.launch started beside the demo to connect"/>
+  <arg name="record" default="" doc="also record the runs into this bag with record.launch (absolute path): what retrain needs"/>
+  <arg name="record_extra_topics" default="" doc="more topics to record, e.g. features/debug_image to see the overlay when playing the bag into rviz"/>
+  <arg name="start_delay" default="$(eval 2.0 if str(arg('record')) != '' else 0.0)"
+       doc="[s] of wall time before the simulation starts: for a recorder to connect first (default 2 with record, else 0)"/>
   <arg name="supervisor_required" default="$(eval str(arg('rviz')).lower() != 'true')"
        doc="the supervisor's end ends the launch (default: unless rviz is open)"/>
   <arg name="manager" value="fvs_manager"/>
@@ -51,6 +53,12 @@
         args="load fuzzy_visual_servo/ServoMarkers $(arg manager) $(arg bond_flag)"/>
   <include if="$(arg rviz)" file="$(find fuzzy_visual_servo)/launch/view.launch">
     <arg name="markers" value="false"/>
+  </include>
+
+  <!-- The recorder stops (and closes the bag) with the launch. -->
+  <include if="$(eval str(arg('record')) != '')" file="$(find fuzzy_visual_servo)/launch/record.launch">
+    <arg name="bag" value="$(arg record)"/>
+    <arg name="extra_topics" value="$(arg record_extra_topics)"/>
   </include>
 
   <!-- Without rviz the supervisor's end ends the launch; with rviz, closing rviz does. -->

@@ -16,11 +16,14 @@ namespace fuzzy_visual_servo
 RosServoSession::RosServoSession(ros::NodeHandle nh, const sim::Scenario& scenario, RosServoOptions options)
   : nh_(std::move(nh)), scenario_(scenario), options_(std::move(options))
 {
-  state_sub_ = nh_.subscribe<ServoState>("servo_state", 1000,
-                                         [this](const ServoState::ConstPtr& m) { states_.push_back(m); });
+  // No Nagle delay: the sooner the end of a run is seen, the fewer idle images follow it.
+  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+  state_sub_ = nh_.subscribe<ServoState>(
+      "servo_state", 1000, [this](const ServoState::ConstPtr& m) { states_.push_back(m); }, ros::VoidConstPtr(), hints);
   truth_sub_ = nh_.subscribe<geometry_msgs::PoseStamped>(
       "ground_truth/camera_pose", 4000,
-      [this](const geometry_msgs::PoseStamped::ConstPtr& m) { truth_[m->header.stamp] = cameraPoseFromMsg(m->pose); });
+      [this](const geometry_msgs::PoseStamped::ConstPtr& m) { truth_[m->header.stamp] = cameraPoseFromMsg(m->pose); },
+      ros::VoidConstPtr(), hints);
 }
 
 sim::CameraPose RosServoSession::desiredPose(const sim::Scenario& scenario)
@@ -55,8 +58,7 @@ std::string RosServoSession::waitForPipeline()
   // camera to the controller, and this node's subscriptions, are connected; before that, an
   // image may be lost on the way.
   spinUntil([] { return false; }, options_.start_delay);
-  std_srvs::Empty unpause;
-  if (!ros::service::call(nh_.resolveName("unpause_physics"), unpause))
+  if (!unpause())
     return "unpause_physics failed";
   if (!spinUntil([&] { return states_.size() >= 3 && !truth_.empty(); }, options_.wall_timeout))
     return "no servo_state or ground_truth/camera_pose arrived: is the pipeline running?";
@@ -68,6 +70,12 @@ bool RosServoSession::pause()
 {
   std_srvs::Empty call;
   return ros::service::call(nh_.resolveName("pause_physics"), call);
+}
+
+bool RosServoSession::unpause()
+{
+  std_srvs::Empty call;
+  return ros::service::call(nh_.resolveName("unpause_physics"), call);
 }
 
 RosServoRun RosServoSession::servoFrom(const Eigen::Vector3d& start, double yaw)
@@ -90,8 +98,7 @@ RosServoRun RosServoSession::servoFrom(const Eigen::Vector3d& start, double yaw)
   const bool was_reset = ros::service::call(nh_.resolveName("reset"), reset) && reset.response.success;
   const bool started = was_reset && ros::service::call(nh_.resolveName(options_.controller + "/start"), trigger) &&
                        trigger.response.success;
-  std_srvs::Empty unpause;
-  if (!ros::service::call(nh_.resolveName("unpause_physics"), unpause))
+  if (!unpause())
     r.failure = "unpause_physics failed";
   if (!was_reset)
     r.failure = "reset refused: " + reset.response.message;
@@ -115,7 +122,11 @@ RosServoRun RosServoSession::servoFrom(const Eigen::Vector3d& start, double yaw)
     states_.clear();
     return run.size() >= options_.max_samples || arrived_samples > options_.settle_samples;
   };
-  if (!spinUntil(finished, options_.wall_timeout) && run.empty())
+  const bool complete = spinUntil(finished, options_.wall_timeout);
+  // Nothing idle after the run: the robot rests where it ended, and a recording ends with it.
+  if (!pause())
+    r.failure = "pause_physics failed after the run";
+  if (!complete && run.empty())
   {
     r.failure = "no servo_state of the trial within " + std::to_string(options_.wall_timeout) + " s of wall time";
     return r;

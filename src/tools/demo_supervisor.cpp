@@ -55,10 +55,10 @@ public:
     std::vector<RunResult> results;
     for (std::size_t i = 0; i < std::min(start_count_, scenario_.points.test_starts.size()); ++i)
       results.push_back(servoFrom("A" + std::to_string(i + 1), scenario_.points.test_starts[i]));
-    // The robot stays where the last run ended, and a recording beside the demo ends with it
-    // rather than with idle images until the launch is down.
-    if (pnh_.param("pause_when_done", true) && !session_.pause())
-      std::cerr << "demo_supervisor: pause_physics failed after the last run\n";
+    // Each run ends paused: the robot stays where the last one ended, and a recording beside
+    // the demo ends with it rather than with idle images until the launch is down.
+    if (!pnh_.param("pause_when_done", true) && !session_.unpause())
+      std::cerr << "demo_supervisor: unpause_physics failed after the last run\n";
     const std::string text = summary(results);
     std::cout << "\n" << text << std::flush;
     const std::string file = pnh_.param<std::string>("summary_file", "");

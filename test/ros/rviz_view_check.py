@@ -92,7 +92,7 @@ def subscribed(node, topics):
 
 def record_demo_run(bag, timeout):
     """One servo from A1 through demo.launch, recorded by record.launch with the overlay image."""
-    record = roslaunch("record.launch", "bag:=" + bag, "extra_topics:=features/debug_image")
+    record = roslaunch("record.launch", "bag:=" + bag, "extra_topics:=features/debug_image", "use_sim_time:=true")
     topics = ["/servo_state", "/tf", "/tf_static", "/features/debug_image"]
     deadline = time.time() + 30.0
     while not subscribed("/record_run", topics) and time.time() < deadline:

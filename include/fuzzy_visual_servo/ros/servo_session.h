@@ -51,13 +51,15 @@ public:
   /// @return empty, or what did not appear
   std::string waitForPipeline();
 
-  /// One servo from the camera at rest at `start` [m] with heading `yaw` [rad]. The samples'
-  /// time is the run's simulation time (its ROS stamp less the reset's start_time).
+  /// One servo from the camera at rest at `start` [m] with heading `yaw` [rad]; returns with the
+  /// simulator paused where the run ended. The samples' time is the run's simulation time (its
+  /// ROS stamp less the reset's start_time).
   RosServoRun servoFrom(const Eigen::Vector3d& start, double yaw = 0.0);
 
-  /// Pauses the simulator (pause_physics); unpausing is servoFrom's.
+  /// pause_physics, unpause_physics.
   /// @return whether the call succeeded
   bool pause();
+  bool unpause();
 
   /// Where the camera should end: at T, looking at the square's centre.
   static sim::CameraPose desiredPose(const sim::Scenario& scenario);
