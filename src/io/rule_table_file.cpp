@@ -1,6 +1,5 @@
 #include "fuzzy_visual_servo/io/rule_table_file.h"
 
-#include <cctype>
 #include <optional>
 #include <stdexcept>
 #include <utility>
@@ -19,16 +18,6 @@ struct FieldProblem
   std::string field;
   std::string message;
 };
-
-bool isIdentifier(const std::string& name)
-{
-  if (name.empty() || std::isdigit(static_cast<unsigned char>(name.front())))
-    return false;
-  for (char c : name)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_'))
-      return false;
-  return true;
-}
 
 // Variable names end up in FLL rules "if x is T then y is U"; these words would be read as
 // part of that grammar or as hedges.

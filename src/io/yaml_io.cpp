@@ -308,6 +308,16 @@ void YamlField::fail(const std::string& message) const
   throw FileFormatError(file_, path_, message);
 }
 
+bool isIdentifier(const std::string& name)
+{
+  if (name.empty() || std::isdigit(static_cast<unsigned char>(name.front())))
+    return false;
+  for (char c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_'))
+      return false;
+  return true;
+}
+
 int checkSchemaVersion(const YamlField& root, int supported)
 {
   const YamlField field = root.child("schema_version");

@@ -1,6 +1,5 @@
 #include "learning_file_support.h"
 
-#include <cctype>
 #include <stdexcept>
 
 namespace fuzzy_visual_servo
@@ -14,28 +13,18 @@ namespace
 const char* const kIdentifierRule = "must be an identifier ([A-Za-z_][A-Za-z0-9_]*)";
 }
 
-bool isIdentifier(const std::string& name)
-{
-  if (name.empty() || std::isdigit(static_cast<unsigned char>(name.front())))
-    return false;
-  for (char c : name)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_'))
-      return false;
-  return true;
-}
-
 std::string readName(const io::YamlField& root)
 {
   const io::YamlField field = root.child("name");
   const std::string name = field.asString();
-  if (!isIdentifier(name))
+  if (!io::isIdentifier(name))
     field.fail("\"" + name + "\" " + kIdentifierRule);
   return name;
 }
 
 void requireIdentifier(const std::string& name, const std::string& what)
 {
-  if (!isIdentifier(name))
+  if (!io::isIdentifier(name))
     throw std::invalid_argument(what + ": name: \"" + name + "\" " + kIdentifierRule);
 }
 

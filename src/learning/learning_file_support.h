@@ -13,9 +13,6 @@ namespace learning
 {
 namespace file_support
 {
-/// Whether name matches [A-Za-z_][A-Za-z0-9_]*, as the names of rule tables do.
-bool isIdentifier(const std::string& name);
-
 /// Reads the name field. @throws io::FileFormatError when it is no identifier.
 std::string readName(const io::YamlField& root);
 

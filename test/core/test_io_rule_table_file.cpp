@@ -15,6 +15,7 @@
 
 #include "fuzzy_visual_servo/io/rule_table_file.h"
 #include "fuzzy_visual_servo/io/yaml_io.h"
+#include "../support/temp_dir_test.h"
 
 namespace fuzzy_visual_servo
 {
@@ -23,6 +24,7 @@ namespace io
 namespace
 {
 namespace fs = std::filesystem;
+using test_support::bitsOf;
 
 constexpr double EPS = 0.0;  // a round trip must not move any double
 
@@ -57,21 +59,16 @@ std::string documentText(const DocumentParts& parts)
   return text + "  values: " + parts.values + "\n";
 }
 
-std::uint64_t bitsOf(double value)
-{
-  std::uint64_t bits = 0;
-  std::memcpy(&bits, &value, sizeof bits);
-  return bits;
-}
-
-class RuleTableFileTest : public ::testing::Test
+class RuleTableFileTest : public test_support::TempDirTest
 {
 protected:
+  RuleTableFileTest() : TempDirTest("fvs_rule_table") {}
+
   void SetUp() override
   {
-    std::string pattern = ::testing::TempDir() + "fvs_rule_table_XXXXXX";
-    ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
-    directory = pattern;
+    TempDirTest::SetUp();
+    if (HasFatalFailure())
+      return;
 
     std::mt19937 rng(18);
     std::uniform_real_distribution<double> gap(1e-3, 0.3);
@@ -98,30 +95,6 @@ protected:
                                                    fuzzy::TakagiSugenoTable(centres, values), provenance });
   }
 
-  void TearDown() override
-  {
-    fs::permissions(directory, fs::perms::owner_all, fs::perm_options::add);
-    fs::remove_all(directory);
-  }
-
-  std::string path(const std::string& name) const { return (fs::path(directory) / name).string(); }
-
-  std::string write(const std::string& name, const std::string& text) const
-  {
-    const std::string file = path(name);
-    std::ofstream(file, std::ios::binary) << text;
-    return file;
-  }
-
-  std::vector<std::string> entries() const
-  {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(directory))
-      names.push_back(entry.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
-  }
-
   // Loads a bad file into a variable that already holds a table, as a node reloading its
   // tables does, and checks the error and that the variable kept its table.
   void expectRejected(const std::string& text, const std::string& field)
@@ -143,7 +116,6 @@ protected:
     EXPECT_EQ(current, *table);
   }
 
-  std::string directory;
   std::unique_ptr<RuleTable> table;
 };
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "fuzzy_visual_servo/io/yaml_io.h"
+#include "../support/temp_dir_test.h"
 
 namespace fuzzy_visual_servo
 {
@@ -24,24 +25,20 @@ namespace io
 namespace
 {
 namespace fs = std::filesystem;
+using test_support::bitsOf;
 
 constexpr double EPS = 0.0;  // formatted doubles must parse back bit for bit
 
-std::uint64_t bitsOf(double value)
-{
-  std::uint64_t bits = 0;
-  std::memcpy(&bits, &value, sizeof bits);
-  return bits;
-}
-
-class YamlIoTest : public ::testing::Test
+class YamlIoTest : public test_support::TempDirTest
 {
 protected:
+  YamlIoTest() : TempDirTest("fvs_yaml_io") {}
+
   void SetUp() override
   {
-    std::string pattern = ::testing::TempDir() + "fvs_yaml_io_XXXXXX";
-    ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
-    directory = pattern;
+    TempDirTest::SetUp();
+    if (HasFatalFailure())
+      return;
 
     std::mt19937_64 rng(11);
     while (doubles.size() < 5000)
@@ -59,23 +56,6 @@ protected:
                             std::numeric_limits<double>::lowest(), std::numeric_limits<double>::min(),
                             std::numeric_limits<double>::denorm_min(), 123456789.0, 1e22, 1e23 })
       doubles.push_back(special);
-  }
-
-  void TearDown() override
-  {
-    fs::permissions(directory, fs::perms::owner_all, fs::perm_options::add);
-    fs::remove_all(directory);
-  }
-
-  std::string path(const std::string& name) const { return (fs::path(directory) / name).string(); }
-
-  std::vector<std::string> entries() const
-  {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(directory))
-      names.push_back(entry.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
   }
 
   static void writePlain(const std::string& file, const std::string& text)
@@ -99,7 +79,6 @@ protected:
     return "";
   }
 
-  std::string directory;
   std::vector<double> doubles;
 };
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "fuzzy_visual_servo/io/yaml_io.h"
+#include "../support/temp_dir_test.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 
@@ -24,15 +25,9 @@ namespace learning
 namespace
 {
 namespace fs = std::filesystem;
+using test_support::bitsOf;
 
 constexpr double EPS = 0.0;  // a round trip must not move any double
-
-std::uint64_t bitsOf(double value)
-{
-  std::uint64_t bits = 0;
-  std::memcpy(&bits, &value, sizeof bits);
-  return bits;
-}
 
 const char* const kLibraryText = R"(schema_version: 1
 name: approach
@@ -83,14 +78,16 @@ std::string edited(const std::string& text, const std::string& from, const std::
   return at == std::string::npos ? result : result.replace(at, from.size(), to);
 }
 
-class LearningFilesTest : public ::testing::Test
+class LearningFilesTest : public test_support::TempDirTest
 {
 protected:
+  LearningFilesTest() : TempDirTest("fvs_learning_files") {}
+
   void SetUp() override
   {
-    std::string pattern = ::testing::TempDir() + "fvs_learning_files_XXXXXX";
-    ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
-    directory = pattern;
+    TempDirTest::SetUp();
+    if (HasFatalFailure())
+      return;
 
     std::mt19937 rng(23);
     std::uniform_real_distribution<double> step(1.0 / 7.0, 900.0 / 7.0);
@@ -140,30 +137,6 @@ protected:
     set = std::make_unique<FmfnnSetFile>(FmfnnSetFile{ "approach_fmfnn", set_provenance, FmfnnSet(keys, networks) });
   }
 
-  void TearDown() override
-  {
-    fs::permissions(directory, fs::perms::owner_all, fs::perm_options::add);
-    fs::remove_all(directory);
-  }
-
-  std::string path(const std::string& name) const { return (fs::path(directory) / name).string(); }
-
-  std::string write(const std::string& name, const std::string& text) const
-  {
-    const std::string file = path(name);
-    std::ofstream(file, std::ios::binary) << text;
-    return file;
-  }
-
-  std::vector<std::string> entries() const
-  {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(directory))
-      names.push_back(entry.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
-  }
-
   // Loads a bad file and checks that the error names the file and starts with field.
   template <typename Load>
   void expectRejected(Load load, const std::string& text, const std::string& field)
@@ -192,7 +165,6 @@ protected:
     expectRejected([](const std::string& file) { loadFmfnnSet(file); }, text, field);
   }
 
-  std::string directory;
   std::unique_ptr<TrajectoryLibraryFile> library;
   std::unique_ptr<FmfnnSetFile> set;
 };

@@ -8,6 +8,7 @@
 
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/retraining.h"
+#include "../support/synthetic_approach.h"
 
 namespace fuzzy_visual_servo
 {
@@ -17,36 +18,10 @@ namespace
 {
 constexpr double EPS = 1e-12;  // the bound on replayed weights; the replay is in fact bit-exact
 
-constexpr double kAreaTimesDepthSquared = 750.0 * 750.0 * 0.04 * 0.04;  // F3 Z² [px² m²]
-constexpr double kTargetDepth = 0.247;                                  // [m]
-constexpr double kSamplePeriod = 0.16;                                  // [s]
-
-double areaAt(double depth)
-{
-  return kAreaTimesDepthSquared / (depth * depth);
-}
-
-// A desired trajectory of a move that leaves D with `step` [m] per sample and brakes
-// geometrically to T.
-DesiredTrajectory makeTrajectory(double step, std::size_t samples)
-{
-  DesiredTrajectory t;
-  double distance = 0.0;
-  for (std::size_t k = 0; k < samples; ++k)
-    distance += step * std::pow(0.6, double(k));
-  for (std::size_t k = 0; k < samples; ++k)
-  {
-    t.distance_to_target.push_back(distance);
-    t.f3.push_back(areaAt(kTargetDepth + distance));
-    distance = std::max(0.0, distance - step * std::pow(0.6, double(k)));
-  }
-  t.distance_to_target.back() = 0.0;
-  t.f3.back() = areaAt(kTargetDepth);
-  t.f3_at_d = t.f3.front();
-  t.f3_at_t = t.f3.back();
-  t.delta_f3_at_d = areaAt(kTargetDepth + t.distance_to_target[0]) - areaAt(kTargetDepth + t.distance_to_target[0] + step);
-  return t;
-}
+using test_support::areaAt;
+using test_support::kSamplePeriod;
+using test_support::kTargetDepth;
+using test_support::makeTrajectory;
 
 class RetrainingTest : public ::testing::Test
 {

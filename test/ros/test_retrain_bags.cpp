@@ -2,7 +2,6 @@
 // tool on bags written in the fixture (no ROS master needed).
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -22,6 +21,7 @@
 #include "fuzzy_visual_servo/learning/retraining.h"
 #include "fuzzy_visual_servo/ros/bag_io.h"
 #include "test_retrain_support.h"
+#include "../support/run_command.h"
 
 namespace fuzzy_visual_servo
 {
@@ -32,25 +32,8 @@ using test_support::writeRecording;
 
 constexpr double EPS = 1e-12;  // the issue's bound on replayed weights; the replay is bit-exact
 
-struct CommandResult
-{
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
-
-CommandResult run(const std::string& command)
-{
-  CommandResult r;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe)
-    return r;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe))
-    r.output += buffer;
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using test_support::CommandResult;
+using test_support::runCommand;
 
 std::string readBytes(const fs::path& path)
 {
@@ -142,7 +125,7 @@ protected:
     }
   }
 
-  CommandResult retrain(const std::string& arguments) const { return run(std::string(RETRAIN_TOOL) + " " + arguments); }
+  CommandResult retrain(const std::string& arguments) const { return runCommand(std::string(RETRAIN_TOOL) + " " + arguments); }
 
   std::string openLoopArguments(const std::string& bag_path) const
   {
@@ -240,7 +223,7 @@ TEST_F(RetrainBagTest, InvalidReferenceTrajectoriesMessageNamesTheField)
 
 TEST_F(RetrainBagTest, RosbagInfoReadsOurBags)
 {
-  const CommandResult r = run("/usr/bin/rosbag info " + bag);
+  const CommandResult r = runCommand("/usr/bin/rosbag info " + bag);
   EXPECT_EQ(r.status, 0) << r.output;
   expectContains(r.output, { "/trajectory_samples", "fuzzy_visual_servo/FeatureTrajectorySample",
                              "/reference_trajectories", "fuzzy_visual_servo/ReferenceTrajectories", "/servo_state",
@@ -279,7 +262,7 @@ TEST_F(RetrainBagTest, UnindexedBagOfACrashedRecordingSaysThatReindexFixesIt)
   ASSERT_TRUE(fs::exists(active));
   expectReadFails({ active }, { active, "unindexed bag", "rosbag reindex " + active });
 
-  const CommandResult reindex = run("cd " + dir.string() + " && /usr/bin/rosbag reindex " + active);
+  const CommandResult reindex = runCommand("cd " + dir.string() + " && /usr/bin/rosbag reindex " + active);
   ASSERT_EQ(reindex.status, 0) << reindex.output;
   const bag_io::RetrainingInput input = read({ active });
   EXPECT_GT(input.samples, 0u);
@@ -520,12 +503,12 @@ TEST_F(RetrainBagTest, RetrainLaunchRunsTheToolOnTheBagsGiven)
 {
   const std::string second = (dir / "second.bag").string();
   writeRecording(second, *library, records);
-  const CommandResult args = run("roslaunch --args retrain fuzzy_visual_servo retrain.launch bag:=\"" + bag + " " +
+  const CommandResult args = runCommand("roslaunch --args retrain fuzzy_visual_servo retrain.launch bag:=\"" + bag + " " +
                                  second + "\" table:=" + table + " out:=" + out + " args:=\"--date 2026-02-03\"");
   ASSERT_EQ(args.status, 0) << args.output;
   expectContains(args.output, { "--bag " + bag + " --bag " + second, "--table " + table, "--out " + out, "__name:=" });
   // The command line roslaunch would run, with its ROS arguments, retrains.
-  const CommandResult r = run(args.output.substr(0, args.output.find_last_not_of("\n") + 1));
+  const CommandResult r = runCommand(args.output.substr(0, args.output.find_last_not_of("\n") + 1));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(out));
 }
@@ -533,12 +516,12 @@ TEST_F(RetrainBagTest, RetrainLaunchRunsTheToolOnTheBagsGiven)
 TEST_F(RetrainBagTest, RecordLaunchRecordsTheTopicsRetrainingNeeds)
 {
   const CommandResult args =
-      run("roslaunch --args /record_run fuzzy_visual_servo record.launch bag:=/tmp/run.bag extra_topics:=camera/image_raw");
+      runCommand("roslaunch --args /record_run fuzzy_visual_servo record.launch bag:=/tmp/run.bag extra_topics:=camera/image_raw");
   ASSERT_EQ(args.status, 0) << args.output;
   expectContains(args.output, { "record -O /tmp/run.bag", " trajectory_samples ", " servo_state ", " features ",
                                 " estimate ", " camera_motion ", " reference_trajectories ", " /tf ", " /tf_static ",
                                 " ground_truth/camera_pose ", " ground_truth/object_pose ", " camera/image_raw " });
-  const CommandResult without_truth = run(
+  const CommandResult without_truth = runCommand(
       "roslaunch --args /robot1/record_run fuzzy_visual_servo record.launch bag:=/tmp/run.bag ground_truth:=false ns:=robot1");
   ASSERT_EQ(without_truth.status, 0) << without_truth.output;
   EXPECT_EQ(without_truth.output.find("ground_truth"), std::string::npos) << without_truth.output;

@@ -4,7 +4,6 @@
 // what its generator makes with the code as it is. No ROS master needed.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -21,6 +20,7 @@
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/ros/bag_io.h"
 #include "fuzzy_visual_servo/sim/scenario.h"
+#include "../support/run_command.h"
 
 namespace fvs = fuzzy_visual_servo;
 namespace fs = std::filesystem;
@@ -30,25 +30,8 @@ namespace
 constexpr double EPS = 1e-12;  // [m / k], weights after the same arithmetic on the same images
 const std::string kSource = FVS_SOURCE_DIR;
 
-struct CommandResult
-{
-  int status = -1;
-  std::string output;
-};
-
-CommandResult run(const std::string& command)
-{
-  CommandResult r;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe)
-    return r;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe))
-    r.output += buffer;
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using fvs::test_support::CommandResult;
+using fvs::test_support::runCommand;
 
 class RetrainClosedLoopTest : public ::testing::Test
 {
@@ -60,7 +43,7 @@ protected:
     fs::create_directories(dir);
     common = " --scenario " + kSource + "/config/scenario_paper.yaml --urdf " + kSource + "/urdf/scara.urdf" +
              " --rules-dir " + kSource + "/config/rules";
-    const CommandResult trained = run(std::string(EXPERIMENT_TOOL) + " train --trials 2 --date 2026-02-03 --tables-out " +
+    const CommandResult trained = runCommand(std::string(EXPERIMENT_TOOL) + " train --trials 2 --date 2026-02-03 --tables-out " +
                                       (dir / "trained").string() + " --out " + (dir / "run").string() + common);
     ASSERT_EQ(trained.status, 0) << trained.output;
   }
@@ -109,7 +92,7 @@ TEST_F(RetrainClosedLoopTest, ClosedLoopRetrainingFromABagReproducesExperimentTr
   const std::string table = (dir / "trained" / "fmfnn.yaml").string();
   const std::string out = (dir / "retrained.yaml").string();
 
-  const CommandResult r = run(std::string(RETRAIN_TOOL) + " --bag " + bag + " --table " + table + " --out " + out +
+  const CommandResult r = runCommand(std::string(RETRAIN_TOOL) + " --bag " + bag + " --table " + table + " --out " + out +
                               " --trials 2 --date 2026-02-03" + common);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("closed-loop"), std::string::npos) << r.output;  // the default without samples
@@ -131,12 +114,12 @@ TEST_F(RetrainClosedLoopTest, OnlineTrainingInABagRetrainsOpenLoopToTheSameNetwo
   // experiment train --bag records its learning trials; replaying them through Eq. (11) from the
   // networks it started with must give the networks it learned online.
   const fs::path bag = dir / "online.bag";
-  const CommandResult trained = run(std::string(EXPERIMENT_TOOL) + " train --trials 2 --date 2026-02-03 --tables-out " +
+  const CommandResult trained = runCommand(std::string(EXPERIMENT_TOOL) + " train --trials 2 --date 2026-02-03 --tables-out " +
                                     (dir / "online").string() + " --out " + (dir / "online_run").string() +
                                     " --bag " + bag.string() + common);
   ASSERT_EQ(trained.status, 0) << trained.output;
   const std::string out = (dir / "replayed.yaml").string();
-  const CommandResult r = run(std::string(RETRAIN_TOOL) + " --bag " + bag.string() + " --table " +
+  const CommandResult r = runCommand(std::string(RETRAIN_TOOL) + " --bag " + bag.string() + " --table " +
                               (dir / "online_run" / "initial_fmfnn.yaml").string() + " --out " + out +
                               " --mode open-loop --date 2026-02-03");
   ASSERT_EQ(r.status, 0) << r.output;
@@ -147,7 +130,7 @@ TEST_F(RetrainClosedLoopTest, OnlineTrainingInABagRetrainsOpenLoopToTheSameNetwo
     for (std::size_t i = 0; i < online.network(c).size(); ++i)
       EXPECT_NEAR(replayed.network(c).weights()[i], online.network(c).weights()[i], EPS);
   EXPECT_EQ(replayed, online);  // bit for bit
-  EXPECT_EQ(run("/usr/bin/rosbag info " + bag.string()).status, 0);
+  EXPECT_EQ(runCommand("/usr/bin/rosbag info " + bag.string()).status, 0);
 }
 
 TEST_F(RetrainClosedLoopTest, ReferenceTrajectoriesWithoutStartsNeedStartsGiven)
@@ -156,7 +139,7 @@ TEST_F(RetrainClosedLoopTest, ReferenceTrajectoriesWithoutStartsNeedStartsGiven)
       fvs::learning::loadTrajectoryLibrary((dir / "trained" / "trajectories.yaml").string());
   const std::string bag = writeReferenceBag(library, {});
   const std::string out = (dir / "retrained.yaml").string();
-  const CommandResult r = run(std::string(RETRAIN_TOOL) + " --bag " + bag + " --table " +
+  const CommandResult r = runCommand(std::string(RETRAIN_TOOL) + " --bag " + bag + " --table " +
                               (dir / "trained" / "fmfnn.yaml").string() + " --out " + out + " --trials 1" + common);
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("trajectories[0].start: unknown"), std::string::npos) << r.output;
@@ -177,7 +160,7 @@ TEST(CommittedRecording, PlaybackBagIsWhatItsGeneratorMakes)
   const fs::path dir = fs::temp_directory_path() / ("fvs_playback_bag_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const fs::path data = kSource + "/test/data";
-  const CommandResult r = run(std::string(MAKE_PLAYBACK_BAG) + " --out-dir " + dir.string() + " --rules-dir " +
+  const CommandResult r = runCommand(std::string(MAKE_PLAYBACK_BAG) + " --out-dir " + dir.string() + " --rules-dir " +
                               (data / "retrain_playback").string() + " --scenario " + kSource +
                               "/config/scenario_paper.yaml --urdf " + kSource + "/urdf/scara.urdf");
   ASSERT_EQ(r.status, 0) << r.output;

@@ -14,42 +14,13 @@
 #include "fuzzy_visual_servo/learning/fmfnn_trainer.h"
 #include "fuzzy_visual_servo/ros/bag_io.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
+#include "../support/synthetic_approach.h"
 
 namespace fuzzy_visual_servo
 {
 namespace test_support
 {
-constexpr double kAreaTimesDepthSquared = 750.0 * 750.0 * 0.04 * 0.04;  // F3 Z² [px² m²]
-constexpr double kTargetDepth = 0.247;                                  // [m]
-constexpr double kSamplePeriod = 0.16;                                  // [s]
 constexpr std::size_t kHoldSamples = 4;  // trial samples after the desired trajectory ends
-
-inline double areaAt(double depth)
-{
-  return kAreaTimesDepthSquared / (depth * depth);
-}
-
-/// Desired trajectory of a move that leaves D with `step` [m] per sample and brakes
-/// geometrically to T.
-inline learning::DesiredTrajectory makeTrajectory(double step, std::size_t samples)
-{
-  learning::DesiredTrajectory t;
-  double distance = 0.0;
-  for (std::size_t k = 0; k < samples; ++k)
-    distance += step * std::pow(0.6, double(k));
-  for (std::size_t k = 0; k < samples; ++k)
-  {
-    t.distance_to_target.push_back(distance);
-    t.f3.push_back(areaAt(kTargetDepth + distance));
-    distance = std::max(0.0, distance - step * std::pow(0.6, double(k)));
-  }
-  t.distance_to_target.back() = 0.0;
-  t.f3.back() = areaAt(kTargetDepth);
-  t.f3_at_d = t.f3.front();
-  t.f3_at_t = t.f3.back();
-  t.delta_f3_at_d = t.f3_at_d - areaAt(kTargetDepth + t.distance_to_target[0] + step);
-  return t;
-}
 
 inline learning::TrajectoryLibrary makeLibrary()
 {

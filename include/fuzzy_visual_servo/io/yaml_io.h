@@ -88,6 +88,9 @@ private:
   YAML::Node node_;
 };
 
+/// Whether name is an identifier ([A-Za-z_][A-Za-z0-9_]*), as the names in the table files must be.
+bool isIdentifier(const std::string& name);
+
 /// Reads schema_version and requires it to be supported.
 /// @throws FileFormatError naming schema_version when it is missing, not an integer or unknown.
 int checkSchemaVersion(const YamlField& root, int supported);
