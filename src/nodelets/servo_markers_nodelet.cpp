@@ -120,8 +120,7 @@ class ServoMarkersNodelet : public nodelet::Nodelet
     array.markers.push_back(face);
 
     auto text = marker("phase", visualization_msgs::Marker::TEXT_VIEW_FACING, object_frame_, ros::Time());
-    text.pose.position.z = -target_distance_;
-    text.pose.position.y = -0.04;  // above T (object y points down)
+    text.pose.position.y = -0.06;  // above the square (object y points down), clear of the robot at T
     text.scale.z = 0.02;
     text.color.r = text.color.g = 1.0;
     text.text = state.phase_name + "  trial " + std::to_string(state.trial) + "  e = " +

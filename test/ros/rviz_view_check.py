@@ -185,7 +185,9 @@ class RvizView(unittest.TestCase):
         statuses = display_statuses(frame)
         screenshot = rospy.get_param("~screenshot", "")
         if screenshot:
-            frame.grab().save(screenshot)
+            # The X server's picture holds the OpenGL views; a widget grab leaves them black.
+            if not shutil.which("import") or subprocess.call(["import", "-window", "root", screenshot]) != 0:
+                frame.grab().save(screenshot)
         details = display_details(frame)
         rospy.loginfo("rviz displays: %s", details)
         self.assertGreaterEqual(len(statuses), 5, statuses)
