@@ -50,7 +50,9 @@
   </include>
   <arg name="bond_flag" value="$(eval '' if str(arg('bond')).lower() == 'true' else '--no-bond')"/>
   <node pkg="nodelet" type="nodelet" name="servo_markers"
-        args="load fuzzy_visual_servo/ServoMarkers $(arg manager) $(arg bond_flag)"/>
+        args="load fuzzy_visual_servo/ServoMarkers $(arg manager) $(arg bond_flag)">
+    <rosparam command="load" file="$(find fuzzy_visual_servo)/config/servo_markers.yaml"/>
+  </node>
   <include if="$(arg rviz)" file="$(find fuzzy_visual_servo)/launch/view.launch">
     <arg name="markers" value="false"/>
   </include>
@@ -64,11 +66,10 @@
   <!-- Without rviz the supervisor's end ends the launch; with rviz, closing rviz does. -->
   <node pkg="fuzzy_visual_servo" type="demo_supervisor" name="demo_supervisor" output="screen"
         required="$(arg supervisor_required)">
+    <rosparam command="load" file="$(find fuzzy_visual_servo)/config/demo_supervisor.yaml"/>
     <param name="scenario_file" value="$(arg scenario)"/>
     <param name="start_count" value="$(arg start_count)"/>
     <param name="summary_file" value="$(arg summary_file)"/>
     <param name="start_delay" value="$(arg start_delay)"/>
-    <!-- after the last run the simulator is paused: the robot stays at T (unpause_physics goes on) -->
-    <param name="pause_when_done" value="true"/>
   </node>
 </launch>

@@ -12,6 +12,8 @@
   <param name="robot_description" textfile="$(arg urdf)"/>
 
   <node if="$(arg markers)" pkg="nodelet" type="nodelet" name="servo_markers"
-        args="standalone fuzzy_visual_servo/ServoMarkers"/>
+        args="standalone fuzzy_visual_servo/ServoMarkers">
+    <rosparam command="load" file="$(find fuzzy_visual_servo)/config/servo_markers.yaml"/>
+  </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg config)" required="true"/>
 </launch>

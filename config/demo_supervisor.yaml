@@ -1,0 +1,15 @@
+# demo_supervisor node (launch/demo.launch): private parameters. scenario_file, start_count,
+# summary_file and start_delay are set by demo.launch from its arguments.
+
+# Name of the ServoController nodelet, whose ~start service begins each run.
+controller: servo_controller
+# [s] of simulated time a run may take before it counts as not arrived (300 visual samples, the
+# headless runner's max_samples).
+timeout: 48.0
+# Visual samples recorded after the first ARRIVED, while the robot's lag runs out (as the
+# headless runner).
+settle_samples: 6
+# [s] of wall time any wait may take (services, a run) before the supervisor gives up.
+wall_timeout: 300.0
+# true: the simulator stays paused after the last run, the robot where it ended; false unpauses it.
+pause_when_done: true
