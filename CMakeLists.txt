@@ -261,6 +261,12 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_servo_demo PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_servo_demo ${PROJECT_NAME}_nodelets)
 
+  # Online learning through the pipeline against the headless training.
+  add_rostest_gtest(test_servo_learning test/ros/servo_learning.test test/ros/test_servo_learning.cpp)
+  target_link_libraries(test_servo_learning ${PROJECT_NAME}_nodelets)
+  target_compile_options(test_servo_learning PRIVATE ${FVS_WARNINGS})
+  add_dependencies(test_servo_learning ${PROJECT_NAME}_nodelets)
+
   # Bags of D->T feature trajectories and the retrain tool; no ROS master needed.
   catkin_add_gtest(test_retrain_bags test/ros/test_retrain_bags.cpp)
   target_link_libraries(test_retrain_bags ${PROJECT_NAME}_nodelets gtest_main)

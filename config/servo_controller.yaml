@@ -19,6 +19,23 @@ lag_pole: 6.5
 # false on the SCARA: deltaX4 (pitch) and deltaX6 (roll) are never commanded.
 pitch_and_roll_actuated: false
 
+# Online learning (paper Sec. 3), read at start-up and on ~reload_tables.
+# true: every trial is a learning trial: in D->T an FmfnnTrainer learns Eq. (11) online and gives
+# the approach step deltaX3 (along the line of sight); after the desired trajectory's length
+# plus learning_hold_samples the trial ends (IDLE) and the class's network is the learnt one.
+learn: false
+# The class every learning trial trains, 0..classes-1 (its F3^D then begins D->T, as its desired
+# trajectory was recorded from L_i); -1: the class nearest the delta F3 measured at D.
+learn_class: -1
+# D->T samples per learning trial after F3^R has ended (experiment train's default).
+learning_hold_samples: 5
+# Not set here, so that they follow what fmfnn_file records (retrain's defaults too); set them to
+# override: learning_rule (paper_sign | membership_weighted), eta (learning rate [m/px^2]),
+# credit_delay (samples back the error of Eq. (11) is charged, 1..8).
+# Where ~save_tables writes the learnt set (atomically; never fmfnn_file itself). Empty: set it
+# before calling ~save_tables.
+learned_fmfnn_file: ""
+
 # --- dynamically reconfigurable -------------------------------------------------------------
 # Gain k_p on the gaze error in D->T, Eq. (23), (24); 0 < k_p <= 1 [1].
 kp: 0.7

@@ -1,9 +1,11 @@
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <iterator>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <type_traits>
 
@@ -23,6 +25,8 @@
 #include "fuzzy_visual_servo/experiments/training.h"
 #include "fuzzy_visual_servo/io/rule_table_file.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
+#include "fuzzy_visual_servo/learning/fmfnn_trainer.h"
+#include "fuzzy_visual_servo/learning/retraining.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/ros/bag_io.h"
 #include "fuzzy_visual_servo/control/trajectory_sample_recorder.h"
@@ -32,7 +36,11 @@ namespace fuzzy_visual_servo
 {
 /// features + estimate of the same image -> camera_motion (stamped with that image, which is what
 /// the simulator's lockstep waits for), servo_state, and trajectory_samples while in D->T.
-/// Every image is answered, with zero motion when idle, arrived or lost.
+/// Every image is answered, with zero motion when idle, arrived or lost. With ~learn, a trial is
+/// one of the paper's learning trials (§3): in D->T an FmfnnTrainer of the trial's class learns
+/// Eq. (11) online and gives the approach step; after the trajectory's length plus
+/// learning_hold_samples the trial ends (IDLE) and its network replaces the class's;
+/// ~save_tables writes the learnt set.
 class ServoControllerNodelet : public nodelet::Nodelet
 {
   /// The three files the controller runs on, loaded and checked together.
@@ -46,6 +54,23 @@ class ServoControllerNodelet : public nodelet::Nodelet
   /// Unpaired messages kept per topic; in lockstep there is at most one in flight.
   static constexpr std::size_t kPairingQueue = 8;
 
+  /// Online learning, read with the tables (start-up and reload_tables).
+  struct LearningSetup
+  {
+    bool enabled = false;
+    int trajectory_class = -1;  ///< the class every learning trial trains; -1: nearest delta F3 at D
+    learning::LearningParameters parameters;
+    std::size_t hold_samples = 5;  ///< D->T samples per trial after F3^R has ended
+  };
+
+  /// The learning trial under way.
+  struct LearningTrial
+  {
+    std::size_t trajectory_class = 0;
+    std::unique_ptr<learning::FmfnnTrainer> trainer;  ///< from the first D->T sample on
+    std::size_t learnt = 0;                           ///< D->T samples so far
+  };
+
   void onInit() override
   {
     ros::NodeHandle& nh = getNodeHandle();
@@ -53,6 +78,8 @@ class ServoControllerNodelet : public nodelet::Nodelet
     // Bad files at start-up are fatal: there is nothing older to fall back on.
     tables_ = loadTables();
     parameters_ = fixedParameters(*tables_);
+    learning_ = learningSetup(*tables_);
+    learned_ = std::make_unique<learning::FmfnnSet>(tables_->fmfnn.set);
     reconfigure_ = std::make_unique<dynamic_reconfigure::Server<ServoControllerConfig>>(pnh);
     reconfigure_->setCallback([this](ServoControllerConfig& c, uint32_t) { configure(c); });
     controller_ = makeController(*tables_, parameters_);
@@ -84,6 +111,11 @@ class ServoControllerNodelet : public nodelet::Nodelet
     reload_srv_ = pnh.advertiseService<Trigger::Request, Trigger::Response>(
         "reload_tables", [this](Trigger::Request&, Trigger::Response& res) {
           res.success = reload(&res.message);
+          return true;
+        });
+    save_srv_ = pnh.advertiseService<Trigger::Request, Trigger::Response>(
+        "save_tables", [this](Trigger::Request&, Trigger::Response& res) {
+          res.success = save(&res.message);
           return true;
         });
   }
@@ -134,6 +166,30 @@ class ServoControllerNodelet : public nodelet::Nodelet
     return p;
   }
 
+  /// ~learn, ~learn_class, ~learning_rule, ~eta, ~credit_delay, ~learning_hold_samples; the
+  /// learning parameters default to those fmfnn_file records (retrain's defaults too).
+  LearningSetup learningSetup(const Tables& tables) const
+  {
+    const ros::NodeHandle& pnh = getPrivateNodeHandle();
+    LearningSetup l;
+    l.enabled = pnh.param("learn", false);
+    l.trajectory_class = pnh.param("learn_class", -1);
+    l.parameters = learning::recordedLearningParameters(tables.fmfnn.provenance, learning::LearningParameters());
+    std::string rule;
+    if (pnh.getParam("learning_rule", rule))
+      l.parameters.rule = learning::parseLearningRule(rule);
+    l.parameters.eta = pnh.param("eta", l.parameters.eta);
+    l.parameters.credit_delay = std::size_t(std::max(0, pnh.param("credit_delay", int(l.parameters.credit_delay))));
+    l.hold_samples = std::size_t(std::max(0, pnh.param("learning_hold_samples", int(l.hold_samples))));
+    l.parameters.validate();
+    const std::size_t classes = tables.trajectories.library.size();
+    if (l.trajectory_class < -1 || l.trajectory_class >= int(classes))
+      throw std::invalid_argument(pnh.resolveName("learn_class") + ": " + std::to_string(l.trajectory_class) +
+                                  " is no class of " + requiredPath("trajectory_library_file") + " (0.." +
+                                  std::to_string(classes - 1) + ", or -1 for the class nearest delta F3 at D)");
+    return l;
+  }
+
   static std::unique_ptr<control::ServoController> makeController(const Tables& tables,
                                                                   const control::ServoParameters& parameters)
   {
@@ -159,7 +215,12 @@ class ServoControllerNodelet : public nodelet::Nodelet
     try
     {
       if (controller_)
-        controller_->setParameters(p);
+      {
+        // A learning trial of a given class keeps its F3^D.
+        control::ServoParameters running = p;
+        running.f3_at_d = controller_->parameters().f3_at_d;
+        controller_->setParameters(running);
+      }
       parameters_ = p;
     }
     catch (const std::exception& e)
@@ -171,10 +232,19 @@ class ServoControllerNodelet : public nodelet::Nodelet
   bool start(std::string* message)
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    // A learning trial of a given class begins D->T at that class's F3^D, as its desired
+    // trajectory was recorded; any other servo at the F3^D the parameters give.
+    control::ServoParameters p = parameters_;
+    if (learning_.enabled && learning_.trajectory_class >= 0)
+      p.f3_at_d = tables_->trajectories.library.trajectory(std::size_t(learning_.trajectory_class)).f3_at_d;
+    controller_->setParameters(p);
     controller_->start();
     ++trial_;
     recorder_->reset();
-    *message = "trial " + std::to_string(trial_);
+    learning_trial_.reset();
+    if (learning_.enabled)
+      learning_trial_ = std::make_unique<LearningTrial>();
+    *message = std::string(learning_.enabled ? "learning " : "") + "trial " + std::to_string(trial_);
     NODELET_INFO("servo started, %s", message->c_str());
     return true;
   }
@@ -184,6 +254,7 @@ class ServoControllerNodelet : public nodelet::Nodelet
     std::lock_guard<std::mutex> lock(mutex_);
     controller_->stop();
     recorder_->reset();
+    learning_trial_.reset();  // an unfinished learning trial teaches nothing
     *message = "stopped in trial " + std::to_string(trial_);
     NODELET_INFO("servo %s", message->c_str());
     return true;
@@ -204,9 +275,13 @@ class ServoControllerNodelet : public nodelet::Nodelet
     {
       auto fresh = loadTables();
       const control::ServoParameters parameters = fixedParameters(*fresh);
+      const LearningSetup learning_setup = learningSetup(*fresh);
       auto controller = makeController(*fresh, parameters);
       tables_ = fresh;
       parameters_ = parameters;
+      learning_ = learning_setup;
+      learned_ = std::make_unique<learning::FmfnnSet>(tables_->fmfnn.set);
+      learnt_trials_ = 0;
       controller_ = std::move(controller);
       recorder_ = std::make_unique<control::TrajectorySampleRecorder>(tables_->trajectories.library, parameters_.sample_period);
       publishReferenceTrajectories();
@@ -261,19 +336,120 @@ class ServoControllerNodelet : public nodelet::Nodelet
       answer(*partner, *msg);
   }
 
+  /// ~save_tables: the set with the networks learnt since the tables were loaded, atomically to
+  /// ~learned_fmfnn_file (never over fmfnn_file, the trusted table).
+  bool save(std::string* message)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::string path;
+    if (!getPrivateNodeHandle().getParam("learned_fmfnn_file", path) || path.empty())
+    {
+      *message = getPrivateNodeHandle().resolveName("learned_fmfnn_file") + ": parameter not set (where to save)";
+      return false;
+    }
+    if (path == requiredPath("fmfnn_file"))
+    {
+      *message = path + " is fmfnn_file, the table the controller was loaded from: save elsewhere";
+      return false;
+    }
+    try
+    {
+      learning::FmfnnSetFile file = tables_->fmfnn;
+      file.set = *learned_;
+      file.provenance.tool = "fuzzy_visual_servo/ServoController online learning";
+      file.provenance.parameters["initial_table"] = requiredPath("fmfnn_file");
+      file.provenance.parameters["learning_trials"] = std::to_string(learnt_trials_);
+      file.provenance.parameters["learning_rule"] = learning::toString(learning_.parameters.rule);
+      file.provenance.setParameter("eta", learning_.parameters.eta);
+      file.provenance.parameters["credit_delay"] = std::to_string(learning_.parameters.credit_delay);
+      file.provenance.date = wallDate();
+      learning::saveFmfnnSet(file, path);
+      *message = "saved " + path + " (" + std::to_string(learnt_trials_) + " learning trials)";
+      NODELET_INFO("%s", message->c_str());
+      return true;
+    }
+    catch (const std::exception& e)
+    {
+      *message = std::string("nothing saved: ") + e.what();
+      NODELET_ERROR("save_tables: %s", message->c_str());
+      return false;
+    }
+  }
+
+  static std::string wallDate()
+  {
+    const std::time_t now = std::time(nullptr);
+    char text[32];
+    std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+    return text;
+  }
+
+  /// The approach step of a learning trial's D->T sample: Eq. (11) online on the measured F3.
+  /// Its first sample fixes the class (learn_class, or the nearest delta F3 at D) and starts a
+  /// trainer on the class's current network.
+  learning::TrajectorySample learnStep(double f3)
+  {
+    LearningTrial& trial = *learning_trial_;
+    if (!trial.trainer)
+    {
+      const learning::TrajectoryLibrary& library = tables_->trajectories.library;
+      const learning::ClassBracket b = learned_->bracket(controller_->status().delta_f3);
+      trial.trajectory_class = learning_.trajectory_class >= 0 ? std::size_t(learning_.trajectory_class)
+                                                               : (b.upper_weight >= 0.5 ? b.upper : b.lower);
+      trial.trainer = std::make_unique<learning::FmfnnTrainer>(
+          learned_->network(trial.trajectory_class), library.trajectory(trial.trajectory_class), trial.trajectory_class,
+          library.samplePeriod(), learning_.parameters);
+      trial.trainer->beginTrial();
+    }
+    ++trial.learnt;
+    return trial.trainer->step(f3);
+  }
+
+  /// After the trajectory's length plus the hold: the class's network becomes the learnt one
+  /// and the servo stops.
+  void finishLearningTrialIfDone()
+  {
+    LearningTrial& trial = *learning_trial_;
+    const std::size_t length =
+        tables_->trajectories.library.trajectory(trial.trajectory_class).size() + learning_.hold_samples;
+    if (!trial.trainer || trial.learnt < length)
+      return;
+    learned_->replaceNetwork(trial.trajectory_class, trial.trainer->network());
+    controller_->setNetworks(*learned_);
+    controller_->stop();
+    ++learnt_trials_;
+    NODELET_INFO("learning trial %zu of class %zu done after %zu D->T samples; the class's network is updated",
+                 trial_, trial.trajectory_class, trial.learnt);
+    learning_trial_.reset();
+  }
+
   /// One visual sample; called with mutex_ held.
   void answer(const ImageFeatures& features, const PoseEstimate& estimate)
   {
-    const control::ServoCommand command = controller_->update(fromMsg(features), fromMsg(estimate));
+    std::optional<learning::TrajectorySample> learnt;
+    control::ApproachStepSource learning_step;
+    if (learning_trial_)
+      learning_step = [&](double f3) {
+        learnt = learnStep(f3);
+        return learnt->commanded_dx3;
+      };
+    const control::ServoCommand command = controller_->update(fromMsg(features), fromMsg(estimate), learning_step);
     const control::ServoStatus& status = command.status;
     const std_msgs::Header& header = features.header;
     motion_pub_.publish(toMsg(command.increment, header));
 
+    // A learning trial's samples are its trainer's records, which retrain replays exactly.
     const control::TrajectorySampleRecorder::Record record = recorder_->observe(status, header.stamp.toSec(), trial_);
-    if (record.sample)
-      sample_pub_.publish(toMsg(*record.sample, header));
-    const double f3_reference = record.f3_reference;
+    std::optional<learning::TrajectorySample> sample = learnt ? learnt : record.sample;
+    if (sample)
+    {
+      sample->trial = trial_;
+      sample_pub_.publish(toMsg(*sample, header));
+    }
+    const double f3_reference = learnt ? learnt->f3_reference : record.f3_reference;
     state_pub_.publish(toMsg(status, trial_, f3_reference, header));
+    if (learnt)
+      finishLearningTrialIfDone();
   }
 
   std::mutex mutex_;
@@ -282,6 +458,10 @@ class ServoControllerNodelet : public nodelet::Nodelet
   std::unique_ptr<control::ServoController> controller_;
   std::size_t trial_ = 0;
   std::unique_ptr<control::TrajectorySampleRecorder> recorder_;  ///< over tables_->trajectories
+  LearningSetup learning_;
+  std::unique_ptr<learning::FmfnnSet> learned_;  ///< tables_->fmfnn.set with what learning trials taught
+  std::size_t learnt_trials_ = 0;                ///< since the tables were loaded
+  std::unique_ptr<LearningTrial> learning_trial_;
 
   std::map<ros::Time, ImageFeatures::ConstPtr> features_;
   std::map<ros::Time, PoseEstimate::ConstPtr> estimates_;
@@ -290,7 +470,7 @@ class ServoControllerNodelet : public nodelet::Nodelet
   std::unique_ptr<dynamic_reconfigure::Server<ServoControllerConfig>> reconfigure_;
   ros::Publisher motion_pub_, state_pub_, sample_pub_, reference_pub_;
   ros::Subscriber features_sub_, estimate_sub_;
-  ros::ServiceServer start_srv_, stop_srv_, reload_srv_;
+  ros::ServiceServer start_srv_, stop_srv_, reload_srv_, save_srv_;
 };
 
 }  // namespace fuzzy_visual_servo

@@ -110,17 +110,22 @@ RosServoRun RosServoSession::servoFrom(const Eigen::Vector3d& start, double yaw)
   const ros::Time run_start = reset.response.start_time;
   truth_.erase(truth_.begin(), truth_.lower_bound(run_start));
 
+  // Until ARRIVED plus settle_samples, max_samples, or the controller's stop (IDLE: a learning
+  // trial ends so).
   std::vector<ServoState::ConstPtr> run;
   std::size_t arrived_samples = 0;
+  bool stopped = false;
   const auto finished = [&] {
     for (const ServoState::ConstPtr& m : states_)
-      if (m->header.stamp > run_start && run.size() < options_.max_samples && arrived_samples <= options_.settle_samples)
+      if (m->header.stamp > run_start && run.size() < options_.max_samples &&
+          arrived_samples <= options_.settle_samples && !stopped)
       {
         run.push_back(m);
         arrived_samples += m->phase == ServoState::ARRIVED ? 1 : 0;
+        stopped = m->phase == ServoState::IDLE;
       }
     states_.clear();
-    return run.size() >= options_.max_samples || arrived_samples > options_.settle_samples;
+    return run.size() >= options_.max_samples || arrived_samples > options_.settle_samples || stopped;
   };
   const bool complete = spinUntil(finished, options_.wall_timeout);
   // Nothing idle after the run: the robot rests where it ended, and a recording ends with it.

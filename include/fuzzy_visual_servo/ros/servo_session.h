@@ -38,7 +38,7 @@ struct RosServoRun
 /// the headless runner does: with the simulator paused (pause_physics), its reset to the start
 /// and the controller's start, then unpause_physics and every servo_state of the new run with
 /// the simulator's ground truth (ground_truth/camera_pose) at its image, until ARRIVED plus
-/// settle_samples or max_samples.
+/// settle_samples, max_samples, or the controller's stop (IDLE, as a learning trial ends).
 /// Spins the global callback queue itself (ros::spinOnce); single-threaded use only.
 class RosServoSession
 {
