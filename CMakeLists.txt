@@ -83,6 +83,7 @@ add_library(${PROJECT_NAME}_core
   src/learning/fmfnn_file.cpp
   src/learning/fmfnn_trainer.cpp
   src/learning/learning_file_support.cpp
+  src/learning/online_learning.cpp
   src/learning/retraining.cpp
   src/learning/trajectory_library_file.cpp
   src/sim/bullet_scara.cpp
@@ -200,8 +201,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_experiments experiment)
 
   foreach(t fuzzy_takagi_sugeno_table fuzzy_triangular_partition io_rule_table_file io_yaml_io
-            learning_approach learning_desired_trajectory learning_files learning_fmfnn learning_retraining
-            learning_trainer)
+            learning_approach learning_desired_trajectory learning_files learning_fmfnn learning_online
+            learning_retraining learning_trainer)
     catkin_add_gtest(test_${t} test/core/test_${t}.cpp)
     target_link_libraries(test_${t} ${PROJECT_NAME}_core gtest_main)
     target_compile_options(test_${t} PRIVATE ${FVS_WARNINGS})

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "fuzzy_visual_servo/learning/online_learning.h"
+
 namespace fuzzy_visual_servo
 {
 namespace experiments
@@ -116,28 +118,30 @@ TrainingResult trainNetworks(ExperimentRig& rig, const learning::TrajectoryLibra
     throw std::invalid_argument("trainNetworks: trials: must be at least 1");
   options.learning.validate();
   TrainingResult result{ learning::initialFmfnnSet(library, options.layout, options.slope), {}, 0 };
-  const double period = library.samplePeriod();
   bool all_converged = true;
   for (std::size_t c = 0; c < library.size(); ++c)
   {
     const learning::DesiredTrajectory& trajectory = library.trajectory(c);
-    learning::FmfnnTrainer trainer(result.networks.network(c), trajectory, c, period, options.learning);
+    learning::OnlineLearning::Options learning_options;
+    learning_options.trajectory_class = static_cast<int>(c);
+    learning_options.parameters = options.learning;
+    learning_options.hold_samples = options.hold_samples;
+    learning::OnlineLearning learning(library, result.networks, learning_options);
     ServoRunner runner(rig, learning::FmfnnSet({ library.deltaF3Keys()[c] }, { result.networks.network(c) }),
-                       rig.servoParameters(trajectory.f3_at_d));
+                       rig.servoParameters(*learning.f3AtD()));
     const std::size_t length = trajectory.size() + options.hold_samples;
     ClassTraining training;
     std::vector<double> final_errors;
     for (std::size_t trial = 1; trial <= options.trials; ++trial)
     {
       runner.begin(starts[c], 0.0);
-      trainer.beginTrial();
+      learning.beginTrial();
       TrialResult t;
       t.trajectory_class = c;
       t.trial = trial;
       double squared = 0.0;
       double last_f3 = 0.0;
-      std::size_t learnt = 0;
-      while (learnt < length)
+      while (learning.inTrial())
       {
         if (t.samples.size() >= options.max_a_to_d_samples + 2 * length)
           throw std::runtime_error("class " + std::to_string(c) + " trial " + std::to_string(trial) + " from " +
@@ -147,7 +151,7 @@ TrainingResult trainNetworks(ExperimentRig& rig, const learning::TrajectoryLibra
         std::optional<double> reference;
         std::optional<learning::TrajectorySample> learning_sample;
         ServoSample s = runner.step([&](double f3) {
-          const learning::TrajectorySample record = trainer.step(f3);
+          const learning::TrajectorySample record = learning.step(f3, runner.controller().status().delta_f3);
           reference = record.f3_reference;
           learning_sample = record;
           squared += std::pow(record.f3_reference - record.f3, 2);
@@ -155,8 +159,6 @@ TrainingResult trainNetworks(ExperimentRig& rig, const learning::TrajectoryLibra
           // delta_X3 of §3: the controller moves it toward the square along the line of sight.
           return record.commanded_dx3;
         });
-        if (reference)
-          ++learnt;
         s.f3_reference = reference;
         s.learning_sample = learning_sample;
         t.samples.push_back(std::move(s));
@@ -171,7 +173,7 @@ TrainingResult trainNetworks(ExperimentRig& rig, const learning::TrajectoryLibra
     training.trials_to_converge = trialsToConverge(final_errors, options.convergence_fraction * trajectory.f3_at_t);
     all_converged = all_converged && training.trials_to_converge > 0;
     result.trials_to_converge = std::max(result.trials_to_converge, training.trials_to_converge);
-    result.networks.replaceNetwork(c, trainer.network());
+    result.networks = learning.networks();
     result.classes.push_back(std::move(training));
   }
   if (!all_converged)

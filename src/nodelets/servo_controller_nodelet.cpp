@@ -26,6 +26,7 @@
 #include "fuzzy_visual_servo/io/rule_table_file.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/fmfnn_trainer.h"
+#include "fuzzy_visual_servo/learning/online_learning.h"
 #include "fuzzy_visual_servo/learning/retraining.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/ros/bag_io.h"
@@ -54,22 +55,6 @@ class ServoControllerNodelet : public nodelet::Nodelet
   /// Unpaired messages kept per topic; in lockstep there is at most one in flight.
   static constexpr std::size_t kPairingQueue = 8;
 
-  /// Online learning, read with the tables (start-up and reload_tables).
-  struct LearningSetup
-  {
-    bool enabled = false;
-    int trajectory_class = -1;  ///< the class every learning trial trains; -1: nearest delta F3 at D
-    learning::LearningParameters parameters;
-    std::size_t hold_samples = 5;  ///< D->T samples per trial after F3^R has ended
-  };
-
-  /// The learning trial under way.
-  struct LearningTrial
-  {
-    std::size_t trajectory_class = 0;
-    std::unique_ptr<learning::FmfnnTrainer> trainer;  ///< from the first D->T sample on
-    std::size_t learnt = 0;                           ///< D->T samples so far
-  };
 
   void onInit() override
   {
@@ -78,8 +63,7 @@ class ServoControllerNodelet : public nodelet::Nodelet
     // Bad files at start-up are fatal: there is nothing older to fall back on.
     tables_ = loadTables();
     parameters_ = fixedParameters(*tables_);
-    learning_ = learningSetup(*tables_);
-    learned_ = std::make_unique<learning::FmfnnSet>(tables_->fmfnn.set);
+    learning_ = makeLearning(*tables_);
     reconfigure_ = std::make_unique<dynamic_reconfigure::Server<ServoControllerConfig>>(pnh);
     reconfigure_->setCallback([this](ServoControllerConfig& c, uint32_t) { configure(c); });
     controller_ = makeController(*tables_, parameters_);
@@ -166,28 +150,33 @@ class ServoControllerNodelet : public nodelet::Nodelet
     return p;
   }
 
-  /// ~learn, ~learn_class, ~learning_rule, ~eta, ~credit_delay, ~learning_hold_samples; the
-  /// learning parameters default to those fmfnn_file records (retrain's defaults too).
-  LearningSetup learningSetup(const Tables& tables) const
+  /// ~learn (none when false), ~learn_class, ~learning_rule, ~eta, ~credit_delay,
+  /// ~learning_hold_samples over the tables' networks; the learning parameters default to those
+  /// fmfnn_file records (retrain's defaults too).
+  /// @throws std::invalid_argument naming the parameter
+  std::unique_ptr<learning::OnlineLearning> makeLearning(const Tables& tables) const
   {
     const ros::NodeHandle& pnh = getPrivateNodeHandle();
-    LearningSetup l;
-    l.enabled = pnh.param("learn", false);
-    l.trajectory_class = pnh.param("learn_class", -1);
-    l.parameters = learning::recordedLearningParameters(tables.fmfnn.provenance, learning::LearningParameters());
+    if (!pnh.param("learn", false))
+      return nullptr;
+    learning::OnlineLearning::Options o;
+    o.trajectory_class = pnh.param("learn_class", -1);
+    o.parameters = learning::recordedLearningParameters(tables.fmfnn.provenance, learning::LearningParameters());
     std::string rule;
     if (pnh.getParam("learning_rule", rule))
-      l.parameters.rule = learning::parseLearningRule(rule);
-    l.parameters.eta = pnh.param("eta", l.parameters.eta);
-    l.parameters.credit_delay = std::size_t(std::max(0, pnh.param("credit_delay", int(l.parameters.credit_delay))));
-    l.hold_samples = std::size_t(std::max(0, pnh.param("learning_hold_samples", int(l.hold_samples))));
-    l.parameters.validate();
-    const std::size_t classes = tables.trajectories.library.size();
-    if (l.trajectory_class < -1 || l.trajectory_class >= int(classes))
-      throw std::invalid_argument(pnh.resolveName("learn_class") + ": " + std::to_string(l.trajectory_class) +
-                                  " is no class of " + requiredPath("trajectory_library_file") + " (0.." +
-                                  std::to_string(classes - 1) + ", or -1 for the class nearest delta F3 at D)");
-    return l;
+      o.parameters.rule = learning::parseLearningRule(rule);
+    o.parameters.eta = pnh.param("eta", o.parameters.eta);
+    o.parameters.credit_delay = std::size_t(std::max(0, pnh.param("credit_delay", int(o.parameters.credit_delay))));
+    o.hold_samples = std::size_t(std::max(0, pnh.param("learning_hold_samples", int(o.hold_samples))));
+    try
+    {
+      return std::make_unique<learning::OnlineLearning>(tables.trajectories.library, tables.fmfnn.set, o);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw std::invalid_argument(pnh.resolveName("learn") + " with " + requiredPath("trajectory_library_file") +
+                                  ": " + e.what());
+    }
   }
 
   static std::unique_ptr<control::ServoController> makeController(const Tables& tables,
@@ -235,16 +224,15 @@ class ServoControllerNodelet : public nodelet::Nodelet
     // A learning trial of a given class begins D->T at that class's F3^D, as its desired
     // trajectory was recorded; any other servo at the F3^D the parameters give.
     control::ServoParameters p = parameters_;
-    if (learning_.enabled && learning_.trajectory_class >= 0)
-      p.f3_at_d = tables_->trajectories.library.trajectory(std::size_t(learning_.trajectory_class)).f3_at_d;
+    if (learning_ && learning_->f3AtD())
+      p.f3_at_d = *learning_->f3AtD();
     controller_->setParameters(p);
     controller_->start();
     ++trial_;
     recorder_->reset();
-    learning_trial_.reset();
-    if (learning_.enabled)
-      learning_trial_ = std::make_unique<LearningTrial>();
-    *message = std::string(learning_.enabled ? "learning " : "") + "trial " + std::to_string(trial_);
+    if (learning_)
+      learning_->beginTrial();
+    *message = std::string(learning_ ? "learning " : "") + "trial " + std::to_string(trial_);
     NODELET_INFO("servo started, %s", message->c_str());
     return true;
   }
@@ -254,7 +242,8 @@ class ServoControllerNodelet : public nodelet::Nodelet
     std::lock_guard<std::mutex> lock(mutex_);
     controller_->stop();
     recorder_->reset();
-    learning_trial_.reset();  // an unfinished learning trial teaches nothing
+    if (learning_)
+      learning_->abortTrial();  // an unfinished learning trial teaches nothing
     *message = "stopped in trial " + std::to_string(trial_);
     NODELET_INFO("servo %s", message->c_str());
     return true;
@@ -275,13 +264,11 @@ class ServoControllerNodelet : public nodelet::Nodelet
     {
       auto fresh = loadTables();
       const control::ServoParameters parameters = fixedParameters(*fresh);
-      const LearningSetup learning_setup = learningSetup(*fresh);
+      auto learning = makeLearning(*fresh);
       auto controller = makeController(*fresh, parameters);
       tables_ = fresh;
       parameters_ = parameters;
-      learning_ = learning_setup;
-      learned_ = std::make_unique<learning::FmfnnSet>(tables_->fmfnn.set);
-      learnt_trials_ = 0;
+      learning_ = std::move(learning);
       controller_ = std::move(controller);
       recorder_ = std::make_unique<control::TrajectorySampleRecorder>(tables_->trajectories.library, parameters_.sample_period);
       publishReferenceTrajectories();
@@ -354,17 +341,20 @@ class ServoControllerNodelet : public nodelet::Nodelet
     }
     try
     {
+      if (!learning_)
+        throw std::invalid_argument("~learn is false: no learning trials, nothing learnt to save");
       learning::FmfnnSetFile file = tables_->fmfnn;
-      file.set = *learned_;
+      file.set = learning_->networks();
+      const learning::LearningParameters& l = learning_->options().parameters;
       file.provenance.tool = "fuzzy_visual_servo/ServoController online learning";
       file.provenance.parameters["initial_table"] = requiredPath("fmfnn_file");
-      file.provenance.parameters["learning_trials"] = std::to_string(learnt_trials_);
-      file.provenance.parameters["learning_rule"] = learning::toString(learning_.parameters.rule);
-      file.provenance.setParameter("eta", learning_.parameters.eta);
-      file.provenance.parameters["credit_delay"] = std::to_string(learning_.parameters.credit_delay);
+      file.provenance.parameters["learning_trials"] = std::to_string(learning_->completedTrials());
+      file.provenance.parameters["learning_rule"] = learning::toString(l.rule);
+      file.provenance.setParameter("eta", l.eta);
+      file.provenance.parameters["credit_delay"] = std::to_string(l.credit_delay);
       file.provenance.date = wallDate();
       learning::saveFmfnnSet(file, path);
-      *message = "saved " + path + " (" + std::to_string(learnt_trials_) + " learning trials)";
+      *message = "saved " + path + " (" + std::to_string(learning_->completedTrials()) + " learning trials)";
       NODELET_INFO("%s", message->c_str());
       return true;
     }
@@ -384,53 +374,14 @@ class ServoControllerNodelet : public nodelet::Nodelet
     return text;
   }
 
-  /// The approach step of a learning trial's D->T sample: Eq. (11) online on the measured F3.
-  /// Its first sample fixes the class (learn_class, or the nearest delta F3 at D) and starts a
-  /// trainer on the class's current network.
-  learning::TrajectorySample learnStep(double f3)
-  {
-    LearningTrial& trial = *learning_trial_;
-    if (!trial.trainer)
-    {
-      const learning::TrajectoryLibrary& library = tables_->trajectories.library;
-      const learning::ClassBracket b = learned_->bracket(controller_->status().delta_f3);
-      trial.trajectory_class = learning_.trajectory_class >= 0 ? std::size_t(learning_.trajectory_class)
-                                                               : (b.upper_weight >= 0.5 ? b.upper : b.lower);
-      trial.trainer = std::make_unique<learning::FmfnnTrainer>(
-          learned_->network(trial.trajectory_class), library.trajectory(trial.trajectory_class), trial.trajectory_class,
-          library.samplePeriod(), learning_.parameters);
-      trial.trainer->beginTrial();
-    }
-    ++trial.learnt;
-    return trial.trainer->step(f3);
-  }
-
-  /// After the trajectory's length plus the hold: the class's network becomes the learnt one
-  /// and the servo stops.
-  void finishLearningTrialIfDone()
-  {
-    LearningTrial& trial = *learning_trial_;
-    const std::size_t length =
-        tables_->trajectories.library.trajectory(trial.trajectory_class).size() + learning_.hold_samples;
-    if (!trial.trainer || trial.learnt < length)
-      return;
-    learned_->replaceNetwork(trial.trajectory_class, trial.trainer->network());
-    controller_->setNetworks(*learned_);
-    controller_->stop();
-    ++learnt_trials_;
-    NODELET_INFO("learning trial %zu of class %zu done after %zu D->T samples; the class's network is updated",
-                 trial_, trial.trajectory_class, trial.learnt);
-    learning_trial_.reset();
-  }
-
   /// One visual sample; called with mutex_ held.
   void answer(const ImageFeatures& features, const PoseEstimate& estimate)
   {
     std::optional<learning::TrajectorySample> learnt;
     control::ApproachStepSource learning_step;
-    if (learning_trial_)
+    if (learning_ && learning_->inTrial())
       learning_step = [&](double f3) {
-        learnt = learnStep(f3);
+        learnt = learning_->step(f3, controller_->status().delta_f3);
         return learnt->commanded_dx3;
       };
     const control::ServoCommand command = controller_->update(fromMsg(features), fromMsg(estimate), learning_step);
@@ -448,8 +399,14 @@ class ServoControllerNodelet : public nodelet::Nodelet
     }
     const double f3_reference = learnt ? learnt->f3_reference : record.f3_reference;
     state_pub_.publish(toMsg(status, trial_, f3_reference, header));
-    if (learnt)
-      finishLearningTrialIfDone();
+    // The trial's last sample ended it: the class's network is the learnt one from now on.
+    if (learnt && !learning_->inTrial())
+    {
+      controller_->setNetworks(learning_->networks());
+      controller_->stop();
+      NODELET_INFO("learning trial %zu of class %zu done after %zu D->T samples; its network is updated", trial_,
+                   learnt->trajectory_class, learnt->t + 1);
+    }
   }
 
   std::mutex mutex_;
@@ -458,10 +415,7 @@ class ServoControllerNodelet : public nodelet::Nodelet
   std::unique_ptr<control::ServoController> controller_;
   std::size_t trial_ = 0;
   std::unique_ptr<control::TrajectorySampleRecorder> recorder_;  ///< over tables_->trajectories
-  LearningSetup learning_;
-  std::unique_ptr<learning::FmfnnSet> learned_;  ///< tables_->fmfnn.set with what learning trials taught
-  std::size_t learnt_trials_ = 0;                ///< since the tables were loaded
-  std::unique_ptr<LearningTrial> learning_trial_;
+  std::unique_ptr<learning::OnlineLearning> learning_;  ///< with ~learn; over tables_, since they were loaded
 
   std::map<ros::Time, ImageFeatures::ConstPtr> features_;
   std::map<ros::Time, PoseEstimate::ConstPtr> estimates_;
