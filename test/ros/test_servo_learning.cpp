@@ -1,14 +1,16 @@
-// Online learning through ROS (ServoController ~learn): learning trials of class 0 from L1 through
-// the whole pipeline teach the network exactly what the headless training of the same trials
+// Online learning through ROS (ServoController ~learn): learning trials of class 0 from its start
+// through the whole pipeline teach the network exactly what the headless training of the same trials
 // (experiments::trainNetworks, as `experiment train`) teaches it, and ~save_tables writes it.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
@@ -47,7 +49,18 @@ protected:
     scenario_ = fvs::sim::loadScenario(pnh.param<std::string>("scenario_file", ""));
     rules_ = pnh.param<std::string>("rules_dir", "");
     trials_ = std::size_t(pnh.param("trials", 2));
-    library_.emplace(fvs::learning::loadTrajectoryLibrary(rules_ + "/trajectories.yaml").library);
+    const fvs::learning::TrajectoryLibraryFile library_file =
+        fvs::learning::loadTrajectoryLibrary(rules_ + "/trajectories.yaml");
+    library_.emplace(library_file.library);
+    // Each class's start L_i, as experiment train recorded it (the classes are sorted by delta F3
+    // at D, not by L_i): "start_<class>: x,y,z".
+    for (std::size_t c = 0; c < library_->size(); ++c)
+    {
+      const std::string text = library_file.provenance.parameters.at("start_" + std::to_string(c));
+      Eigen::Vector3d start;
+      ASSERT_EQ(std::sscanf(text.c_str(), "%lf,%lf,%lf", &start.x(), &start.y(), &start.z()), 3) << text;
+      starts_.push_back(start);
+    }
     std::string pattern = (fs::temp_directory_path() / "fvs_servo_learning_XXXXXX").string();
     ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
     dir_ = pattern;
@@ -66,15 +79,15 @@ protected:
     initial_file_ = (dir_ / "initial.yaml").string();
     fvs::learning::saveFmfnnSet(file, initial_file_);
 
-    // Headless: the same trials of class 0 from L1 (trainNetworks trains every class; class 0
-    // is the one compared).
+    // Headless: the same trials of class 0 from its start (trainNetworks trains every class;
+    // class 0 is the one compared).
     ex::ExperimentRig rig(scenario_, pnh.param<std::string>("urdf_file", ""),
                           fvs::estimation::loadEstimatorTables(
                               { rules_ + "/yaw.yaml", rules_ + "/pitch.yaml", rules_ + "/range.yaml" }));
     ex::TrainingOptions options;
     options.trials = trials_;
     options.learning = learning_;
-    headless_.emplace(ex::trainNetworks(rig, *library_, scenario_.points.learning_starts, options).networks);
+    headless_.emplace(ex::trainNetworks(rig, *library_, starts_, options).networks);
   }
 
   static void TearDownTestSuite() { fs::remove_all(dir_); }
@@ -83,6 +96,7 @@ protected:
   static std::string rules_;
   static std::size_t trials_;
   static std::optional<fvs::learning::TrajectoryLibrary> library_;
+  static std::vector<Eigen::Vector3d> starts_;
   static fvs::learning::LearningParameters learning_;
   static std::optional<fvs::learning::FmfnnSet> initial_, headless_;
   static fs::path dir_;
@@ -93,6 +107,7 @@ fvs::sim::Scenario ServoLearning::scenario_;
 std::string ServoLearning::rules_;
 std::size_t ServoLearning::trials_ = 0;
 std::optional<fvs::learning::TrajectoryLibrary> ServoLearning::library_;
+std::vector<Eigen::Vector3d> ServoLearning::starts_;
 fvs::learning::LearningParameters ServoLearning::learning_;
 std::optional<fvs::learning::FmfnnSet> ServoLearning::initial_;
 std::optional<fvs::learning::FmfnnSet> ServoLearning::headless_;
@@ -117,7 +132,7 @@ TEST_F(ServoLearning, LearningTrialsThroughRosTeachWhatTheHeadlessTrainingTeache
   const std::size_t length = library_->trajectory(0).size() + ex::TrainingOptions().hold_samples;
   for (std::size_t trial = 1; trial <= trials_; ++trial)
   {
-    const fvs::RosServoRun run = session.servoFrom(scenario_.points.learning_starts[0]);
+    const fvs::RosServoRun run = session.servoFrom(starts_[0]);
     ASSERT_EQ(run.failure, "") << "trial " << trial;
     ASSERT_FALSE(run.samples.empty());
     // The trial ends by itself (IDLE) after the trajectory's length plus the hold, in D->T.
