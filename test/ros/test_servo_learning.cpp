@@ -3,7 +3,6 @@
 // (experiments::trainNetworks, as `experiment train`) teaches it, and ~save_tables writes it.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
@@ -20,6 +19,7 @@
 #include "fuzzy_visual_servo/experiments/experiment_rig.h"
 #include "fuzzy_visual_servo/experiments/training.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
+#include "fuzzy_visual_servo/learning/retraining.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/ros/servo_session.h"
 #include "fuzzy_visual_servo/sim/scenario.h"
@@ -53,13 +53,12 @@ protected:
         fvs::learning::loadTrajectoryLibrary(rules_ + "/trajectories.yaml");
     library_.emplace(library_file.library);
     // Each class's start L_i, as experiment train recorded it (the classes are sorted by delta F3
-    // at D, not by L_i): "start_<class>: x,y,z".
-    for (std::size_t c = 0; c < library_->size(); ++c)
+    // at D, not by L_i).
+    for (const std::optional<Eigen::Vector3d>& start :
+         fvs::learning::recordedStarts(library_file.provenance, library_->size()))
     {
-      const std::string text = library_file.provenance.parameters.at("start_" + std::to_string(c));
-      Eigen::Vector3d start;
-      ASSERT_EQ(std::sscanf(text.c_str(), "%lf,%lf,%lf", &start.x(), &start.y(), &start.z()), 3) << text;
-      starts_.push_back(start);
+      ASSERT_TRUE(start) << "the shipped library records no start for class " << starts_.size();
+      starts_.push_back(*start);
     }
     std::string pattern = (fs::temp_directory_path() / "fvs_servo_learning_XXXXXX").string();
     ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
