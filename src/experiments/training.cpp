@@ -5,8 +5,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "fuzzy_visual_servo/learning/online_learning.h"
-
 namespace fuzzy_visual_servo
 {
 namespace experiments
@@ -129,7 +127,7 @@ TrainingResult trainNetworks(ExperimentRig& rig, const learning::TrajectoryLibra
     learning::OnlineLearning learning(library, result.networks, learning_options);
     ServoRunner runner(rig, learning::FmfnnSet({ library.deltaF3Keys()[c] }, { result.networks.network(c) }),
                        rig.servoParameters(*learning.f3AtD()));
-    const std::size_t length = trajectory.size() + options.hold_samples;
+    const std::size_t length = learning.trialLength(c);
     ClassTraining training;
     std::vector<double> final_errors;
     for (std::size_t trial = 1; trial <= options.trials; ++trial)

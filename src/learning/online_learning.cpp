@@ -59,7 +59,7 @@ TrajectorySample OnlineLearning::step(double f3, double delta_f3_at_d)
   }
   TrajectorySample record = trial.trainer->step(f3);
   record.trial = trial.number;  // as one trainer running every trial of the class numbers them
-  if (++trial.samples >= library_.trajectory(trial.trajectory_class).size() + options_.hold_samples)
+  if (++trial.samples >= trialLength(trial.trajectory_class))
   {
     networks_.replaceNetwork(trial.trajectory_class, trial.trainer->network());
     ++completed_;

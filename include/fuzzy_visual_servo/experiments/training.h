@@ -12,6 +12,7 @@
 #include "fuzzy_visual_servo/learning/desired_trajectory.h"
 #include "fuzzy_visual_servo/learning/fmfnn.h"
 #include "fuzzy_visual_servo/learning/fmfnn_trainer.h"
+#include "fuzzy_visual_servo/learning/online_learning.h"
 
 namespace fuzzy_visual_servo
 {
@@ -65,7 +66,8 @@ struct TrainingOptions
   learning::LearningParameters learning;   ///< rule, eta, credit delay; default Eq. (11), d = 1
   learning::FmfnnLayout layout;            ///< rule count and centres of the initial networks
   double slope = 1.0;                      ///< k of g(u) = k u, Eq. (7)
-  std::size_t hold_samples = 5;            ///< D->T samples per trial after F3^R has ended
+  /// D->T samples per trial after F3^R has ended
+  std::size_t hold_samples = learning::OnlineLearning::Options().hold_samples;
   std::size_t max_a_to_d_samples = 100;    ///< a trial that has not reached F3^D by then is an error
   /// Convergence: the final F3 error is below this fraction of F3^T.
   double convergence_fraction = 0.01;

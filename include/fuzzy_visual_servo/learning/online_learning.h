@@ -42,6 +42,9 @@ public:
   /// A trial has begun and not yet ended.
   bool inTrial() const { return trial_.has_value(); }
 
+  /// D->T samples a trial of class c takes: its desired trajectory plus hold_samples.
+  std::size_t trialLength(std::size_t c) const { return library_.trajectory(c).size() + options_.hold_samples; }
+
   /// F3^D at which a trial of the fixed class begins D->T (its desired trajectory's, as it was
   /// recorded from L_i); none when the class is chosen at D.
   std::optional<double> f3AtD() const;
