@@ -10,6 +10,7 @@
 
 #include "fuzzy_visual_servo/ResetCamera.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
+#include "fuzzy_visual_servo/ros/spin_until.h"
 
 namespace fuzzy_visual_servo
 {
@@ -33,19 +34,6 @@ sim::CameraPose RosServoSession::desiredPose(const sim::Scenario& scenario)
   desired.position = scenario.points.target;
   desired.yaw = std::atan2(to_object.y(), to_object.x());
   return desired;
-}
-
-template <class Done>
-bool RosServoSession::spinUntil(Done done, double wall_seconds)
-{
-  // ros::Duration would run on the simulator's clock, which stalls with the pipeline.
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(wall_seconds);
-  while (ros::ok() && !done() && ros::WallTime::now() < deadline)
-  {
-    ros::spinOnce();
-    ros::WallDuration(0.0005).sleep();
-  }
-  return done();
 }
 
 std::string RosServoSession::waitForPipeline()

@@ -24,6 +24,7 @@
 #include "fuzzy_visual_servo/learning/retraining.h"
 #include "fuzzy_visual_servo/ros/bag_io.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
+#include "fuzzy_visual_servo/ros/spin_until.h"
 
 namespace fvs = fuzzy_visual_servo;
 
@@ -77,13 +78,7 @@ protected:
   template <class Done>
   static bool waitFor(Done done, double seconds)
   {
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(seconds);
-    while (ros::ok() && !done() && ros::WallTime::now() < deadline)
-    {
-      ros::spinOnce();
-      ros::WallDuration(0.005).sleep();
-    }
-    return done();
+    return fvs::spinUntil(done, seconds, 0.005);
   }
 
   /// Starts the controller, then the paused player, and waits for the answer to the last image.

@@ -13,6 +13,7 @@
 
 #include "fuzzy_visual_servo/LinearMove.h"
 #include "fuzzy_visual_servo/ResetCamera.h"
+#include "fuzzy_visual_servo/ros/spin_until.h"
 
 namespace fvs = fuzzy_visual_servo;
 
@@ -22,13 +23,7 @@ namespace
 template <class Done>
 bool spinUntil(Done done, double seconds)
 {
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(seconds);
-  while (ros::ok() && !done() && ros::WallTime::now() < deadline)
-  {
-    ros::spinOnce();
-    ros::WallDuration(0.005).sleep();
-  }
-  return done();
+  return fvs::spinUntil(done, seconds, 0.005);
 }
 
 /// Under /use_sim_time a ros::Duration timeout runs at the simulator's pace: wait in wall time.

@@ -20,6 +20,7 @@
 #include "fuzzy_visual_servo/experiments/training.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
+#include "fuzzy_visual_servo/ros/spin_until.h"
 #include "../core/render_support.h"
 
 namespace fvs = fuzzy_visual_servo;
@@ -68,13 +69,7 @@ protected:
   template <class Done>
   static bool waitFor(Done done, double seconds = 30.0)
   {
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(seconds);
-    while (ros::ok() && !done() && ros::WallTime::now() < deadline)
-    {
-      ros::spinOnce();
-      ros::WallDuration(0.005).sleep();
-    }
-    return done();
+    return fvs::spinUntil(done, seconds, 0.005);
   }
 
   /// Features of the square straight ahead at `depth` [m], slightly off-centre and turned.

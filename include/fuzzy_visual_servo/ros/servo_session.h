@@ -39,7 +39,7 @@ struct RosServoRun
 /// and the controller's start, then unpause_physics and every servo_state of the new run with
 /// the simulator's ground truth (ground_truth/camera_pose) at its image, until ARRIVED plus
 /// settle_samples, max_samples, or the controller's stop (IDLE, as a learning trial ends).
-/// Spins the global callback queue itself (ros::spinOnce); single-threaded use only.
+/// Spins the global callback queue itself (spinUntil()); single-threaded use only.
 class RosServoSession
 {
 public:
@@ -65,9 +65,6 @@ public:
   static sim::CameraPose desiredPose(const sim::Scenario& scenario);
 
 private:
-  template <class Done>
-  bool spinUntil(Done done, double wall_seconds);
-
   ros::NodeHandle nh_;
   sim::Scenario scenario_;
   RosServoOptions options_;
