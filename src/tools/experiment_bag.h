@@ -4,6 +4,7 @@
 // experiment --bag: the runs written with the topics and types record.launch records of the
 // ROS pipeline, so that retrain and plot_experiment read headless runs like live ones.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <geometry_msgs/PoseStamped.h>
@@ -23,10 +24,10 @@ class ExperimentBag
 {
 public:
   /// @param library the desired trajectories, published once as reference_trajectories and used
-  ///        to pick F3^R of runs that do not learn (as the ServoController nodelet does)
-  ExperimentBag(const std::string& path, const learning::TrajectoryLibraryFile& library,
-                const std::string& library_path)
-    : bag_(path), library_(library), recorder_(library_.library, library_.library.samplePeriod())
+  ///        to pick F3^R of runs that do not learn (as the ServoController nodelet does); copied,
+  ///        since the recorder keeps a reference to it
+  ExperimentBag(const std::string& path, learning::TrajectoryLibraryFile library, const std::string& library_path)
+    : bag_(path), library_(std::move(library)), recorder_(library_.library, library_.library.samplePeriod())
   {
     std_msgs::Header header;
     header.stamp = ros::Time(kFirstStamp);
@@ -80,7 +81,7 @@ private:
   }
 
   bag_io::BagWriter bag_;
-  const learning::TrajectoryLibraryFile& library_;
+  const learning::TrajectoryLibraryFile library_;
   control::TrajectorySampleRecorder recorder_;
   double offset_ = kFirstStamp;
 };
