@@ -28,6 +28,8 @@ std::string toString(LearningRule rule)
 {
   switch (rule)
   {
+    case LearningRule::Printed:
+      return "printed";
     case LearningRule::PaperSign:
       return "paper_sign";
     case LearningRule::MembershipWeighted:
@@ -38,19 +40,19 @@ std::string toString(LearningRule rule)
 
 LearningRule parseLearningRule(const std::string& text)
 {
-  for (LearningRule rule : { LearningRule::PaperSign, LearningRule::MembershipWeighted })
+  for (LearningRule rule : { LearningRule::Printed, LearningRule::PaperSign, LearningRule::MembershipWeighted })
     if (text == toString(rule))
       return rule;
-  throw std::invalid_argument("learning_rule: \"" + text + "\" is neither paper_sign nor membership_weighted");
+  throw std::invalid_argument("learning_rule: \"" + text + "\" is none of printed, paper_sign, membership_weighted");
 }
 
 void LearningParameters::validate() const
 {
   if (!std::isfinite(eta) || !(eta > 0.0))
     throw std::invalid_argument("LearningParameters: eta: must be a finite rate > 0, not " + std::to_string(eta));
-  if (credit_delay < 1 || credit_delay > kMaxCreditDelay)
+  if (credit_delay > kMaxCreditDelay)
     throw std::invalid_argument("LearningParameters: credit_delay: " + std::to_string(credit_delay) +
-                                " samples, must be in [1, " + std::to_string(kMaxCreditDelay) + "]");
+                                " samples, must be in [0, " + std::to_string(kMaxCreditDelay) + "]");
   toString(rule);
 }
 
@@ -123,7 +125,9 @@ TrajectorySample FmfnnTrainer::advance(std::size_t trial, std::size_t t, double 
   if (recent_count_ > 0 && t != previous_t_ + 1)
     forgetAreas();
   const std::size_t d = parameters_.credit_delay;
-  if (recent_count_ >= d)
+  if (d == 0)
+    learn(f3, f3_reference - f3);
+  else if (recent_count_ >= d)
     learn(recent_f3_[(t - d) % kRing], f3_reference - f3);
   recent_f3_[t % kRing] = f3;
   recent_count_ = std::min(recent_count_ + 1, kRing);
@@ -144,6 +148,13 @@ TrajectorySample FmfnnTrainer::advance(std::size_t trial, std::size_t t, double 
 void FmfnnTrainer::learn(double credited_f3, double error)
 {
   const double gain = network_.slope() * parameters_.eta * error;
+  if (parameters_.rule == LearningRule::Printed)
+  {
+    // Eq. (11) as printed: every weight by the same step.
+    for (std::size_t i = 0; i < network_.size(); ++i)
+      network_.addToWeight(i, gain * kAreaGrowsWithWeight);
+    return;
+  }
   // The rules that fired for F3(t − d) produced the command whose effect F3(t) measures.
   for (const fuzzy::Membership& m : network_.activeMemberships(credited_f3))
   {
@@ -151,6 +162,8 @@ void FmfnnTrainer::learn(double credited_f3, double error)
       continue;
     switch (parameters_.rule)
     {
+      case LearningRule::Printed:
+        break;
       case LearningRule::PaperSign:
         // Eq. (11): sign-based weight update.
         network_.addToWeight(m.index, gain * kAreaGrowsWithWeight);

@@ -269,7 +269,7 @@ LearningParameters recordedLearningParameters(const io::Provenance& provenance, 
     }
     catch (const std::invalid_argument&)
     {
-      failParameter("learning_rule", *rule, "paper_sign or membership_weighted");
+      failParameter("learning_rule", *rule, "printed, paper_sign or membership_weighted");
     }
   }
   p.eta = recordedNumber(provenance, "eta", p.eta);

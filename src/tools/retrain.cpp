@@ -29,7 +29,7 @@ namespace
 const char* const kUsage =
     "usage: retrain --bag IN.bag [--bag MORE.bag ...] --table CURRENT.yaml --out NEW.yaml\n"
     "               [--mode open-loop|closed-loop] [--trajectories FILE] [--date YYYY-MM-DD]\n"
-    "               [--rule paper_sign|membership_weighted] [--eta RATE] [--credit-delay N]\n"
+    "               [--rule printed|paper_sign|membership_weighted] [--eta RATE] [--credit-delay N]\n"
     "  closed loop: [--trials N] [--seed S] [--hold N] [--start x,y,z ...] [--scenario FILE] [--urdf FILE]\n"
     "               [--rules-dir DIR]\n"
     "Retrains the FMFNN set CURRENT.yaml (Eq. 11) from the bags and writes NEW.yaml.\n"
@@ -150,7 +150,7 @@ fvs::learning::LearningParameters learningParameters(const fvs::tools::Options& 
     }
   }
   p.eta = o.number("--eta", p.eta);
-  p.credit_delay = count(o, "--credit-delay", p.credit_delay, 1);
+  p.credit_delay = count(o, "--credit-delay", p.credit_delay, 0);
   try
   {
     p.validate();

@@ -56,7 +56,9 @@ protected:
       const double error = trajectory.f3[t] - measured[t];
       const std::vector<double> phi = network->table().memberships(measured[t - credit_delay]);
       for (std::size_t i = 0; i < weights.size(); ++i)
-        if (phi[i] > 0.0)
+        if (rule == LearningRule::Printed)
+          weights[i] += slope * eta * error;
+        else if (phi[i] > 0.0)
           weights[i] += slope * eta * error * (rule == LearningRule::PaperSign ? 1.0 : phi[i]);
     }
     return weights;
@@ -94,9 +96,24 @@ TEST_F(FmfnnTrainerTest, MembershipWeightedSharesTheStepByMembership)
   expectWeightsNear(weighted.network().weights(), expectedWeights(LearningRule::MembershipWeighted, 1));
 }
 
+TEST_F(FmfnnTrainerTest, PrintedAddsTheFullStepToEveryWeightAtEverySample)
+{
+  // Eq. (11) as printed: every lambda_i, whichever rule fired, from the first sample on.
+  FmfnnTrainer printed = trainer(LearningRule::Printed, 0);
+  printed.beginTrial();
+  for (double f3 : measured)
+    printed.step(f3);
+  expectWeightsNear(printed.network().weights(), expectedWeights(LearningRule::Printed, 0));
+  double total_error = 0.0;
+  for (std::size_t t = 0; t < measured.size(); ++t)
+    total_error += trajectory.f3[t] - measured[t];
+  for (std::size_t i = 0; i < network->size(); ++i)
+    EXPECT_NEAR(printed.network().weights()[i] - network->weights()[i], slope * eta * total_error, 1e-15);
+}
+
 TEST_F(FmfnnTrainerTest, CreditDelayChargesTheErrorToTheAreaThatManySamplesBack)
 {
-  for (std::size_t delay : { 2u, 3u })
+  for (std::size_t delay : { 0u, 2u, 3u })
   {
     FmfnnTrainer delayed = trainer(LearningRule::MembershipWeighted, delay);
     delayed.beginTrial();
@@ -244,8 +261,6 @@ TEST_F(FmfnnTrainerTest, BadRecordsAndParametersAreRejected)
   parameters.eta = 0.0;
   EXPECT_THROW(FmfnnTrainer(*network, trajectory, 0, 0.16, parameters), std::invalid_argument);
   parameters = LearningParameters();
-  parameters.credit_delay = 0;
-  EXPECT_THROW(FmfnnTrainer(*network, trajectory, 0, 0.16, parameters), std::invalid_argument);
   parameters.credit_delay = LearningParameters::kMaxCreditDelay + 1;
   EXPECT_THROW(FmfnnTrainer(*network, trajectory, 0, 0.16, parameters), std::invalid_argument);
   EXPECT_THROW(FmfnnTrainer(*network, trajectory, 0, 0.0, LearningParameters()), std::invalid_argument);
@@ -256,7 +271,7 @@ TEST_F(FmfnnTrainerTest, BadRecordsAndParametersAreRejected)
 
 TEST_F(FmfnnTrainerTest, RuleNamesRoundTrip)
 {
-  for (LearningRule rule : { LearningRule::PaperSign, LearningRule::MembershipWeighted })
+  for (LearningRule rule : { LearningRule::Printed, LearningRule::PaperSign, LearningRule::MembershipWeighted })
     EXPECT_EQ(parseLearningRule(toString(rule)), rule);
   EXPECT_THROW(parseLearningRule("gradient"), std::invalid_argument);
 }

@@ -23,14 +23,17 @@ namespace learning
 /// always increasing when the camera is approaching": with k > 0 a larger weight gives a larger
 /// step toward the object and so a larger area, hence the sign is +1 and is taken as +1.
 ///
-/// Eq. (11) is printed for every i, but a weight whose basis function was zero when the
-/// command was computed did not contribute to the motion that produced F3(t), and changing it
-/// would corrupt the command for areas the camera has not reached yet. Both rules therefore
-/// update only the rules that fired for the area F3(t − d) whose command the error is charged
-/// to (at most two), d = LearningParameters::credit_delay; the paper's reading is d = 1.
+/// Eq. (11) is printed for every i: Printed does that. But a weight whose basis function was
+/// zero when the command was computed did not contribute to the motion that produced F3(t), and
+/// changing it would corrupt the command for areas the camera has not reached yet. The other
+/// two rules therefore update only the rules that fired for the area F3(t − d) whose command the
+/// error is charged to (at most two), d = LearningParameters::credit_delay; d = 0 is the
+/// current sample, as printed.
 enum class LearningRule
 {
-  /// Eq. (11) as printed, on the firing rules: each gets the full step k eta e(t).
+  /// Eq. (11) as printed: every lambda_i gets the full step k eta e(t), whichever rule fired.
+  Printed,
+  /// Eq. (11) on the firing rules: each gets the full step k eta e(t).
   PaperSign,
   /// The gradient of E(t) (Eq. 5, 8) with dF3/dlambda_i taken proportional to Phi_i(F3(t − d)):
   /// lambda_i += k eta e(t) Phi_i(F3(t − d)). The two firing rules share the step in proportion
@@ -39,9 +42,9 @@ enum class LearningRule
   MembershipWeighted,
 };
 
-/// "paper_sign" or "membership_weighted", as in files and parameters.
+/// "printed", "paper_sign" or "membership_weighted", as in files and parameters.
 std::string toString(LearningRule rule);
-/// @throws std::invalid_argument naming the text when it is neither name.
+/// @throws std::invalid_argument naming the text when it is none of the names.
 LearningRule parseLearningRule(const std::string& text);
 
 struct LearningParameters
@@ -54,14 +57,16 @@ struct LearningParameters
   /// is in m/(k² px²)). The default suits areas of about 10⁴ px², the paper's 4 cm square seen
   /// through a 7.5 mm lens at 25-35 cm.
   double eta = 5.0e-7;
-  /// d >= 1 [visual samples]: the error e(t) is charged to the command computed from F3(t − d).
-  /// 1 is Eq. (11) as printed. A robot that follows its commands through a lag of about one
+  /// d in [0, kMaxCreditDelay] [visual samples]: the error e(t) is charged to the rules that
+  /// fired for F3(t − d); 0 is the current sample, as Eq. (11) is printed. A command given after
+  /// image t is executed from image t + 1 on, and the robot follows it through a lag of about one
   /// visual sample (the 6.5/(s+6.5) of Fig. 6 has a time constant of 154 ms, the sample is
-  /// 160 ms) shows most of a command's effect two samples later, and 2 then learns much faster.
+  /// 160 ms), so it shows mostly at t + 2 and t + 3 (docs/paper_notes.md, Eq. 11). Ignored by
+  /// LearningRule::Printed, which changes every weight.
   std::size_t credit_delay = 1;
 
   /// @throws std::invalid_argument "LearningParameters: <field>: ..." for a non-finite or
-  ///         non-positive eta, a credit_delay outside [1, kMaxCreditDelay], an unknown rule.
+  ///         non-positive eta, a credit_delay above kMaxCreditDelay, an unknown rule.
   void validate() const;
 };
 
