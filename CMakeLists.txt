@@ -58,11 +58,13 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS} ${EIGEN
 
 # --- ROS-free core: mathematics, simulation, learning ----------------------------------------
 add_library(${PROJECT_NAME}_core
+  src/control/law_file.cpp
   src/control/servo_controller.cpp
   src/control/trajectory_sample_recorder.cpp
   src/estimation/calibration.cpp
   src/estimation/fuzzy_pose_estimator.cpp
   src/estimation/sim_calibration.cpp
+  src/experiments/ablation.cpp
   src/experiments/experiment_rig.cpp
   src/experiments/report.cpp
   src/experiments/servo_runner.cpp
@@ -191,6 +193,7 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(test_control test/core/test_control.cpp)
   target_link_libraries(test_control ${PROJECT_NAME}_core gtest_main)
+  target_compile_definitions(test_control PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(test_control PRIVATE ${FVS_WARNINGS})
 
   catkin_add_gtest(test_experiments test/core/test_experiments.cpp)

@@ -15,10 +15,11 @@ motion:
   rotation_lag_pole: 6.5       # [1/s] the same for the heading (rotation about camera y)
   max_translation_per_sample: 0.011  # [m] δX_max = δY_max = δZ_max per visual sample (paper: 11 mm / 160 ms)
   max_rotation_per_sample: 0.08726646259971647  # [rad] g_βm per visual sample; our choice (5 deg), the paper gives none
-  linear_move_acceleration: 0.04     # [m/s^2] acceleration of the linear move's trapezoidal profile; our choice:
-                                     # the smallest at which the longest learning move (L1 -> T, 12.3 cm) still
-                                     # reaches the maximum speed, so that L1..L4 pass their D at different speeds
-                                     # (about 69, 64, 58, 50 mm/s) and their delta_F3 tell the classes apart (Sec. 3)
+  linear_move_acceleration: 0.06     # [m/s^2] acceleration of the linear move's trapezoidal profile; our choice
+                                     # (docs/paper_notes.md, "One D"): L1 -> T (12.3 cm) cruises at top speed
+                                     # before its D (5.2 cm before T), which L2..L4 pass still speeding up or
+                                     # already slowing, at about 68, 62 and 34 mm/s, so their delta_F3 at D
+                                     # (keys 319 .. 698 px^2) span the approaches from A1..A4 (410 .. 660)
   arrival_position_tolerance: 1.0e-5 # [m] a linear move is done when the camera is this close to the target
   arrival_yaw_tolerance: 1.0e-5      # [rad] ... and its heading this close
 

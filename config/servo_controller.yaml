@@ -5,6 +5,10 @@
 # The first group is read at start-up and on ~reload_tables; the second is also dynamically
 # reconfigurable (cfg/ServoController.cfg).
 
+# The control law is set by the law file servo_controller.launch loads after this one
+# (config/law_paper.yaml or config/law_predictive.yaml, its `law` argument): `law` (read at
+# start-up: paper | predictive; default predictive), and its kp and target-motion settings.
+
 # --- read at start-up ---------------------------------------------------------------------
 # Not set here, so that they follow the trajectory library; set them to override:
 #   f3_at_d [px^2]: F3^D, the area at which D->T begins; by default F3^D of the trajectory class
@@ -16,7 +20,7 @@ target_distance: 0.247
 # Pole a of the robot's lag a/(s + a) per axis, for predicting commanded motion not yet seen in
 # the image [1/s] (paper Fig. 6: 6.5).
 lag_pole: 6.5
-# false on the SCARA: deltaX4 (pitch) and deltaX6 (roll) are never commanded.
+# false on the SCARA: deltaX4 (pitch, Eq. 23) and deltaX6 (roll) are computed but never commanded.
 pitch_and_roll_actuated: false
 
 # Online learning (paper Sec. 3), read at start-up and on ~reload_tables.
@@ -24,14 +28,17 @@ pitch_and_roll_actuated: false
 # the approach step deltaX3 (along the line of sight); after the desired trajectory's length
 # plus learning_hold_samples the trial ends (IDLE) and the class's network is the learnt one.
 learn: false
-# The class every learning trial trains, 0..classes-1 (its F3^D then begins D->T, as its desired
-# trajectory was recorded from L_i); -1: the class nearest the delta F3 measured at D.
+# The class every learning trial trains, 0..classes-1: a trial then runs as `experiment train`
+# runs it (the paper's law, A->D at the speed the class passes D with, D->T from its F3^D; start it
+# where the trajectory library's provenance start_<class> says); -1: the class nearest the delta
+# F3 measured at D, with the servo's own law and speed.
 learn_class: -1
-# D->T samples per learning trial after F3^R has ended (experiment train's default).
-learning_hold_samples: 5
+# D->T samples per learning trial after F3^R has ended, at the set point F3^T: they teach the stop
+# (experiment train's default).
+learning_hold_samples: 15
 # Not set here, so that they follow what fmfnn_file records (retrain's defaults too); set them to
-# override: learning_rule (paper_sign | membership_weighted), eta (learning rate [m/px^2]),
-# credit_delay (samples back the error of Eq. (11) is charged, 1..8).
+# override: learning_rule (printed | paper_sign | membership_weighted), eta (learning rate
+# [m/px^2]), credit_delay (samples back the error of Eq. (11) is charged, 0..8).
 # Where ~save_tables writes the learnt set (atomically; never fmfnn_file itself). Empty: set it
 # before calling ~save_tables.
 learned_fmfnn_file: ""
@@ -51,12 +58,10 @@ max_translation: 0.011
 max_rotation: 0.0872664625997165
 # deltaX6 = roll_gain (0 - gamma), only where roll is actuated [1].
 roll_gain: 0.5
-# true: act on where the camera will be when the command starts (the one-sample delay and the
-# lag predicted); false: act on the image as it is, the paper's law.
-predict: true
 # true: keep servoing at T to follow a moving square (Fig. 11) instead of stopping.
 track: false
-# In tracking, estimate the square's motion from successive images and aim where T will be.
+# In tracking, estimate the square's motion from successive images and aim where T will be
+# (predictive law only; the law file sets it).
 predict_target_motion: false
 # alpha and beta of the alpha-beta tracker of T when predicting its motion, each in (0, 1] [1].
 target_position_gain: 0.25

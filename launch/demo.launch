@@ -11,6 +11,8 @@
        doc="folder of the estimator's tables and the learned fmfnn.yaml, trajectories.yaml"/>
   <arg name="learned_dir" default="$(arg rules_dir)" doc="folder of fmfnn.yaml and trajectories.yaml"/>
   <arg name="scenario" default="$(find fuzzy_visual_servo)/config/scenario_paper.yaml"/>
+  <arg name="law" default="predictive"
+       doc="control law of the servo controller, config/law_LAW.yaml: paper or predictive"/>
   <arg name="start_count" default="4" doc="servo from the first this many test starts A_i"/>
   <arg name="summary_file" default="" doc="also write the summary table here (make demo reads its verdict)"/>
   <arg name="record" default="" doc="also record the runs into this bag with record.launch (absolute path): what retrain needs"/>
@@ -47,6 +49,7 @@
     <arg name="fmfnn_file" value="$(arg learned_dir)/fmfnn.yaml"/>
     <arg name="trajectory_library_file" value="$(arg learned_dir)/trajectories.yaml"/>
     <arg name="range_table" value="$(arg rules_dir)/range.yaml"/>
+    <arg name="law" value="$(arg law)"/>
   </include>
   <arg name="bond_flag" value="$(eval '' if str(arg('bond')).lower() == 'true' else '--no-bond')"/>
   <node pkg="nodelet" type="nodelet" name="servo_markers"

@@ -10,11 +10,14 @@
        doc="desired feature trajectories keyed by delta_F3 (Sec. 3)"/>
   <arg name="range_table" default="$(arg rules_dir)/range.yaml" doc="the estimator's F3_hat -> Z table (Eq. 18)"/>
   <arg name="params" default="$(find fuzzy_visual_servo)/config/servo_controller.yaml"/>
+  <arg name="law" default="predictive"
+       doc="control law, config/law_LAW.yaml: paper (Eq. 14-24 on the image as it is) or predictive (the motion under way predicted)"/>
   <arg name="bond_flag" value="$(eval '' if str(arg('bond')).lower() == 'true' else '--no-bond')"/>
 
   <node pkg="nodelet" type="nodelet" name="servo_controller"
         args="load fuzzy_visual_servo/ServoController $(arg manager) $(arg bond_flag)">
     <rosparam command="load" file="$(arg params)"/>
+    <rosparam command="load" file="$(find fuzzy_visual_servo)/config/law_$(arg law).yaml"/>
     <param name="fmfnn_file" value="$(arg fmfnn_file)"/>
     <param name="trajectory_library_file" value="$(arg trajectory_library_file)"/>
     <param name="range_table" value="$(arg range_table)"/>

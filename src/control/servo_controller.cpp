@@ -25,6 +25,33 @@ double bearing(const Eigen::Vector3d& p)
   return std::atan2(p.x(), p.z());
 }
 
+/// Vertical angle of a point off the optical axis, positive below it (image y down) [rad].
+double elevation(const Eigen::Vector3d& p)
+{
+  return std::atan2(p.y(), p.z());
+}
+
+/// The part of v across the unit direction u.
+Eigen::Vector3d across(const Eigen::Vector3d& v, const Eigen::Vector3d& u)
+{
+  return v - v.dot(u) * u;
+}
+
+Eigen::Vector3d unit(const Eigen::Vector3d& v)
+{
+  const double n = v.norm();
+  return n > 0.0 ? Eigen::Vector3d(v / n) : Eigen::Vector3d::Zero();
+}
+
+/// How many samples of the square's motion a tracking servo leads T by when it predicts it: one
+/// of command delay, then T / (1 - e^{-aT}) for the lag a/(s + a), which, driven by a reference
+/// held over each sample, follows a ramp without error at the sample instants when the
+/// reference leads it by that much.
+double trackingLead(const ServoParameters& p)
+{
+  return 1.0 + 1.0 / (1.0 - std::exp(-p.lag_pole * p.sample_period));
+}
+
 /// The range table F3_hat -> Z inverted: Z -> the area the L path shows at that distance.
 fuzzy::TakagiSugenoTable invertRangeTable(const io::RuleTable& range)
 {
@@ -42,6 +69,55 @@ fuzzy::TakagiSugenoTable invertRangeTable(const io::RuleTable& range)
   }
 }
 }  // namespace
+
+namespace
+{
+/// deltaF3ForClosing() on the inverted table and Z_D.
+double areaChangeAtD(const fuzzy::TakagiSugenoTable& area_at_distance, double z_d, double closing)
+{
+  return area_at_distance.evaluate(z_d) - area_at_distance.evaluate(z_d + closing);
+}
+
+/// The closing distance areaChangeAtD() maps to delta_f3, by bisection (it grows with it).
+double closingForAreaChange(const fuzzy::TakagiSugenoTable& area_at_distance, double z_d, double delta_f3)
+{
+  double lo = 0.0, hi = 0.1;
+  if (!(delta_f3 >= areaChangeAtD(area_at_distance, z_d, lo) && delta_f3 <= areaChangeAtD(area_at_distance, z_d, hi)))
+    throw std::invalid_argument("closingForDeltaF3: delta_f3 " + std::to_string(delta_f3) +
+                                " px^2/sample is no area change at D of a closing speed up to 0.1 m per sample");
+  for (int i = 0; i < 60; ++i)
+  {
+    const double mid = 0.5 * (lo + hi);
+    (areaChangeAtD(area_at_distance, z_d, mid) < delta_f3 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+}  // namespace
+
+double deltaF3ForClosing(const io::RuleTable& range, double f3_at_d, double closing)
+{
+  return areaChangeAtD(invertRangeTable(range), range.table.evaluate(f3_at_d), closing);
+}
+
+double closingForDeltaF3(const io::RuleTable& range, double f3_at_d, double delta_f3)
+{
+  return closingForAreaChange(invertRangeTable(range), range.table.evaluate(f3_at_d), delta_f3);
+}
+
+ServoParameters learningTrialParameters(ServoParameters p, const io::RuleTable& range,
+                                        const learning::DesiredTrajectory& trajectory)
+{
+  p.law = ControlLaw::Paper;
+  p.predict_target_motion = false;
+  p.f3_at_d = trajectory.f3_at_d;
+  p.approach_step = std::min(p.max_translation, closingForDeltaF3(range, trajectory.f3_at_d, trajectory.delta_f3_at_d));
+  return p;
+}
+
+double ServoController::closingAt(double delta_f3) const
+{
+  return closingForAreaChange(area_at_distance_, distance_at_d_, delta_f3);
+}
 
 const char* phaseName(ServoPhase phase)
 {
@@ -61,13 +137,37 @@ const char* phaseName(ServoPhase phase)
   return "UNKNOWN";
 }
 
+std::string toString(ControlLaw law)
+{
+  switch (law)
+  {
+    case ControlLaw::Paper:
+      return "paper";
+    case ControlLaw::Predictive:
+      return "predictive";
+  }
+  throw std::invalid_argument("ControlLaw: unknown value " + std::to_string(static_cast<int>(law)));
+}
+
+ControlLaw parseControlLaw(const std::string& text)
+{
+  for (ControlLaw law : { ControlLaw::Paper, ControlLaw::Predictive })
+    if (text == toString(law))
+      return law;
+  throw std::invalid_argument("law: \"" + text + "\" is neither paper nor predictive");
+}
+
 /// Everything the law needs, in the camera frame the robot will have when the new command
-/// starts (one visual sample after the image), with the motion still pending then.
+/// starts (one visual sample after the image), with the motion still pending then. For the
+/// paper's law, which knows no robot model, nothing is pending and this is the image's frame.
 struct ServoController::Geometry
 {
   Eigen::Vector3d object = Eigen::Vector3d::Zero();  ///< the square's centre [m]
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< T [m]
   Eigen::Vector3d target_now = Eigen::Vector3d::Zero();  ///< T in the frame of the image itself [m]
+  /// Whether T lies between the camera and the square (or beside the camera), in the image's
+  /// frame: false once the camera has passed T toward the square.
+  bool before_target = true;
   Eigen::Vector3d move = Eigen::Vector3d::Zero();  ///< camera displacement until the next image [m]
   double turn = 0.0;                               ///< camera turn until the next image [rad]
   Eigen::Vector3d pending = Eigen::Vector3d::Zero(); ///< translation commanded, not yet executed [m]
@@ -77,7 +177,7 @@ struct ServoController::Geometry
 
 ServoController::ServoController(learning::FmfnnSet networks, const io::RuleTable& range_table,
                                  const ServoParameters& parameters)
-  : networks_(std::move(networks)), area_at_distance_(invertRangeTable(range_table))
+  : networks_(std::move(networks)), area_at_distance_(invertRangeTable(range_table)), distance_at_area_(range_table.table)
 {
   setParameters(parameters);
 }
@@ -99,7 +199,16 @@ void ServoController::setParameters(const ServoParameters& p)
   positive(p.sample_period, "sample_period");
   if (!(p.kp > 0.0 && p.kp <= 1.0))
     throw std::invalid_argument("ServoParameters: kp: must be in (0, 1] (Eq. 23, 24)");
+  toString(p.law);
+  if (p.predict_target_motion && p.law != ControlLaw::Predictive)
+    throw std::invalid_argument("ServoParameters: predict_target_motion: needs the predictive law, not " +
+                                toString(p.law));
   parameters_ = p;
+  // Eq. (18) at F3^D: how far from the square the L path passes D.
+  distance_at_d_ = distance_at_area_.evaluate(p.f3_at_d);
+  class_steps_.clear();
+  for (double key : networks_.deltaF3Keys())
+    class_steps_.push_back(std::min(p.approach_step, closingAt(key)));
 }
 
 void ServoController::start()
@@ -108,9 +217,11 @@ void ServoController::start()
   pending_translation_.setZero();
   pending_yaw_ = 0.0;
   queued_ = CameraIncrement();
-  have_previous_f3_ = false;
+  previous_distance_.reset();
   expected_target_.reset();
   target_motion_.setZero();
+  status_.delta_f3 = 0.0;
+  status_.bracket = networks_.bracket(0.0);
   enter(ServoPhase::AToD);
   resume_phase_ = ServoPhase::AToD;
 }
@@ -134,7 +245,7 @@ void ServoController::remember(const CameraIncrement& c)
 
 void ServoController::advanceModel()
 {
-  if (!parameters_.predict)
+  if (!predicts())
   {
     pending_translation_.setZero();
     pending_yaw_ = 0.0;
@@ -157,13 +268,19 @@ ServoController::Geometry ServoController::predictedGeometry(const estimation::P
   const Eigen::Isometry3d square = estimation::objectPoseInCamera(e);
   const Eigen::Vector3d object = square.translation();
   const Eigen::Vector3d target = square * Eigen::Vector3d(0.0, 0.0, -parameters_.target_distance);
-  // ... and in the frame of the next image, when the new command is applied.
+  // ... and in the frame of the next image, when the new command is applied (the predictive
+  // law; the paper's has nothing pending, so the two frames are one).
   const double keep = std::exp(-parameters_.lag_pole * parameters_.sample_period);
   const Eigen::Vector3d move = pending_translation_ * (1.0 - keep);
   const double turn = pending_yaw_ * (1.0 - keep);
   Geometry g;
   g.distance_to_target_now = target.norm();
   g.target_now = target;
+  // Past T (on the square's side of it) when within 45 degrees of the normal there, as an
+  // overshoot on the L path is; a camera beside T, however slightly nearer the square, is
+  // still to approach it.
+  const Eigen::Vector3d to_square = (object - target).normalized();
+  g.before_target = !((-target).dot(to_square) > std::sqrt(0.5) * target.norm());
   g.move = move;
   g.turn = turn;
   g.object = turned(object - move, turn);
@@ -171,6 +288,24 @@ ServoController::Geometry ServoController::predictedGeometry(const estimation::P
   g.pending = turned(pending_translation_ * keep, turn);
   g.pending_yaw = pending_yaw_ * keep;
   return g;
+}
+
+void ServoController::identifyApproach(double distance_to_target)
+{
+  // Eq. (12) tells the trajectory classes apart by delta F3 at D "instead of robot velocity"
+  // (§3). The classes were recorded on the L path, whose approach to the square is its approach
+  // to T; off it the two differ, and the speed that matters for the D->T phase is the one toward
+  // T. So: the decrease of the estimated distance to T over the last sample, expressed as the
+  // area change the L path shows at D for that closing distance (docs/paper_notes.md).
+  if (!previous_distance_)
+  {
+    status_.delta_f3 = 0.0;
+  }
+  else
+  {
+    status_.delta_f3 = areaChangeAtD(area_at_distance_, distance_at_d_, *previous_distance_ - distance_to_target);
+  }
+  status_.bracket = networks_.bracket(status_.delta_f3);
 }
 
 double ServoController::gazeRotation(const Geometry& g, const Eigen::Vector3d& translation, double gain) const
@@ -182,6 +317,17 @@ double ServoController::gazeRotation(const Geometry& g, const Eigen::Vector3d& t
   return (after_translation - left_by_pending) + gain * left_by_pending;
 }
 
+double ServoController::pitchRotation(const Geometry& g, const Eigen::Vector3d& translation, double gain) const
+{
+  // Eq. (21), (23) likewise about camera x: E_alpha keeps the square's centre at the height of
+  // the optical axis after the translation, kp g_alpha corrects what is left. A positive
+  // rotation about camera +x (right) turns the line of sight up, so a square below the axis
+  // (positive elevation, image y down) needs a negative one.
+  const double left = elevation(g.object - g.pending);
+  const double after_translation = elevation(g.object - g.pending - translation);
+  return -((after_translation - left) + gain * left);
+}
+
 CameraIncrement ServoController::approachAlongLineOfSight(const Geometry& g) const
 {
   CameraIncrement c;
@@ -190,28 +336,83 @@ CameraIncrement ServoController::approachAlongLineOfSight(const Geometry& g) con
   if (std::abs(gaze) < parameters_.max_rotation)
   {
     const Eigen::Vector3d u = g.object.normalized();
-    const Eigen::Vector3d across = g.pending - g.pending.dot(u) * u;
-    c.translation = parameters_.approach_step * u - across;
+    c.translation = parameters_.approach_step * u - across(g.pending, u);
   }
   c.rotation.y() = gazeRotation(g, c.translation, 1.0);
+  c.rotation.x() = pitchRotation(g, c.translation, 1.0);
   return c;
-}
-
-CameraIncrement ServoController::approachTarget(const Geometry& g, double step) const
-{
-  // Eq. (19), (20): along the unit vector to T.
-  const double distance = g.target.norm();
-  return approachAlongLine(g, distance > 0.0 ? Eigen::Vector3d(g.target / distance) : Eigen::Vector3d::Zero(), step);
 }
 
 CameraIncrement ServoController::approachAlongLine(const Geometry& g, const Eigen::Vector3d& u, double step) const
 {
-  // What is already under way across the line is taken back, what is under way along it counts
-  // toward the step.
+  // Eq. (20): Psi along the unit vector u. The predictive law takes back what is already under
+  // way across the line (for the paper's law nothing is pending).
   CameraIncrement c;
-  c.translation = step * u - (g.pending - g.pending.dot(u) * u);
+  c.translation = step * u - across(g.pending, u);
   c.rotation.y() = gazeRotation(g, c.translation, parameters_.kp);
+  c.rotation.x() = pitchRotation(g, c.translation, parameters_.kp);
   return c;
+}
+
+CameraIncrement ServoController::trackTarget(const Geometry& g, double step) const
+{
+  if (!parameters_.predict_target_motion)
+    return approachAlongLine(g, towardSquareThroughTarget(g), step);
+  // The square's motion is carried by a feed-forward of one sample of it; the networks' step
+  // closes what is left to the led aim, along the line to it.
+  const Eigen::Vector3d aim = g.target + trackingLead(parameters_) * target_motion_;
+  const Eigen::Vector3d u = (g.before_target ? 1.0 : -1.0) * unit(aim - g.pending);
+  CameraIncrement c;
+  c.translation = target_motion_ + step * u - across(g.pending, u);
+  c.rotation.y() = gazeRotation(g, c.translation, parameters_.kp);
+  c.rotation.x() = pitchRotation(g, c.translation, parameters_.kp);
+  return c;
+}
+
+double ServoController::arrivalStep() const
+{
+  // Each class's speed at D, closingForDeltaF3() of its key, blended as Eq. (12) blends the networks.
+  const learning::ClassBracket& b = status_.bracket;
+  const double lower = class_steps_[b.lower];
+  return b.upper_weight == 0.0 ? lower : (1.0 - b.upper_weight) * lower + b.upper_weight * class_steps_[b.upper];
+}
+
+double ServoController::equivalentArea(const estimation::PoseEstimate& e, double distance_to_target) const
+{
+  // The area the L path shows at this distance to T: the measured area corrected for the tilt
+  // (Eq. 17), F3_hat, scaled by how much larger the L path shows the square at Z_T + d than at
+  // the square's distance Z_c* (Eq. 18), both read from the same range table, so that on the L
+  // path (d = Z_c* - Z_T, negative past T) it is the measured F3_hat itself, as the networks
+  // learnt it.
+  return e.f3_hat * area_at_distance_.evaluate(parameters_.target_distance + distance_to_target) /
+         area_at_distance_.evaluate(e.z);
+}
+
+Eigen::Vector3d ServoController::towardSquareThroughTarget(const Geometry& g) const
+{
+  // On the L path Psi is a step toward the square: toward T before it, away from T past it.
+  // Off it, the same along the line through T.
+  return g.before_target ? unit(g.target) : Eigen::Vector3d(-unit(g.target));
+}
+
+double ServoController::networkStep(double f3)
+{
+  // The networks were learnt from D on, F3 >= F3^D. Only off the L path, where the line to T is
+  // longer than the L path's D -> T, does an approach need a step for a smaller area: the speed
+  // with which its class passed D, Eq. (3)'s "F3 Small -> deltaX3 Large" (the step at D), so that
+  // it arrives where the networks begin as a learning trial of its class does.
+  if (f3 < parameters_.f3_at_d)
+    return arrivalStep();
+  // Eq. (12), (20): Psi from the networks of the two classes Eq. (12) brackets, on the area the
+  // learning path shows at this distance to T (F3 itself on the learning path), as the
+  // networks learnt it: on the image's own view, the motion still under way included. On the L
+  // path Psi is along camera z, where the robot executes at most max_translation of it; a weight
+  // learnt beyond that taught nothing more, and off the path (where the per-axis limit would let
+  // a diagonal step be longer) the step keeps that limit.
+  const double step = networks_.step(f3, status_.delta_f3);
+  if (std::abs(step) > parameters_.max_translation)
+    status_.limited = true;
+  return std::clamp(step, -parameters_.max_translation, parameters_.max_translation);
 }
 
 void ServoController::estimateTargetMotion(Geometry& g)
@@ -233,33 +434,15 @@ void ServoController::estimateTargetMotion(Geometry& g)
     g.target = next;
 }
 
-CameraIncrement ServoController::followTarget(const Geometry& g) const
+CameraIncrement ServoController::limit(CameraIncrement c, bool* limited) const
 {
-  // Put the reference on T (where it will be, with the motion prediction): the pending motion
-  // already takes the camera part of the way.
-  Eigen::Vector3d aim = g.target;
-  if (parameters_.predict_target_motion)
-  {
-    // T moves on during the sample before the command starts; then a lag a/(s + a) fed a
-    // reference held over each sample ends a sample with y = r - (r - y0) e, e = exp(-a T), so a
-    // ramp is followed without error at the sample instants when the reference leads the
-    // target by T / (1 - e): lead by both.
-    const double lead = 1.0 + 1.0 / (1.0 - std::exp(-parameters_.lag_pole * parameters_.sample_period));
-    aim += lead * target_motion_;
-  }
-  CameraIncrement c;
-  c.translation = aim - g.pending;
-  c.rotation.y() = gazeRotation(g, c.translation, parameters_.kp);
-  return c;
-}
-
-CameraIncrement ServoController::limit(CameraIncrement c) const
-{
+  const CameraIncrement asked = c;
   // Scale rather than clip, so the direction survives the 11 mm per axis limit of §5.
   const double largest = c.translation.cwiseAbs().maxCoeff();
   if (largest > parameters_.max_translation)
     c.translation *= parameters_.max_translation / largest;
   c.rotation = c.rotation.cwiseMax(-parameters_.max_rotation).cwiseMin(parameters_.max_rotation);
+  *limited = c.translation != asked.translation || c.rotation != asked.rotation;
   if (!parameters_.pitch_and_roll_actuated)
     c.rotation.x() = c.rotation.z() = 0.0;
   return c;
@@ -270,15 +453,21 @@ ServoCommand ServoController::update(const features::ImageFeatures& f, const est
 {
   ServoCommand out;
   const bool seen = f.valid && e.valid;
+  status_.limited = false;
+  advanceModel();
+  std::optional<Geometry> geometry;
   if (seen)
   {
+    // What the image says, at rest too (the experiments compare it with F3^R after arrival).
+    geometry = predictedGeometry(e);
     status_.f3 = f.f3;
-    if (status_.phase != ServoPhase::DToT)
-      status_.delta_f3 = have_previous_f3_ ? f.f3 - previous_f3_ : 0.0;
-    previous_f3_ = f.f3;
-    have_previous_f3_ = true;
+    status_.position_error = geometry->distance_to_target_now;
+    status_.yaw_error = e.beta;
+    status_.gaze_error = e.g_beta;
+    // The distance to T counts negative past T, as the area then exceeds F3^T on the L path.
+    status_.f3_equivalent = equivalentArea(e, geometry->before_target ? geometry->distance_to_target_now
+                                                                      : -geometry->distance_to_target_now);
   }
-  advanceModel();
   const bool resting = status_.phase == ServoPhase::Idle || status_.phase == ServoPhase::Arrived;
   if (resting || !seen)
   {
@@ -289,6 +478,7 @@ ServoCommand ServoController::update(const features::ImageFeatures& f, const est
       if (status_.phase != ServoPhase::Lost)
         resume_phase_ = status_.phase;
       enter(ServoPhase::Lost);
+      previous_distance_.reset();  // the closing speed must be measured over one sample
     }
     remember(CameraIncrement());
     ++status_.samples_in_phase;
@@ -298,27 +488,30 @@ ServoCommand ServoController::update(const features::ImageFeatures& f, const est
   if (status_.phase == ServoPhase::Lost)
     enter(resume_phase_);
 
-  Geometry g = predictedGeometry(e);
+  Geometry& g = *geometry;
   estimateTargetMotion(g);
+  const double distance = g.distance_to_target_now;
   status_.target_motion = target_motion_;
-  status_.position_error = g.distance_to_target_now;
-  status_.yaw_error = e.beta;
-  status_.gaze_error = e.g_beta;
-  status_.f3_equivalent = area_at_distance_.evaluate(parameters_.target_distance + g.distance_to_target_now);
+  const bool was_within = previous_distance_ && *previous_distance_ < parameters_.position_tolerance;
+  if (status_.phase != ServoPhase::DToT)
+    identifyApproach(distance);  // frozen at D
+  previous_distance_ = distance;
 
   if (status_.phase == ServoPhase::AToD && f.f3 >= parameters_.f3_at_d)
-    enter(ServoPhase::DToT);  // delta_f3 keeps the value of this sample: the delta_F3 at D
+    enter(ServoPhase::DToT);
 
   CameraIncrement c;
   if (status_.phase == ServoPhase::AToD)
     c = approachAlongLineOfSight(g);
   else
   {
-    // At rest: all that was commanded, the command applied at this image included, has run out.
-    const bool settled = pending_translation_.norm() < 0.5 * parameters_.position_tolerance &&
-                         std::abs(pending_yaw_) < 0.5 * parameters_.angle_tolerance;
-    if (!parameters_.track && !approach_step && settled &&
-        g.distance_to_target_now < parameters_.position_tolerance &&
+    // At rest: the predictive law knows that all it commanded, the command applied at this image
+    // included, has run out; the paper's law only sees that the last image was within the
+    // tolerance too.
+    const bool settled = predicts() ? pending_translation_.norm() < 0.5 * parameters_.position_tolerance &&
+                                          std::abs(pending_yaw_) < 0.5 * parameters_.angle_tolerance
+                                    : was_within;
+    if (!parameters_.track && !approach_step && settled && distance < parameters_.position_tolerance &&
         std::abs(e.beta) < parameters_.angle_tolerance && std::abs(e.g_beta) < parameters_.angle_tolerance)
     {
       enter(ServoPhase::Arrived);
@@ -326,30 +519,30 @@ ServoCommand ServoController::update(const features::ImageFeatures& f, const est
       out.status = status_;
       return out;
     }
-    if (parameters_.track && !approach_step)
-      c = followTarget(g);
-    else
+    if (approach_step)
     {
-      double step;
-      if (approach_step)
-        step = approach_step(f.f3);
-      else
-      {
-        // Eq. (12): Psi from the networks of the two nearest trajectory classes, on the area the
-        // learning path shows at this distance to T (F3 itself off the learning path).
-        step = networks_.step(status_.f3_equivalent, status_.delta_f3);
-        // Never more than what is left to T once the motion under way has run out.
-        step = std::min(step, g.target.norm() - g.pending.dot(g.target.normalized()));
-      }
-      status_.approach_step = step;
       // A learning trial's step is the paper's deltaX3, toward the square along the line of
       // sight (Eq. 4): past T the line to T would point away and flip the sign Eq. (11) needs.
-      c = approach_step ? approachAlongLine(g, g.object.normalized(), step) : approachTarget(g, step);
+      status_.approach_step = approach_step(f.f3);
+      c = approachAlongLine(g, g.object.normalized(), status_.approach_step);
+    }
+    else
+    {
+      const bool leads = parameters_.track && parameters_.predict_target_motion;
+      status_.approach_step =
+          networkStep(leads ? equivalentArea(e, (g.target_now + trackingLead(parameters_) * target_motion_).norm() *
+                                                    (g.before_target ? 1.0 : -1.0))
+                            : status_.f3_equivalent);
+      c = parameters_.track ? trackTarget(g, status_.approach_step)
+                            : approachAlongLine(g, towardSquareThroughTarget(g), status_.approach_step);
     }
   }
+  status_.pitch_increment = c.rotation.x();
   if (parameters_.pitch_and_roll_actuated)
     c.rotation.z() = parameters_.roll_gain * (0.0 - e.gamma);
-  c = limit(c);
+  bool limited = false;
+  c = limit(c, &limited);
+  status_.limited = status_.limited || limited;
   remember(c);
   ++status_.samples_in_phase;
   out.increment = c;

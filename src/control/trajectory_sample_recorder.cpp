@@ -10,11 +10,14 @@ namespace control
 TrajectorySampleRecorder::Record TrajectorySampleRecorder::observe(const ServoStatus& status, double time,
                                                                    std::size_t trial)
 {
+  const std::optional<double> previous_area = previous_area_;
+  if (status.phase != ServoPhase::Lost)
+    previous_area_ = status.f3_equivalent;
   if (status.phase == ServoPhase::DToT && !in_d_to_t_)
   {
-    // D: the delta F3 measured here picks the desired trajectory F3^R(t) of this approach.
+    // D: the delta F3 identified here picks the desired trajectory F3^R of this approach.
     in_d_to_t_ = true;
-    time_at_d_ = time;
+    crossed_ = false;
     const learning::ClassBracket b = library_->bracket(status.delta_f3);
     trajectory_class_ = b.upper_weight >= 0.5 ? b.upper : b.lower;
   }
@@ -24,16 +27,29 @@ TrajectorySampleRecorder::Record TrajectorySampleRecorder::observe(const ServoSt
   Record r;
   if (!in_d_to_t_)
     return r;
-  const auto t = std::size_t(std::max(0LL, std::llround((time - time_at_d_) / period_)));
-  r.f3_reference = library_->trajectory(trajectory_class_).reference(t);
+  const learning::DesiredTrajectory& trajectory = library_->trajectory(trajectory_class_);
+  if (!crossed_)
+  {
+    if (status.phase != ServoPhase::DToT || !(status.f3_equivalent >= trajectory.f3_at_d))
+      return r;
+    crossed_ = true;
+    time_at_crossing_ = time;
+    crossing_offset_ = 0.0;
+    if (previous_area && *previous_area < trajectory.f3_at_d && status.f3_equivalent > *previous_area)
+      crossing_offset_ = std::min(std::nextafter(1.0, 0.0), (status.f3_equivalent - trajectory.f3_at_d) /
+                                                                 (status.f3_equivalent - *previous_area));
+  }
+  const auto t = std::size_t(std::max(0LL, std::llround((time - time_at_crossing_) / period_)));
+  const double since_crossing = static_cast<double>(t) + crossing_offset_;
+  r.f3_reference = trajectory.referenceSinceCrossing(since_crossing);
   if (status.phase == ServoPhase::DToT)
   {
     learning::TrajectorySample s;
     s.trial = trial;
     s.trajectory_class = trajectory_class_;
     s.t = t;
-    s.time_since_d = double(t) * period_;
-    s.f3 = status.f3;
+    s.time_since_d = since_crossing * period_;
+    s.f3 = status.f3_equivalent;
     s.f3_reference = r.f3_reference;
     s.delta_f3_at_d = status.delta_f3;
     s.commanded_dx3 = status.approach_step;

@@ -145,6 +145,38 @@ std::string formatLinearMovesCsv(const std::vector<LinearMoveRecording>& recordi
   return out.str();
 }
 
+namespace
+{
+/// The fields of one servo's metrics, inside an open map.
+void runMetrics(YAML::Emitter& out, const ServoRun& run)
+{
+  const ServoMetrics& m = run.metrics;
+  vector3(out, "start", run.start);
+  number(out, "start_yaw", run.start_yaw);
+  key(out, "arrived") << m.arrived;
+  optionalCount(out, "samples_to_arrive", m.arrived ? m.samples_to_arrive : 0);
+  count(out, "samples_a_to_d", m.samples_a_to_d);
+  number(out, "final_error_mm", m.final_error * kMillimetre);
+  number(out, "final_yaw_error_deg", m.final_yaw_error * 180.0 / M_PI);
+  number(out, "dt_path_error_mean_mm", m.dt_path_error_mean * kMillimetre);
+  number(out, "dt_path_error_max_mm", m.dt_path_error_max * kMillimetre);
+  number(out, "ad_path_ratio", m.ad_path_ratio);
+  vector3(out, "d", m.d);
+  vector3(out, "t", m.t);
+  vector3(out, "d_switch", m.d_switch);
+  number(out, "dt_path_error_mean_from_switch_mm", m.dt_path_error_mean_from_switch * kMillimetre);
+  number(out, "dt_path_error_max_from_switch_mm", m.dt_path_error_max_from_switch * kMillimetre);
+  number(out, "overshoot_mm", m.overshoot * kMillimetre);
+  number(out, "f3_rms_error_pct", m.f3_rms_error_pct);
+  count(out, "f3_reference_samples", m.f3_reference_samples);
+  key(out, "eq12_classes") << YAML::Flow << YAML::BeginSeq << static_cast<unsigned long long>(m.eq12.lower)
+                           << static_cast<unsigned long long>(m.eq12.upper) << YAML::EndSeq;
+  key(out, "eq12_weights");
+  io::emitDoubles(out, { 1.0 - m.eq12.upper_weight, m.eq12.upper_weight });
+  count(out, "cap_bound_samples", m.cap_bound_samples);
+}
+}  // namespace
+
 std::string servoSummaryJson(const std::vector<ServoRun>& runs, const std::vector<std::string>& series_files,
                              double f3_at_d, const RunSettings& settings)
 {
@@ -160,21 +192,7 @@ std::string servoSummaryJson(const std::vector<ServoRun>& runs, const std::vecto
   {
     const ServoMetrics& m = runs[i].metrics;
     out << YAML::BeginMap;
-    vector3(out, "start", runs[i].start);
-    number(out, "start_yaw", runs[i].start_yaw);
-    key(out, "arrived") << m.arrived;
-    optionalCount(out, "samples_to_arrive", m.arrived ? m.samples_to_arrive : 0);
-    count(out, "samples_a_to_d", m.samples_a_to_d);
-    number(out, "final_error_mm", m.final_error * kMillimetre);
-    number(out, "final_yaw_error_deg", m.final_yaw_error * 180.0 / M_PI);
-    number(out, "dt_path_error_mean_mm", m.dt_path_error_mean * kMillimetre);
-    number(out, "dt_path_error_max_mm", m.dt_path_error_max * kMillimetre);
-    number(out, "ad_path_ratio", m.ad_path_ratio);
-    vector3(out, "d", m.d);
-    vector3(out, "t", m.t);
-    vector3(out, "d_switch", m.d_switch);
-    number(out, "dt_path_error_mean_from_switch_mm", m.dt_path_error_mean_from_switch * kMillimetre);
-    number(out, "dt_path_error_max_from_switch_mm", m.dt_path_error_max_from_switch * kMillimetre);
+    runMetrics(out, runs[i]);
     if (i < series_files.size())
     {
       key(out, "series");
@@ -196,6 +214,17 @@ std::string servoSummaryJson(const std::vector<ServoRun>& runs, const std::vecto
   number(out, "ad_path_ratio", worst_ratio);
   out << YAML::EndMap << YAML::EndMap;
   return io::emittedText(out);
+}
+
+std::vector<double> evaluationPercent(const ClassTraining& training, double f3_at_t)
+{
+  std::vector<double> pct;
+  if (training.initial_evaluation)
+    pct.push_back(100.0 * training.initial_evaluation->rms_f3_error / f3_at_t);
+  for (const TrialResult& t : training.trials)
+    if (t.evaluation)
+      pct.push_back(100.0 * t.evaluation->rms_f3_error / f3_at_t);
+  return pct;
 }
 
 std::string trainingSummaryJson(const TrainingResult& result, const std::vector<LinearMoveRecording>& classes,
@@ -242,6 +271,10 @@ std::string trainingSummaryJson(const TrainingResult& result, const std::vector<
     io::emitDoubles(out, rms);
     key(out, "final_f3_error");
     io::emitDoubles(out, final_error);
+    // Fig. 9 as the paper means it: the run after each trial with learning frozen, the first
+    // element the network of Eq. (3) before any trial.
+    key(out, "rms_f3_error_pct");
+    io::emitDoubles(out, evaluationPercent(training, r.trajectory.f3_at_t));
     out << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;
@@ -255,7 +288,6 @@ std::string trackingSummaryJson(const TrackingResult& result, const TrackingOpti
   configureForJson(out);
   out << YAML::BeginMap;
   settingsBlock(out, "track", settings);
-  key(out, "predict_target") << options.predict_target;
   vector3(out, "object_start", options.object_start);
   vector3(out, "object_end", options.object_end);
   number(out, "speed", options.speed);
@@ -265,12 +297,150 @@ std::string trackingSummaryJson(const TrackingResult& result, const TrackingOpti
   number(out, "motion_duration", result.motion_duration);
   number(out, "steady_state_error_mm", result.steady_state_error * kMillimetre);
   number(out, "steady_state_error_max_mm", result.steady_state_error_max * kMillimetre);
+  number(out, "steady_state_error_y_mm", result.steadyStateErrorY() * kMillimetre);
+  vector3(out, "steady_state_error_axes_mm", result.steady_state_error_axes * kMillimetre);
   count(out, "steady_state_samples", result.steady_state_samples);
   count(out, "lost_samples", result.lost_samples);
   key(out, "series");
   text(out, series_file);
   out << YAML::EndMap;
   return io::emittedText(out);
+}
+
+std::string ablationSummaryJson(const std::vector<AblationRun>& rows, double f3_at_d, const RunSettings& settings)
+{
+  YAML::Emitter out;
+  configureForJson(out);
+  out << YAML::BeginMap;
+  settingsBlock(out, "ablation", settings);
+  number(out, "f3_at_d", f3_at_d);
+  key(out, "runs") << YAML::BeginSeq;
+  for (const AblationRun& row : rows)
+  {
+    out << YAML::BeginMap;
+    key(out, "law");
+    text(out, control::toString(row.law));
+    key(out, "network");
+    text(out, row.network.name());
+    runMetrics(out, row.run);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
+  return io::emittedText(out);
+}
+
+namespace
+{
+std::string fixed(double value, int digits)
+{
+  if (!std::isfinite(value))
+    return "–";
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << value;
+  return s.str();
+}
+}  // namespace
+
+std::string ablationMarkdown(const std::vector<AblationRun>& rows)
+{
+  std::ostringstream out;
+  out << "| law | network | start [cm] | samples to arrive | final error [mm] | D->T path error mean / max from D "
+         "[mm] | ... from the switching image [mm] | overshoot [mm] | F3 RMS error [% of F3^T] | Eq. (12) classes, "
+         "weights | cap bound [samples] |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const AblationRun& row : rows)
+  {
+    const ServoMetrics& m = row.run.metrics;
+    out << "| " << control::toString(row.law) << " | " << row.network.name() << " | (" << fixed(row.run.start.x() * 100, 2)
+        << ", " << fixed(row.run.start.y() * 100, 2) << ", " << fixed(row.run.start.z() * 100, 2) << ") | "
+        << (m.arrived ? std::to_string(m.samples_to_arrive) : std::string("not arrived")) << " | "
+        << fixed(m.final_error * kMillimetre, 3) << " | " << fixed(m.dt_path_error_mean * kMillimetre, 3) << " / "
+        << fixed(m.dt_path_error_max * kMillimetre, 3) << " | "
+        << fixed(m.dt_path_error_mean_from_switch * kMillimetre, 3) << " / "
+        << fixed(m.dt_path_error_max_from_switch * kMillimetre, 3) << " | " << fixed(m.overshoot * kMillimetre, 3)
+        << " | " << fixed(m.f3_rms_error_pct, 2) << " | " << m.eq12.lower << "–" << m.eq12.upper << ", "
+        << fixed(1.0 - m.eq12.upper_weight, 2) << "/" << fixed(m.eq12.upper_weight, 2) << " | "
+        << m.cap_bound_samples << " |\n";
+  }
+  return out.str();
+}
+
+std::string ruleComparisonJson(const std::vector<RuleComparisonRow>& rows, const std::vector<double>& response,
+                               const RunSettings& settings)
+{
+  YAML::Emitter out;
+  configureForJson(out);
+  out << YAML::BeginMap;
+  settingsBlock(out, "learning-rules", settings);
+  std::vector<double> per_mm;
+  for (double r : response)
+    per_mm.push_back(r / kMillimetre);
+  key(out, "area_response_px2_per_mm");
+  io::emitDoubles(out, per_mm);
+  key(out, "rules") << YAML::BeginSeq;
+  for (const RuleComparisonRow& row : rows)
+  {
+    out << YAML::BeginMap;
+    key(out, "rule");
+    text(out, learning::toString(row.learning.rule));
+    number(out, "eta", row.learning.eta);
+    count(out, "credit_delay", row.learning.credit_delay);
+    optionalCount(out, "trials_to_converge", row.result.trials_to_converge);
+    key(out, "classes") << YAML::BeginSeq;
+    for (std::size_t c = 0; c < row.result.classes.size(); ++c)
+    {
+      out << YAML::BeginMap;
+      count(out, "class", c);
+      optionalCount(out, "trials_to_converge", row.result.classes[c].trials_to_converge);
+      key(out, "rms_f3_error_pct");
+      io::emitDoubles(out, evaluationPercent(row.result.classes[c], row.f3_at_t[c]));
+      key(out, "failure");
+      if (row.result.classes[c].failure.empty())
+        out << YAML::Null;
+      else
+        text(out, row.result.classes[c].failure);
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
+  return io::emittedText(out);
+}
+
+std::string ruleComparisonMarkdown(const std::vector<RuleComparisonRow>& rows, const std::vector<double>& response)
+{
+  std::ostringstream out;
+  out << "| rule | eta [m/px^2] | credit delay d | trials_to_converge | RMS of the frozen run, worst class [% of F3^T]: "
+         "before, trial 1, 5, 10, last |\n|---|---|---|---|---|\n";
+  for (const RuleComparisonRow& row : rows)
+  {
+    std::vector<double> worst;
+    std::size_t failed = 0;
+    for (std::size_t c = 0; c < row.result.classes.size(); ++c)
+    {
+      failed += row.result.classes[c].failure.empty() ? 0 : 1;
+      const std::vector<double> pct = evaluationPercent(row.result.classes[c], row.f3_at_t[c]);
+      worst.resize(std::max(worst.size(), pct.size()), 0.0);
+      for (std::size_t i = 0; i < pct.size(); ++i)
+        worst[i] = std::max(worst[i], pct[i]);
+    }
+    const auto at = [&](std::size_t i) { return i < worst.size() ? fixed(worst[i], 2) : std::string("–"); };
+    out << "| " << learning::toString(row.learning.rule) << " | " << io::formatDouble(row.learning.eta) << " | "
+        << (row.learning.rule == learning::LearningRule::Printed ? std::string("(every weight)")
+                                                                 : std::to_string(row.learning.credit_delay))
+        << " | " << (row.result.trials_to_converge ? std::to_string(row.result.trials_to_converge) : std::string("never"))
+        << " | " << at(0) << ", " << at(1) << ", " << at(5) << ", " << at(10) << ", "
+        << (worst.empty() ? std::string("–") : fixed(worst.back(), 2))
+        << (failed ? " (" + std::to_string(failed) + " classes: the camera no longer reached T, training ended)" : "")
+        << " |\n";
+  }
+  out << "\nArea change at samples t, t+1, ... after 1 mm more command at sample t [px^2]:";
+  for (double r : response)
+    out << " " << fixed(r / kMillimetre, 1);
+  out << "\n";
+  return out.str();
 }
 
 }  // namespace experiments

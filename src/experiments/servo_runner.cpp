@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 #include <tuple>
 #include <utility>
@@ -82,8 +83,78 @@ std::pair<double, double> pathError(std::vector<ServoSample>::const_iterator fro
 }
 }  // namespace
 
+double blendedReference(const learning::TrajectoryLibrary& library, const learning::ClassBracket& b, double tau)
+{
+  const double lower = library.trajectory(b.lower).referenceSinceCrossing(tau);
+  if (b.upper_weight == 0.0)
+    return lower;
+  return (1.0 - b.upper_weight) * lower + b.upper_weight * library.trajectory(b.upper).referenceSinceCrossing(tau);
+}
+
+namespace
+{
+/// RMS of the network input area against the blended F3^R over D->T samples [first, end), in %
+/// of F3^T, aligned on the crossing of F3^D (interpolated between the two samples around it).
+/// How long the blended F3^R lasts after the crossing of F3^D [visual samples].
+double referenceDuration(const learning::TrajectoryLibrary& library, const learning::ClassBracket& b)
+{
+  double duration = 0.0;
+  for (std::size_t c : { b.lower, b.upper })
+  {
+    const learning::DesiredTrajectory& t = library.trajectory(c);
+    duration = std::max(duration, t.crossing_offset + static_cast<double>(t.size() - 1));
+  }
+  return duration;
+}
+
+std::pair<double, std::size_t> referenceError(const std::vector<ServoSample>& samples,
+                                              std::vector<ServoSample>::const_iterator first,
+                                              const learning::TrajectoryLibrary& library,
+                                              const learning::ClassBracket& b)
+{
+  const auto end = samples.end();
+  const double f3_at_d = library.trajectory(b.lower).f3_at_d;
+  const double f3_at_t = (1.0 - b.upper_weight) * library.trajectory(b.lower).f3_at_t +
+                         b.upper_weight * library.trajectory(b.upper).f3_at_t;
+  const auto crossed = std::find_if(first, end, [&](const ServoSample& s) { return s.status.f3_equivalent >= f3_at_d; });
+  if (crossed == end)
+    return { std::numeric_limits<double>::quiet_NaN(), 0 };
+  double crossing = static_cast<double>(crossed - samples.begin());
+  const double after = crossed->status.f3_equivalent;
+  if (crossed != samples.begin() && std::prev(crossed)->status.f3_equivalent < f3_at_d)
+  {
+    const double before = std::prev(crossed)->status.f3_equivalent;
+    crossing -= (after - f3_at_d) / (after - before);
+  }
+  else
+  {
+    // The servo began beyond F3^D: it is compared from where F3^R reached its first area.
+    double lo = 0.0, hi = referenceDuration(library, b);
+    if (blendedReference(library, b, hi) <= after)
+      lo = hi;
+    for (int i = 0; i < 50 && hi - lo > 1e-9; ++i)
+    {
+      const double mid = 0.5 * (lo + hi);
+      (blendedReference(library, b, mid) < after ? lo : hi) = mid;
+    }
+    crossing -= lo;
+  }
+  const double duration = referenceDuration(library, b);
+  double squared = 0.0;
+  std::size_t n = 0;
+  for (auto it = crossed; it != end; ++it, ++n)
+  {
+    const double tau = static_cast<double>(it - samples.begin()) - crossing;
+    if (tau > duration + 1e-9)  // the last sample of F3^R, against rounding of the crossing
+      break;
+    squared += std::pow(it->status.f3_equivalent - blendedReference(library, b, tau), 2);
+  }
+  return { 100.0 * std::sqrt(squared / static_cast<double>(n)) / f3_at_t, n };
+}
+}  // namespace
+
 ServoMetrics servoMetrics(const std::vector<ServoSample>& samples, const Eigen::Vector3d& a,
-                          std::size_t command_delay_samples)
+                          std::size_t command_delay_samples, const learning::TrajectoryLibrary* library)
 {
   if (samples.empty())
     throw std::invalid_argument("servoMetrics: no samples");
@@ -123,8 +194,39 @@ ServoMetrics servoMetrics(const std::vector<ServoSample>& samples, const Eigen::
   std::tie(m.dt_path_error_mean, m.dt_path_error_max) = pathError(d, dt_end, m.d, m.t);
   std::tie(m.dt_path_error_mean_from_switch, m.dt_path_error_max_from_switch) =
       pathError(first_dt, dt_end, m.d_switch, m.t);
+
+  const Eigen::Vector3d along = (m.t - m.d).normalized();
+  for (auto it = d; it != dt_end; ++it)
+    m.overshoot = std::max(m.overshoot, (it->camera.position - m.t).dot(along));
+  // The bracket the library's keys give for the delta F3 identified at D (the networks have the
+  // same keys); a status from a message (ServoState) carries delta F3 but not the bracket.
+  m.eq12 = library ? library->bracket(first_dt->status.delta_f3) : first_dt->status.bracket;
+  for (auto it = first_dt; it != dt_end; ++it)
+    m.cap_bound_samples += it->status.limited ? 1 : 0;
+  if (library)
+    std::tie(m.f3_rms_error_pct, m.f3_reference_samples) = referenceError(samples, first_dt, *library, m.eq12);
   return m;
 }
+
+namespace
+{
+/// Whether the desired trajectory of a servo that has reached D->T has ended by its last image
+/// (referenceError() has all it compares).
+bool referenceEnded(const std::vector<ServoSample>& samples, const learning::TrajectoryLibrary& library)
+{
+  const auto first_dt = std::find_if(samples.begin(), samples.end(), [](const ServoSample& s) {
+    return s.status.phase == control::ServoPhase::DToT;
+  });
+  if (first_dt == samples.end())
+    return true;
+  const learning::ClassBracket b = library.bracket(first_dt->status.delta_f3);
+  const double f3_at_d = library.trajectory(b.lower).f3_at_d;
+  const auto crossed =
+      std::find_if(first_dt, samples.end(), [&](const ServoSample& s) { return s.status.f3_equivalent >= f3_at_d; });
+  return crossed != samples.end() &&
+         static_cast<double>(samples.end() - crossed) > referenceDuration(library, b) + 1.0;
+}
+}  // namespace
 
 ServoRun runServo(ServoRunner& runner, const Eigen::Vector3d& start, double yaw, const ServoRunOptions& options)
 {
@@ -139,11 +241,13 @@ ServoRun runServo(ServoRunner& runner, const Eigen::Vector3d& start, double yaw,
     const ServoSample& s = run.samples.back();
     if (s.index == 1 && !s.features_valid)
       throw std::invalid_argument("start " + describePose(start, yaw) + ": the target is not detected in the first image");
-    if (s.status.phase == control::ServoPhase::Arrived && settling++ >= options.settle_samples)
+    if (s.status.phase == control::ServoPhase::Arrived && settling++ >= options.settle_samples &&
+        (!options.library || referenceEnded(run.samples, *options.library)))
       break;
   }
   run.metrics = servoMetrics(run.samples, start,
-                             static_cast<std::size_t>(runner.rig().scenario().timing.command_delay_samples));
+                             static_cast<std::size_t>(runner.rig().scenario().timing.command_delay_samples),
+                             options.library);
   return run;
 }
 

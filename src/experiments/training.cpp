@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -47,19 +48,31 @@ std::vector<LinearMoveRecording> recordLinearMoves(ExperimentRig& rig, const std
         ++after_arrival;
     }
     r.move = *rig.simulator().linearMove();
-    // D: where the reference starts to decelerate; the image nearest that instant.
-    const double t_d = r.move.deceleration_start_time;
-    std::size_t d = 0;
-    for (std::size_t k = 1; k < r.time.size(); ++k)
-      if (std::abs(r.time[k] - t_d) <= std::abs(r.time[d] - t_d))
-        d = k;
-    if (d == 0)
-      throw std::runtime_error("linear move from " + describe(start) +
-                               ": D is at the first image, so delta_F3 at D is not measured (start farther from T)");
-    r.index_of_d = d;
-    r.speed_at_d = (r.distance_to_target[d - 1] - r.distance_to_target[d]) / period;
-    r.trajectory = learning::DesiredTrajectory::fromLinearMove(r.f3, r.distance_to_target, d);
     recordings.push_back(std::move(r));
+  }
+  if (recordings.empty())
+    return recordings;
+  // One D, as in §5: where the move from L_1 starts to decelerate, the image nearest that instant.
+  const LinearMoveRecording& first = recordings.front();
+  const double t_d = first.move.deceleration_start_time;
+  std::size_t d = 0;
+  for (std::size_t k = 1; k < first.time.size(); ++k)
+    if (std::abs(first.time[k] - t_d) <= std::abs(first.time[d] - t_d))
+      d = k;
+  const double f3_at_d = first.f3[d];
+  for (LinearMoveRecording& r : recordings)
+  {
+    try
+    {
+      r.trajectory = learning::DesiredTrajectory::fromLinearMovePassing(r.f3, r.distance_to_target, f3_at_d);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw std::invalid_argument("linear move from " + describe(r.start) + " past the D of the move from " +
+                                  describe(first.start) + " (F3^D " + std::to_string(f3_at_d) + " px^2): " + e.what());
+    }
+    r.index_of_d = learning::findSampleReaching(r.f3, f3_at_d);
+    r.speed_at_d = (r.distance_to_target[r.index_of_d - 1] - r.distance_to_target[r.index_of_d]) / period;
   }
   return recordings;
 }
@@ -105,6 +118,189 @@ std::size_t trialsToConverge(const std::vector<double>& final_errors, double tol
   return first == final_errors.size() ? 0 : first + 1;
 }
 
+namespace
+{
+/// The servo parameters of a learning trial of class c: the paper's law (nothing predicted),
+/// A->D at the class's speed at D.
+control::ServoParameters trialParameters(const ExperimentRig& rig, const learning::TrajectoryLibrary& library,
+                                         std::size_t c)
+{
+  const learning::DesiredTrajectory& trajectory = library.trajectory(c);
+  return control::learningTrialParameters(rig.servoParameters(trajectory.f3_at_d), rig.tables().range, trajectory);
+}
+
+/// One run of a class from its start: A->D at the class's speed, then D->T with the steps `step`
+/// gives for `length` samples, along the line of sight. Returns the errors against F3^R(t);
+/// `samples` gets every image.
+TrialErrors runFromStart(ServoRunner& runner, const Eigen::Vector3d& start, const learning::DesiredTrajectory& trajectory,
+                         std::size_t length, std::size_t max_samples, const std::string& what,
+                         const std::function<double(double f3)>& step, std::vector<ServoSample>* samples,
+                         const std::function<void(ServoSample&)>& annotate = nullptr)
+{
+  runner.begin(start, 0.0);
+  double squared = 0.0;
+  double last_f3 = 0.0;
+  std::size_t t = 0;
+  while (t < length)
+  {
+    if (samples->size() >= max_samples)
+      throw std::runtime_error(what + " from " + describe(start) + ": D->T not completed after " +
+                               std::to_string(samples->size()) + " visual samples (F3 never reached F3^D " +
+                               std::to_string(trajectory.f3_at_d) + " px^2, or the square was lost)");
+    bool in_d_to_t = false;
+    ServoSample s = runner.step([&](double f3) {
+      in_d_to_t = true;
+      squared += std::pow(trajectory.reference(t) - f3, 2);
+      last_f3 = f3;
+      return step(f3);
+    });
+    if (in_d_to_t)
+    {
+      s.f3_reference = trajectory.reference(t);
+      if (annotate)
+        annotate(s);
+      ++t;
+    }
+    samples->push_back(std::move(s));
+  }
+  return { std::sqrt(squared / static_cast<double>(length)), std::abs(last_f3 - trajectory.f3_at_t) };
+}
+}  // namespace
+
+double classApproachStep(const ExperimentRig& rig, const learning::TrajectoryLibrary& library, std::size_t c)
+{
+  return trialParameters(rig, library, c).approach_step;
+}
+
+std::vector<Eigen::Vector3d> trainingStarts(ExperimentRig& rig, const learning::TrajectoryLibrary& library,
+                                            const Eigen::Vector3d& path_start, const StartSearchOptions& options)
+{
+  const Eigen::Vector3d target = rig.scenario().points.target;
+  const Eigen::Vector3d back = (path_start - target).normalized();  // from T back along the L path
+  std::vector<Eigen::Vector3d> starts;
+  for (std::size_t c = 0; c < library.size(); ++c)
+  {
+    const learning::DesiredTrajectory& trajectory = library.trajectory(c);
+    if (trajectory.distance_to_target.empty())
+      throw std::invalid_argument("trainingStarts: class " + std::to_string(c) +
+                                  ": the desired trajectory has no distances to T, so where its D lies is unknown");
+    control::ServoParameters parameters = trialParameters(rig, library, c);
+    // Where the class's move took its first image past F3^D; when that image was at F3^D itself
+    // (crossing_offset 0, the move that defined D), a little past it, so that the servo's image
+    // there is not left to the image noise to fall on either side of F3^D.
+    const double d_at_d = std::min(trajectory.distance_to_target.front(),
+                                   trajectory.distance_to_target.front() +
+                                       trajectory.crossing_offset * parameters.approach_step - options.threshold_margin);
+    ServoRunner runner(rig, learning::FmfnnSet({ trajectory.delta_f3_at_d }, { learning::Fmfnn::initial(
+                                                   trajectory.f3_at_d, trajectory.f3_at_t, parameters.approach_step,
+                                                   learning::FmfnnLayout()) }),
+                       parameters);
+    // Far enough back to reach D at a steady speed; then moved until the first image with
+    // F3 >= F3^D is taken where the class's own move took it.
+    double distance = d_at_d + static_cast<double>(options.run_up_samples) * parameters.approach_step;
+    double best_error = std::numeric_limits<double>::infinity();
+    double best = distance;
+    for (std::size_t i = 0; i < options.iterations; ++i)
+    {
+      runner.begin(target + distance * back, 0.0);
+      std::optional<double> reached;
+      for (std::size_t k = 0; k < options.max_samples && !reached; ++k)
+      {
+        const ServoSample s = runner.step([](double) { return 0.0; });
+        if (s.status.phase == control::ServoPhase::DToT)
+          reached = (s.camera.position - target).norm();
+      }
+      if (!reached)
+        throw std::runtime_error("trainingStarts: class " + std::to_string(c) + ": from " +
+                                 describe(target + distance * back) + " the square never reached F3^D");
+      const double error = *reached - d_at_d;
+      if (std::abs(error) < best_error)
+      {
+        best_error = std::abs(error);
+        best = distance;
+      }
+      if (best_error < options.tolerance)
+        break;
+      distance -= error;
+    }
+    starts.push_back(target + best * back);
+  }
+  return starts;
+}
+
+std::vector<double> areaResponseToCommand(ExperimentRig& rig, const learning::TrajectoryLibrary& library,
+                                          std::size_t c, const Eigen::Vector3d& start, const learning::Fmfnn& network,
+                                          std::size_t at, double change, std::size_t samples)
+{
+  if (!(change != 0.0) || !std::isfinite(change))
+    throw std::invalid_argument("areaResponseToCommand: change: must be a finite step other than 0 [m]");
+  const learning::DesiredTrajectory& trajectory = library.trajectory(c);
+  ServoRunner runner(rig, learning::FmfnnSet({ trajectory.delta_f3_at_d }, { network }), trialParameters(rig, library, c));
+  const std::size_t length = at + samples;
+  const auto areas = [&](double extra) {
+    std::vector<ServoSample> series;
+    std::vector<double> f3;
+    std::size_t t = 0;
+    runFromStart(runner, start, trajectory, length, 100 + 2 * length, "areaResponseToCommand", [&](double area) {
+      f3.push_back(area);
+      return network.step(area) + (t++ == at ? extra : 0.0);
+    }, &series);
+    return f3;
+  };
+  const std::vector<double> nominal = areas(0.0), changed = areas(change);
+  std::vector<double> response;
+  for (std::size_t k = at; k < length; ++k)
+    response.push_back((changed[k] - nominal[k]) / change);
+  return response;
+}
+
+namespace
+{
+/// The trials of class c, each followed by its evaluation run; appends to `training` as they
+/// go, so that a run that fails (std::runtime_error) leaves what came before it.
+void trainClass(ExperimentRig& rig, const learning::TrajectoryLibrary& library, std::size_t c,
+                const Eigen::Vector3d& start, const TrainingOptions& options, learning::OnlineLearning& learning,
+                const std::function<void(const TrialResult&)>& progress, ClassTraining* training)
+{
+  const learning::DesiredTrajectory& trajectory = library.trajectory(c);
+  ServoRunner runner(rig, learning::FmfnnSet({ library.deltaF3Keys()[c] }, { learning.networks().network(c) }),
+                     trialParameters(rig, library, c));
+  const std::size_t length = learning.trialLength(c);
+  const std::size_t max_samples = options.max_a_to_d_samples + 2 * length;
+  const auto evaluate = [&](const learning::Fmfnn& network, const std::string& what) {
+    std::vector<ServoSample> ignored;
+    return runFromStart(runner, start, trajectory, length, max_samples, what,
+                        [&](double f3) { return network.step(f3); }, &ignored);
+  };
+  if (options.evaluate)
+    training->initial_evaluation = evaluate(learning.networks().network(c), "class " + std::to_string(c) + " initial");
+  for (std::size_t trial = 1; trial <= options.trials; ++trial)
+  {
+    const std::string what = "class " + std::to_string(c) + " trial " + std::to_string(trial);
+    learning.beginTrial();
+    TrialResult t;
+    t.trajectory_class = c;
+    t.trial = trial;
+    std::optional<learning::TrajectorySample> record;
+    const TrialErrors errors = runFromStart(
+        runner, start, trajectory, length, max_samples, what,
+        [&](double f3) {
+          record = learning.step(f3, runner.controller().status().delta_f3);
+          // delta_X3 of §3: the controller moves it toward the square along the line of sight.
+          return record->commanded_dx3;
+        },
+        &t.samples, [&](ServoSample& s) { s.learning_sample = record; });
+    t.rms_f3_error = errors.rms_f3_error;
+    t.final_f3_error = errors.final_f3_error;
+    if (options.evaluate)
+      t.evaluation = evaluate(learning.networks().network(c), what + " evaluation");
+    if (progress)
+      progress(t);
+    training->trials.push_back(std::move(t));
+  }
+}
+}  // namespace
+
 TrainingResult trainNetworks(ExperimentRig& rig, const learning::TrajectoryLibrary& library,
                              const std::vector<Eigen::Vector3d>& starts, const TrainingOptions& options,
                              const std::function<void(const TrialResult&)>& progress)
@@ -119,56 +315,29 @@ TrainingResult trainNetworks(ExperimentRig& rig, const learning::TrajectoryLibra
   bool all_converged = true;
   for (std::size_t c = 0; c < library.size(); ++c)
   {
-    const learning::DesiredTrajectory& trajectory = library.trajectory(c);
     learning::OnlineLearning::Options learning_options;
     learning_options.trajectory_class = static_cast<int>(c);
     learning_options.parameters = options.learning;
     learning_options.hold_samples = options.hold_samples;
     learning::OnlineLearning learning(library, result.networks, learning_options);
-    ServoRunner runner(rig, learning::FmfnnSet({ library.deltaF3Keys()[c] }, { result.networks.network(c) }),
-                       rig.servoParameters(*learning.f3AtD()));
-    const std::size_t length = learning.trialLength(c);
     ClassTraining training;
-    std::vector<double> final_errors;
-    for (std::size_t trial = 1; trial <= options.trials; ++trial)
+    try
     {
-      runner.begin(starts[c], 0.0);
-      learning.beginTrial();
-      TrialResult t;
-      t.trajectory_class = c;
-      t.trial = trial;
-      double squared = 0.0;
-      double last_f3 = 0.0;
-      while (learning.inTrial())
-      {
-        if (t.samples.size() >= options.max_a_to_d_samples + 2 * length)
-          throw std::runtime_error("class " + std::to_string(c) + " trial " + std::to_string(trial) + " from " +
-                                   describe(starts[c]) + ": D->T not completed after " +
-                                   std::to_string(t.samples.size()) + " visual samples (F3 never reached F3^D " +
-                                   std::to_string(trajectory.f3_at_d) + " px^2, or the square was lost)");
-        std::optional<double> reference;
-        std::optional<learning::TrajectorySample> learning_sample;
-        ServoSample s = runner.step([&](double f3) {
-          const learning::TrajectorySample record = learning.step(f3, runner.controller().status().delta_f3);
-          reference = record.f3_reference;
-          learning_sample = record;
-          squared += std::pow(record.f3_reference - record.f3, 2);
-          last_f3 = record.f3;
-          // delta_X3 of §3: the controller moves it toward the square along the line of sight.
-          return record.commanded_dx3;
-        });
-        s.f3_reference = reference;
-        s.learning_sample = learning_sample;
-        t.samples.push_back(std::move(s));
-      }
-      t.rms_f3_error = std::sqrt(squared / static_cast<double>(length));
-      t.final_f3_error = std::abs(last_f3 - trajectory.f3_at_t);
-      final_errors.push_back(t.final_f3_error);
-      if (progress)
-        progress(t);
-      training.trials.push_back(std::move(t));
+      trainClass(rig, library, c, starts[c], options, learning, progress, &training);
     }
-    training.trials_to_converge = trialsToConverge(final_errors, options.convergence_fraction * trajectory.f3_at_t);
+    catch (const std::runtime_error& e)
+    {
+      if (options.throw_on_failed_run)
+        throw;
+      training.failure = e.what();
+    }
+    std::vector<double> convergence_errors;
+    for (const TrialResult& t : training.trials)
+      convergence_errors.push_back(t.evaluation ? t.evaluation->rms_f3_error : t.final_f3_error);
+    if (!training.failure.empty())
+      convergence_errors.push_back(std::numeric_limits<double>::infinity());
+    training.trials_to_converge =
+        trialsToConverge(convergence_errors, options.convergence_fraction * library.trajectory(c).f3_at_t);
     all_converged = all_converged && training.trials_to_converge > 0;
     result.trials_to_converge = std::max(result.trials_to_converge, training.trials_to_converge);
     result.networks = learning.networks();

@@ -61,6 +61,8 @@ std::optional<FieldProblem> DesiredTrajectory::findProblem() const
   for (std::size_t i = 0; i < f3.size(); ++i)
     if (!std::isfinite(f3[i]) || !(f3[i] > 0.0))
       return FieldProblem{ indexed("f3", i), "must be a finite area > 0, not " + text(f3[i]) };
+  if (!(crossing_offset >= 0.0 && crossing_offset < 1.0))
+    return FieldProblem{ "crossing_offset", "must be in [0, 1) visual samples, not " + text(crossing_offset) };
   if (!distance_to_target.empty() && distance_to_target.size() != f3.size())
     return FieldProblem{ "distance_to_target", std::to_string(distance_to_target.size()) +
                                                    " distances given for " + std::to_string(f3.size()) +
@@ -78,36 +80,24 @@ void DesiredTrajectory::validate() const
     fail("DesiredTrajectory", problem->field, problem->message);
 }
 
-DesiredTrajectory DesiredTrajectory::fromLinearMove(const std::vector<double>& f3_series,
-                                                    const std::vector<double>& distance_to_target,
-                                                    std::size_t index_of_d)
+namespace
 {
-  const std::string owner = "DesiredTrajectory::fromLinearMove";
-  if (!distance_to_target.empty() && distance_to_target.size() != f3_series.size())
-    fail(owner, "distance_to_target",
-         std::to_string(distance_to_target.size()) + " distances given for " + std::to_string(f3_series.size()) +
-             " areas");
-  if (index_of_d == 0 || index_of_d + 1 >= f3_series.size())
-    fail(owner, "index_of_d",
-         std::to_string(index_of_d) + " must have a sample before it and one after it among " +
-             std::to_string(f3_series.size()));
-  requireFinite(f3_series, owner, "f3_series");
-  requireFinite(distance_to_target, owner, "distance_to_target");
-
+/// F3^R from sample k on: the samples with F3 >= f3_at_d, up to the first one below it.
+DesiredTrajectory cutFrom(const std::string& owner, const std::vector<double>& f3_series,
+                          const std::vector<double>& distance_to_target, std::size_t k, double f3_at_d,
+                          double delta_f3_at_d)
+{
   DesiredTrajectory trajectory;
-  trajectory.f3_at_d = f3_series[index_of_d];
-  trajectory.delta_f3_at_d = f3_series[index_of_d] - f3_series[index_of_d - 1];
-  if (!(trajectory.delta_f3_at_d > 0.0))
-    fail(owner, "f3_series", "the area does not grow at D (sample " + std::to_string(index_of_d) +
-                                 "), so the camera is not approaching there");
+  trajectory.f3_at_d = f3_at_d;
+  trajectory.delta_f3_at_d = delta_f3_at_d;
   // §3: "F3's larger than F3^D are memorized for the feature trajectory".
-  std::size_t end = index_of_d;
-  while (end < f3_series.size() && f3_series[end] >= trajectory.f3_at_d)
+  std::size_t end = k;
+  while (end < f3_series.size() && f3_series[end] >= f3_at_d)
     ++end;
-  trajectory.f3.assign(f3_series.begin() + static_cast<std::ptrdiff_t>(index_of_d),
+  trajectory.f3.assign(f3_series.begin() + static_cast<std::ptrdiff_t>(k),
                        f3_series.begin() + static_cast<std::ptrdiff_t>(end));
   if (!distance_to_target.empty())
-    trajectory.distance_to_target.assign(distance_to_target.begin() + static_cast<std::ptrdiff_t>(index_of_d),
+    trajectory.distance_to_target.assign(distance_to_target.begin() + static_cast<std::ptrdiff_t>(k),
                                          distance_to_target.begin() + static_cast<std::ptrdiff_t>(end));
   trajectory.f3_at_t = trajectory.f3.back();
   if (trajectory.f3.size() < 2 || !(trajectory.f3_at_t > trajectory.f3_at_d))
@@ -116,10 +106,79 @@ DesiredTrajectory DesiredTrajectory::fromLinearMove(const std::vector<double>& f
   return trajectory;
 }
 
+void checkSeries(const std::string& owner, const std::vector<double>& f3_series,
+                 const std::vector<double>& distance_to_target)
+{
+  if (!distance_to_target.empty() && distance_to_target.size() != f3_series.size())
+    fail(owner, "distance_to_target",
+         std::to_string(distance_to_target.size()) + " distances given for " + std::to_string(f3_series.size()) +
+             " areas");
+  requireFinite(f3_series, owner, "f3_series");
+  requireFinite(distance_to_target, owner, "distance_to_target");
+}
+}  // namespace
+
+DesiredTrajectory DesiredTrajectory::fromLinearMove(const std::vector<double>& f3_series,
+                                                    const std::vector<double>& distance_to_target,
+                                                    std::size_t index_of_d)
+{
+  const std::string owner = "DesiredTrajectory::fromLinearMove";
+  checkSeries(owner, f3_series, distance_to_target);
+  if (index_of_d == 0 || index_of_d + 1 >= f3_series.size())
+    fail(owner, "index_of_d",
+         std::to_string(index_of_d) + " must have a sample before it and one after it among " +
+             std::to_string(f3_series.size()));
+  const double delta = f3_series[index_of_d] - f3_series[index_of_d - 1];
+  if (!(delta > 0.0))
+    fail(owner, "f3_series", "the area does not grow at D (sample " + std::to_string(index_of_d) +
+                                 "), so the camera is not approaching there");
+  return cutFrom(owner, f3_series, distance_to_target, index_of_d, f3_series[index_of_d], delta);
+}
+
+DesiredTrajectory DesiredTrajectory::fromLinearMovePassing(const std::vector<double>& f3_series,
+                                                           const std::vector<double>& distance_to_target,
+                                                           double f3_at_d)
+{
+  const std::string owner = "DesiredTrajectory::fromLinearMovePassing";
+  checkSeries(owner, f3_series, distance_to_target);
+  if (!std::isfinite(f3_at_d) || !(f3_at_d > 0.0))
+    fail(owner, "f3_at_d", "must be a finite area > 0, not " + text(f3_at_d));
+  const std::size_t k = findSampleReaching(f3_series, f3_at_d);
+  if (k < 2)
+    fail(owner, "f3_series",
+         "only " + std::to_string(k) + " sample before the area reaches F3^D = " + text(f3_at_d) +
+             "; the move starts too close to D for delta F3 to be measured there (start farther from T)");
+  if (k + 1 >= f3_series.size())
+    fail(owner, "f3_series", "the area reaches F3^D only at the last sample, so there is no approach after D");
+  DesiredTrajectory trajectory =
+      cutFrom(owner, f3_series, distance_to_target, k, f3_at_d, deltaF3AtCrossing(f3_series, k, f3_at_d));
+  // The crossing, linear between the two images around it.
+  trajectory.crossing_offset = (f3_series[k] - f3_at_d) / (f3_series[k] - f3_series[k - 1]);
+  if (!(trajectory.crossing_offset < 1.0))
+    trajectory.crossing_offset = std::nextafter(1.0, 0.0);
+  trajectory.validate();
+  return trajectory;
+}
+
+double DesiredTrajectory::referenceSinceCrossing(double tau) const
+{
+  const double offset = crossing_offset;
+  if (!(tau > 0.0))
+    return offset > 0.0 ? f3_at_d : f3.front();
+  if (tau < offset)
+    return f3_at_d + tau / offset * (f3.front() - f3_at_d);
+  const double t = tau - offset;
+  const std::size_t i = static_cast<std::size_t>(std::floor(t));
+  if (i + 1 >= f3.size())
+    return f3.back();
+  const double fraction = t - static_cast<double>(i);
+  return f3[i] + fraction * (f3[i + 1] - f3[i]);
+}
+
 bool DesiredTrajectory::operator==(const DesiredTrajectory& other) const
 {
   return delta_f3_at_d == other.delta_f3_at_d && f3_at_d == other.f3_at_d && f3_at_t == other.f3_at_t &&
-         f3 == other.f3 && distance_to_target == other.distance_to_target;
+         f3 == other.f3 && distance_to_target == other.distance_to_target && crossing_offset == other.crossing_offset;
 }
 
 std::size_t findDecelerationStart(const std::vector<double>& distance_to_target, double speed_tolerance)
@@ -143,6 +202,25 @@ std::size_t findDecelerationStart(const std::vector<double>& distance_to_target,
     if (distance_to_target[k] - distance_to_target[k + 1] >= cruise_speed)
       last_at_top = k;
   return last_at_top + 1;
+}
+
+double deltaF3AtCrossing(const std::vector<double>& f3_series, std::size_t k, double f3_threshold)
+{
+  const std::string owner = "deltaF3AtCrossing";
+  if (k == 0 || k >= f3_series.size())
+    fail(owner, "k", std::to_string(k) + " is not a sample with one before it among " + std::to_string(f3_series.size()));
+  requireFinite(f3_series, owner, "f3_series");
+  const double growth = f3_series[k] - f3_series[k - 1];
+  if (!(growth > 0.0) || !(f3_series[k] >= f3_threshold) || !(f3_series[k - 1] < f3_threshold))
+    fail(owner, "f3_series", "the area does not grow across " + text(f3_threshold) + " between samples " +
+                                 std::to_string(k - 1) + " and " + std::to_string(k));
+  const double phi = (f3_threshold - f3_series[k - 1]) / growth;
+  if (phi >= 1.0)
+    return growth;
+  if (k < 2)
+    fail(owner, "k", "1: the area change before sample 0 is unknown, so delta F3 cannot be interpolated at the crossing");
+  const double before = f3_series[k - 1] - f3_series[k - 2];
+  return before + phi * (growth - before);
 }
 
 std::size_t findSampleReaching(const std::vector<double>& f3_series, double f3_threshold)

@@ -140,5 +140,16 @@ FmfnnSet initialFmfnnSet(const TrajectoryLibrary& library, const FmfnnLayout& la
   return FmfnnSet(library.deltaF3Keys(), std::move(networks));
 }
 
+FmfnnSet constantFmfnnSet(const FmfnnSet& like, double step)
+{
+  if (!std::isfinite(step))
+    fail("constantFmfnnSet", "step", "must be a finite step [m], not " + text(step));
+  std::vector<Fmfnn> networks;
+  for (const Fmfnn& n : like.networks())
+    networks.emplace_back(fuzzy::TakagiSugenoTable(n.centres(), std::vector<double>(n.size(), step / n.slope())),
+                          n.slope());
+  return FmfnnSet(like.deltaF3Keys(), std::move(networks));
+}
+
 }  // namespace learning
 }  // namespace fuzzy_visual_servo

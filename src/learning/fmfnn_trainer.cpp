@@ -137,7 +137,7 @@ TrajectorySample FmfnnTrainer::advance(std::size_t trial, std::size_t t, double 
   sample.trial = trial;
   sample.trajectory_class = trajectory_class_;
   sample.t = t;
-  sample.time_since_d = static_cast<double>(t) * sample_period_;
+  sample.time_since_d = (static_cast<double>(t) + trajectory_.crossing_offset) * sample_period_;
   sample.f3 = f3;
   sample.f3_reference = f3_reference;
   sample.delta_f3_at_d = trajectory_.delta_f3_at_d;

@@ -29,12 +29,13 @@ void OnlineLearning::beginTrial()
   trial_.emplace();
 }
 
-std::optional<double> OnlineLearning::f3AtD() const
+std::optional<std::size_t> OnlineLearning::trajectoryClass() const
 {
   if (options_.trajectory_class < 0)
     return std::nullopt;
-  return library_.trajectory(static_cast<std::size_t>(options_.trajectory_class)).f3_at_d;
+  return static_cast<std::size_t>(options_.trajectory_class);
 }
+
 
 TrajectorySample OnlineLearning::step(double f3, double delta_f3_at_d)
 {

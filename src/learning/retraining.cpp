@@ -165,11 +165,12 @@ void validateSegments(const std::vector<RecordedSegment>& segments, const Trajec
                           "; samples must be in the order they were taken");
       requireArea(segment, s, s.f3, "f3");
       requireArea(segment, s, s.f3_reference, "f3_reference");
-      const double reference = trajectory.reference(s.t);
-      if (s.f3_reference != reference)
-        fail(segment, "t = " + std::to_string(s.t) + ": f3_reference: " + text(s.f3_reference) +
-                          " px^2 is not F3^R(" + std::to_string(s.t) + ") = " + text(reference) + " px^2 of class " +
-                          std::to_string(segment.trajectory_class) +
+      // F3^R at the recorded time since the crossing of F3^D (learning trials: sample t).
+      const double reference = trajectory.referenceSinceCrossing(s.time_since_d / library.samplePeriod());
+      if (!std::isfinite(s.time_since_d) || !(std::abs(s.f3_reference - reference) <= 1e-9 * reference))
+        fail(segment, "t = " + std::to_string(s.t) + ": f3_reference: " + text(s.f3_reference) + " px^2 is not F3^R " +
+                          text(s.time_since_d) + " s after the crossing of F3^D, " + text(reference) +
+                          " px^2, of class " + std::to_string(segment.trajectory_class) +
                           " of the trajectory library; the samples were recorded against another library");
     }
     if (countUpdates(segment.samples, d) == 0)

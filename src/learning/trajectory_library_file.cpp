@@ -14,11 +14,14 @@ namespace
 {
 DesiredTrajectory readTrajectory(const io::YamlField& entry)
 {
-  entry.allowOnlyKeys({ "delta_f3_at_d", "f3_at_d", "f3_at_t", "distance_to_target", "f3" });
+  entry.allowOnlyKeys({ "delta_f3_at_d", "f3_at_d", "f3_at_t", "crossing_offset", "distance_to_target", "f3" });
   DesiredTrajectory trajectory;
   trajectory.delta_f3_at_d = entry.child("delta_f3_at_d").asDouble();
   trajectory.f3_at_d = entry.child("f3_at_d").asDouble();
   trajectory.f3_at_t = entry.child("f3_at_t").asDouble();
+  // Optional: libraries made before one D was shared by all classes begin each at its own F3^D.
+  if (entry.has("crossing_offset"))
+    trajectory.crossing_offset = entry.child("crossing_offset").asDouble();
   if (entry.has("distance_to_target"))
     trajectory.distance_to_target = entry.child("distance_to_target").asDoubles();
   trajectory.f3 = entry.child("f3").asDoubles();
@@ -90,6 +93,8 @@ std::string formatTrajectoryLibrary(const TrajectoryLibraryFile& file)
     io::emitDouble(out, trajectory.f3_at_d);
     out << YAML::Key << "f3_at_t" << YAML::Value;
     io::emitDouble(out, trajectory.f3_at_t);
+    out << YAML::Key << "crossing_offset" << YAML::Value;
+    io::emitDouble(out, trajectory.crossing_offset);
     if (!trajectory.distance_to_target.empty())
     {
       out << YAML::Key << "distance_to_target" << YAML::Value;

@@ -21,6 +21,7 @@
 #include "fuzzy_visual_servo/PoseEstimate.h"
 #include "fuzzy_visual_servo/ServoControllerConfig.h"
 #include "fuzzy_visual_servo/ServoState.h"
+#include "fuzzy_visual_servo/control/law_file.h"
 #include "fuzzy_visual_servo/control/servo_controller.h"
 #include "fuzzy_visual_servo/experiments/training.h"
 #include "fuzzy_visual_servo/io/rule_table_file.h"
@@ -147,6 +148,14 @@ class ServoControllerNodelet : public nodelet::Nodelet
     p.target_distance = pnh.param("target_distance", p.target_distance);
     p.lag_pole = pnh.param("lag_pole", p.lag_pole);
     p.pitch_and_roll_actuated = pnh.param("pitch_and_roll_actuated", p.pitch_and_roll_actuated);
+    try
+    {
+      p.law = control::parseControlLaw(pnh.param("law", control::toString(control::kDefaultLaw)));
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw std::invalid_argument(pnh.resolveName("law") + ": " + e.what());
+    }
     return p;
   }
 
@@ -196,7 +205,6 @@ class ServoControllerNodelet : public nodelet::Nodelet
     p.max_translation = c.max_translation;
     p.max_rotation = c.max_rotation;
     p.roll_gain = c.roll_gain;
-    p.predict = c.predict;
     p.track = c.track;
     p.predict_target_motion = c.predict_target_motion;
     p.target_position_gain = c.target_position_gain;
@@ -205,9 +213,13 @@ class ServoControllerNodelet : public nodelet::Nodelet
     {
       if (controller_)
       {
-        // A learning trial of a given class keeps its F3^D.
+        // A servo under way keeps what start() gave it (a learning trial its class's A->D step,
+        // F3^D and law).
         control::ServoParameters running = p;
         running.f3_at_d = controller_->parameters().f3_at_d;
+        running.approach_step = controller_->parameters().approach_step;
+        running.law = controller_->parameters().law;
+        running.predict_target_motion = controller_->parameters().predict_target_motion;
         controller_->setParameters(running);
       }
       parameters_ = p;
@@ -221,11 +233,12 @@ class ServoControllerNodelet : public nodelet::Nodelet
   bool start(std::string* message)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    // A learning trial of a given class begins D->T at that class's F3^D, as its desired
-    // trajectory was recorded; any other servo at the F3^D the parameters give.
+    // A learning trial of a given class is run as experiment train runs it: the paper's law,
+    // A->D at the class's speed, D->T from its F3^D; any other servo with the parameters given.
     control::ServoParameters p = parameters_;
-    if (learning_ && learning_->f3AtD())
-      p.f3_at_d = *learning_->f3AtD();
+    if (learning_ && learning_->trajectoryClass())
+      p = control::learningTrialParameters(
+          p, tables_->range, tables_->trajectories.library.trajectory(*learning_->trajectoryClass()));
     controller_->setParameters(p);
     controller_->start();
     ++trial_;

@@ -197,6 +197,7 @@ ReferenceTrajectories toMsg(const learning::TrajectoryLibrary& library,
     r.delta_f3_at_d = t.delta_f3_at_d;
     r.f3_at_d = t.f3_at_d;
     r.f3_at_t = t.f3_at_t;
+    r.crossing_offset = t.crossing_offset;
     r.f3 = t.f3;
     r.distance_to_target = t.distance_to_target;
     if (!starts.empty() && starts[i])
@@ -228,6 +229,7 @@ ReferenceLibrary fromMsg(const ReferenceTrajectories& msg, const std::string& wh
     t.delta_f3_at_d = r.delta_f3_at_d;
     t.f3_at_d = r.f3_at_d;
     t.f3_at_t = r.f3_at_t;
+    t.crossing_offset = r.crossing_offset;
     t.f3 = r.f3;
     t.distance_to_target = r.distance_to_target;
     trajectories.push_back(std::move(t));

@@ -14,7 +14,9 @@
 #include <Eigen/Core>
 #include <ros/ros.h>
 
+#include "fuzzy_visual_servo/control/law_file.h"
 #include "fuzzy_visual_servo/experiments/servo_runner.h"
+#include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/ros/servo_session.h"
 #include "fuzzy_visual_servo/sim/scenario.h"
 #include "tool_support.h"
@@ -42,6 +44,12 @@ public:
       session_(nh_, scenario_, sessionOptions(pnh_, scenario_))
   {
     start_count_ = std::size_t(std::max(0, pnh_.param("start_count", int(scenario_.points.test_starts.size()))));
+    // The controller's law and desired trajectories, for the summary and its F3 error.
+    const std::string controller = "/" + pnh_.param<std::string>("controller", "servo_controller");
+    law_ = nh_.param<std::string>(controller + "/law", control::toString(control::kDefaultLaw));
+    std::string library_file;
+    if (nh_.getParam(controller + "/trajectory_library_file", library_file))
+      library_ = learning::loadTrajectoryLibrary(library_file).library;
   }
 
   int run()
@@ -101,7 +109,8 @@ private:
       return r;
     try
     {
-      r.metrics = experiments::servoMetrics(run.samples, start, std::size_t(scenario_.timing.command_delay_samples));
+      r.metrics = experiments::servoMetrics(run.samples, start, std::size_t(scenario_.timing.command_delay_samples),
+                                            library_ ? &*library_ : nullptr);
       if (!r.metrics->arrived)
         r.failure = "not arrived within " + std::to_string(run.samples.size()) + " samples";
     }
@@ -120,9 +129,10 @@ private:
     char line[256];
     std::snprintf(line, sizeof(line), "Fuzzy visual servo demo: %zu start(s) to T = (%.4f, %.4f, %.4f) m, ",
                   results.size(), t.x(), t.y(), t.z());
-    text += line + ("scenario " + scenario_.source) + "\n\n";
-    std::snprintf(line, sizeof(line), "%-5s %-26s %-7s %7s %15s %23s %10s\n", "start", "position [m]", "arrived",
-                  "samples", "final err [mm]", "D->T path mean/max [mm]", "A->D ratio");
+    text += line + ("scenario " + scenario_.source) + "\ncontrol law: " + law_ + "\n\n";
+    std::snprintf(line, sizeof(line), "%-5s %-26s %-7s %7s %15s %23s %10s %14s %12s\n", "start", "position [m]",
+                  "arrived", "samples", "final err [mm]", "D->T path mean/max [mm]", "A->D ratio", "overshoot [mm]",
+                  "F3 RMS [%]");
     text += line;
     std::size_t arrived = 0;
     for (const RunResult& r : results)
@@ -132,9 +142,10 @@ private:
       if (r.metrics)
       {
         const experiments::ServoMetrics& m = *r.metrics;
-        std::snprintf(line, sizeof(line), "%-5s %-26s %-7s %7zu %15.3f %13.3f / %7.3f %10.4f\n", r.label.c_str(),
-                      position, m.arrived ? "yes" : "NO", m.arrived ? m.samples_to_arrive : r.samples,
-                      1e3 * m.final_error, 1e3 * m.dt_path_error_mean, 1e3 * m.dt_path_error_max, m.ad_path_ratio);
+        std::snprintf(line, sizeof(line), "%-5s %-26s %-7s %7zu %15.3f %13.3f / %7.3f %10.4f %14.3f %12.2f\n",
+                      r.label.c_str(), position, m.arrived ? "yes" : "NO", m.arrived ? m.samples_to_arrive : r.samples,
+                      1e3 * m.final_error, 1e3 * m.dt_path_error_mean, 1e3 * m.dt_path_error_max, m.ad_path_ratio,
+                      1e3 * m.overshoot, m.f3_rms_error_pct);
         arrived += m.arrived ? 1 : 0;
       }
       else
@@ -152,6 +163,8 @@ private:
   sim::Scenario scenario_;
   RosServoSession session_;
   std::size_t start_count_ = 0;
+  std::string law_;
+  std::optional<learning::TrajectoryLibrary> library_;
 };
 
 }  // namespace

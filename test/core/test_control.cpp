@@ -1,10 +1,14 @@
 // The two-phase control law on synthetic estimates: phases, limits, a lost target, arrival.
 #include <cmath>
+#include <fstream>
+#include <map>
 #include <random>
 
 #include <gtest/gtest.h>
 
+#include "fuzzy_visual_servo/control/law_file.h"
 #include "fuzzy_visual_servo/control/servo_controller.h"
+#include "fuzzy_visual_servo/control/trajectory_sample_recorder.h"
 
 namespace fvs = fuzzy_visual_servo;
 using fvs::control::ServoController;
@@ -133,13 +137,229 @@ TEST_F(ControlTest, AtTheTargetItArrivesAndStops)
   EXPECT_EQ(controller_.update(f, e).increment.translation.norm(), 0.0);
 }
 
-TEST_F(ControlTest, StepNeverOvershootsTheTarget)
+TEST_F(ControlTest, TheStepIsTheNetworksAloneWithNoCapAtT)
 {
+  // 2 mm before T in D->T: both laws command what the network gives for the area, which for a
+  // network that knows nothing (every weight 11 mm) is 11 mm, far past T. Only the networks can
+  // stop the camera at T (issue 11: a cap at the distance left made them irrelevant).
+  for (const fvs::control::ControlLaw law : { fvs::control::ControlLaw::Paper, fvs::control::ControlLaw::Predictive })
+  {
+    fvs::control::ServoParameters p = parameters();
+    p.law = law;
+    ServoController constant(fvs::learning::constantFmfnnSet(networks(), 0.011), rangeTable(), p);
+    ServoController learnt(networks(), rangeTable(), p);
+    auto [f, e] = view(kTarget + 0.002, 0.0, 0.0);
+    constant.start();
+    learnt.start();
+    const auto c = constant.update(f, e);
+    EXPECT_EQ(c.status.phase, ServoPhase::DToT);
+    EXPECT_NEAR(c.increment.translation.z(), 0.011, 1e-12) << fvs::control::toString(law);
+    EXPECT_NEAR(learnt.update(f, e).increment.translation.z(), networks().step(f.f3, 0.0), 1e-9)
+        << fvs::control::toString(law);
+  }
+}
+
+TEST_F(ControlTest, ThePapersLawStepsAlongTheLineToTByTheNetworksStep)
+{
+  fvs::control::ServoParameters p = parameters();
+  p.law = fvs::control::ControlLaw::Paper;
+  ServoController c(networks(), rangeTable(), p);
+  c.start();
+  // The square 1 cm to the right, 1.5 cm before T's depth (past F3^D): T lies ahead to the right.
+  auto [f, e] = view(kTarget + 0.015, 0.0, 0.0);
+  e.g_beta = std::atan(0.01 / (kTarget + 0.015));
+  f.f1 = 750.0 * std::tan(e.g_beta);
+  const auto out = c.update(f, e);
+  ASSERT_EQ(out.status.phase, ServoPhase::DToT);
+  const Eigen::Vector3d to_target =
+      fvs::estimation::objectPoseInCamera(e) * Eigen::Vector3d(0.0, 0.0, -kTarget);
+  // Eq. (20): Psi u_c, u_c the unit vector toward T; nothing else is added.
+  EXPECT_NEAR(out.increment.translation.norm(), out.status.approach_step, 1e-12);
+  EXPECT_NEAR(out.increment.translation.normalized().dot(to_target.normalized()), 1.0, 1e-12);
+  EXPECT_NEAR(out.status.position_error, to_target.norm(), 1e-12);
+}
+
+TEST_F(ControlTest, ThePredictiveLawTakesBackTheMotionUnderWayAcrossTheLine)
+{
+  // The same image after the same command: the paper's law repeats Psi u_c, the predictive law
+  // also takes back the sideways part of what it commanded before and has not yet been executed.
+  auto [f0, e0] = view(0.35, 0.0, 0.0);
+  auto [f, e] = view(kTarget + 0.015, 0.0, 0.0);
+  e.g_beta = std::atan(0.01 / (kTarget + 0.015));
+  f.f1 = 750.0 * std::tan(e.g_beta);
+  std::map<fvs::control::ControlLaw, fvs::CameraIncrement> command;
+  for (const fvs::control::ControlLaw law : { fvs::control::ControlLaw::Paper, fvs::control::ControlLaw::Predictive })
+  {
+    fvs::control::ServoParameters p = parameters();
+    p.law = law;
+    ServoController c(networks(), rangeTable(), p);
+    c.start();
+    c.update(f0, e0);  // A->D: 11 mm along the line of sight, not yet executed
+    command[law] = c.update(f, e).increment;
+  }
+  const fvs::CameraIncrement& paper = command[fvs::control::ControlLaw::Paper];
+  const fvs::CameraIncrement& predictive = command[fvs::control::ControlLaw::Predictive];
+  // The pending A->D step runs along camera z; toward T is right of it: the predictive law
+  // steers further right to cancel the pending motion's part across the line.
+  EXPECT_GT(predictive.translation.x(), paper.translation.x() + 1e-4);
+}
+
+TEST_F(ControlTest, TheApproachIsIdentifiedByItsSpeedTowardT)
+{
+  // Eq. (12)'s delta F3 at D is the L path's area change at D for the closing distance of the
+  // last sample: a servo closing in at s per sample is taken for the class passing D at s.
+  const double f3_at_d = parameters().f3_at_d;
+  for (const double s : { 0.002, 0.005, 0.011 })
+  {
+    const double key = fvs::control::deltaF3ForClosing(rangeTable(), f3_at_d, s);
+    EXPECT_GT(key, 0.0);
+    EXPECT_NEAR(fvs::control::closingForDeltaF3(rangeTable(), f3_at_d, key), s, 1e-9);
+  }
+  EXPECT_LT(fvs::control::deltaF3ForClosing(rangeTable(), f3_at_d, 0.005),
+            fvs::control::deltaF3ForClosing(rangeTable(), f3_at_d, 0.006));
+  EXPECT_THROW(fvs::control::closingForDeltaF3(rangeTable(), f3_at_d, 1e9), std::invalid_argument);
+
   controller_.start();
-  auto [f, e] = view(kTarget + 0.002, 0.0, 0.0);  // 2 mm before T, in D->T
-  const auto c = controller_.update(f, e);
-  EXPECT_EQ(c.status.phase, ServoPhase::DToT);
-  EXPECT_LE(c.increment.translation.z(), 0.002 + 1e-12);
+  auto [f1, e1] = view(0.40, 0.0, 0.0);
+  auto [f2, e2] = view(0.40 - 0.006, 0.0, 0.0);
+  controller_.update(f1, e1);
+  const auto out = controller_.update(f2, e2);
+  EXPECT_NEAR(out.status.delta_f3, fvs::control::deltaF3ForClosing(rangeTable(), f3_at_d, 0.006), 1e-6);
+}
+
+TEST_F(ControlTest, BeforeTheLearntRangeTheStepIsTheSpeedTheClassPassesDWith)
+{
+  // Off the L path the line to T can be longer than the L path's D -> T: where the area the L
+  // path would show is still below F3^D, the step is the class's speed at D.
+  fvs::control::ServoParameters p = parameters();
+  p.law = fvs::control::ControlLaw::Paper;
+  ServoController c(networks(), rangeTable(), p);
+  c.start();
+  // Square at 26 cm (past F3^D) but 8 cm to the side: 8 cm from T.
+  auto [f, e] = view(0.26, 0.0, 0.0);
+  e.g_beta = std::atan(0.08 / 0.26);
+  f.f1 = 750.0 * std::tan(e.g_beta);
+  const auto out = c.update(f, e);
+  ASSERT_EQ(out.status.phase, ServoPhase::DToT);
+  EXPECT_LT(out.status.f3_equivalent, p.f3_at_d);
+  EXPECT_NEAR(out.status.approach_step,
+              std::min(p.approach_step, fvs::control::closingForDeltaF3(rangeTable(), p.f3_at_d, 500.0)), 1e-9);
+}
+
+TEST_F(ControlTest, ThePapersLawArrivesOnTwoImagesWithinTheTolerance)
+{
+  // It knows nothing of the motion under way; only a second image at T tells it the camera stopped.
+  fvs::control::ServoParameters p = parameters();
+  p.law = fvs::control::ControlLaw::Paper;
+  ServoController c(networks(), rangeTable(), p);
+  c.start();
+  auto [f, e] = view(kTarget, 0.0, 0.0);
+  EXPECT_EQ(c.update(f, e).status.phase, ServoPhase::DToT);
+  EXPECT_EQ(c.update(f, e).status.phase, ServoPhase::Arrived);
+}
+
+TEST_F(ControlTest, PitchOfEquationTwentyThreeIsComputedButNotCommandedOnTheScara)
+{
+  auto [f, e] = view(kTarget + 0.01, 0.0, 0.0);
+  e.g_alpha = 0.02;  // the square's centre below the optical axis
+  controller_.start();
+  const auto scara = controller_.update(f, e);
+  ASSERT_EQ(scara.status.phase, ServoPhase::DToT);
+  // Eq. (23): turn the line of sight down toward it, a negative rotation about camera x.
+  EXPECT_LT(scara.status.pitch_increment, 0.0);
+  EXPECT_EQ(scara.increment.rotation.x(), 0.0);
+  fvs::control::ServoParameters p = parameters();
+  p.pitch_and_roll_actuated = true;
+  ServoController six_dof(networks(), rangeTable(), p);
+  six_dof.start();
+  const auto free = six_dof.update(f, e);
+  EXPECT_DOUBLE_EQ(free.increment.rotation.x(), free.status.pitch_increment);
+}
+
+TEST(TrajectorySampleRecorder, RecordsBeginWhereTheNetworksAreaCrossesFThreeDAndCarryTheTimeSinceIt)
+{
+  fvs::learning::DesiredTrajectory t;
+  t.delta_f3_at_d = 500.0;
+  t.f3_at_d = 10000.0;
+  t.crossing_offset = 0.5;
+  t.f3 = { 10250.0, 10800.0, 11300.0 };
+  t.f3_at_t = 11300.0;
+  const fvs::learning::TrajectoryLibrary library(0.16, { t });
+  fvs::control::TrajectorySampleRecorder recorder(library, 0.16);
+  const auto status = [](ServoPhase phase, double area) {
+    fvs::control::ServoStatus s;
+    s.phase = phase;
+    s.f3_equivalent = area;
+    s.delta_f3 = 480.0;
+    s.approach_step = 0.004;
+    return s;
+  };
+  EXPECT_FALSE(recorder.observe(status(ServoPhase::AToD, 9000.0), 1.00, 1).sample);
+  // D->T off the L path: the networks' area is still below F3^D, the step is not theirs.
+  const auto cruise = recorder.observe(status(ServoPhase::DToT, 9700.0), 1.16, 1);
+  EXPECT_FALSE(cruise.sample);
+  EXPECT_EQ(cruise.f3_reference, 0.0);
+  // Crossed F3^D 0.25 samples before this image (9700 -> 10100).
+  const auto first = recorder.observe(status(ServoPhase::DToT, 10100.0), 1.32, 1);
+  ASSERT_TRUE(first.sample);
+  EXPECT_EQ(first.sample->t, 0u);
+  EXPECT_NEAR(first.sample->time_since_d, 0.25 * 0.16, 1e-12);
+  EXPECT_EQ(first.sample->f3, 10100.0);
+  EXPECT_NEAR(first.sample->f3_reference, t.referenceSinceCrossing(0.25), 1e-9);
+  EXPECT_EQ(first.sample->commanded_dx3, 0.004);
+  // A lost image leaves a gap in t.
+  recorder.observe(status(ServoPhase::Lost, 0.0), 1.48, 1);
+  const auto after_gap = recorder.observe(status(ServoPhase::DToT, 11000.0), 1.64, 1);
+  ASSERT_TRUE(after_gap.sample);
+  EXPECT_EQ(after_gap.sample->t, 2u);
+  EXPECT_NEAR(after_gap.sample->f3_reference, t.referenceSinceCrossing(2.25), 1e-9);
+}
+
+TEST(ControlLaw, NamesParseBackAndOthersAreRefused)
+{
+  for (const fvs::control::ControlLaw law : { fvs::control::ControlLaw::Paper, fvs::control::ControlLaw::Predictive })
+    EXPECT_EQ(fvs::control::parseControlLaw(fvs::control::toString(law)), law);
+  EXPECT_THROW(fvs::control::parseControlLaw("Paper"), std::invalid_argument);
+  EXPECT_THROW(fvs::control::parseControlLaw(""), std::invalid_argument);
+  fvs::control::ServoParameters p;
+  p.law = fvs::control::ControlLaw::Paper;
+  p.predict_target_motion = true;  // the paper's law has no model of the square's motion
+  EXPECT_THROW(ServoController(networks(), rangeTable(), p), std::invalid_argument);
+}
+
+TEST(ControlLaw, TheShippedLawFilesSetTheirLaws)
+{
+  const std::string dir = std::string(FVS_SOURCE_DIR) + "/config/";
+  const fvs::control::ServoParameters base;
+  EXPECT_EQ(fvs::control::applyLawFile(dir + "law_paper.yaml", base).law, fvs::control::ControlLaw::Paper);
+  EXPECT_FALSE(fvs::control::applyLawFile(dir + "law_paper.yaml", base).predict_target_motion);
+  const fvs::control::ServoParameters predictive = fvs::control::applyLawFile(dir + "law_predictive.yaml", base);
+  EXPECT_EQ(predictive.law, fvs::control::ControlLaw::Predictive);
+  EXPECT_TRUE(predictive.predict_target_motion);
+  EXPECT_EQ(predictive.kp, base.kp);
+}
+
+TEST(ControlLaw, BadLawFilesAreRefusedNamingFileAndField)
+{
+  const std::string path = testing::TempDir() + "/law_bad.yaml";
+  const auto refused = [&](const std::string& text, const std::string& field) {
+    std::ofstream(path) << text;
+    try
+    {
+      fvs::control::applyLawFile(path, fvs::control::ServoParameters());
+      ADD_FAILURE() << "accepted: " << text;
+    }
+    catch (const std::exception& e)
+    {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  refused("law: fuzzy\n", "law");
+  refused("kp: 0.5\n", "law");
+  refused("law: paper\npredict: true\n", "predict");
+  refused("law: paper\nkp: fast\n", "kp");
+  refused("law: predictive\npredict_target_motion: maybe\n", "predict_target_motion");
 }
 
 TEST(ControlParameters, GainOutsideTheUnitIntervalIsRefused)

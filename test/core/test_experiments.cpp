@@ -1,11 +1,14 @@
-// The headless experiments of §5 on the real simulator: servo (Fig. 10), training (Fig. 9),
-// tracking (Fig. 11), the shipped FMFNN tables as the experiment tool makes them, bad starts.
+// The headless experiments of §5 on the real simulator: servo (Fig. 10) with both laws, training
+// (Fig. 9) by the frozen-learning metric, tracking (Fig. 11), the one D of the trajectory
+// library, the ablation that shows the learnt networks are what servos, the shipped FMFNN tables
+// as the experiment tool makes them, bad starts.
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -13,6 +16,8 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include "fuzzy_visual_servo/control/law_file.h"
+#include "fuzzy_visual_servo/experiments/ablation.h"
 #include "fuzzy_visual_servo/experiments/report.h"
 #include "fuzzy_visual_servo/experiments/tracking.h"
 #include "fuzzy_visual_servo/experiments/training.h"
@@ -31,12 +36,17 @@ constexpr double EPS = 1e-12;  // [m], geometry computed in closed form
 const std::string kSource = FVS_SOURCE_DIR;
 const std::string kRules = kSource + "/config/rules/";
 
-// The goals of Fig. 10 and 11 (paper in brackets): D->T mean path error 1 mm [2 mm], final error
-// 0.5 mm, A->D path ratio 1.01 ["almost linear"], tracking at 3 mm/s 0.2 mm [0.5 mm].
-constexpr double kPathErrorGoal = 1e-3;    // [m]
-constexpr double kFinalErrorGoal = 5e-4;   // [m]
-constexpr double kPathRatioGoal = 1.01;    // [1]
-constexpr double kTrackingGoal = 2e-4;     // [m]
+// The goals of issue 11 (paper in brackets): D->T mean path error 1 mm [2 mm], final error 0.5 mm,
+// A->D path ratio 1.01 ["almost linear"], F3 error against F3^R 1 % of F3^T, no overshoot past T
+// beyond 0.5 mm, tracking at 3 mm/s along the camera's Y axis 0.2 mm [0.5 mm].
+constexpr double kPathErrorGoal = 1e-3;     // [m]
+constexpr double kFinalErrorGoal = 5e-4;    // [m]
+constexpr double kPathRatioGoal = 1.01;     // [1]
+constexpr double kF3ErrorGoalPct = 1.0;     // [% of F3^T]
+constexpr double kOvershootGoal = 5e-4;     // [m]
+constexpr double kTrackingGoal = 2e-4;      // [m]
+constexpr std::size_t kTrialsGoal = 10;     // Fig. 9 [30]
+constexpr double kAblationMargin = 2.0;     // the learnt networks beat the ablations by this factor
 
 std::string slurp(const fs::path& p)
 {
@@ -63,15 +73,24 @@ protected:
     rig = std::make_unique<ExperimentRig>(
         sim::loadScenario(kSource + "/config/scenario_paper.yaml"), kSource + "/urdf/scara.urdf",
         estimation::loadEstimatorTables({ kRules + "yaw.yaml", kRules + "pitch.yaml", kRules + "range.yaml" }));
-    networks = learning::loadFmfnnSet(kRules + "fmfnn.yaml").set;
-    const learning::TrajectoryLibrary library = learning::loadTrajectoryLibrary(kRules + "trajectories.yaml").library;
-    f3_at_d = library.trajectory(fullSpeedClass(library)).f3_at_d;
+    learned = learning::loadFmfnnSet(kRules + "fmfnn.yaml");
+    library = learning::loadTrajectoryLibrary(kRules + "trajectories.yaml").library;
+    f3_at_d = library->trajectory(fullSpeedClass(*library)).f3_at_d;
   }
 
-  ServoRun servoFrom(const Eigen::Vector3d& start, double yaw = 0.0)
+  control::ServoParameters law(control::ControlLaw l) const
   {
-    ServoRunner runner(*rig, *networks, rig->servoParameters(f3_at_d));
-    return runServo(runner, start, yaw);
+    return control::applyLawFile(kSource + "/config/law_" + control::toString(l) + ".yaml",
+                                 rig->servoParameters(f3_at_d));
+  }
+
+  ServoRun servoFrom(const Eigen::Vector3d& start, control::ControlLaw l = control::kDefaultLaw,
+                     const NetworkChoice& network = NetworkChoice())
+  {
+    ServoRunner runner(*rig, chooseNetworks(network, *learned, *library), law(l));
+    ServoRunOptions options;
+    options.library = &*library;
+    return runServo(runner, start, 0.0, options);
   }
 
   void expectServoGoals(const ServoRun& run)
@@ -83,16 +102,26 @@ protected:
     EXPECT_LE(m.ad_path_ratio, kPathRatioGoal);
     EXPECT_GE(m.ad_path_ratio, 1.0 - 1e-9);  // no path is shorter than the straight line
     EXPECT_GT(m.samples_a_to_d, 0u);
+    EXPECT_LE(m.f3_rms_error_pct, kF3ErrorGoalPct);
+    EXPECT_LE(m.overshoot, kOvershootGoal);
   }
 
+  std::vector<Eigen::Vector3d> testStarts() const { return rig->scenario().points.test_starts; }
+
   std::unique_ptr<ExperimentRig> rig;
-  std::optional<learning::FmfnnSet> networks;  // the shipped config/rules/fmfnn.yaml
-  double f3_at_d = 0.0;                         // of its full-speed class
+  std::optional<learning::FmfnnSetFile> learned;      // the shipped config/rules/fmfnn.yaml
+  std::optional<learning::TrajectoryLibrary> library;  // ... and trajectories.yaml
+  double f3_at_d = 0.0;                               // their shared F3^D
 };
 
-TEST_F(ExperimentsTest, ServoFromA1MeetsThePathAndArrivalGoals)
+TEST_F(ExperimentsTest, PredictiveLawFromA1MeetsTheGoals)
 {
-  expectServoGoals(servoFrom(rig->scenario().points.test_starts.front()));
+  expectServoGoals(servoFrom(testStarts().front(), control::ControlLaw::Predictive));
+}
+
+TEST_F(ExperimentsTest, PapersLawFromA1MeetsTheGoals)
+{
+  expectServoGoals(servoFrom(testStarts().front(), control::ControlLaw::Paper));
 }
 
 TEST_F(ExperimentsTest, ServoFromAStartNotInTheScenarioMeetsTheGoals)
@@ -101,18 +130,30 @@ TEST_F(ExperimentsTest, ServoFromAStartNotInTheScenarioMeetsTheGoals)
   expectServoGoals(servoFrom(Eigen::Vector3d(0.15, 0.62, 0.09)));
 }
 
+TEST_F(ExperimentsTest, ServoFromStartsJustBeforeTArrivesWithBothLaws)
+{
+  // Already past F3^D: D->T from the first image, at rest (issue 13: the servo stalled there).
+  for (const control::ControlLaw l : { control::ControlLaw::Paper, control::ControlLaw::Predictive })
+    for (const double x : { 0.249, 0.25, 0.256 })
+    {
+      const ServoRun run = servoFrom(Eigen::Vector3d(x, 0.558, 0.108), l);
+      EXPECT_TRUE(run.metrics.arrived) << control::toString(l) << " from x = " << x;
+      EXPECT_LE(run.metrics.final_error, kFinalErrorGoal) << control::toString(l) << " from x = " << x;
+      EXPECT_EQ(run.metrics.samples_a_to_d, 0u);
+    }
+}
+
 TEST_F(ExperimentsTest, ServoFromTheSameStartIsDeterministic)
 {
-  const Eigen::Vector3d a1 = rig->scenario().points.test_starts.front();
-  const ServoRun first = servoFrom(a1);
-  const ServoRun second = servoFrom(a1);
+  const ServoRun first = servoFrom(testStarts().front());
+  const ServoRun second = servoFrom(testStarts().front());
   ASSERT_EQ(first.samples.size(), second.samples.size());
   EXPECT_EQ(formatSeriesCsv(first.samples), formatSeriesCsv(second.samples));
 }
 
 TEST_F(ExperimentsTest, StartsOutOfReachOrWithoutTheSquareInViewAreRefused)
 {
-  ServoRunner runner(*rig, *networks, rig->servoParameters(f3_at_d));
+  ServoRunner runner(*rig, learned->set, law(control::kDefaultLaw));
   EXPECT_THROW(runServo(runner, Eigen::Vector3d(2.0, 0.0, 0.1), 0.0), std::invalid_argument);
   EXPECT_THROW(runServo(runner, Eigen::Vector3d(0.13, 0.585, 2.0), 0.0), std::invalid_argument);
   // Looking away from the square.
@@ -122,63 +163,183 @@ TEST_F(ExperimentsTest, StartsOutOfReachOrWithoutTheSquareInViewAreRefused)
   EXPECT_THROW(runServo(runner, Eigen::Vector3d(NAN, 0.585, 0.108), 0.0), std::invalid_argument);
 }
 
-TEST_F(ExperimentsTest, LearningMovesPassTheirDAtDistinctSpeedsAndAreaChanges)
+TEST_F(ExperimentsTest, TheLearningMovesPassOneDAtDistinctSpeeds)
 {
   const auto classes = sortByDeltaF3(recordLinearMoves(*rig, rig->scenario().points.learning_starts));
   ASSERT_EQ(classes.size(), 4u);
-  for (std::size_t i = 1; i < classes.size(); ++i)
+  const LinearMoveRecording& l1 = *std::find_if(classes.begin(), classes.end(), [&](const LinearMoveRecording& r) {
+    return (r.start - rig->scenario().points.learning_starts.front()).norm() < EPS;
+  });
+  for (std::size_t i = 0; i < classes.size(); ++i)
   {
-    EXPECT_GT(classes[i].trajectory.delta_f3_at_d, classes[i - 1].trajectory.delta_f3_at_d);
-    // The longer the move, the faster it passes its D, and the farther from T that D is.
-    EXPECT_GT(classes[i].speed_at_d, classes[i - 1].speed_at_d);
-    EXPECT_LT(classes[i].trajectory.f3_at_d, classes[i - 1].trajectory.f3_at_d);
+    const learning::DesiredTrajectory& t = classes[i].trajectory;
+    // One D: every class begins at the F3^D the move from L1 measured at its t_D.
+    EXPECT_EQ(t.f3_at_d, l1.trajectory.f3_at_d) << "class " << i;
+    EXPECT_GE(t.f3.front(), t.f3_at_d);
+    EXPECT_GE(t.crossing_offset, 0.0);
+    EXPECT_LT(t.crossing_offset, 1.0);
+    // Every trajectory ends at rest at T.
+    EXPECT_LT(classes[i].distance_to_target.back(), 1e-4);
+    if (i > 0)
+    {
+      // The faster a move passes D, the larger its delta F3 there.
+      EXPECT_GT(t.delta_f3_at_d, classes[i - 1].trajectory.delta_f3_at_d);
+      EXPECT_GT(classes[i].speed_at_d, classes[i - 1].speed_at_d);
+    }
   }
-  // The full-speed class is the longest move, L1.
+  EXPECT_EQ(l1.trajectory.crossing_offset, 0.0);  // its D is where F3^D was measured
+  // L1, the longest move, is the one at full speed.
   const learning::TrajectoryLibrary fresh = makeLibrary(classes, rig->scenario().timing.visual_period);
-  EXPECT_LT((classes[fullSpeedClass(fresh)].start - rig->scenario().points.learning_starts.front()).norm(), EPS);
-  // Every trajectory ends at rest at T.
-  for (const LinearMoveRecording& r : classes)
-    EXPECT_LT(r.distance_to_target.back(), 1e-4);
+  EXPECT_LT((classes[fullSpeedClass(fresh)].start - l1.start).norm(), EPS);
 }
 
-TEST_F(ExperimentsTest, TrainingLowersTheAreaErrorAndConverges)
+TEST_F(ExperimentsTest, EquationTwelveBlendsTwoClassesOnMostTestStarts)
+{
+  std::size_t blended = 0;
+  for (const Eigen::Vector3d& a : testStarts())
+  {
+    const ServoMetrics m = servoFrom(a).metrics;
+    EXPECT_EQ(m.eq12.upper, m.eq12.lower + 1);
+    blended += m.eq12.upper_weight > 0.0 && m.eq12.upper_weight < 1.0 ? 1 : 0;
+  }
+  EXPECT_GE(blended, 3u);
+}
+
+TEST_F(ExperimentsTest, TrainingConvergesByTheFrozenRunWithinTenTrials)
 {
   const auto classes = sortByDeltaF3(recordLinearMoves(*rig, rig->scenario().points.learning_starts));
   const learning::TrajectoryLibrary fresh = makeLibrary(classes, rig->scenario().timing.visual_period);
-  std::vector<Eigen::Vector3d> starts;
-  for (const LinearMoveRecording& r : classes)
-    starts.push_back(r.start);
+  const std::vector<Eigen::Vector3d> starts = trainingStarts(*rig, fresh, rig->scenario().points.learning_starts.front());
   const TrainingOptions options = documentedTraining();
   std::size_t reported = 0;
   const TrainingResult result = trainNetworks(*rig, fresh, starts, options, [&](const TrialResult&) { ++reported; });
   EXPECT_EQ(reported, fresh.size() * options.trials);
   EXPECT_GE(result.trials_to_converge, 1u);
-  EXPECT_LE(result.trials_to_converge, options.trials);
+  EXPECT_LE(result.trials_to_converge, kTrialsGoal);
   for (std::size_t c = 0; c < result.classes.size(); ++c)
   {
-    const auto& trials = result.classes[c].trials;
-    // Fig. 9: the error against F3^R falls with the trials, and the camera ends at F3^T.
-    EXPECT_LT(trials.back().rms_f3_error, 0.6 * trials.front().rms_f3_error) << "class " << c;
-    EXPECT_LT(trials.back().final_f3_error, options.convergence_fraction * fresh.trajectory(c).f3_at_t);
+    const ClassTraining& training = result.classes[c];
+    ASSERT_TRUE(training.initial_evaluation);
+    ASSERT_TRUE(training.trials.back().evaluation);
+    // Fig. 9: the frozen run's error against F3^R falls with the trials below 1 % of F3^T.
+    EXPECT_LT(training.trials.back().evaluation->rms_f3_error, 0.5 * training.initial_evaluation->rms_f3_error)
+        << "class " << c;
+    EXPECT_LT(training.trials.back().evaluation->rms_f3_error,
+              options.convergence_fraction * fresh.trajectory(c).f3_at_t);
     EXPECT_NE(result.networks.network(c), learning::initialFmfnnSet(fresh, options.layout).network(c));
   }
   EXPECT_EQ(result.networks.deltaF3Keys(), fresh.deltaF3Keys());
 }
 
-TEST_F(ExperimentsTest, TrackingWithTargetPredictionKeepsTheSteadyStateGoal)
+TEST_F(ExperimentsTest, TrialsReachDWhereTheirClassesMovesDid)
 {
-  TrackingOptions options = TrackingOptions::fromScenario(rig->scenario());
-  const TrackingResult delayed = runTracking(*rig, *networks, rig->servoParameters(f3_at_d), options);
-  options.predict_target = true;
-  const TrackingResult predicted = runTracking(*rig, *networks, rig->servoParameters(f3_at_d), options);
-  EXPECT_GT(predicted.steady_state_samples, 10u);
-  EXPECT_EQ(predicted.lost_samples, 0u);
-  EXPECT_LE(predicted.steady_state_error, kTrackingGoal);
+  const std::vector<Eigen::Vector3d> starts =
+      trainingStarts(*rig, *library, rig->scenario().points.learning_starts.front());
+  ASSERT_EQ(starts.size(), library->size());
+  for (std::size_t c = 0; c < library->size(); ++c)
+  {
+    // A servo at the class's speed from its start: its first image past F3^D is near the class's.
+    ServoRunner runner(*rig, learned->set,
+                       control::learningTrialParameters(rig->servoParameters(f3_at_d), rig->tables().range,
+                                                        library->trajectory(c)));
+    runner.begin(starts[c], 0.0);
+    std::optional<double> f3;
+    for (int k = 0; k < 100 && !f3; ++k)
+    {
+      const ServoSample s = runner.step([](double) { return 0.0; });
+      if (s.status.phase == control::ServoPhase::DToT)
+        f3 = s.features.f3;
+    }
+    ASSERT_TRUE(f3) << "class " << c;
+    EXPECT_NEAR(*f3, library->trajectory(c).f3.front(), 0.1 * library->trajectory(c).delta_f3_at_d) << "class " << c;
+  }
+}
+
+TEST_F(ExperimentsTest, ACommandShowsInTheAreaOnlyTwoSamplesLater)
+{
+  // Why Eq. (11) charged to the current or the previous sample cannot converge here: the error
+  // it sees was not made by the rules it changes (docs/paper_notes.md, Eq. 11).
+  const std::size_t c = fullSpeedClass(*library);
+  const std::vector<Eigen::Vector3d> starts =
+      trainingStarts(*rig, *library, rig->scenario().points.learning_starts.front());
+  const std::vector<double> response =
+      areaResponseToCommand(*rig, *library, c, starts[c], learned->set.network(c), 3, 1e-3, 5);
+  ASSERT_EQ(response.size(), 5u);
+  EXPECT_EQ(response[0], 0.0);
+  EXPECT_EQ(response[1], 0.0);
+  for (std::size_t k = 2; k < response.size(); ++k)
+    EXPECT_GT(response[k], 0.0) << "sample t + " << k;
+}
+
+/// Mean of a metric over runs.
+template <class Get>
+double mean(const std::vector<ServoRun>& runs, Get get)
+{
+  double sum = 0.0;
+  for (const ServoRun& r : runs)
+    sum += get(r.metrics);
+  return sum / static_cast<double>(runs.size());
+}
+
+class AblationTest : public ExperimentsTest
+{
+protected:
+  /// The ablation: the learnt networks, with the law given, beat Eq. (3)'s rules before learning
+  /// and a network that knows nothing (every weight 11 mm) by a clear margin on the F3 error the
+  /// FMFNN is trained to minimise, and on the final error or the overshoot past T, from A1..A4.
+  void expectTheLearntNetworksMatter(control::ControlLaw l)
+  {
+    const auto runs = [&](const char* network) {
+      std::vector<ServoRun> r;
+      for (const Eigen::Vector3d& a : testStarts())
+        r.push_back(servoFrom(a, l, NetworkChoice::parse(network)));
+      return r;
+    };
+    const auto f3 = [](const ServoMetrics& m) { return std::isfinite(m.f3_rms_error_pct) ? m.f3_rms_error_pct : 1e9; };
+    const auto final_error = [](const ServoMetrics& m) { return m.final_error; };
+    const auto overshoot = [](const ServoMetrics& m) { return m.overshoot; };
+    const std::vector<ServoRun> learned = runs("learned");
+    for (const char* ablated : { "initial", "constant:11" })
+    {
+      const std::vector<ServoRun> other = runs(ablated);
+      EXPECT_LE(kAblationMargin * mean(learned, f3), mean(other, f3)) << control::toString(l) << " vs " << ablated;
+      EXPECT_TRUE(kAblationMargin * mean(learned, final_error) <= mean(other, final_error) ||
+                  kAblationMargin * mean(learned, overshoot) <= mean(other, overshoot))
+          << control::toString(l) << " vs " << ablated << ": final error " << mean(learned, final_error) << " vs "
+          << mean(other, final_error) << " m, overshoot " << mean(learned, overshoot) << " vs "
+          << mean(other, overshoot) << " m";
+    }
+  }
+};
+
+TEST_F(AblationTest, TheLearntNetworksAreWhatServesWithTheDefaultLaw)
+{
+  expectTheLearntNetworksMatter(control::kDefaultLaw);
+}
+
+TEST_F(AblationTest, TheLearntNetworksAreWhatServesWithThePapersLaw)
+{
+  expectTheLearntNetworksMatter(control::ControlLaw::Paper);
+}
+
+TEST_F(ExperimentsTest, TrackingWithThePredictiveLawKeepsTheSteadyStateGoal)
+{
+  const TrackingOptions options = TrackingOptions::fromScenario(rig->scenario());
+  const TrackingResult paper = runTracking(*rig, learned->set, law(control::ControlLaw::Paper), options);
+  const TrackingResult predictive = runTracking(*rig, learned->set, law(control::ControlLaw::Predictive), options);
+  EXPECT_GT(predictive.steady_state_samples, 10u);
+  EXPECT_EQ(predictive.lost_samples, 0u);
+  EXPECT_LE(predictive.steadyStateErrorY(), kTrackingGoal);
   // The one-sample delay is what the prediction removes (paper: "mainly caused by computational
   // time delay of one visual sampling time").
-  EXPECT_LT(predicted.steady_state_error, 0.5 * delayed.steady_state_error);
-  // The camera started at T relative to the square.
-  EXPECT_NEAR((predicted.camera_start - options.object_start).norm(), rig->targetDistance(), EPS);
+  EXPECT_LT(predictive.steady_state_error, 0.5 * paper.steady_state_error);
+  // The camera started where the paper's did, and servoed to T first.
+  EXPECT_LT((predictive.camera_start - rig->scenario().tracking.camera_start).norm(), EPS);
+  // The learnt networks are in the loop: a network that knows nothing tracks far worse.
+  const TrackingResult constant = runTracking(*rig, chooseNetworks(NetworkChoice::parse("constant:11"), *learned,
+                                                                   *library),
+                                              law(control::ControlLaw::Predictive), options);
+  EXPECT_GT(constant.steady_state_error, 4.0 * predictive.steady_state_error);
 }
 
 TEST(ExperimentMetrics, PathErrorIsTheDistanceFromTheSegment)
@@ -191,31 +352,74 @@ TEST(ExperimentMetrics, PathErrorIsTheDistanceFromTheSegment)
 
 TEST(ExperimentMetrics, ServoMetricsMeasureFromWhereTheRobotBeginsDToT)
 {
-  // A straight A->D along x, then D->T bending off by 1 mm at one sample.
-  std::vector<ServoSample> samples(6);
-  const double x[] = { 0.00, 0.01, 0.02, 0.03, 0.04, 0.05 };
-  const double y[] = { 0.00, 0.00, 0.00, 0.00, 0.001, 0.00 };
+  // A straight A->D along x, then D->T bending off by 1 mm at one sample and overshooting T by
+  // 2 mm before coming back.
+  std::vector<ServoSample> samples(7);
+  const double x[] = { 0.00, 0.01, 0.02, 0.03, 0.04, 0.052, 0.05 };
+  const double y[] = { 0.00, 0.00, 0.00, 0.00, 0.001, 0.00, 0.00 };
   for (std::size_t i = 0; i < samples.size(); ++i)
   {
     samples[i].index = i + 1;
     samples[i].camera.position = Eigen::Vector3d(x[i], y[i], 0.0);
     samples[i].desired.position = Eigen::Vector3d(0.05, 0.0, 0.0);
     samples[i].status.phase = i < 2 ? control::ServoPhase::AToD
-                                    : (i < 5 ? control::ServoPhase::DToT : control::ServoPhase::Arrived);
+                                    : (i < 6 ? control::ServoPhase::DToT : control::ServoPhase::Arrived);
+    samples[i].status.limited = i == 4;
   }
   const ServoMetrics m = servoMetrics(samples, Eigen::Vector3d::Zero(), 1);
   EXPECT_TRUE(m.arrived);
-  EXPECT_EQ(m.samples_to_arrive, 6u);
+  EXPECT_EQ(m.samples_to_arrive, 7u);
   EXPECT_EQ(m.samples_a_to_d, 2u);
   EXPECT_LT((m.d - Eigen::Vector3d(0.03, 0.0, 0.0)).norm(), EPS);
   EXPECT_LT((m.d_switch - Eigen::Vector3d(0.02, 0.0, 0.0)).norm(), EPS);
   EXPECT_NEAR(m.ad_path_ratio, 1.0, EPS);
-  EXPECT_NEAR(m.dt_path_error_max, 0.001, EPS);
-  EXPECT_NEAR(m.dt_path_error_mean, 0.001 / 3.0, EPS);  // samples at D, off by 1 mm, at T
+  EXPECT_NEAR(m.dt_path_error_max, 0.002, EPS);  // beyond the end T, from T
+  EXPECT_NEAR(m.overshoot, 0.002, EPS);
+  EXPECT_EQ(m.cap_bound_samples, 1u);
   EXPECT_NEAR(m.final_error, 0.0, EPS);
+  EXPECT_TRUE(std::isnan(m.f3_rms_error_pct));  // no library given
   EXPECT_THROW(servoMetrics({}, Eigen::Vector3d::Zero(), 1), std::invalid_argument);
   std::vector<ServoSample> never(samples.begin(), samples.begin() + 2);
   EXPECT_THROW(servoMetrics(never, Eigen::Vector3d::Zero(), 1), std::invalid_argument);
+}
+
+TEST(ExperimentMetrics, TheF3ErrorIsZeroForARunThatIsTheDesiredTrajectory)
+{
+  // A run whose network-input area is F3^R of its class, crossing F3^D as the class did (0.4
+  // samples before its first D->T image): the metric aligns the two on the crossing and finds
+  // no error; 1 % larger everywhere, about 1 %.
+  learning::DesiredTrajectory t;
+  t.delta_f3_at_d = 500.0;
+  t.f3_at_d = 10000.0;
+  t.crossing_offset = 0.4;
+  t.f3 = { 10200.0, 10800.0, 11300.0, 11600.0, 11700.0 };
+  t.f3_at_t = 11700.0;
+  const learning::TrajectoryLibrary library(0.16, { t });
+  for (const double scale : { 1.0, 1.01 })
+  {
+    std::vector<ServoSample> samples(2 + t.f3.size());
+    samples[0].status.f3_equivalent = 9100.0;
+    samples[1].status.f3_equivalent = 10200.0 - 500.0;  // the crossing lies 0.6 samples after it
+    for (std::size_t i = 0; i < samples.size(); ++i)
+    {
+      samples[i].index = i + 1;
+      samples[i].status.phase = i < 2 ? control::ServoPhase::AToD : control::ServoPhase::DToT;
+      if (i >= 2)
+        samples[i].status.f3_equivalent = t.f3[i - 2] * scale;
+    }
+    const ServoMetrics m = servoMetrics(samples, Eigen::Vector3d::Zero(), 1, &library);
+    EXPECT_GE(m.f3_reference_samples, t.f3.size() - 1) << "scale " << scale;
+    if (scale == 1.0)
+    {
+      EXPECT_EQ(m.f3_reference_samples, t.f3.size());
+      EXPECT_NEAR(m.f3_rms_error_pct, 0.0, 1e-9);
+    }
+    else
+    {
+      EXPECT_GT(m.f3_rms_error_pct, 0.5);
+      EXPECT_LT(m.f3_rms_error_pct, 1.5);
+    }
+  }
 }
 
 TEST(ExperimentMetrics, TrialsToConvergeIsTheFirstTrialAfterWhichAllStayBelow)
@@ -232,17 +436,31 @@ TEST(ExperimentReport, SummaryIsJsonWithTheGoalFields)
   run.start = Eigen::Vector3d(0.13, 0.585, 0.108);
   run.metrics.arrived = false;
   run.metrics.final_error = 2.5e-4;
+  run.metrics.eq12 = { 1, 2, 0.25 };
   const std::string json = servoSummaryJson({ run }, { "servo_1.csv" }, 8900.5, { { "scenario", "a \"b\"" } });
   // JSON: one line, keys and texts double-quoted, numbers plain, null for "not arrived".
   EXPECT_EQ(json.find('\n'), json.size() - 1);
   EXPECT_NE(json.find("\"samples_to_arrive\": null"), std::string::npos) << json;
   EXPECT_NE(json.find("\"arrived\": false"), std::string::npos) << json;
   EXPECT_NE(json.find("\"final_error_mm\": 0.25"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"f3_rms_error_pct\": null"), std::string::npos) << json;
   const YAML::Node parsed = YAML::Load(json);
   EXPECT_EQ(parsed["settings"]["scenario"].as<std::string>(), "a \"b\"");
   for (const char* key : { "final_error_mm", "dt_path_error_mean_mm", "dt_path_error_max_mm", "ad_path_ratio",
-                           "samples_to_arrive", "arrived" })
+                           "samples_to_arrive", "arrived", "overshoot_mm", "f3_rms_error_pct", "eq12_classes",
+                           "eq12_weights", "cap_bound_samples", "dt_path_error_mean_from_switch_mm" })
     EXPECT_TRUE(parsed["runs"][0][key]) << key;
+  EXPECT_EQ(parsed["runs"][0]["eq12_classes"][1].as<int>(), 2);
+  EXPECT_DOUBLE_EQ(parsed["runs"][0]["eq12_weights"][0].as<double>(), 0.75);
+}
+
+TEST(NetworkChoice, NamesParseBackAndBadOnesAreRefused)
+{
+  for (const char* name : { "learned", "initial", "constant:11", "constant:2.5", "constant:-1" })
+    EXPECT_EQ(NetworkChoice::parse(name).name(), name);
+  EXPECT_DOUBLE_EQ(NetworkChoice::parse("constant:11").constant_step, 0.011);
+  for (const char* bad : { "", "learnt", "constant:", "constant:x", "constant:nan", "constant:inf", "initial:1" })
+    EXPECT_THROW(NetworkChoice::parse(bad), std::invalid_argument) << bad;
 }
 
 // The shipped learnt tables are what the documented command makes, byte for byte
@@ -263,17 +481,39 @@ TEST(ExperimentTool, TrainReproducesTheShippedTablesByteForByte)
   EXPECT_TRUE(fs::exists(out / "run" / "summary.json"));
   EXPECT_TRUE(fs::exists(out / "run" / "trials.csv"));
 
-  // Bad starts and unknown flags: a message and a non-zero exit, nothing run.
+  // Bad starts, laws, networks and unknown flags: a message and a non-zero exit, nothing run.
   const std::string servo = std::string(EXPERIMENT_TOOL) + " servo --out " + (out / "bad").string() + common +
-                            " --fmfnn " + kRules + "fmfnn.yaml --trajectories " + kRules + "trajectories.yaml";
-  for (const std::string& bad : { std::string(" --start 2.0,0.0,0.1"), std::string(" --start 0.13,0.585,0.108,3.1"),
-                                  std::string(" --start 0.13,0.585"), std::string(" --start 0.13,x,0.1"),
-                                  std::string(" --speed 0.003") })
+                            " --laws-dir " + kSource + "/config --fmfnn " + kRules + "fmfnn.yaml --trajectories " +
+                            kRules + "trajectories.yaml";
+  for (const std::string& bad :
+       { std::string(" --start 2.0,0.0,0.1"), std::string(" --start 0.13,0.585,0.108,3.1"),
+         std::string(" --start 0.13,0.585"), std::string(" --start 0.13,x,0.1"), std::string(" --speed 0.003"),
+         std::string(" --law fuzzy"), std::string(" --network constant:x") })
   {
     const int status = std::system((servo + bad + " 2> /dev/null").c_str());
     EXPECT_NE(status, 0) << bad;
   }
   EXPECT_FALSE(fs::exists(out / "bad" / "summary.json"));
+  fs::remove_all(out);
+}
+
+TEST(ExperimentTool, AblationWritesOneRowPerLawNetworkAndStart)
+{
+  const fs::path out = fs::temp_directory_path() / ("fvs_ablation_" + std::to_string(::getpid()));
+  const std::string command = std::string(EXPERIMENT_TOOL) + " ablation --start 0.13,0.585,0.108 --out " +
+                              out.string() + " --scenario " + kSource + "/config/scenario_paper.yaml --urdf " +
+                              kSource + "/urdf/scara.urdf --rules-dir " + kRules + " --laws-dir " + kSource +
+                              "/config --fmfnn " + kRules + "fmfnn.yaml --trajectories " + kRules +
+                              "trajectories.yaml > /dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const YAML::Node summary = YAML::LoadFile((out / "summary.json").string());
+  ASSERT_EQ(summary["runs"].size(), 6u);  // two laws x learned, initial, constant:11
+  std::set<std::string> rows;
+  for (const YAML::Node& run : summary["runs"])
+    rows.insert(run["law"].as<std::string>() + "/" + run["network"].as<std::string>());
+  EXPECT_EQ(rows, (std::set<std::string>{ "paper/learned", "paper/initial", "paper/constant:11", "predictive/learned",
+                                          "predictive/initial", "predictive/constant:11" }));
+  EXPECT_NE(slurp(out / "ablation.md").find("| predictive | learned |"), std::string::npos);
   fs::remove_all(out);
 }
 

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -238,6 +239,62 @@ TEST_F(DesiredTrajectoryTest, LibraryRejectsUnorderedKeysAndBadTrajectoriesNamin
   EXPECT_THROW(TrajectoryLibrary(0.16, {}), std::invalid_argument);
   EXPECT_THROW(TrajectoryLibrary(0.0, { valid() }), std::invalid_argument);
   EXPECT_THROW(TrajectoryLibrary(std::nan(""), { valid() }), std::invalid_argument);
+}
+
+TEST_F(DesiredTrajectoryTest, DeltaFThreeAtTheCrossingDoesNotDependOnTheSamplingPhase)
+{
+  // The same approach sampled at other instants: the area change at the crossing of a threshold
+  // stays within a fraction of what the raw difference at the first image past it varies by.
+  const auto approach = [](double phase) {
+    std::vector<double> areas;
+    for (int k = 0; k < 12; ++k)
+      areas.push_back(900.0 / std::pow(0.40 - 0.01 * (k + phase), 2));  // 10 mm per sample toward the square
+    return areas;
+  };
+  const double threshold = 900.0 / std::pow(0.33, 2);
+  std::vector<double> interpolated, raw;
+  for (const double phase : { 0.0, 0.25, 0.5, 0.75, 0.999 })
+  {
+    const std::vector<double> areas = approach(phase);
+    const std::size_t k = findSampleReaching(areas, threshold);
+    interpolated.push_back(deltaF3AtCrossing(areas, k, threshold));
+    raw.push_back(areas[k] - areas[k - 1]);
+  }
+  const auto spread = [](const std::vector<double>& v) {
+    return *std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end());
+  };
+  EXPECT_LT(spread(interpolated), 0.05 * spread(raw));
+  // At a sample that is the threshold itself it is the raw difference.
+  EXPECT_EQ(deltaF3AtCrossing(areas, 6, areas[6]), areas[6] - areas[5]);
+  EXPECT_THROW(deltaF3AtCrossing(areas, 1, 0.5 * (areas[0] + areas[1])), std::invalid_argument);
+  EXPECT_THROW(deltaF3AtCrossing(areas, 6, areas[7]), std::invalid_argument);  // not crossed there
+}
+
+TEST_F(DesiredTrajectoryTest, AMovePassingAnotherMovesDBeginsThereWithItsCrossingOffset)
+{
+  const double f3_at_d = 0.5 * (areas[6] + areas[7]);  // between two images of this move
+  const DesiredTrajectory t = DesiredTrajectory::fromLinearMovePassing(areas, distances, f3_at_d);
+  EXPECT_EQ(t.f3_at_d, f3_at_d);
+  EXPECT_EQ(t.f3.front(), areas[7]);
+  EXPECT_NEAR(t.crossing_offset, 0.5, 1e-12);
+  EXPECT_EQ(t.delta_f3_at_d, deltaF3AtCrossing(areas, 7, f3_at_d));
+  EXPECT_EQ(t.distance_to_target.front(), distances[7]);
+  // Its own D, as fromLinearMove() cuts it, has offset 0.
+  EXPECT_EQ(DesiredTrajectory::fromLinearMovePassing(areas, distances, areas[7]).crossing_offset, 0.0);
+  EXPECT_THROW(DesiredTrajectory::fromLinearMovePassing(areas, distances, areas[1]), std::invalid_argument);
+  EXPECT_THROW(DesiredTrajectory::fromLinearMovePassing(areas, distances, 2.0 * areas.back()), std::invalid_argument);
+}
+
+TEST_F(DesiredTrajectoryTest, TheReferenceSinceTheCrossingRunsThroughFThreeDAndTheSamples)
+{
+  DesiredTrajectory t = DesiredTrajectory::fromLinearMovePassing(areas, distances, 0.5 * (areas[6] + areas[7]));
+  EXPECT_EQ(t.referenceSinceCrossing(0.0), t.f3_at_d);
+  EXPECT_NEAR(t.referenceSinceCrossing(t.crossing_offset), t.f3[0], 1e-9);
+  EXPECT_NEAR(t.referenceSinceCrossing(t.crossing_offset + 1.0), t.f3[1], 1e-9);
+  EXPECT_NEAR(t.referenceSinceCrossing(t.crossing_offset + 1.5), 0.5 * (t.f3[1] + t.f3[2]), 1e-9);
+  EXPECT_EQ(t.referenceSinceCrossing(100.0), t.f3.back());
+  for (double tau = 0.0; tau < 12.0; tau += 0.25)
+    EXPECT_LE(t.referenceSinceCrossing(tau), t.referenceSinceCrossing(tau + 0.25));
 }
 
 }  // namespace

@@ -111,6 +111,7 @@ protected:
       for (int k = 0; k < 8; ++k)
         t.f3.push_back(t.f3.back() + step(rng));
       t.f3_at_t = t.f3.back();
+      t.crossing_offset = i == 0 ? 0.0 : 0.1 * i + 1.0 / 3.0;
       if (i != 1)
         for (std::size_t k = 0; k < t.f3.size(); ++k)
           t.distance_to_target.push_back(0.1 / static_cast<double>(k + 3));
@@ -187,6 +188,7 @@ TEST_F(LearningFilesTest, SavedLibraryLoadsBackBitForBit)
       EXPECT_LE(std::abs(a.f3[k] - b.f3[k]), EPS);
     }
     EXPECT_EQ(a.distance_to_target, b.distance_to_target);
+    EXPECT_EQ(bitsOf(a.crossing_offset), bitsOf(b.crossing_offset));
   }
   EXPECT_TRUE(loaded.library.trajectory(1).distance_to_target.empty());
   EXPECT_EQ(loaded.library.samplePeriod(), 0.16);
@@ -235,6 +237,8 @@ TEST_F(LearningFilesTest, HandWrittenDocumentsLoad)
   EXPECT_EQ(l.library.deltaF3Keys(), (std::vector<double>{ 600.0, 800.0 }));
   EXPECT_EQ(l.library.trajectory(1).distance_to_target, (std::vector<double>{ 0.02, 0.005, 0.0 }));
   EXPECT_EQ(l.provenance.parameters.at("acceleration"), "0.1");
+  // Written before the classes shared one D: each begins at its own F3^D.
+  EXPECT_EQ(l.library.trajectory(0).crossing_offset, 0.0);
   const FmfnnSetFile f = loadFmfnnSet(write("fmfnn.yaml", kFmfnnText));
   EXPECT_EQ(f.set.size(), 2u);
   EXPECT_EQ(f.set.network(1).slope(), 0.5);
@@ -291,6 +295,9 @@ TEST_F(LearningFilesTest, BadLibraryFilesAreRejectedNamingTheField)
   expectLibraryRejected(edited(text, "    f3_at_d: 11100.0", "    f3_at_d: 11100.0\n    f3_at_D: 1.0"),
                         "trajectories[1].f3_at_D");
   expectLibraryRejected(edited(text, "    f3_at_d: 11000.0\n", ""), "trajectories[0].f3_at_d");
+  for (const char* offset : { "-0.1", "1.0", ".nan" })
+    expectLibraryRejected(edited(text, "    f3_at_t: 14100.0", std::string("    f3_at_t: 14100.0\n    crossing_offset: ") + offset),
+                          "trajectories[1].crossing_offset");
   expectLibraryRejected(edited(text, "  date: 2000-01-01\n", ""), "provenance.date");
   expectLibraryRejected(edited(text, "trajectories:", "trajectory:"), "trajectory");
   expectLibraryRejected(edited(text, "f3: [11000.0, 12500.0, 14000.0]", "f3: [11000.0, 12500.0, 14000.0"),

@@ -107,7 +107,7 @@ TEST(OnlineLearning, WithoutAFixedClassTheTrialTrainsTheClassNearestDeltaF3AtD)
   const FmfnnSet initial = initialFmfnnSet(lib, FmfnnLayout{}, 1.0);
   OnlineLearning::Options options;
   options.parameters = parameters();
-  EXPECT_FALSE(OnlineLearning(lib, initial, options).f3AtD());
+  EXPECT_FALSE(OnlineLearning(lib, initial, options).trajectoryClass());
   const std::vector<double>& keys = lib.deltaF3Keys();
   for (std::size_t c = 0; c < 2; ++c)
   {
@@ -120,7 +120,7 @@ TEST(OnlineLearning, WithoutAFixedClassTheTrialTrainsTheClassNearestDeltaF3AtD)
   }
 }
 
-TEST(OnlineLearning, AFixedClassBeginsDToTAtItsOwnF3AtD)
+TEST(OnlineLearning, AFixedClassIsTheClassEveryTrialTrains)
 {
   const TrajectoryLibrary lib = library();
   OnlineLearning::Options options;
@@ -129,8 +129,8 @@ TEST(OnlineLearning, AFixedClassBeginsDToTAtItsOwnF3AtD)
   {
     options.trajectory_class = c;
     const OnlineLearning learning(lib, initialFmfnnSet(lib, FmfnnLayout{}, 1.0), options);
-    ASSERT_TRUE(learning.f3AtD());
-    EXPECT_EQ(*learning.f3AtD(), lib.trajectory(std::size_t(c)).f3_at_d);
+    ASSERT_TRUE(learning.trajectoryClass());
+    EXPECT_EQ(*learning.trajectoryClass(), std::size_t(c));
   }
 }
 

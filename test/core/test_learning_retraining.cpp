@@ -239,9 +239,27 @@ TEST_F(RetrainingTest, SegmentTooShortToLearnFromIsRefused)
   for (std::size_t i = 0; i < gappy.samples.size(); ++i)
   {
     gappy.samples[i].t = 3 * i;
+    gappy.samples[i].time_since_d =
+        (static_cast<double>(3 * i) + library->trajectory(1).crossing_offset) * library->samplePeriod();
     gappy.samples[i].f3_reference = library->trajectory(1).reference(3 * i);
   }
   expectRefused({ gappy }, { "too short", "at most 1 of them consecutive" });
+}
+
+TEST_F(RetrainingTest, ReferencesAtTheTimeSinceTheCrossingAreAccepted)
+{
+  // A servo that crossed F3^D a quarter sample before its first D->T image: its records carry F3^R
+  // at that time since the crossing, not at whole samples.
+  RecordedSegment s = segmentOfClass(1, 4, 6);
+  for (std::size_t i = 0; i < s.samples.size(); ++i)
+  {
+    const double since = static_cast<double>(s.samples[i].t) + 0.25;
+    s.samples[i].time_since_d = since * library->samplePeriod();
+    s.samples[i].f3_reference = library->trajectory(1).referenceSinceCrossing(since);
+  }
+  EXPECT_NO_THROW(validateSegments({ s }, *library, learning));
+  s.samples[2].time_since_d += 0.5 * library->samplePeriod();
+  expectRefused({ s }, { "t = 2: f3_reference", "recorded against another library" });
 }
 
 TEST_F(RetrainingTest, SamplesOutOfOrderAreRefused)

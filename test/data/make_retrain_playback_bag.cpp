@@ -20,6 +20,7 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <tf2_eigen/tf2_eigen.h>
 
+#include "fuzzy_visual_servo/control/law_file.h"
 #include "fuzzy_visual_servo/control/servo_controller.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 #include "fuzzy_visual_servo/experiments/experiment_rig.h"
@@ -37,7 +38,7 @@ namespace fs = std::filesystem;
 namespace
 {
 const char* const kUsage =
-    "usage: make_retrain_playback_bag --out-dir DIR [--scenario FILE] [--urdf FILE] [--rules-dir DIR]\n"
+    "usage: make_retrain_playback_bag --out-dir DIR [--scenario FILE] [--urdf FILE] [--rules-dir DIR] [--laws-dir DIR]\n"
     "                                 [--start x,y,z] [--max-samples N]\n"
     "Servos from --start (default A1 of the scenario) to T in the headless simulator with the tables of\n"
     "--rules-dir (yaw, pitch, range, fmfnn, trajectories .yaml; default the package's config/rules) and\n"
@@ -70,7 +71,8 @@ geometry_msgs::PoseStamped poseMsg(const Eigen::Isometry3d& pose, const ros::Tim
 int main(int argc, char** argv)
 {
   return fvs::tools::runTool("make_retrain_playback_bag", kUsage, [&] {
-    const fvs::tools::Options o(argc, argv, { "--out-dir", "--scenario", "--urdf", "--rules-dir", "--start", "--max-samples" });
+    const fvs::tools::Options o(argc, argv,
+                                { "--out-dir", "--scenario", "--urdf", "--rules-dir", "--laws-dir", "--start", "--max-samples" });
     if (!o.has("--out-dir"))
       throw fvs::tools::UsageError("--out-dir is required");
     const fs::path out_dir = o.get("--out-dir", "");
@@ -93,8 +95,11 @@ int main(int argc, char** argv)
 
     fvs::experiments::ExperimentRig rig(scenario, o.path("--urdf", "urdf/scara.urdf"), tables);
     // The ServoController nodelet's defaults: F3^D of the class with the largest delta F3, the
-    // library's sampling period, the scenario's limits (config/servo_controller.yaml).
-    fvs::control::ServoParameters parameters = rig.servoParameters(library.trajectories().back().f3_at_d);
+    // library's sampling period, the scenario's limits (config/servo_controller.yaml), the
+    // default law's file (servo_controller.launch loads it).
+    fvs::control::ServoParameters parameters = fvs::control::applyLawFile(
+        o.path("--laws-dir", "config") + "/law_" + fvs::control::toString(fvs::control::kDefaultLaw) + ".yaml",
+        rig.servoParameters(library.trajectories().back().f3_at_d));
     parameters.sample_period = library.samplePeriod();
     rig.placeCamera(start, 0.0);
     fvs::control::ServoController controller(fmfnn.set, rig.tables().range, parameters);

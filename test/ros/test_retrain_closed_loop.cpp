@@ -50,7 +50,7 @@ protected:
 
   void TearDown() override { fs::remove_all(dir); }
 
-  /// Where each class's linear move starts, in class order, as experiment train finds them.
+  /// Where each class's learning trials start, in class order, as experiment train finds them.
   std::vector<std::optional<Eigen::Vector3d>> classStarts(const fvs::learning::TrajectoryLibrary& library) const
   {
     const fvs::sim::Scenario scenario = fvs::sim::loadScenario(kSource + "/config/scenario_paper.yaml");
@@ -60,10 +60,11 @@ protected:
     fvs::experiments::ExperimentRig rig(scenario, kSource + "/urdf/scara.urdf", tables);
     const auto moves =
         fvs::experiments::sortByDeltaF3(fvs::experiments::recordLinearMoves(rig, scenario.points.learning_starts));
-    std::vector<std::optional<Eigen::Vector3d>> starts;
-    for (const auto& m : moves)
-      starts.emplace_back(m.start);
     EXPECT_EQ(fvs::experiments::makeLibrary(moves, scenario.timing.visual_period), library);
+    std::vector<std::optional<Eigen::Vector3d>> starts;
+    for (const Eigen::Vector3d& s :
+         fvs::experiments::trainingStarts(rig, library, scenario.points.learning_starts.front()))
+      starts.emplace_back(s);
     return starts;
   }
 

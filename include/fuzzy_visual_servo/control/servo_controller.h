@@ -29,9 +29,30 @@ enum class ServoPhase
 /// "IDLE", "A_TO_D", "D_TO_T", "ARRIVED", "LOST", as in ServoState.msg.
 const char* phaseName(ServoPhase phase);
 
+/// The two control laws (config/law_paper.yaml, config/law_predictive.yaml). Both take the D->T
+/// step from the learned networks (Eq. 12, 20) and nothing else; they differ in what the
+/// controller knows of the robot.
+enum class ControlLaw
+{
+  /// Eq. (14)-(24) as read in docs/paper_notes.md, on the image as it is: no robot model, no cap
+  /// on the step but the robot's own limits.
+  Paper,
+  /// The same law acting on where the camera will be when its command starts: the motion
+  /// commanded but not yet executed (one sample of delay, the lag a/(s + a)) is predicted, the
+  /// part of it across the line to T is taken back, and in tracking the square's motion is
+  /// predicted too. The step along the line is still the networks' alone.
+  Predictive,
+};
+
+/// "paper" or "predictive", as in files, parameters and options.
+std::string toString(ControlLaw law);
+/// @throws std::invalid_argument naming the text when it is neither name.
+ControlLaw parseControlLaw(const std::string& text);
+
 /// Parameters of the control law, in the units of the paper's §4 and §5.
 struct ServoParameters
 {
+  ControlLaw law = ControlLaw::Predictive;  ///< see ControlLaw
   double approach_step = 0.011;      ///< A->D translation per visual sample, the maximum speed [m]
   double max_translation = 0.011;    ///< largest translation per axis per visual sample (§5) [m]
   double max_rotation = 0.0872664625997165;  ///< g_beta_m, largest rotation per visual sample [rad]
@@ -41,19 +62,19 @@ struct ServoParameters
   double roll_gain = 0.5;            ///< deltaX6 = roll_gain (0 - gamma) where roll is actuated [1]
   double position_tolerance = 3e-4;  ///< arrival: estimated distance to T [m]
   double angle_tolerance = 0.0035;   ///< arrival: relative yaw and gaze angle [rad]
-  bool pitch_and_roll_actuated = false;  ///< false on the SCARA: deltaX4 = deltaX6 = 0
+  bool pitch_and_roll_actuated = false;  ///< false on the SCARA: deltaX4 and deltaX6 are computed, not commanded
   /// Keep servoing at T (moving object, Fig. 11) instead of stopping: past D the reference is
   /// put on T each sample (the FMFNN's step vanishes at the set point, so it cannot follow).
   bool track = false;
   /// In tracking, predict the square's motion from successive images and aim where T will be,
   /// which removes the lag the one-sample delay and the robot's lag would leave (Fig. 11).
+  /// Predictive law only.
   bool predict_target_motion = false;
   double target_position_gain = 0.25;  ///< alpha of the alpha-beta tracker of T, (0, 1] [1]
   double target_velocity_gain = 0.05;  ///< beta of the alpha-beta tracker of T, (0, 1] [1]
-  /// Robot model used to predict the motion already commanded but not yet seen in the image.
+  /// Robot model of the predictive law: the motion already commanded but not yet seen.
   double lag_pole = 6.5;             ///< each axis follows its commands as a/(s + a) (Fig. 6) [1/s]
   double sample_period = 0.16;       ///< visual sampling period [s]
-  bool predict = true;               ///< false: act on the image as it is (the paper's law, delayed)
 };
 
 /// What the controller knows after a sample, for ServoState and the experiments.
@@ -63,8 +84,14 @@ struct ServoStatus
   std::size_t samples_in_phase = 0;  ///< visual samples since the phase began (0 on its first)
   double f3 = 0.0;                   ///< measured area [px^2]
   double f3_equivalent = 0.0;        ///< the area the L path shows at this distance to T [px^2]
-  double delta_f3 = 0.0;             ///< F3 change per sample; frozen at D once in D->T [px^2/sample]
+  /// delta F3 that identifies the approach for Eq. (12) [px^2/sample]: the area change the L path
+  /// shows at D for the speed at which the camera closes in on T, measured over the last sample;
+  /// frozen at D once in D->T (docs/paper_notes.md, Eq. 12).
+  double delta_f3 = 0.0;
+  learning::ClassBracket bracket;    ///< the two networks Eq. (12) blends for delta_f3, and the weight
   double approach_step = 0.0;        ///< Psi of Eq. (12) used in D->T [m]
+  double pitch_increment = 0.0;      ///< deltaX4 of Eq. (23), computed also where pitch is not actuated [rad]
+  bool limited = false;              ///< the robot's per-sample limits changed the command of this sample
   Eigen::Vector3d target_motion = Eigen::Vector3d::Zero();  ///< T's estimated motion per sample, camera frame [m]
   double position_error = 0.0;       ///< estimated distance to T [m]
   double yaw_error = 0.0;            ///< estimated relative yaw beta [rad]
@@ -77,6 +104,25 @@ struct ServoCommand
   ServoStatus status;
 };
 
+/// How Eq. (12) identifies an approach (ServoStatus::delta_f3): the area change the L path shows
+/// at D, where the square is Z_D = Z(F3^D) away, when the camera closes in on T by `closing` per
+/// visual sample: A(Z_D) - A(Z_D + closing), A the range table inverted [px^2/sample].
+/// @param range the estimator's F3_hat -> Z table
+double deltaF3ForClosing(const io::RuleTable& range, double f3_at_d, double closing);
+
+/// The closing distance per visual sample [m] that deltaF3ForClosing() identifies as delta_f3:
+/// the speed at which a servo must reach D to be taken for that trajectory class.
+/// @throws std::invalid_argument for a delta_f3 no closing in [0, 0.1 m] gives.
+double closingForDeltaF3(const io::RuleTable& range, double f3_at_d, double delta_f3);
+
+/// The parameters of a learning trial of one trajectory class (§3, Fig. 9), from those of the
+/// servo: the paper's law (nothing predicted), D->T from the class's F3^D, and A->D at the speed
+/// with which the class passes D (closingForDeltaF3() of its key, at most max_translation), so
+/// that the trial reaches D the way a servo of that class does. For the class that passes D at
+/// full speed this is the paper's "maximum velocity unless F3 < F3^D".
+ServoParameters learningTrialParameters(ServoParameters servo, const io::RuleTable& range,
+                                        const learning::DesiredTrajectory& trajectory);
+
 /// Replaces the FMFNN's step in D->T (used by training, where an FmfnnTrainer learns it):
 /// called once per D->T sample with the measured F3 [px^2]; returns deltaX3 [m].
 using ApproachStepSource = std::function<double(double f3)>;
@@ -88,11 +134,11 @@ using ApproachStepSource = std::function<double(double f3)>;
 /// D->T: estimate T in the camera frame from Z_c*, alpha, beta, g_alpha, g_beta (Eq. 17-19), move
 ///       along the line to it by Psi (Eq. 12, 20) and turn by E_beta + kp g_beta (Eq. 22, 24).
 ///
-/// With `predict`, the law acts on where the camera will be when its command starts: the robot
+/// ControlLaw::Predictive acts on where the camera will be when its command starts: the robot
 /// executes a command one visual sample after the image it answers and follows it through the
 /// lag a/(s + a), so the controller keeps the part of its earlier commands not yet executed
 /// (a world-fixed displacement and heading change) and plans from there: it cancels the part of
-/// that motion across the desired line and adds its new step along it (docs/paper_notes.md).
+/// that motion across the desired line; the step along it is the networks' (docs/paper_notes.md).
 class ServoController
 {
 public:
@@ -117,29 +163,43 @@ public:
   const ServoParameters& parameters() const { return parameters_; }
   void setParameters(const ServoParameters& parameters);
   const learning::FmfnnSet& networks() const { return networks_; }
-  void setNetworks(learning::FmfnnSet networks) { networks_ = std::move(networks); }
+  void setNetworks(learning::FmfnnSet networks)
+  {
+    networks_ = std::move(networks);
+    setParameters(parameters_);  // the classes' speeds at D follow the keys
+  }
 
 private:
   struct Geometry;
   void advanceModel();
   Geometry predictedGeometry(const estimation::PoseEstimate& e) const;
+  bool predicts() const { return parameters_.law == ControlLaw::Predictive; }
+  void identifyApproach(double distance_to_target);
+  bool atRest(double distance_to_target) const;
   CameraIncrement approachAlongLineOfSight(const Geometry& g) const;
-  CameraIncrement approachTarget(const Geometry& g, double step) const;
   CameraIncrement approachAlongLine(const Geometry& g, const Eigen::Vector3d& direction, double step) const;
-  CameraIncrement followTarget(const Geometry& g) const;
+  CameraIncrement trackTarget(const Geometry& g, double step) const;
+  double equivalentArea(const estimation::PoseEstimate& e, double distance_to_target) const;
+  double networkStep(double f3);
+  double arrivalStep() const;
+  double closingAt(double delta_f3) const;
+  Eigen::Vector3d towardSquareThroughTarget(const Geometry& g) const;
   void estimateTargetMotion(Geometry& g);
   double gazeRotation(const Geometry& g, const Eigen::Vector3d& translation, double gain) const;
-  CameraIncrement limit(CameraIncrement c) const;
+  double pitchRotation(const Geometry& g, const Eigen::Vector3d& translation, double gain) const;
+  CameraIncrement limit(CameraIncrement c, bool* limited) const;
   void enter(ServoPhase phase);
   void remember(const CameraIncrement& c);
 
   learning::FmfnnSet networks_;
   fuzzy::TakagiSugenoTable area_at_distance_;  ///< Z [m] -> F3 [px^2], the range table inverted
+  fuzzy::TakagiSugenoTable distance_at_area_;  ///< F3_hat [px^2] -> Z [m], the range table
   ServoParameters parameters_;
   ServoStatus status_;
   ServoPhase resume_phase_ = ServoPhase::AToD;  ///< where Lost returns to
-  double previous_f3_ = 0.0;
-  bool have_previous_f3_ = false;
+  double distance_at_d_ = 0.0;  ///< Z at F3^D on the L path, from the range table [m]
+  std::optional<double> previous_distance_;  ///< estimated distance to T at the last image seen [m]
+  std::vector<double> class_steps_;  ///< per class, the closing distance per sample it passed D with [m]
   // Motion commanded but not yet executed, in the frame of the last image: the remainder right
   // after the last applied command and the command that will be applied next.
   Eigen::Vector3d pending_translation_ = Eigen::Vector3d::Zero();  ///< [m]

@@ -12,9 +12,16 @@ namespace fuzzy_visual_servo
 namespace control
 {
 /// Turns a servo's statuses into the D->T feature-trajectory records of §3 (what a bag of
-/// trajectory_samples holds): at D the class nearest the measured delta F3 picks F3^R(t), and t
-/// counts visual samples on the clock since D, so that images the controller did not see (the
-/// square lost) leave a gap in t, as FmfnnTrainer::replay expects.
+/// trajectory_samples holds), as the networks saw them, so that replaying them through Eq. (11)
+/// (learning::retrainOpenLoop) learns from what the networks did: the records begin at the first
+/// D->T image whose network-input area (ServoStatus::f3_equivalent) reaches F3^D (before it, off
+/// the L path, the step was the approach's speed at D, not the networks'); the class nearest the
+/// delta F3 identified at D picks F3^R; t counts visual samples on the clock from there, so that
+/// images the controller did not see (the square lost) leave a gap in t, as FmfnnTrainer::replay
+/// expects; time_since_d is the time since the area crossed F3^D (interpolated between the two
+/// images around it) and f3_reference F3^R at that time, so that a servo that crossed F3^D at
+/// another instant between two images than the class's move did is compared with F3^R at the
+/// same time since the crossing (DesiredTrajectory::referenceSinceCrossing()).
 class TrajectorySampleRecorder
 {
 public:
@@ -27,21 +34,30 @@ public:
 
   struct Record
   {
-    double f3_reference = 0.0;                         ///< F3^R(t) while in D->T (or lost in it), else 0
-    std::optional<learning::TrajectorySample> sample;  ///< only on D->T samples
+    /// F3^R at the time since the crossing while in D->T (or lost in it) and past it, else 0
+    double f3_reference = 0.0;
+    std::optional<learning::TrajectorySample> sample;  ///< only on D->T samples past the crossing
   };
 
   /// One status of the controller, at sim/ROS time `time` [s], in servo trial `trial`.
   Record observe(const ServoStatus& status, double time, std::size_t trial);
 
   /// Forgets D, e.g. when a new servo starts.
-  void reset() { in_d_to_t_ = false; }
+  void reset()
+  {
+    in_d_to_t_ = false;
+    crossed_ = false;
+    previous_area_.reset();
+  }
 
 private:
   const learning::TrajectoryLibrary* library_;
   double period_;
   bool in_d_to_t_ = false;
-  double time_at_d_ = 0.0;
+  bool crossed_ = false;
+  double time_at_crossing_ = 0.0;  ///< of the first image past the crossing [s]
+  double crossing_offset_ = 0.0;   ///< samples from the crossing to that image, in [0, 1)
+  std::optional<double> previous_area_;  ///< network-input area of the last status seen [px^2]
   std::size_t trajectory_class_ = 0;
 };
 

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "fuzzy_visual_servo/experiments/ablation.h"
 #include "fuzzy_visual_servo/experiments/servo_runner.h"
 #include "fuzzy_visual_servo/experiments/tracking.h"
 #include "fuzzy_visual_servo/experiments/training.h"
@@ -34,9 +35,11 @@ std::string formatSeriesCsvRows(const std::vector<ServoSample>& samples,
 std::string formatLinearMovesCsv(const std::vector<LinearMoveRecording>& recordings);
 
 /// summary.json of `experiment servo` (Fig. 10): per start `final_error_mm`,
-/// `dt_path_error_mean_mm`, `dt_path_error_max_mm`, `ad_path_ratio`, `samples_to_arrive` (null
-/// when not arrived), `arrived` and the name of its series file; the worst of each over all
-/// starts. JSON (yaml-cpp's emitter in flow style, double-quoted strings).
+/// `dt_path_error_mean_mm`, `dt_path_error_max_mm` (also `*_from_switch_mm`), `ad_path_ratio`,
+/// `samples_to_arrive` (null when not arrived), `arrived`, `overshoot_mm`, `f3_rms_error_pct`,
+/// `eq12_classes`, `eq12_weights`, `cap_bound_samples` and the name of its series file; the
+/// worst of the first four over all starts. JSON (yaml-cpp's emitter in flow style,
+/// double-quoted strings).
 std::string servoSummaryJson(const std::vector<ServoRun>& runs, const std::vector<std::string>& series_files,
                              double f3_at_d, const RunSettings& settings);
 
@@ -47,9 +50,36 @@ std::string trainingSummaryJson(const TrainingResult& result, const std::vector<
                                 const RunSettings& settings);
 
 /// summary.json of `experiment track` (Fig. 11): `steady_state_error_mm` and its maximum over
-/// the second half of the square's motion, the camera start, the duration.
+/// the second half of the square's motion, `steady_state_error_y_mm` along the paper's camera Y
+/// axis and `steady_state_error_axes_mm` along the optical axes, the camera start, the duration.
 std::string trackingSummaryJson(const TrackingResult& result, const TrackingOptions& options,
                                 const std::string& series_file, const RunSettings& settings);
+
+/// The frozen evaluation runs of a class's training (the initial network first, then one per
+/// trial) as RMS of F3^R(t) - F3(t) in % of F3^T.
+std::vector<double> evaluationPercent(const ClassTraining& training, double f3_at_t);
+
+/// summary.json of `experiment ablation`: a list `runs`, one per law x network x start, with
+/// `law`, `network` and the fields of servoSummaryJson()'s runs.
+std::string ablationSummaryJson(const std::vector<AblationRun>& rows, double f3_at_d, const RunSettings& settings);
+/// The same as a Markdown table, one row per run.
+std::string ablationMarkdown(const std::vector<AblationRun>& rows);
+
+/// One learning rule trained on all classes, for `experiment learning-rules`.
+struct RuleComparisonRow
+{
+  learning::LearningParameters learning;
+  TrainingResult result;
+  std::vector<double> f3_at_t;  ///< F3^T per class [px^2]
+};
+/// summary.json of `experiment learning-rules`: per rule its parameters, `trials_to_converge` and
+/// per class the frozen runs' `rms_f3_error_pct`; `area_response_px2_per_mm`, the area change at
+/// samples t, t + 1, ... after a change of the command of sample t (areaResponseToCommand()).
+std::string ruleComparisonJson(const std::vector<RuleComparisonRow>& rows, const std::vector<double>& response,
+                               const RunSettings& settings);
+/// The same as a Markdown table, one row per rule (the worst class at each trial), and the
+/// response below it.
+std::string ruleComparisonMarkdown(const std::vector<RuleComparisonRow>& rows, const std::vector<double>& response);
 
 }  // namespace experiments
 }  // namespace fuzzy_visual_servo

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -11,6 +12,7 @@
 
 #include "fuzzy_visual_servo/control/servo_controller.h"
 #include "fuzzy_visual_servo/experiments/experiment_rig.h"
+#include "fuzzy_visual_servo/learning/desired_trajectory.h"
 #include "fuzzy_visual_servo/learning/fmfnn.h"
 #include "fuzzy_visual_servo/learning/fmfnn_trainer.h"
 
@@ -77,7 +79,12 @@ private:
 struct ServoRunOptions
 {
   std::size_t max_samples = 300;   ///< give up (arrived = false) after this many samples
-  std::size_t settle_samples = 6;  ///< recorded after ARRIVED, while the robot's lag runs out
+  /// Recorded after ARRIVED, while the robot's lag runs out; with a library, at least until the
+  /// desired trajectory has ended (ServoMetrics::f3_rms_error_pct).
+  std::size_t settle_samples = 6;
+  /// The desired trajectories the networks were learnt on; when given, the metrics include the
+  /// F3 error against them (ServoMetrics::f3_rms_error_pct).
+  const learning::TrajectoryLibrary* library = nullptr;
 };
 
 /// What Fig. 10 shows of one servo, from the ground truth.
@@ -100,15 +107,36 @@ struct ServoMetrics
   Eigen::Vector3d d_switch = Eigen::Vector3d::Zero();  ///< [m]
   double dt_path_error_mean_from_switch = 0.0;         ///< [m]
   double dt_path_error_max_from_switch = 0.0;          ///< [m]
+  /// Farthest the camera got past T along the approach line D -> T, over the D->T samples [m], >= 0.
+  double overshoot = 0.0;
+  /// The networks Eq. (12) blended on this servo (fixed at D) and the weight of the upper one.
+  learning::ClassBracket eq12;
+  /// D->T samples (up to arrival) on which the robot's per-sample limits changed the command:
+  /// the only cap either law puts on the networks' step.
+  std::size_t cap_bound_samples = 0;
+  /// RMS of F3 - F3^R(t) over the desired trajectory, in % of F3^T: the quantity the FMFNN is
+  /// trained to minimise. F3 is the area the networks are evaluated on (ServoStatus::
+  /// f3_equivalent, the measured F3 on the L path), F3^R the desired trajectories of the two
+  /// classes Eq. (12) blends, blended with its weights, both on the time since the area crossed
+  /// F3^D (for a servo that began beyond F3^D, since F3^R reached its first area), over the
+  /// images from that crossing until F3^R has ended, whether the servo arrived before or not;
+  /// NaN without a library or when the area never reached F3^D.
+  double f3_rms_error_pct = std::numeric_limits<double>::quiet_NaN();
+  std::size_t f3_reference_samples = 0;  ///< samples in f3_rms_error_pct
 };
 
 /// Metrics of a servo that started at rest at `a` [m]. The controller switches to D->T on an
 /// image; the robot executes that command `command_delay_samples` later, and the camera's
 /// position then is D. The D->T samples are those from D on (up to arrival when it arrived),
-/// the A->D path runs from a to D.
+/// the A->D path runs from a to D. With a library, also the F3 error against F3^R.
 /// @throws std::invalid_argument when the series is empty or never reached D->T.
 ServoMetrics servoMetrics(const std::vector<ServoSample>& samples, const Eigen::Vector3d& a,
-                          std::size_t command_delay_samples);
+                          std::size_t command_delay_samples, const learning::TrajectoryLibrary* library = nullptr);
+
+/// The desired area of a servo whose Eq. (12) bracket is b, tau visual samples after its area
+/// crossed F3^D: the two classes' DesiredTrajectory::referenceSinceCrossing() blended with the
+/// bracket's weights [px^2].
+double blendedReference(const learning::TrajectoryLibrary& library, const learning::ClassBracket& b, double tau);
 
 /// Distance of p from the segment a-b [m] (from a when the segment is a point).
 double distanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b);

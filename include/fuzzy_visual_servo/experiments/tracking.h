@@ -2,6 +2,7 @@
 #define FUZZY_VISUAL_SERVO_EXPERIMENTS_TRACKING_H
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -19,10 +20,12 @@ struct TrackingOptions
   Eigen::Vector3d object_end = Eigen::Vector3d::Zero();    ///< [m]
   double speed = 0.003;       ///< [m/s], > 0
   double object_yaw = 0.0;    ///< heading of the square [rad] (sim::TrackingConfig::object_yaw)
-  /// Let the controller predict the square's motion and aim where T will be
-  /// (ServoParameters::predict_target_motion), against the one-sample delay of Fig. 11.
-  bool predict_target = false;
+  /// Where the camera starts, at rest, looking at the square's start [m] (Fig. 11: the paper's
+  /// (39.0, 80.0, 39.0) cm); none: at T relative to the square's start.
+  std::optional<Eigen::Vector3d> camera_start;
   std::size_t extra_samples = 10;    ///< recorded after the square has stopped
+  /// A motion takes at most this many visual samples (the run would not end otherwise).
+  std::size_t max_samples = 2000;
 
   /// The scenario's tracking block.
   static TrackingOptions fromScenario(const sim::Scenario& scenario);
@@ -36,16 +39,23 @@ struct TrackingResult
   double motion_duration = 0.0;        ///< the square travels this long [s]
   double steady_state_error = 0.0;     ///< mean camera-to-desired distance over the second half of the motion [m]
   double steady_state_error_max = 0.0; ///< largest such distance [m]
+  /// Mean |camera - desired| along each axis of the camera's optical frame (x right, y down, z
+  /// forward) over the same samples [m]. The paper reports its 0.5 mm "for the Y-axis of the
+  /// camera frame", its cY being the horizontal image axis (Eq. 13: F1 = k_s f cY_o / cZ_o),
+  /// which is optical x here: steadyStateErrorY().
+  Eigen::Vector3d steady_state_error_axes = Eigen::Vector3d::Zero();
+  double steadyStateErrorY() const { return steady_state_error_axes.x(); }
   std::size_t steady_state_samples = 0;
   std::size_t lost_samples = 0;        ///< samples without valid features
 };
 
-/// Tracks the square moving on a straight line: the camera starts at rest at T relative to the
-/// square at object_start (Z_T in front of its face, looking at it), the square starts moving
-/// with the first sample, and the servo keeps T's relative pose (`parameters` with track = true
-/// and predict_target_motion = options.predict_target).
-/// @throws std::invalid_argument for a speed that is not positive, a start out of reach or
-///         without the square in view.
+/// Tracks the square moving on a straight line: the camera starts at rest at camera_start
+/// looking at the square's start (or at T relative to it), the square starts moving with the
+/// first sample, and the servo goes to T and keeps T's relative pose (`parameters` with
+/// track = true; its law decides whether the square's motion is predicted).
+/// @throws std::invalid_argument for a speed that is not positive or a path so short or slow
+///         that it would take more than max_samples, a start out of reach or without the square
+///         in view.
 TrackingResult runTracking(ExperimentRig& rig, const learning::FmfnnSet& networks,
                            control::ServoParameters parameters, const TrackingOptions& options);
 

@@ -24,6 +24,11 @@ struct DesiredTrajectory
   std::vector<double> f3;      ///< F3^R(0..N−1) [px²], N >= 2, each finite and > 0
   /// Distance from the camera to T at each sample [m], each >= 0; empty when not measured.
   std::vector<double> distance_to_target;
+  /// How long before f3[0] the area crossed F3^D [visual samples], in [0, 1): 0 when the
+  /// trajectory begins exactly at F3^D (the move from L_1, whose D defines F3^D); a move from L_i
+  /// that passes the same D crosses it between two images. Lets runs that reach D at another
+  /// phase be compared with F3^R on the time since the crossing (referenceSinceCrossing()).
+  double crossing_offset = 0.0;
 
   /// Number of samples N.
   std::size_t size() const { return f3.size(); }
@@ -37,6 +42,11 @@ struct DesiredTrajectory
   /// network of Eq. (3) starts.
   /// @throws std::logic_error when no distances were recorded.
   double approachStepAtD() const;
+
+  /// F3^R at tau visual samples after the area crossed F3^D [px²], tau >= 0: linear between
+  /// F3^D at tau = 0, f3[0] at crossing_offset and the samples after it; held at the last
+  /// sample after the end.
+  double referenceSinceCrossing(double tau) const;
 
   /// The first field that breaks the invariant stated at it, if any.
   std::optional<FieldProblem> findProblem() const;
@@ -58,6 +68,16 @@ struct DesiredTrajectory
   static DesiredTrajectory fromLinearMove(const std::vector<double>& f3_series,
                                           const std::vector<double>& distance_to_target, std::size_t index_of_d);
 
+  /// The desired trajectory of a linear move from L_i that passes the D of another move
+  /// (§5: "feature trajectories for various robot speeds passing through the position D"):
+  /// F3^D is given, D is the first sample reaching it (findSampleReaching()), δF3 at D is
+  /// deltaF3AtCrossing() there, so that the key does not depend on when between two images the
+  /// move passed D, and F3^R are the samples from there on with F3 >= F3^D.
+  /// @throws std::invalid_argument as fromLinearMove(), and when fewer than two samples precede
+  ///         D (the move starts too close to D for δF3 to be measured there).
+  static DesiredTrajectory fromLinearMovePassing(const std::vector<double>& f3_series,
+                                                 const std::vector<double>& distance_to_target, double f3_at_d);
+
   bool operator==(const DesiredTrajectory& other) const;
   bool operator!=(const DesiredTrajectory& other) const { return !(*this == other); }
 };
@@ -72,6 +92,16 @@ struct DesiredTrajectory
 /// @throws std::invalid_argument for fewer than 3 samples, non-finite distances, a tolerance
 ///         out of range, or a series that never approaches T.
 std::size_t findDecelerationStart(const std::vector<double>& distance_to_target, double speed_tolerance = 0.01);
+
+/// δF3 at the instant a sampled approach crosses f3_threshold [px²/sample]. With k the first
+/// sample reaching the threshold and φ = (threshold − F3(k−1)) / (F3(k) − F3(k−1)) in (0, 1] how
+/// far into the interval k − 1 .. k the crossing lies, the backward differences at k − 1 and k
+/// interpolated at φ: exactly F3(k) − F3(k−1) when F3(k) is the threshold (φ = 1). The raw
+/// difference at k would depend on the sampling phase: a move that passes D just after an image
+/// shows a difference up to one sample's growth of δF3 (about 10 % near D) larger.
+/// @throws std::invalid_argument when k < 2 and φ < 1 (the difference at k − 1 is unknown), when
+///         the area does not grow at k, or for non-finite areas.
+double deltaF3AtCrossing(const std::vector<double>& f3_series, std::size_t k, double f3_threshold);
 
 /// First sample whose area reaches f3_threshold, e.g. F3^D, for a move from L_i that passes the
 /// same D as the move from L_1.

@@ -131,6 +131,12 @@ private:
 ///         distances.
 FmfnnSet initialFmfnnSet(const TrajectoryLibrary& library, const FmfnnLayout& layout, double slope = 1.0);
 
+/// The networks of `like` with every weight replaced by step / k: a set that commands the same
+/// step at every area, for ablations (a network that learnt nothing).
+/// @param step [m], finite.
+/// @throws std::invalid_argument for a non-finite step.
+FmfnnSet constantFmfnnSet(const FmfnnSet& like, double step);
+
 }  // namespace learning
 }  // namespace fuzzy_visual_servo
 

@@ -77,7 +77,9 @@ struct TrajectorySample
   std::size_t trial = 0;             ///< learning trial, numbered from 0 by the trainer
   std::size_t trajectory_class = 0;  ///< index of the desired trajectory in its library
   std::size_t t = 0;                 ///< visual samples since D
-  double time_since_d = 0.0;         ///< t times the visual sampling period [s]
+  /// Time since the area crossed F3^D [s]: (t + the trajectory's crossing_offset) times the visual
+  /// sampling period, so that f3_reference is DesiredTrajectory::referenceSinceCrossing() there.
+  double time_since_d = 0.0;
   double f3 = 0.0;                   ///< measured area F3(t) [px²]
   double f3_reference = 0.0;         ///< desired area F3^R(t) [px²]
   double delta_f3_at_d = 0.0;        ///< δF3 at D of the desired trajectory [px²/sample]

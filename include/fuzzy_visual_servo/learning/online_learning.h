@@ -28,7 +28,9 @@ public:
     /// The class every trial trains; -1: the class nearest the delta F3 measured at D.
     int trajectory_class = -1;
     LearningParameters parameters;
-    std::size_t hold_samples = 5;  ///< D->T samples per trial after F3^R has ended
+    /// D->T samples per trial after F3^R has ended, at the set point F3^T: they teach the stop
+    /// (the weights around F3^T), so about as many as the trajectory has.
+    std::size_t hold_samples = 15;
   };
 
   /// @throws std::invalid_argument for a set that does not match the library, a class outside
@@ -45,9 +47,8 @@ public:
   /// D->T samples a trial of class c takes: its desired trajectory plus hold_samples.
   std::size_t trialLength(std::size_t c) const { return library_.trajectory(c).size() + options_.hold_samples; }
 
-  /// F3^D at which a trial of the fixed class begins D->T (its desired trajectory's, as it was
-  /// recorded from L_i); none when the class is chosen at D.
-  std::optional<double> f3AtD() const;
+  /// The class every trial trains; none when it is chosen at D.
+  std::optional<std::size_t> trajectoryClass() const;
 
   /// One D->T sample of the trial: F3 measured [px^2] and delta F3 at D [px^2/sample] (used by
   /// the first sample to choose the class). Returns the trainer's record, its trial the number
