@@ -48,8 +48,8 @@ struct ControlSetup
 void BM_ControlStep(benchmark::State& state)
 {
   const ControlSetup setup;
-  const fvs::features::ImageFeatures f = setup.rig.extractor().extract(setup.image);
-  const fvs::estimation::PoseEstimate e = setup.rig.estimator().estimate(f);
+  const fvs::features::QuadFeatures f = setup.rig.extractor().extract(setup.image);
+  const fvs::estimation::FuzzyEstimate e = setup.rig.estimator().estimate(f);
   if (!f.valid || !e.valid)
   {
     state.SkipWithError("the square is not seen in the benchmark view");
@@ -72,8 +72,8 @@ void BM_FeaturesEstimateControl640x480(benchmark::State& state)
   fvs::control::ServoController controller = setup.controller();
   for (auto _ : state)
   {
-    const fvs::features::ImageFeatures f = setup.rig.extractor().extract(setup.image);
-    const fvs::estimation::PoseEstimate e = setup.rig.estimator().estimate(f);
+    const fvs::features::QuadFeatures f = setup.rig.extractor().extract(setup.image);
+    const fvs::estimation::FuzzyEstimate e = setup.rig.estimator().estimate(f);
     const fvs::control::ServoCommand c = controller.update(f, e);
     benchmark::DoNotOptimize(c.increment.translation.data());
   }

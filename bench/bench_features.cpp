@@ -1,7 +1,7 @@
 // Feature extraction at 640x480 mono8: the perception cost per visual sample (goal <= 0.15 ms).
 #include <benchmark/benchmark.h>
 
-#include "fuzzy_visual_servo/features/image_features.h"
+#include "fuzzy_visual_servo/features/feature_extractor.h"
 #include "../test/core/render_support.h"
 
 namespace fvs = fuzzy_visual_servo;
@@ -20,7 +20,7 @@ void BM_ExtractFeatures640x480(benchmark::State& state)
   const fvs::features::FeatureExtractor extractor(fvs::features::QuadDetectorConfig(), k);
   for (auto _ : state)
   {
-    const fvs::features::ImageFeatures f = extractor.extract(image);
+    const fvs::features::QuadFeatures f = extractor.extract(image);
     benchmark::DoNotOptimize(f.f3);
     if (!f.valid)
       state.SkipWithError(f.reason.c_str());

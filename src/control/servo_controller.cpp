@@ -260,7 +260,7 @@ void ServoController::advanceModel()
   pending_yaw_ = pending_yaw_ * keep + queued_.rotation.y();
 }
 
-ServoController::Geometry ServoController::predictedGeometry(const estimation::PoseEstimate& e) const
+ServoController::Geometry ServoController::predictedGeometry(const estimation::FuzzyEstimate& e) const
 {
   // The square and T in the camera frame of the image (Eq. 17-19): the centre lies along the
   // gaze angles at depth Z_c*; T lies Z_T in front of the face, whose normal the estimated
@@ -377,7 +377,7 @@ double ServoController::arrivalStep() const
   return b.upper_weight == 0.0 ? lower : (1.0 - b.upper_weight) * lower + b.upper_weight * class_steps_[b.upper];
 }
 
-double ServoController::equivalentArea(const estimation::PoseEstimate& e, double distance_to_target) const
+double ServoController::equivalentArea(const estimation::FuzzyEstimate& e, double distance_to_target) const
 {
   // The area the L path shows at this distance to T: the measured area corrected for the tilt
   // (Eq. 17), F3_hat, scaled by how much larger the L path shows the square at Z_T + d than at
@@ -448,7 +448,7 @@ CameraIncrement ServoController::limit(CameraIncrement c, bool* limited) const
   return c;
 }
 
-ServoCommand ServoController::update(const features::ImageFeatures& f, const estimation::PoseEstimate& e,
+ServoCommand ServoController::update(const features::QuadFeatures& f, const estimation::FuzzyEstimate& e,
                                      const ApproachStepSource& approach_step)
 {
   ServoCommand out;

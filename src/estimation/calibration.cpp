@@ -13,12 +13,12 @@ namespace
 {
 /// Mean of `frames` probes of one setting, through `measure` (a feature of the view).
 double averaged(const FeatureProbe& probe, double setting, int frames, const char* what,
-                const std::function<double(const features::ImageFeatures&)>& measure)
+                const std::function<double(const features::QuadFeatures&)>& measure)
 {
   double sum = 0.0;
   for (int k = 0; k < std::max(1, frames); ++k)
   {
-    const features::ImageFeatures f = probe(setting);
+    const features::QuadFeatures f = probe(setting);
     if (!f.valid)
       throw std::runtime_error(std::string("calibration: no valid view at ") + what + " = " +
                                std::to_string(setting) + ": " + f.reason);
@@ -28,7 +28,7 @@ double averaged(const FeatureProbe& probe, double setting, int frames, const cha
 }
 
 io::RuleTable angleTable(const FeatureProbe& probe, const AngleSweep& sweep, const char* name, const char* input,
-                         const char* output, const std::function<double(const features::ImageFeatures&)>& measure,
+                         const char* output, const std::function<double(const features::QuadFeatures&)>& measure,
                          const io::Provenance& provenance)
 {
   if (!(sweep.step > 0.0) || !(sweep.max_angle > 0.0))
@@ -58,14 +58,14 @@ io::RuleTable calibrateYawTable(const FeatureProbe& probe, const AngleSweep& swe
                                 const io::Provenance& provenance)
 {
   return angleTable(probe, sweep, "yaw_from_f4", "tan_yaw_feature", "beta",
-                    [focal_px](const features::ImageFeatures& f) { return yawRuleInput(f, focal_px); }, provenance);
+                    [focal_px](const features::QuadFeatures& f) { return yawRuleInput(f, focal_px); }, provenance);
 }
 
 io::RuleTable calibratePitchTable(const FeatureProbe& probe, const AngleSweep& sweep, double focal_px,
                                   const io::Provenance& provenance)
 {
   return angleTable(probe, sweep, "pitch_from_f5", "tan_pitch_feature", "alpha",
-                    [focal_px](const features::ImageFeatures& f) { return pitchRuleInput(f, focal_px); }, provenance);
+                    [focal_px](const features::QuadFeatures& f) { return pitchRuleInput(f, focal_px); }, provenance);
 }
 
 io::RuleTable calibrateRangeTable(const FeatureProbe& probe, const RangeSweep& sweep, const io::Provenance& provenance)
@@ -79,7 +79,7 @@ io::RuleTable calibrateRangeTable(const FeatureProbe& probe, const RangeSweep& s
   for (int i = 0; i < samples; ++i)
   {
     const double d = i + 1 == samples ? sweep.near_distance : sweep.far_distance - i * sweep.sample_step;
-    const double area = averaged(probe, d, sweep.frames, "distance", [](const features::ImageFeatures& f) { return f.f3; });
+    const double area = averaged(probe, d, sweep.frames, "distance", [](const features::QuadFeatures& f) { return f.f3; });
     if (!f3.empty() && !(area > f3.back()))
       throw std::runtime_error("calibration: F3 does not grow as the camera approaches, at distance " +
                                std::to_string(d) + " m");

@@ -26,7 +26,7 @@ void expectVariables(const io::RuleTable& t, const std::string& source, const ch
 }
 }  // namespace
 
-Eigen::Isometry3d objectPoseInCamera(const PoseEstimate& e)
+Eigen::Isometry3d objectPoseInCamera(const FuzzyEstimate& e)
 {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = e.z * Eigen::Vector3d(std::tan(e.g_beta), std::tan(e.g_alpha), 1.0);
@@ -44,12 +44,12 @@ double foreshortening(double alpha, double beta, double g_alpha, double g_beta)
          std::sin(alpha) * std::tan(g_alpha);
 }
 
-double yawRuleInput(const features::ImageFeatures& f, double focal_px)
+double yawRuleInput(const features::QuadFeatures& f, double focal_px)
 {
   return ruleInput(f.f4, f.f1, focal_px);
 }
 
-double pitchRuleInput(const features::ImageFeatures& f, double focal_px)
+double pitchRuleInput(const features::QuadFeatures& f, double focal_px)
 {
   return ruleInput(f.f5, f.f2, focal_px);
 }
@@ -82,9 +82,9 @@ FuzzyPoseEstimator::FuzzyPoseEstimator(std::shared_ptr<const EstimatorTables> ta
     throw std::invalid_argument("estimator: focal lengths must be positive");
 }
 
-PoseEstimate FuzzyPoseEstimator::estimate(const features::ImageFeatures& f) const
+FuzzyEstimate FuzzyPoseEstimator::estimate(const features::QuadFeatures& f) const
 {
-  PoseEstimate e;
+  FuzzyEstimate e;
   if (!f.valid)
   {
     e.reason = f.reason.empty() ? "features not valid" : f.reason;

@@ -129,14 +129,14 @@ AccuracyReport measureAccuracy(sim::ScaraSimulator& simulator, const std::shared
       continue;  // outside the arm's reach: not a view this robot can have
     }
     simulator.setObjectOrientation(v.yaw, scenario.object.pitch);
-    const features::ImageFeatures f = extractor.extract(simulator.renderImage());
+    const features::QuadFeatures f = extractor.extract(simulator.renderImage());
     if (!f.valid)
       continue;
     const Eigen::Isometry3d camera_to_object = simulator.cameraOpticalPose().inverse() * simulator.objectPose();
     const double true_yaw = relativeYaw(camera_to_object.linear());
     const double true_depth = camera_to_object.translation().z();
 
-    const PoseEstimate e = estimator.estimate(f);
+    const FuzzyEstimate e = estimator.estimate(f);
     if (!e.valid)
       continue;
     fuzzy_yaw.push_back(std::abs(e.beta - true_yaw) * 180.0 / M_PI);

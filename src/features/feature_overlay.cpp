@@ -38,7 +38,7 @@ void drawVanishingDirection(cv::Mat& canvas, const Eigen::Vector2d& centre, cons
 }
 }  // namespace
 
-cv::Mat drawFeatureOverlay(const cv::Mat& image, const ImageFeatures& f)
+cv::Mat drawFeatureOverlay(const cv::Mat& image, const QuadFeatures& f)
 {
   cv::Mat canvas;
   if (image.channels() == 1)

@@ -1,4 +1,4 @@
-#include "fuzzy_visual_servo/features/image_features.h"
+#include "fuzzy_visual_servo/features/feature_extractor.h"
 
 #include <cmath>
 
@@ -39,9 +39,9 @@ bool vanishingFeature(const Eigen::Vector3d& v, int axis, double centre, double 
 }
 }  // namespace
 
-ImageFeatures computeImageFeatures(const QuadCorners& c, const CameraIntrinsics& k)
+QuadFeatures computeImageFeatures(const QuadCorners& c, const CameraIntrinsics& k)
 {
-  ImageFeatures f;
+  QuadFeatures f;
   f.corners = c;
   // Work relative to the principal point: better conditioned, and the frame F1, F2 live in.
   const Eigen::Vector2d pp(k.cx, k.cy);
@@ -97,12 +97,12 @@ ImageFeatures computeImageFeatures(const QuadCorners& c, const CameraIntrinsics&
   return f;
 }
 
-ImageFeatures FeatureExtractor::extract(const cv::Mat& image) const
+QuadFeatures FeatureExtractor::extract(const cv::Mat& image) const
 {
   const QuadDetection detection = detector_.detect(image);
   if (!detection.ok())
   {
-    ImageFeatures f;
+    QuadFeatures f;
     f.reason = detection.reason;
     return f;
   }

@@ -10,7 +10,7 @@
 
 #include "fuzzy_visual_servo/FeatureExtractorConfig.h"
 #include "fuzzy_visual_servo/features/feature_overlay.h"
-#include "fuzzy_visual_servo/features/image_features.h"
+#include "fuzzy_visual_servo/features/feature_extractor.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 
 namespace fuzzy_visual_servo
@@ -79,7 +79,7 @@ class FeatureExtractorNodelet : public nodelet::Nodelet
       std::lock_guard<std::mutex> lock(config_mutex_);
       config = detector_config_;
     }
-    const features::ImageFeatures result = features::FeatureExtractor(config, intrinsics).extract(cv_image->image);
+    const features::QuadFeatures result = features::FeatureExtractor(config, intrinsics).extract(cv_image->image);
     if (features_pub_.getNumSubscribers() > 0)
       features_pub_.publish(toMsg(result, image->header));
     if (debug_pub_.getNumSubscribers() > 0)

@@ -7,7 +7,7 @@
 
 namespace fuzzy_visual_servo
 {
-ImageFeatures toMsg(const features::ImageFeatures& f, const std_msgs::Header& header)
+ImageFeatures toMsg(const features::QuadFeatures& f, const std_msgs::Header& header)
 {
   ImageFeatures msg;
   msg.header = header;
@@ -36,9 +36,9 @@ ImageFeatures toMsg(const features::ImageFeatures& f, const std_msgs::Header& he
   return msg;
 }
 
-features::ImageFeatures fromMsg(const ImageFeatures& msg)
+features::QuadFeatures fromMsg(const ImageFeatures& msg)
 {
-  features::ImageFeatures f;
+  features::QuadFeatures f;
   f.valid = msg.valid;
   f.reason = msg.reason;
   for (std::size_t i = 0; i < 4; ++i)
@@ -59,7 +59,7 @@ features::ImageFeatures fromMsg(const ImageFeatures& msg)
   return f;
 }
 
-PoseEstimate toMsg(const estimation::PoseEstimate& e, const std_msgs::Header& header)
+PoseEstimate toMsg(const estimation::FuzzyEstimate& e, const std_msgs::Header& header)
 {
   PoseEstimate msg;
   msg.header = header;
@@ -75,9 +75,9 @@ PoseEstimate toMsg(const estimation::PoseEstimate& e, const std_msgs::Header& he
   return msg;
 }
 
-estimation::PoseEstimate fromMsg(const PoseEstimate& msg)
+estimation::FuzzyEstimate fromMsg(const PoseEstimate& msg)
 {
-  estimation::PoseEstimate e;
+  estimation::FuzzyEstimate e;
   e.valid = msg.valid;
   e.reason = msg.reason;
   e.alpha = msg.alpha;

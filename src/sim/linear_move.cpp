@@ -49,16 +49,16 @@ double TrapezoidalProfile::rate(double tau) const
   return std::min({ peak_rate_, acceleration_ * tau, acceleration_ * (duration_ - tau) });
 }
 
-LinearMove::LinearMove(const CameraPose& start, const CameraPose& target, double start_time, double max_speed,
+LinearMoveProfile::LinearMoveProfile(const CameraPose& start, const CameraPose& target, double start_time, double max_speed,
                        double acceleration, double max_yaw_rate)
   : start_(start), target_(target), start_time_(start_time)
 {
   if (!start.position.allFinite() || !target.position.allFinite() || !std::isfinite(start.yaw) ||
       !std::isfinite(target.yaw) || !std::isfinite(start_time))
-    throw std::invalid_argument("LinearMove: start, target and start time must be finite");
+    throw std::invalid_argument("LinearMoveProfile: start, target and start time must be finite");
   if (!(max_speed > 0.0) || !(acceleration > 0.0) || !(max_yaw_rate > 0.0) || !std::isfinite(max_speed) ||
       !std::isfinite(acceleration) || !std::isfinite(max_yaw_rate))
-    throw std::invalid_argument("LinearMove: speed, acceleration and yaw rate limits must be positive and finite");
+    throw std::invalid_argument("LinearMoveProfile: speed, acceleration and yaw rate limits must be positive and finite");
   // Turn the short way round.
   yaw_change_ = std::remainder(target.yaw - start.yaw, 2.0 * M_PI);
   target_.yaw = start.yaw + yaw_change_;
@@ -82,7 +82,7 @@ LinearMove::LinearMove(const CameraPose& start, const CameraPose& target, double
   profile_ = TrapezoidalProfile(max_rate, max_acceleration);
 }
 
-CameraPose LinearMove::reference(double t) const
+CameraPose LinearMoveProfile::reference(double t) const
 {
   const double s = profile_.position(t - start_time_);
   CameraPose pose;

@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include "fuzzy_visual_servo/features/image_features.h"
+#include "fuzzy_visual_servo/features/feature_extractor.h"
 
 namespace
 {
@@ -99,7 +99,7 @@ int main(int argc, char** argv)
     k.cy = options.cy >= 0.0 ? options.cy : 0.5 * (image.rows - 1);
     k.width = image.cols;
     k.height = image.rows;
-    const fvs::features::ImageFeatures f = fvs::features::FeatureExtractor(options.detector, k).extract(image);
+    const fvs::features::QuadFeatures f = fvs::features::FeatureExtractor(options.detector, k).extract(image);
     out << YAML::BeginMap << YAML::Key << "file" << YAML::Value << file << YAML::Key << "valid" << YAML::Value
         << f.valid << YAML::Key << "reason" << YAML::Value << YAML::DoubleQuoted << f.reason;
     out << YAML::Key << "corners" << YAML::Value << YAML::Flow << YAML::BeginSeq;

@@ -11,7 +11,7 @@
 
 #include <Eigen/Geometry>
 
-#include "fuzzy_visual_servo/features/image_features.h"
+#include "fuzzy_visual_servo/features/feature_extractor.h"
 #include "fuzzy_visual_servo/sim/camera_renderer.h"
 
 namespace fvs = fuzzy_visual_servo;
@@ -57,7 +57,7 @@ int main(int argc, char** argv)
     frame.centre = Eigen::Vector3d(0.03 * std::sin(2.0 * M_PI * s), -0.01 + 0.02 * s, 0.370 - 0.123 * s);
     frame.yaw = (-15.0 + 30.0 * s) * M_PI / 180.0;
     const auto corners = squareCorners(frame);
-    const fvs::features::ImageFeatures f = extractor.extract(renderer.render(corners));
+    const fvs::features::QuadFeatures f = extractor.extract(renderer.render(corners));
     Eigen::Vector2d truth;
     k.project(frame.centre, &truth);
     if (!f.valid)

@@ -38,13 +38,13 @@ fvs::learning::FmfnnSet networks()
 }
 
 /// Features and estimate of the square seen at depth z with gaze angle g_beta and relative yaw beta.
-std::pair<fvs::features::ImageFeatures, fvs::estimation::PoseEstimate> view(double z, double g_beta, double beta)
+std::pair<fvs::features::QuadFeatures, fvs::estimation::FuzzyEstimate> view(double z, double g_beta, double beta)
 {
-  fvs::features::ImageFeatures f;
+  fvs::features::QuadFeatures f;
   f.valid = true;
   f.f3 = kArea / (z * z) * std::cos(beta);
   f.f1 = 750.0 * std::tan(g_beta);
-  fvs::estimation::PoseEstimate e;
+  fvs::estimation::FuzzyEstimate e;
   e.valid = true;
   e.z = z;
   e.g_beta = g_beta;
@@ -104,11 +104,11 @@ TEST_F(ControlTest, LostTargetStopsAndResumesThePhaseItLeft)
   auto [f, e] = view(0.26, 0.05, 0.02);
   controller_.update(f, e);
   ASSERT_EQ(controller_.phase(), ServoPhase::DToT);
-  fvs::features::ImageFeatures lost;
+  fvs::features::QuadFeatures lost;
   lost.reason = "cut_by_border";
   for (int i = 0; i < 3; ++i)
   {
-    const auto c = controller_.update(lost, fvs::estimation::PoseEstimate());
+    const auto c = controller_.update(lost, fvs::estimation::FuzzyEstimate());
     EXPECT_EQ(c.status.phase, ServoPhase::Lost);
     EXPECT_EQ(c.increment.translation.norm(), 0.0);
     EXPECT_EQ(c.increment.rotation.norm(), 0.0);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "fuzzy_visual_servo/estimation/calibration.h"
+#include "fuzzy_visual_servo/features/feature_extractor.h"
 #include "render_support.h"
 
 namespace fvs = fuzzy_visual_servo;
@@ -131,7 +132,7 @@ TEST_F(EstimationTest, SizeCorrectionUndoesForeshortening)
 
 TEST_F(EstimationTest, InvalidFeaturesGiveInvalidEstimate)
 {
-  fvs::features::ImageFeatures f;
+  fvs::features::QuadFeatures f;
   f.reason = "no_blob: dark";
   const auto e = estimator_.estimate(f);
   EXPECT_FALSE(e.valid);
@@ -147,7 +148,7 @@ TEST_F(EstimationTest, TablesWithWrongVariablesAreRefused)
 
 TEST(Calibration, NonMonotoneFeatureIsRejectedNamingTheAngle)
 {
-  fvs::features::ImageFeatures flat;
+  fvs::features::QuadFeatures flat;
   flat.valid = true;
   flat.f4 = 1000.0;  // the same input at every angle: no table can invert it
   fvs::estimation::AngleSweep sweep;

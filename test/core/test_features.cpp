@@ -5,12 +5,12 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include "fuzzy_visual_servo/features/image_features.h"
+#include "fuzzy_visual_servo/features/feature_extractor.h"
 #include "render_support.h"
 
 namespace fvs = fuzzy_visual_servo;
 using fvs::features::FeatureExtractor;
-using fvs::features::ImageFeatures;
+using fvs::features::QuadFeatures;
 using fvs::test::renderSquare;
 using fvs::test::SquarePose;
 
@@ -40,7 +40,7 @@ protected:
     return p;
   }
 
-  ImageFeatures extract(const SquarePose& pose, double noise = 0.0, std::uint64_t seed = 1)
+  QuadFeatures extract(const SquarePose& pose, double noise = 0.0, std::uint64_t seed = 1)
   {
     fvs::test::RenderOptions o;
     o.noise_sigma = noise;
@@ -54,7 +54,7 @@ TEST_F(FeaturesTest, CentreWithinTenthOfPixelOfProjectedCentre)
   for (int i = 0; i < 50; ++i)
   {
     const SquarePose pose = randomPose();
-    const ImageFeatures f = extract(pose);
+    const QuadFeatures f = extract(pose);
     ASSERT_TRUE(f.valid) << f.reason;
     const Eigen::Vector2d truth = fvs::test::projectCentre(pose, k_);
     EXPECT_NEAR(f.f1, truth.x() - k_.cx, 0.1) << "pose " << i;
@@ -70,7 +70,7 @@ TEST_F(FeaturesTest, AreaScalesWithInverseSquareOfDepth)
   for (double z = 0.16; z <= 0.35; z += 0.01)
   {
     pose.centre.z() = z;
-    const ImageFeatures f = extract(pose);
+    const QuadFeatures f = extract(pose);
     ASSERT_TRUE(f.valid) << f.reason;
     EXPECT_NEAR(f.f3 * z * z / reference, 1.0, 0.01) << "z = " << z;
   }
@@ -84,7 +84,7 @@ TEST_F(FeaturesTest, AreaIsTheProjectedQuadrangleArea)
     const auto c = fvs::test::projectCorners(pose, k_);
     const std::vector<cv::Point2f> outline{ { float(c[0].x()), float(c[0].y()) }, { float(c[1].x()), float(c[1].y()) },
                                             { float(c[3].x()), float(c[3].y()) }, { float(c[2].x()), float(c[2].y()) } };
-    const ImageFeatures f = extract(pose);
+    const QuadFeatures f = extract(pose);
     ASSERT_TRUE(f.valid) << f.reason;
     EXPECT_NEAR(f.f3 / cv::contourArea(outline), 1.0, 0.005);
   }
@@ -96,7 +96,7 @@ TEST_F(FeaturesTest, RollFeatureEqualsRollWithinFifthOfDegree)
   for (double roll = -40.0; roll <= 40.0; roll += 4.0)
   {
     pose.roll = roll * kDeg;
-    const ImageFeatures f = extract(pose);
+    const QuadFeatures f = extract(pose);
     ASSERT_TRUE(f.valid) << f.reason;
     EXPECT_NEAR(f.f6, pose.roll, 0.2 * kDeg) << "roll " << roll;
   }
@@ -108,7 +108,7 @@ TEST_F(FeaturesTest, YawFeatureSignFollowsYawSign)
   {
     SquarePose pose = randomPose();
     pose.yaw = (i % 2 ? 1.0 : -1.0) * uniform(2.0, 30.0) * kDeg;
-    const ImageFeatures f = extract(pose);
+    const QuadFeatures f = extract(pose);
     ASSERT_TRUE(f.valid) << f.reason;
     EXPECT_EQ(f.f4 > 0.0, pose.yaw > 0.0) << "yaw " << pose.yaw / kDeg << " F4 " << f.f4;
     EXPECT_EQ(f.f4_inverse > 0.0, pose.yaw > 0.0);
@@ -125,7 +125,7 @@ TEST_F(FeaturesTest, YawFeatureDoesNotInteractWithDistance)
     near_pose.yaw = far_pose.yaw = yaw * kDeg;
     near_pose.centre.z() = 0.15;
     far_pose.centre.z() = 0.30;
-    const ImageFeatures near_f = extract(near_pose), far_f = extract(far_pose);
+    const QuadFeatures near_f = extract(near_pose), far_f = extract(far_pose);
     ASSERT_TRUE(near_f.valid && far_f.valid);
     EXPECT_LT(std::abs(near_f.f4 / far_f.f4 - 1.0), 0.02) << "yaw " << yaw;
   }
@@ -137,7 +137,7 @@ TEST_F(FeaturesTest, PitchFeatureSignFollowsPitchSign)
   {
     SquarePose pose;
     pose.pitch = pitch * kDeg;
-    const ImageFeatures f = extract(pose);
+    const QuadFeatures f = extract(pose);
     ASSERT_TRUE(f.valid) << f.reason;
     EXPECT_EQ(f.f5 > 0.0, pitch > 0.0) << "pitch " << pitch << " F5 " << f.f5;
   }
@@ -147,7 +147,7 @@ TEST_F(FeaturesTest, ParallelEdgesGiveSentinelAndZeroInverse)
 {
   fvs::features::QuadCorners square{ Eigen::Vector2d(100, 100), Eigen::Vector2d(200, 100), Eigen::Vector2d(100, 200),
                                      Eigen::Vector2d(200, 200) };
-  const ImageFeatures f = fvs::features::computeImageFeatures(square, k_);
+  const QuadFeatures f = fvs::features::computeImageFeatures(square, k_);
   ASSERT_TRUE(f.valid);
   EXPECT_EQ(std::abs(f.f4), fvs::features::kParallelEdgesSentinel);
   EXPECT_EQ(std::abs(f.f5), fvs::features::kParallelEdgesSentinel);
@@ -164,7 +164,7 @@ TEST_F(FeaturesTest, InverseYawFeatureIsContinuousThroughZero)
   {
     SquarePose pose;
     pose.yaw = yaw * kDeg;
-    const ImageFeatures f = extract(pose);
+    const QuadFeatures f = extract(pose);
     ASSERT_TRUE(f.valid);
     EXPECT_TRUE(std::isfinite(f.f4_inverse));
     EXPECT_GT(f.f4_inverse, previous) << "yaw " << yaw;
@@ -178,7 +178,7 @@ TEST_F(FeaturesTest, NoisyImageStillGivesCornersWithinHalfPixel)
   for (int i = 0; i < 30; ++i)
   {
     const SquarePose pose = randomPose();
-    const ImageFeatures f = extract(pose, 5.0, 100 + i);
+    const QuadFeatures f = extract(pose, 5.0, 100 + i);
     ASSERT_TRUE(f.valid) << f.reason;
     const auto truth = fvs::test::projectCorners(pose, k_);
     for (std::size_t c = 0; c < 4; ++c)
@@ -192,7 +192,7 @@ TEST_F(FeaturesTest, ColourImageGivesSameFeaturesAsMono)
   const cv::Mat mono = renderSquare(pose, k_);
   cv::Mat bgr;
   cv::cvtColor(mono, bgr, cv::COLOR_GRAY2BGR);
-  const ImageFeatures a = extractor_.extract(mono), b = extractor_.extract(bgr);
+  const QuadFeatures a = extractor_.extract(mono), b = extractor_.extract(bgr);
   ASSERT_TRUE(a.valid && b.valid);
   EXPECT_DOUBLE_EQ(a.f1, b.f1);
   EXPECT_DOUBLE_EQ(a.f3, b.f3);
@@ -220,7 +220,7 @@ class InvalidImageTest : public FeaturesTest
 protected:
   void expectInvalid(const cv::Mat& image, const std::string& reason)
   {
-    const ImageFeatures f = extractor_.extract(image);
+    const QuadFeatures f = extractor_.extract(image);
     EXPECT_FALSE(f.valid);
     EXPECT_EQ(f.reason.rfind(reason, 0), 0u) << f.reason;
     for (double v : { f.f1, f.f2, f.f3, f.f4, f.f5, f.f6, f.f4_inverse, f.f5_inverse })

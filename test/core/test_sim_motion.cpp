@@ -58,7 +58,7 @@ TEST_F(MotionTest, ShortPathsGiveATriangularProfile)
 
 TEST_F(MotionTest, LinearMoveRunsAtTheSpeedLimitAndStaysOnTheLine)
 {
-  const LinearMove move(start_, target_, 1.0, v_max_, 0.25, w_max_);
+  const LinearMoveProfile move(start_, target_, 1.0, v_max_, 0.25, w_max_);
   EXPECT_NEAR(move.accelerationEndTime() - move.startTime(), v_max_ / 0.25, EPS);
   const double mid = 0.5 * (move.accelerationEndTime() + move.decelerationStartTime());
   const double speed = (move.reference(mid + 0.01).position - move.reference(mid - 0.01).position).norm() / 0.02;
@@ -78,7 +78,7 @@ TEST_F(MotionTest, LinearMoveTurnsTheShortWayAtTheYawRateLimit)
   CameraPose turned = start_;
   turned.yaw = 3.0;
   start_.yaw = -3.0;
-  const LinearMove move(start_, turned, 0.0, v_max_, 0.25, w_max_);
+  const LinearMoveProfile move(start_, turned, 0.0, v_max_, 0.25, w_max_);
   // From -3 to 3 rad the short way runs down through -pi, 0.283 rad.
   EXPECT_NEAR(move.target().yaw - start_.yaw, -(2.0 * M_PI - 6.0), EPS);
   const double mid = 0.5 * (move.accelerationEndTime() + move.decelerationStartTime());

@@ -53,7 +53,7 @@ protected:
   ros::Subscriber sub_;
   fvs::PoseEstimate::ConstPtr last_;
   fvs::test::SquarePose pose_;
-  fvs::features::ImageFeatures features_;
+  fvs::features::QuadFeatures features_;
 };
 
 TEST_F(FuzzyEstimatorNodelet, EstimatesWhatTheCoreEstimates)

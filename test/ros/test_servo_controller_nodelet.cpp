@@ -73,7 +73,7 @@ protected:
   }
 
   /// Features of the square straight ahead at `depth` [m], slightly off-centre and turned.
-  fvs::features::ImageFeatures squareAt(double depth) const
+  fvs::features::QuadFeatures squareAt(double depth) const
   {
     fvs::test::SquarePose pose;
     pose.centre = Eigen::Vector3d(0.004, 0.0, depth);
@@ -82,9 +82,9 @@ protected:
         .extract(fvs::test::renderSquare(pose, k_));
   }
 
-  static fvs::features::ImageFeatures lostSquare()
+  static fvs::features::QuadFeatures lostSquare()
   {
-    fvs::features::ImageFeatures f;
+    fvs::features::QuadFeatures f;
     f.valid = false;
     f.reason = "no_blob: test";
     return f;
@@ -92,7 +92,7 @@ protected:
 
   /// Publishes features and their estimate for the next image (stamps one visual period
   /// apart) and waits for camera_motion and servo_state with that stamp.
-  Answer exchange(const fvs::features::ImageFeatures& features)
+  Answer exchange(const fvs::features::QuadFeatures& features)
   {
     std_msgs::Header header;
     header.stamp = base_stamp_ + ros::Duration(kSamplePeriod * double(++image_count_));

@@ -9,7 +9,9 @@
 #include <Eigen/Core>
 
 #include "fuzzy_visual_servo/common/camera_increment.h"
-#include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
+#include "fuzzy_visual_servo/estimation/fuzzy_estimate.h"
+#include "fuzzy_visual_servo/features/quad_features.h"
+#include "fuzzy_visual_servo/io/rule_table_file.h"
 #include "fuzzy_visual_servo/learning/fmfnn.h"
 
 namespace fuzzy_visual_servo
@@ -155,7 +157,7 @@ public:
 
   /// One visual sample: the features and the fuzzy estimate of one image. Returns the increment
   /// to execute from the next sample (zero when Idle, Arrived or Lost).
-  ServoCommand update(const features::ImageFeatures& features, const estimation::PoseEstimate& estimate,
+  ServoCommand update(const features::QuadFeatures& features, const estimation::FuzzyEstimate& estimate,
                       const ApproachStepSource& approach_step = nullptr);
 
   ServoPhase phase() const { return status_.phase; }
@@ -172,14 +174,14 @@ public:
 private:
   struct Geometry;
   void advanceModel();
-  Geometry predictedGeometry(const estimation::PoseEstimate& e) const;
+  Geometry predictedGeometry(const estimation::FuzzyEstimate& e) const;
   bool predicts() const { return parameters_.law == ControlLaw::Predictive; }
   void identifyApproach(double distance_to_target);
   bool atRest(double distance_to_target) const;
   CameraIncrement approachAlongLineOfSight(const Geometry& g) const;
   CameraIncrement approachAlongLine(const Geometry& g, const Eigen::Vector3d& direction, double step) const;
   CameraIncrement trackTarget(const Geometry& g, double step) const;
-  double equivalentArea(const estimation::PoseEstimate& e, double distance_to_target) const;
+  double equivalentArea(const estimation::FuzzyEstimate& e, double distance_to_target) const;
   double networkStep(double f3);
   double arrivalStep() const;
   double closingAt(double delta_f3) const;

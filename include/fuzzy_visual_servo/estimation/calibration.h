@@ -12,7 +12,7 @@ namespace estimation
 {
 /// Features seen for one setting of the swept quantity (an angle [rad] or a distance [m]). The
 /// calibrate tool measures them in the simulator; tests can render them directly.
-using FeatureProbe = std::function<features::ImageFeatures(double)>;
+using FeatureProbe = std::function<features::QuadFeatures(double)>;
 
 /// The paper's angle sweep (Eq. 2): -max_angle to max_angle by step, n = 2 max/step + 1 rules.
 struct AngleSweep

@@ -6,33 +6,14 @@
 
 #include <Eigen/Geometry>
 
-#include "fuzzy_visual_servo/features/image_features.h"
+#include "fuzzy_visual_servo/estimation/fuzzy_estimate.h"
+#include "fuzzy_visual_servo/features/quad_features.h"
 #include "fuzzy_visual_servo/io/rule_table_file.h"
 
 namespace fuzzy_visual_servo
 {
 namespace estimation
 {
-/// What the fuzzy rules of paper §2 and §4 estimate from one set of features.
-struct PoseEstimate
-{
-  bool valid = false;
-  std::string reason;    ///< why not valid; empty when valid
-  double alpha = 0.0;    ///< relative pitch, Eq. (2) with F5 [rad]
-  double beta = 0.0;     ///< relative yaw, Eq. (2) with F4 [rad]
-  double gamma = 0.0;    ///< relative roll from F6 and its scale factor [rad]
-  double z = 0.0;        ///< estimated camera-object distance Z_c*, Eq. (18) [m]
-  double f3_hat = 0.0;   ///< area corrected for the relative angles, Eq. (17) [px^2]
-  double g_alpha = 0.0;  ///< gaze pitch angle, Eq. (15) [rad]
-  double g_beta = 0.0;   ///< gaze yaw angle, Eq. (14) [rad]
-};
-
-/// The square's pose in the camera's optical frame that an estimate describes: its centre at
-/// depth z along the gaze angles, P = z (tan g_beta, tan g_alpha, 1), turned by the relative yaw
-/// (about the camera's -y, the upward vertical), pitch and roll. The object frame is the one the
-/// simulator and the calibration use: x right, y down, z into the face.
-Eigen::Isometry3d objectPoseInCamera(const PoseEstimate& estimate);
-
 /// The rule tables of the estimator, as calibrated by the `calibrate` tool.
 struct EstimatorTables
 {
@@ -60,9 +41,9 @@ void checkEstimatorTables(const EstimatorTables& tables, const std::string& sour
 /// Input of the yaw rules, k_s f / (F4 + F1): F4 + F1 is the vanishing point's x relative to the
 /// principal point (the paper's R_vp), so this is tan of the yaw relative to the optical axis and
 /// stays right off-axis; continuous (zero) through parallel edges.
-double yawRuleInput(const features::ImageFeatures& f, double focal_px);
+double yawRuleInput(const features::QuadFeatures& f, double focal_px);
 /// Input of the pitch rules, k_s f / (F5 + F2).
-double pitchRuleInput(const features::ImageFeatures& f, double focal_px);
+double pitchRuleInput(const features::QuadFeatures& f, double focal_px);
 
 /// The estimator's tunables besides its tables.
 struct EstimatorParameters
@@ -90,7 +71,7 @@ public:
   ///         focal length is not positive.
   FuzzyPoseEstimator(std::shared_ptr<const EstimatorTables> tables, const EstimatorParameters& parameters);
 
-  PoseEstimate estimate(const features::ImageFeatures& features) const;
+  FuzzyEstimate estimate(const features::QuadFeatures& features) const;
 
   const std::shared_ptr<const EstimatorTables>& tables() const { return tables_; }
   const EstimatorParameters& parameters() const { return parameters_; }

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "fuzzy_visual_servo/estimation/calibration.h"
+#include "fuzzy_visual_servo/features/feature_extractor.h"
 #include "fuzzy_visual_servo/sim/scara_simulator.h"
 
 namespace fuzzy_visual_servo

@@ -9,7 +9,7 @@
 
 #include "fuzzy_visual_servo/control/servo_controller.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
-#include "fuzzy_visual_servo/features/image_features.h"
+#include "fuzzy_visual_servo/features/feature_extractor.h"
 #include "fuzzy_visual_servo/sim/scara_simulator.h"
 
 namespace fuzzy_visual_servo
@@ -21,8 +21,8 @@ namespace experiments
 struct Observation
 {
   sim::VisualSample sample;
-  features::ImageFeatures features;
-  estimation::PoseEstimate estimate;
+  features::QuadFeatures features;
+  estimation::FuzzyEstimate estimate;
 };
 
 /// The headless set-up of the paper's §5 with the same core objects the nodelets chain

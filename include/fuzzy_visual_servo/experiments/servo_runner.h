@@ -33,8 +33,8 @@ struct ServoSample
   std::optional<double> f3_reference;    ///< F3^R(t) while training [px^2]
   /// The trainer's record of this sample while training (what a bag's trajectory_samples holds).
   std::optional<learning::TrajectorySample> learning_sample;
-  features::ImageFeatures features;      ///< of the image, as the controller saw them
-  estimation::PoseEstimate estimate;     ///< of the image
+  features::QuadFeatures features;      ///< of the image, as the controller saw them
+  estimation::FuzzyEstimate estimate;     ///< of the image
   Eigen::Isometry3d camera_optical = Eigen::Isometry3d::Identity();  ///< ground truth, robot frame
   Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();     ///< ground truth, robot frame
   CameraIncrement command;               ///< sent to the robot

@@ -3,7 +3,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "fuzzy_visual_servo/features/image_features.h"
+#include "fuzzy_visual_servo/features/feature_extractor.h"
 
 namespace fuzzy_visual_servo
 {
@@ -12,7 +12,7 @@ namespace features
 /// A bgr8 copy of `image` with the features drawn on it: the four edge lines extended across
 /// the image, numbered corners, the centre, arrows from the centre toward both vanishing
 /// points, and the reason in red when the features are not valid.
-cv::Mat drawFeatureOverlay(const cv::Mat& image, const ImageFeatures& features);
+cv::Mat drawFeatureOverlay(const cv::Mat& image, const QuadFeatures& features);
 
 }  // namespace features
 }  // namespace fuzzy_visual_servo

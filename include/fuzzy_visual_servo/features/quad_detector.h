@@ -7,13 +7,12 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "fuzzy_visual_servo/features/quad_features.h"
+
 namespace fuzzy_visual_servo
 {
 namespace features
 {
-/// Four image points [px], ordered by the convention of the paper's Fig. 2 (see orderCorners()).
-using QuadCorners = std::array<Eigen::Vector2d, 4>;
-
 enum class ThresholdMode
 {
   Otsu,  ///< threshold chosen per image by Otsu's method

@@ -13,7 +13,7 @@
 #include "fuzzy_visual_servo/common/camera_intrinsics.h"
 #include "fuzzy_visual_servo/control/servo_controller.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
-#include "fuzzy_visual_servo/features/image_features.h"
+#include "fuzzy_visual_servo/features/feature_extractor.h"
 #include "fuzzy_visual_servo/learning/fmfnn_trainer.h"
 #include "fuzzy_visual_servo/sim/scara_model.h"
 
@@ -21,11 +21,11 @@
 /// where both kinds meet.
 namespace fuzzy_visual_servo
 {
-ImageFeatures toMsg(const features::ImageFeatures& features, const std_msgs::Header& header);
-features::ImageFeatures fromMsg(const ImageFeatures& msg);
+ImageFeatures toMsg(const features::QuadFeatures& features, const std_msgs::Header& header);
+features::QuadFeatures fromMsg(const ImageFeatures& msg);
 
-PoseEstimate toMsg(const estimation::PoseEstimate& estimate, const std_msgs::Header& header);
-estimation::PoseEstimate fromMsg(const PoseEstimate& msg);
+PoseEstimate toMsg(const estimation::FuzzyEstimate& estimate, const std_msgs::Header& header);
+estimation::FuzzyEstimate fromMsg(const PoseEstimate& msg);
 
 CameraMotion toMsg(const CameraIncrement& increment, const std_msgs::Header& header);
 CameraIncrement fromMsg(const CameraMotion& msg);

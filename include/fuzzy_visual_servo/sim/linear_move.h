@@ -37,7 +37,7 @@ private:
 /// along the straight line from a start pose to a target at the maximum speed, with a
 /// trapezoidal speed profile; the heading turns in step with it (same normalised profile).
 /// The robot follows the reference through its first-order lag.
-class LinearMove
+class LinearMoveProfile
 {
 public:
   /// @param max_speed     translation speed limit [m/s], > 0
@@ -45,7 +45,7 @@ public:
   /// @param max_yaw_rate  heading rate limit [rad/s], > 0; the heading acceleration is scaled
   ///                      like the translation's, acceleration * max_yaw_rate / max_speed
   /// @throws std::invalid_argument for non-positive limits or non-finite poses.
-  LinearMove(const CameraPose& start, const CameraPose& target, double start_time, double max_speed,
+  LinearMoveProfile(const CameraPose& start, const CameraPose& target, double start_time, double max_speed,
              double acceleration, double max_yaw_rate);
 
   /// Reference pose at sim time t [s]: the start before start_time, the target after the end.

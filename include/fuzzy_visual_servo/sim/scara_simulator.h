@@ -173,7 +173,7 @@ private:
   JointVector gravity_effort_ = JointVector::Zero();
 
   std::deque<Pending> pending_;
-  std::optional<LinearMove> move_;
+  std::optional<LinearMoveProfile> move_;
   std::optional<LinearMoveInfo> move_info_;
   CommandStatistics stats_;
 };

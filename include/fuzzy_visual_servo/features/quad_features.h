@@ -1,23 +1,28 @@
-#ifndef FUZZY_VISUAL_SERVO_FEATURES_IMAGE_FEATURES_H
-#define FUZZY_VISUAL_SERVO_FEATURES_IMAGE_FEATURES_H
+#ifndef FUZZY_VISUAL_SERVO_FEATURES_QUAD_FEATURES_H
+#define FUZZY_VISUAL_SERVO_FEATURES_QUAD_FEATURES_H
 
+// The features of Eq. (1) as values: what crosses from the image side (OpenCV) to the estimator
+// and the controller, which need Eigen only.
+#include <array>
 #include <string>
 
 #include <Eigen/Core>
 
 #include "fuzzy_visual_servo/common/camera_intrinsics.h"
-#include "fuzzy_visual_servo/features/quad_detector.h"
 
 namespace fuzzy_visual_servo
 {
 namespace features
 {
+/// Corners of a quadrangle in image coordinates [px].
+using QuadCorners = std::array<Eigen::Vector2d, 4>;
+
 /// F4 / F5 when the two edges are parallel (the paper's "prespecified large number"), and the
 /// magnitude they are clamped to when the vanishing point is farther than that [px].
 constexpr double kParallelEdgesSentinel = 1.0e6;
 
 /// The six features of Eq. (1), read as the paper's text defines them (docs/paper_notes.md).
-struct ImageFeatures
+struct QuadFeatures
 {
   bool valid = false;
   std::string reason;     ///< why not valid; empty when valid
@@ -39,28 +44,9 @@ struct ImageFeatures
 
 /// Eq. (1) from ordered corners (orderCorners()). Returns valid == false for a degenerate
 /// quadrangle (zero area, or a vanishing point on the centre), never NaN.
-ImageFeatures computeImageFeatures(const QuadCorners& ordered_corners, const CameraIntrinsics& intrinsics);
-
-/// Detection followed by computeImageFeatures(); invalid detections carry the detector's reason.
-class FeatureExtractor
-{
-public:
-  FeatureExtractor(const QuadDetectorConfig& config, const CameraIntrinsics& intrinsics)
-    : detector_(config), intrinsics_(intrinsics)
-  {
-  }
-
-  ImageFeatures extract(const cv::Mat& image) const;
-
-  const QuadDetector& detector() const { return detector_; }
-  const CameraIntrinsics& intrinsics() const { return intrinsics_; }
-
-private:
-  QuadDetector detector_;
-  CameraIntrinsics intrinsics_;
-};
+QuadFeatures computeImageFeatures(const QuadCorners& ordered_corners, const CameraIntrinsics& intrinsics);
 
 }  // namespace features
 }  // namespace fuzzy_visual_servo
 
-#endif  // FUZZY_VISUAL_SERVO_FEATURES_IMAGE_FEATURES_H
+#endif  // FUZZY_VISUAL_SERVO_FEATURES_QUAD_FEATURES_H

@@ -1,0 +1,36 @@
+#ifndef FUZZY_VISUAL_SERVO_ESTIMATION_FUZZY_ESTIMATE_H
+#define FUZZY_VISUAL_SERVO_ESTIMATION_FUZZY_ESTIMATE_H
+
+// The fuzzy estimate as a value, for the controller (Eigen only).
+#include <string>
+
+#include <Eigen/Geometry>
+
+namespace fuzzy_visual_servo
+{
+namespace estimation
+{
+/// What the fuzzy rules of paper §2 and §4 estimate from one set of features.
+struct FuzzyEstimate
+{
+  bool valid = false;
+  std::string reason;    ///< why not valid; empty when valid
+  double alpha = 0.0;    ///< relative pitch, Eq. (2) with F5 [rad]
+  double beta = 0.0;     ///< relative yaw, Eq. (2) with F4 [rad]
+  double gamma = 0.0;    ///< relative roll from F6 and its scale factor [rad]
+  double z = 0.0;        ///< estimated camera-object distance Z_c*, Eq. (18) [m]
+  double f3_hat = 0.0;   ///< area corrected for the relative angles, Eq. (17) [px^2]
+  double g_alpha = 0.0;  ///< gaze pitch angle, Eq. (15) [rad]
+  double g_beta = 0.0;   ///< gaze yaw angle, Eq. (14) [rad]
+};
+
+/// The square's pose in the camera's optical frame that an estimate describes: its centre at
+/// depth z along the gaze angles, P = z (tan g_beta, tan g_alpha, 1), turned by the relative yaw
+/// (about the camera's -y, the upward vertical), pitch and roll. The object frame is the one the
+/// simulator and the calibration use: x right, y down, z into the face.
+Eigen::Isometry3d objectPoseInCamera(const FuzzyEstimate& estimate);
+
+}  // namespace estimation
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_ESTIMATION_FUZZY_ESTIMATE_H
