@@ -45,21 +45,32 @@ generate_dynamic_reconfigure_options(
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   CATKIN_DEPENDS cv_bridge dynamic_reconfigure geometry_msgs image_transport message_runtime nodelet rosbag roscpp
                  rosgraph_msgs roslib sensor_msgs std_msgs std_srvs tf2_eigen tf2_ros visualization_msgs
   DEPENDS BULLET EIGEN3 OpenCV YAML_CPP urdfdom
 )
 
 set(FVS_WARNINGS -Wall -Wextra -Werror)
+# The include path every target shares holds no ROS: the ROS headers are added per target
+# (fvs_use_ros), so that the core cannot reach them; cmake/check_core_layer.cmake checks what it
+# did include, since Debian installs ROS headers in /usr/include, which every compiler sees.
 include_directories(include)
-include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS}
+include_directories(SYSTEM ${BULLET_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS}
   ${urdfdom_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS})
+
+# A target on the ROS layer: the ROS include path and the ROS library.
+function(fvs_use_ros target)
+  target_include_directories(${target} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${target} ${PROJECT_NAME}_ros)
+  add_dependencies(${target} ${${PROJECT_NAME}_EXPORTED_TARGETS})
+endfunction()
 
 # --- ROS-free core: mathematics, simulation, learning ----------------------------------------
 add_library(${PROJECT_NAME}_core
   src/control/law_file.cpp
   src/control/servo_controller.cpp
+  src/control/servo_session.cpp
   src/control/trajectory_sample_recorder.cpp
   src/estimation/calibration.cpp
   src/estimation/fuzzy_pose_estimator.cpp
@@ -70,9 +81,10 @@ add_library(${PROJECT_NAME}_core
   src/experiments/servo_runner.cpp
   src/experiments/tracking.cpp
   src/experiments/training.cpp
+  src/features/feature_extractor.cpp
   src/features/feature_overlay.cpp
-  src/features/image_features.cpp
   src/features/quad_detector.cpp
+  src/features/quad_features.cpp
   src/fuzzy/takagi_sugeno_table.cpp
   src/fuzzy/triangular_partition.cpp
   src/io/fll_export.cpp
@@ -91,60 +103,61 @@ add_library(${PROJECT_NAME}_core
   src/sim/bullet_scara.cpp
   src/sim/camera_renderer.cpp
   src/sim/linear_move.cpp
+  src/sim/live_run.cpp
   src/sim/polygon_rasterizer.cpp
   src/sim/scara_model.cpp
   src/sim/scara_simulator.cpp
   src/sim/scenario.cpp
   src/sim/target_object.cpp
 )
+# Not devel/include either, where the messages and dynamic_reconfigure headers are generated.
+get_target_property(fvs_core_includes ${PROJECT_NAME}_core INCLUDE_DIRECTORIES)
+list(REMOVE_ITEM fvs_core_includes ${CATKIN_DEVEL_PREFIX}/include)
+set_target_properties(${PROJECT_NAME}_core PROPERTIES INCLUDE_DIRECTORIES "${fvs_core_includes}")
 target_link_libraries(${PROJECT_NAME}_core PUBLIC ${BULLET_LIBRARIES} ${OpenCV_LIBS} ${urdfdom_LIBRARIES}
   ${YAML_CPP_LIBRARIES})
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${FVS_WARNINGS})
+# After every build of the core: none of its objects included a ROS header (the compiler's
+# dependency files list what each one read).
+set(FVS_ROS_PACKAGES ${catkin_FIND_COMPONENTS} ros rosconsole roscpp_serialization roscpp_traits rostime
+  xmlrpcpp rosbag_storage class_loader message_filters tf2 tf2_msgs actionlib actionlib_msgs)
+add_custom_command(TARGET ${PROJECT_NAME}_core POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -DOBJECT_DIR=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/${PROJECT_NAME}_core.dir
+    "-DROS_PACKAGES=${FVS_ROS_PACKAGES}" -DPACKAGE_INCLUDE=${PROJECT_SOURCE_DIR}/include/${PROJECT_NAME}
+    -DDEVEL_INCLUDE=${CATKIN_DEVEL_PREFIX}/include -P ${PROJECT_SOURCE_DIR}/cmake/check_core_layer.cmake
+  VERBATIM)
 
-# --- nodelets and ROS glue ------------------------------------------------------------------
-add_library(${PROJECT_NAME}_nodelets
-  src/nodelets/feature_extractor_nodelet.cpp
-  src/nodelets/fuzzy_estimator_nodelet.cpp
-  src/nodelets/scara_sim_nodelet.cpp
-  src/nodelets/servo_controller_nodelet.cpp
-  src/nodelets/servo_markers_nodelet.cpp
+# --- ROS glue: message conversions, bags, the ROS objects the nodelets are --------------------
+add_library(${PROJECT_NAME}_ros
   src/ros/bag_io.cpp
+  src/ros/experiment_bag.cpp
   src/ros/message_conversions.cpp
-  src/ros/servo_session.cpp
+  src/ros/ros_feature_extractor.cpp
+  src/ros/ros_fuzzy_estimator.cpp
+  src/ros/ros_scara_sim.cpp
+  src/ros/ros_servo_controller.cpp
+  src/ros/ros_servo_markers.cpp
+  src/ros/ros_servo_runner.cpp
 )
-target_link_libraries(${PROJECT_NAME}_nodelets PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${FVS_WARNINGS})
-add_dependencies(${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_compile_options(${PROJECT_NAME}_ros PRIVATE ${FVS_WARNINGS})
+add_dependencies(${PROJECT_NAME}_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
-# --- command-line tools ---------------------------------------------------------------------
-add_executable(extract_features src/tools/extract_features.cpp)
-target_link_libraries(extract_features ${PROJECT_NAME}_core)
-target_compile_options(extract_features PRIVATE ${FVS_WARNINGS})
-foreach(tool calibrate estimator_accuracy)
+# --- the plugin library: registers the nodelets, nothing else --------------------------------
+add_library(${PROJECT_NAME}_nodelets src/nodelets/nodelets.cpp)
+fvs_use_ros(${PROJECT_NAME}_nodelets)
+target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${FVS_WARNINGS})
+
+# --- command-line tools: on the ROS library (package paths, bags), never on the plugins -------
+foreach(tool calibrate demo_supervisor estimator_accuracy experiment extract_features feature_demo retrain)
   add_executable(${tool} src/tools/${tool}.cpp)
-  target_link_libraries(${tool} ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+  fvs_use_ros(${tool})
   target_compile_options(${tool} PRIVATE ${FVS_WARNINGS})
 endforeach()
-# experiment writes bags (--bag) through the nodelet library's bag_io.
-add_executable(experiment src/tools/experiment.cpp)
-target_link_libraries(experiment ${PROJECT_NAME}_nodelets)
-target_compile_options(experiment PRIVATE ${FVS_WARNINGS})
-add_dependencies(experiment ${${PROJECT_NAME}_EXPORTED_TARGETS})
-add_executable(feature_demo src/tools/feature_demo.cpp)
-target_link_libraries(feature_demo ${PROJECT_NAME}_core)
-target_compile_options(feature_demo PRIVATE ${FVS_WARNINGS})
-add_executable(demo_supervisor src/tools/demo_supervisor.cpp)
-target_link_libraries(demo_supervisor ${PROJECT_NAME}_nodelets)
-target_compile_options(demo_supervisor PRIVATE ${FVS_WARNINGS})
-add_dependencies(demo_supervisor ${${PROJECT_NAME}_EXPORTED_TARGETS})
-# Reads bags (src/ros/bag_io.cpp, in the nodelet library, which links rosbag).
-add_executable(retrain src/tools/retrain.cpp)
-target_link_libraries(retrain ${PROJECT_NAME}_nodelets)
-target_compile_options(retrain PRIVATE ${FVS_WARNINGS})
-add_dependencies(retrain ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
 # --- install --------------------------------------------------------------------------------
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -232,26 +245,26 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_feature_extractor_nodelet test/ros/feature_extractor.test
     test/core/render_support.cpp
     test/ros/test_feature_extractor_nodelet.cpp)
-  target_link_libraries(test_feature_extractor_nodelet ${PROJECT_NAME}_nodelets)
+  fvs_use_ros(test_feature_extractor_nodelet)
   target_compile_options(test_feature_extractor_nodelet PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_feature_extractor_nodelet ${PROJECT_NAME}_nodelets)
 
   add_rostest_gtest(test_fuzzy_estimator_nodelet test/ros/fuzzy_estimator.test
     test/core/render_support.cpp
     test/ros/test_fuzzy_estimator_nodelet.cpp)
-  target_link_libraries(test_fuzzy_estimator_nodelet ${PROJECT_NAME}_nodelets)
+  fvs_use_ros(test_fuzzy_estimator_nodelet)
   target_compile_options(test_fuzzy_estimator_nodelet PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_fuzzy_estimator_nodelet ${PROJECT_NAME}_nodelets)
 
   add_rostest_gtest(test_scara_sim_nodelet test/ros/scara_sim.test test/ros/test_scara_sim_nodelet.cpp)
-  target_link_libraries(test_scara_sim_nodelet ${catkin_LIBRARIES})
+  fvs_use_ros(test_scara_sim_nodelet)
   target_compile_options(test_scara_sim_nodelet PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_scara_sim_nodelet ${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
   add_rostest_gtest(test_servo_controller_nodelet test/ros/servo_controller.test
     test/core/render_support.cpp
     test/ros/test_servo_controller_nodelet.cpp)
-  target_link_libraries(test_servo_controller_nodelet ${PROJECT_NAME}_nodelets)
+  fvs_use_ros(test_servo_controller_nodelet)
   target_compile_options(test_servo_controller_nodelet PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_servo_controller_nodelet ${PROJECT_NAME}_nodelets)
 
@@ -261,24 +274,26 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/rviz_bag_view.test)
 
   add_rostest_gtest(test_servo_demo test/ros/demo_servo.test test/ros/test_servo_demo.cpp)
-  target_link_libraries(test_servo_demo ${PROJECT_NAME}_nodelets)
+  fvs_use_ros(test_servo_demo)
   target_compile_options(test_servo_demo PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_servo_demo ${PROJECT_NAME}_nodelets)
 
   # Online learning through the pipeline against the headless training.
   add_rostest_gtest(test_servo_learning test/ros/servo_learning.test test/ros/test_servo_learning.cpp)
-  target_link_libraries(test_servo_learning ${PROJECT_NAME}_nodelets)
+  fvs_use_ros(test_servo_learning)
   target_compile_options(test_servo_learning PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_servo_learning ${PROJECT_NAME}_nodelets)
 
   # Bags of D->T feature trajectories and the retrain tool; no ROS master needed.
   catkin_add_gtest(test_retrain_bags test/ros/test_retrain_bags.cpp)
-  target_link_libraries(test_retrain_bags ${PROJECT_NAME}_nodelets gtest_main)
+  fvs_use_ros(test_retrain_bags)
+  target_link_libraries(test_retrain_bags gtest_main)
   target_compile_definitions(test_retrain_bags PRIVATE RETRAIN_TOOL="$<TARGET_FILE:retrain>")
   target_compile_options(test_retrain_bags PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_retrain_bags retrain ${${PROJECT_NAME}_EXPORTED_TARGETS})
   catkin_add_gtest(test_retrain_closed_loop test/ros/test_retrain_closed_loop.cpp)
-  target_link_libraries(test_retrain_closed_loop ${PROJECT_NAME}_nodelets gtest_main)
+  fvs_use_ros(test_retrain_closed_loop)
+  target_link_libraries(test_retrain_closed_loop gtest_main)
   target_compile_definitions(test_retrain_closed_loop PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RETRAIN_TOOL="$<TARGET_FILE:retrain>" EXPERIMENT_TOOL="$<TARGET_FILE:experiment>"
     MAKE_PLAYBACK_BAG="$<TARGET_FILE:make_retrain_playback_bag>")
@@ -289,12 +304,12 @@ if(CATKIN_ENABLE_TESTING)
   # tables it was made with, regenerated by this program (see its header and docs/record_retrain.md).
   add_executable(make_retrain_playback_bag test/data/make_retrain_playback_bag.cpp)
   target_include_directories(make_retrain_playback_bag PRIVATE src/tools)
-  target_link_libraries(make_retrain_playback_bag ${PROJECT_NAME}_nodelets)
+  fvs_use_ros(make_retrain_playback_bag)
   target_compile_options(make_retrain_playback_bag PRIVATE ${FVS_WARNINGS})
   add_dependencies(make_retrain_playback_bag ${${PROJECT_NAME}_EXPORTED_TARGETS})
   install(TARGETS make_retrain_playback_bag RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   add_rostest_gtest(test_retrain_playback test/ros/retrain_playback.test test/ros/test_retrain_playback.cpp)
-  target_link_libraries(test_retrain_playback ${PROJECT_NAME}_nodelets)
+  fvs_use_ros(test_retrain_playback)
   target_compile_options(test_retrain_playback PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_retrain_playback ${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
@@ -318,7 +333,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(bench_control PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(bench_control PRIVATE ${FVS_WARNINGS})
   add_executable(bench_retrain bench/bench_retrain.cpp)
-  target_link_libraries(bench_retrain ${PROJECT_NAME}_nodelets benchmark::benchmark)
+  fvs_use_ros(bench_retrain)
+  target_link_libraries(bench_retrain benchmark::benchmark)
   target_compile_options(bench_retrain PRIVATE ${FVS_WARNINGS})
   add_dependencies(bench_retrain ${${PROJECT_NAME}_EXPORTED_TARGETS})
   install(TARGETS bench_control bench_features bench_fuzzy bench_learning bench_retrain bench_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -27,7 +27,7 @@ struct ControlSetup
     , networks(fvs::learning::loadFmfnnSet(kRules + "fmfnn.yaml").set)
   {
     const fvs::learning::TrajectoryLibrary library = fvs::learning::loadTrajectoryLibrary(kRules + "trajectories.yaml").library;
-    f3_at_d = library.trajectory(fvs::experiments::fullSpeedClass(library)).f3_at_d;
+    f3_at_d = library.fullSpeedF3AtD();
     rig.placeCamera(rig.scenario().points.target + Eigen::Vector3d(-0.04, 0.01, 0.0), -0.05);
     image = rig.simulator().renderImage();
   }

@@ -19,6 +19,13 @@ float64 f6            # rotation of the quadrangle about the optical axis [rad]
 float64 f4_inverse    # fx / F4: continuous through parallel edges, ~ tan(yaw) [1]
 float64 f5_inverse    # fy / F5: continuous through parallel edges, ~ tan(pitch) [1]
 
+# The camera the features were measured with (the image's CameraInfo K): the fuzzy estimator's
+# k_s f of Eq. (13)-(15) are fx and fy, F1, F2 are relative to (cx, cy) [px].
+float64 fx
+float64 fy
+float64 cx
+float64 cy
+
 # Vanishing points in homogeneous absolute image coordinates (x, y, w), unit norm; w = 0 when
 # the two edges are parallel.
 float64[3] vanishing_point_12_34

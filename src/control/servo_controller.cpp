@@ -157,24 +157,6 @@ ControlLaw parseControlLaw(const std::string& text)
   throw std::invalid_argument("law: \"" + text + "\" is neither paper nor predictive");
 }
 
-/// Everything the law needs, in the camera frame the robot will have when the new command
-/// starts (one visual sample after the image), with the motion still pending then. For the
-/// paper's law, which knows no robot model, nothing is pending and this is the image's frame.
-struct ServoController::Geometry
-{
-  Eigen::Vector3d object = Eigen::Vector3d::Zero();  ///< the square's centre [m]
-  Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< T [m]
-  Eigen::Vector3d target_now = Eigen::Vector3d::Zero();  ///< T in the frame of the image itself [m]
-  /// Whether T lies between the camera and the square (or beside the camera), in the image's
-  /// frame: false once the camera has passed T toward the square.
-  bool before_target = true;
-  Eigen::Vector3d move = Eigen::Vector3d::Zero();  ///< camera displacement until the next image [m]
-  double turn = 0.0;                               ///< camera turn until the next image [rad]
-  Eigen::Vector3d pending = Eigen::Vector3d::Zero(); ///< translation commanded, not yet executed [m]
-  double pending_yaw = 0.0;                          ///< rotation about camera y not yet executed [rad]
-  double distance_to_target_now = 0.0;               ///< at the image [m]
-};
-
 ServoController::ServoController(learning::FmfnnSet networks, const io::RuleTable& range_table,
                                  const ServoParameters& parameters)
   : networks_(std::move(networks)), area_at_distance_(invertRangeTable(range_table)), distance_at_area_(range_table.table)
@@ -213,6 +195,19 @@ void ServoController::setParameters(const ServoParameters& p)
 
 void ServoController::start()
 {
+  begin(false);
+}
+
+void ServoController::startTrial()
+{
+  begin(true);
+}
+
+void ServoController::begin(bool trial)
+{
+  trial_ = trial;
+  observed_ = Observed::Nothing;
+  status_ = ServoStatus();  // nothing of an earlier servo
   // The robot is at rest when a servo begins (after a reset or an arrival): nothing pending.
   pending_translation_.setZero();
   pending_yaw_ = 0.0;
@@ -228,6 +223,7 @@ void ServoController::start()
 
 void ServoController::stop()
 {
+  trial_ = false;
   enter(ServoPhase::Idle);
 }
 
@@ -448,25 +444,35 @@ CameraIncrement ServoController::limit(CameraIncrement c, bool* limited) const
   return c;
 }
 
-ServoCommand ServoController::update(const features::QuadFeatures& f, const estimation::FuzzyEstimate& e,
-                                     const ApproachStepSource& approach_step)
+ServoCommand ServoController::update(const features::QuadFeatures& f, const estimation::FuzzyEstimate& e)
 {
-  ServoCommand out;
+  observe(f, e);
+  return act();
+}
+
+bool ServoController::needsTrialStep() const
+{
+  return observed_ == Observed::Moving && trial_ && status_.phase == ServoPhase::DToT;
+}
+
+const ServoStatus& ServoController::observe(const features::QuadFeatures& f, const estimation::FuzzyEstimate& e)
+{
+  if (observed_ != Observed::Nothing)
+    throw std::logic_error("ServoController::observe: the last image was observed but not acted on (act())");
   const bool seen = f.valid && e.valid;
   status_.limited = false;
   advanceModel();
-  std::optional<Geometry> geometry;
   if (seen)
   {
     // What the image says, at rest too (the experiments compare it with F3^R after arrival).
-    geometry = predictedGeometry(e);
+    geometry_ = predictedGeometry(e);
     status_.f3 = f.f3;
-    status_.position_error = geometry->distance_to_target_now;
+    status_.position_error = geometry_.distance_to_target_now;
     status_.yaw_error = e.beta;
     status_.gaze_error = e.g_beta;
     // The distance to T counts negative past T, as the area then exceeds F3^T on the L path.
-    status_.f3_equivalent = equivalentArea(e, geometry->before_target ? geometry->distance_to_target_now
-                                                                      : -geometry->distance_to_target_now);
+    status_.f3_equivalent = equivalentArea(e, geometry_.before_target ? geometry_.distance_to_target_now
+                                                                      : -geometry_.distance_to_target_now);
   }
   const bool resting = status_.phase == ServoPhase::Idle || status_.phase == ServoPhase::Arrived;
   if (resting || !seen)
@@ -480,17 +486,14 @@ ServoCommand ServoController::update(const features::QuadFeatures& f, const esti
       enter(ServoPhase::Lost);
       previous_distance_.reset();  // the closing speed must be measured over one sample
     }
-    remember(CameraIncrement());
-    ++status_.samples_in_phase;
-    out.status = status_;
-    return out;
+    observed_ = Observed::Still;
+    return status_;
   }
   if (status_.phase == ServoPhase::Lost)
     enter(resume_phase_);
 
-  Geometry& g = *geometry;
-  estimateTargetMotion(g);
-  const double distance = g.distance_to_target_now;
+  estimateTargetMotion(geometry_);
+  const double distance = geometry_.distance_to_target_now;
   status_.target_motion = target_motion_;
   const bool was_within = previous_distance_ && *previous_distance_ < parameters_.position_tolerance;
   if (status_.phase != ServoPhase::DToT)
@@ -499,11 +502,7 @@ ServoCommand ServoController::update(const features::QuadFeatures& f, const esti
 
   if (status_.phase == ServoPhase::AToD && f.f3 >= parameters_.f3_at_d)
     enter(ServoPhase::DToT);
-
-  CameraIncrement c;
-  if (status_.phase == ServoPhase::AToD)
-    c = approachAlongLineOfSight(g);
-  else
+  if (status_.phase == ServoPhase::DToT && !trial_ && !parameters_.track)
   {
     // At rest: the predictive law knows that all it commanded, the command applied at this image
     // included, has run out; the paper's law only sees that the last image was within the
@@ -511,31 +510,72 @@ ServoCommand ServoController::update(const features::QuadFeatures& f, const esti
     const bool settled = predicts() ? pending_translation_.norm() < 0.5 * parameters_.position_tolerance &&
                                           std::abs(pending_yaw_) < 0.5 * parameters_.angle_tolerance
                                     : was_within;
-    if (!parameters_.track && !approach_step && settled && distance < parameters_.position_tolerance &&
-        std::abs(e.beta) < parameters_.angle_tolerance && std::abs(e.g_beta) < parameters_.angle_tolerance)
+    if (settled && distance < parameters_.position_tolerance && std::abs(e.beta) < parameters_.angle_tolerance &&
+        std::abs(e.g_beta) < parameters_.angle_tolerance)
     {
       enter(ServoPhase::Arrived);
-      remember(CameraIncrement());
-      out.status = status_;
-      return out;
+      observed_ = Observed::Arrived;
+      return status_;
     }
-    if (approach_step)
-    {
-      // A learning trial's step is the paper's deltaX3, toward the square along the line of
-      // sight (Eq. 4): past T the line to T would point away and flip the sign Eq. (11) needs.
-      status_.approach_step = approach_step(f.f3);
-      c = approachAlongLine(g, g.object.normalized(), status_.approach_step);
-    }
-    else
-    {
-      const bool leads = parameters_.track && parameters_.predict_target_motion;
-      status_.approach_step =
-          networkStep(leads ? equivalentArea(e, (g.target_now + trackingLead(parameters_) * target_motion_).norm() *
-                                                    (g.before_target ? 1.0 : -1.0))
-                            : status_.f3_equivalent);
-      c = parameters_.track ? trackTarget(g, status_.approach_step)
-                            : approachAlongLine(g, towardSquareThroughTarget(g), status_.approach_step);
-    }
+  }
+  estimate_ = e;
+  observed_ = Observed::Moving;
+  return status_;
+}
+
+ServoCommand ServoController::act()
+{
+  if (needsTrialStep())
+    throw std::logic_error("ServoController::act: a learning trial's D->T sample needs its step, act(trial_step)");
+  return finish(std::nullopt);
+}
+
+ServoCommand ServoController::act(double trial_step)
+{
+  if (!needsTrialStep())
+    throw std::logic_error("ServoController::act(trial_step): only a learning trial's D->T sample takes a step");
+  if (!std::isfinite(trial_step))
+    throw std::invalid_argument("ServoController::act: trial_step: not finite");
+  return finish(trial_step);
+}
+
+ServoCommand ServoController::finish(std::optional<double> trial_step)
+{
+  if (observed_ == Observed::Nothing)
+    throw std::logic_error("ServoController::act: no image observed (observe())");
+  const Observed observed = observed_;
+  observed_ = Observed::Nothing;
+  ServoCommand out;
+  if (observed != Observed::Moving)
+  {
+    remember(CameraIncrement());
+    if (observed == Observed::Still)
+      ++status_.samples_in_phase;
+    out.status = status_;
+    return out;
+  }
+
+  const Geometry& g = geometry_;
+  const estimation::FuzzyEstimate& e = estimate_;
+  CameraIncrement c;
+  if (status_.phase == ServoPhase::AToD)
+    c = approachAlongLineOfSight(g);
+  else if (trial_step)
+  {
+    // A learning trial's step is the paper's deltaX3, toward the square along the line of sight
+    // (Eq. 4): past T the line to T would point away and flip the sign Eq. (11) needs.
+    status_.approach_step = *trial_step;
+    c = approachAlongLine(g, g.object.normalized(), *trial_step);
+  }
+  else
+  {
+    const bool leads = parameters_.track && parameters_.predict_target_motion;
+    status_.approach_step =
+        networkStep(leads ? equivalentArea(e, (g.target_now + trackingLead(parameters_) * target_motion_).norm() *
+                                                  (g.before_target ? 1.0 : -1.0))
+                          : status_.f3_equivalent);
+    c = parameters_.track ? trackTarget(g, status_.approach_step)
+                          : approachAlongLine(g, towardSquareThroughTarget(g), status_.approach_step);
   }
   status_.pitch_increment = c.rotation.x();
   if (parameters_.pitch_and_roll_actuated)

@@ -54,18 +54,18 @@ io::RuleTable angleTable(const FeatureProbe& probe, const AngleSweep& sweep, con
 }
 }  // namespace
 
-io::RuleTable calibrateYawTable(const FeatureProbe& probe, const AngleSweep& sweep, double focal_px,
+io::RuleTable calibrateYawTable(const FeatureProbe& probe, const AngleSweep& sweep,
                                 const io::Provenance& provenance)
 {
   return angleTable(probe, sweep, "yaw_from_f4", "tan_yaw_feature", "beta",
-                    [focal_px](const features::QuadFeatures& f) { return yawRuleInput(f, focal_px); }, provenance);
+                    [](const features::QuadFeatures& f) { return yawRuleInput(f); }, provenance);
 }
 
-io::RuleTable calibratePitchTable(const FeatureProbe& probe, const AngleSweep& sweep, double focal_px,
+io::RuleTable calibratePitchTable(const FeatureProbe& probe, const AngleSweep& sweep,
                                   const io::Provenance& provenance)
 {
   return angleTable(probe, sweep, "pitch_from_f5", "tan_pitch_feature", "alpha",
-                    [focal_px](const features::QuadFeatures& f) { return pitchRuleInput(f, focal_px); }, provenance);
+                    [](const features::QuadFeatures& f) { return pitchRuleInput(f); }, provenance);
 }
 
 io::RuleTable calibrateRangeTable(const FeatureProbe& probe, const RangeSweep& sweep, const io::Provenance& provenance)

@@ -44,14 +44,14 @@ double foreshortening(double alpha, double beta, double g_alpha, double g_beta)
          std::sin(alpha) * std::tan(g_alpha);
 }
 
-double yawRuleInput(const features::QuadFeatures& f, double focal_px)
+double yawRuleInput(const features::QuadFeatures& f)
 {
-  return ruleInput(f.f4, f.f1, focal_px);
+  return ruleInput(f.f4, f.f1, f.fx);
 }
 
-double pitchRuleInput(const features::QuadFeatures& f, double focal_px)
+double pitchRuleInput(const features::QuadFeatures& f)
 {
-  return ruleInput(f.f5, f.f2, focal_px);
+  return ruleInput(f.f5, f.f2, f.fy);
 }
 
 void checkEstimatorTables(const EstimatorTables& t, const std::string& source)
@@ -78,8 +78,6 @@ FuzzyPoseEstimator::FuzzyPoseEstimator(std::shared_ptr<const EstimatorTables> ta
   if (!tables_)
     throw std::invalid_argument("estimator built without tables");
   checkEstimatorTables(*tables_, "estimator");
-  if (!(parameters_.focal_x > 0.0) || !(parameters_.focal_y > 0.0))
-    throw std::invalid_argument("estimator: focal lengths must be positive");
 }
 
 FuzzyEstimate FuzzyPoseEstimator::estimate(const features::QuadFeatures& f) const
@@ -90,13 +88,18 @@ FuzzyEstimate FuzzyPoseEstimator::estimate(const features::QuadFeatures& f) cons
     e.reason = f.reason.empty() ? "features not valid" : f.reason;
     return e;
   }
+  if (!(f.fx > 0.0) || !(f.fy > 0.0) || !std::isfinite(f.fx) || !std::isfinite(f.fy))
+  {
+    e.reason = "features without the camera's focal lengths (fx, fy)";
+    return e;
+  }
   // Eq. (2): "if F4 is NEAR J4^i then beta is NEAR Omega^i", on the continuous form of F4.
-  e.beta = tables_->yaw.table.evaluate(yawRuleInput(f, parameters_.focal_x));
-  e.alpha = tables_->pitch.table.evaluate(pitchRuleInput(f, parameters_.focal_y));
+  e.beta = tables_->yaw.table.evaluate(yawRuleInput(f));
+  e.alpha = tables_->pitch.table.evaluate(pitchRuleInput(f));
   e.gamma = parameters_.roll_scale * f.f6;
   // Eq. (14), (15): gaze angles from the centre's offset.
-  e.g_beta = std::atan(f.f1 / parameters_.focal_x);
-  e.g_alpha = std::atan(f.f2 / parameters_.focal_y);
+  e.g_beta = std::atan(f.f1 / f.fx);
+  e.g_alpha = std::atan(f.f2 / f.fy);
   // Eq. (17): the square's image shrinks by cos(alpha) cos(beta) when it is tilted; off the
   // optical axis the line of sight, not the axis, sets the foreshortening.
   e.f3_hat = f.f3 / (parameters_.perspective_size_correction ? foreshortening(e.alpha, e.beta, e.g_alpha, e.g_beta) :

@@ -45,14 +45,14 @@ EstimatorTables calibrateInSimulator(sim::ScaraSimulator& simulator, const Calib
         simulator.setObjectOrientation(object_yaw + beta, object_pitch);
         return look();
       },
-      settings.yaw, simulator.intrinsics().fx, provenance);
+      settings.yaw, provenance);
   placeCamera(target_distance);
   io::RuleTable pitch = calibratePitchTable(
       [&](double alpha) {
         simulator.setObjectOrientation(object_yaw, object_pitch + alpha);
         return look();
       },
-      settings.pitch, simulator.intrinsics().fy, provenance);
+      settings.pitch, provenance);
   io::RuleTable range = calibrateRangeTable(
       [&](double distance) {
         placeCamera(distance);
@@ -100,8 +100,6 @@ AccuracyReport measureAccuracy(sim::ScaraSimulator& simulator, const std::shared
   const CameraIntrinsics& k = simulator.intrinsics();
   const features::FeatureExtractor extractor(detector, k);
   EstimatorParameters parameters;
-  parameters.focal_x = k.fx;
-  parameters.focal_y = k.fy;
   const FuzzyPoseEstimator estimator(tables, parameters);
   parameters.perspective_size_correction = false;
   const FuzzyPoseEstimator paper_estimator(tables, parameters);

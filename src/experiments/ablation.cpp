@@ -89,7 +89,7 @@ std::vector<AblationRun> runAblation(ExperimentRig& rig, const std::vector<contr
   for (const control::ServoParameters& law : laws)
     for (const NetworkChoice& choice : networks)
     {
-      ServoRunner runner(rig, chooseNetworks(choice, learned, library), law);
+      ServoRunner runner(rig, chooseNetworks(choice, learned, library), library, law);
       for (const auto& [position, yaw] : starts)
         rows.push_back({ law.law, choice, runServo(runner, position, yaw, run_options) });
     }

@@ -8,17 +8,6 @@ namespace fuzzy_visual_servo
 {
 namespace experiments
 {
-namespace
-{
-estimation::EstimatorParameters estimatorParameters(const CameraIntrinsics& k)
-{
-  estimation::EstimatorParameters p;
-  p.focal_x = k.fx;
-  p.focal_y = k.fy;
-  return p;
-}
-}  // namespace
-
 std::string describePose(const Eigen::Vector3d& position, double yaw)
 {
   std::ostringstream s;
@@ -31,7 +20,7 @@ ExperimentRig::ExperimentRig(const sim::Scenario& scenario, const std::string& u
                              const features::QuadDetectorConfig& detector)
   : simulator_(scenario, urdf_path)
   , extractor_(detector, simulator_.intrinsics())
-  , estimator_(std::move(tables), estimatorParameters(simulator_.intrinsics()))
+  , estimator_(std::move(tables), estimation::EstimatorParameters())
 {
 }
 

@@ -11,8 +11,16 @@ namespace fuzzy_visual_servo
 {
 namespace experiments
 {
-ServoRunner::ServoRunner(ExperimentRig& rig, learning::FmfnnSet networks, const control::ServoParameters& parameters)
-  : rig_(rig), networks_(std::move(networks)), parameters_(parameters)
+ServoRunner::ServoRunner(ExperimentRig& rig, std::shared_ptr<const control::ServoTables> tables,
+                         const control::ServoParameters& parameters,
+                         std::optional<learning::OnlineLearning::Options> learning)
+  : rig_(rig), session_(std::move(tables), parameters, std::move(learning))
+{
+}
+
+ServoRunner::ServoRunner(ExperimentRig& rig, learning::FmfnnSet networks, learning::TrajectoryLibrary library,
+                         const control::ServoParameters& parameters)
+  : ServoRunner(rig, control::makeServoTables(std::move(networks), std::move(library), rig.tables().range), parameters)
 {
 }
 
@@ -20,29 +28,30 @@ void ServoRunner::begin(const Eigen::Vector3d& position, double yaw,
                         const std::function<void(sim::ScaraSimulator&)>& arrange_scene)
 {
   rig_.placeCamera(position, yaw, arrange_scene);
-  // A fresh controller: its model of the motion still under way must start from a robot at rest.
-  controller_ = std::make_unique<control::ServoController>(networks_, rig_.tables().range, parameters_);
-  controller_->start();
+  session_.start();
+  begun_ = true;
   index_ = 0;
 }
 
-control::ServoController& ServoRunner::controller()
+void ServoRunner::beginEvaluation(const Eigen::Vector3d& position, double yaw, learning::StepChange change)
 {
-  if (!controller_)
-    throw std::logic_error("ServoRunner: begin() was not called");
-  return *controller_;
+  rig_.placeCamera(position, yaw);
+  session_.startEvaluation(change);
+  begun_ = true;
+  index_ = 0;
 }
 
-ServoSample ServoRunner::step(const control::ApproachStepSource& approach_step)
+ServoSample ServoRunner::step()
 {
-  control::ServoController& controller = this->controller();
+  if (!begun_)
+    throw std::logic_error("ServoRunner: begin() was not called");
   const Observation o = rig_.observe();
-  const control::ServoCommand command = controller.update(o.features, o.estimate, approach_step);
+  const control::SessionSample out = session_.update(o.features, o.estimate, o.sample.time);
   ServoSample s;
   s.index = ++index_;
   s.time = o.sample.time;
   s.features_valid = o.features.valid;
-  s.status = command.status;
+  s.status = out.command.status;
   s.camera = o.sample.camera;
   s.features = o.features;
   s.estimate = o.estimate;
@@ -50,7 +59,12 @@ ServoSample ServoRunner::step(const control::ApproachStepSource& approach_step)
   s.object_pose = rig_.simulator().objectPose();
   s.object_centre = s.object_pose.translation();
   s.desired = rig_.desiredCameraPose();
-  s.command = command.increment;
+  s.command = out.command.increment;
+  if (out.f3_reference > 0.0)
+    s.f3_reference = out.f3_reference;
+  s.trajectory_sample = out.trajectory_sample;
+  s.trial = out.trial;
+  s.trial_ended = out.trial_ended;
   rig_.simulator().command(s.command);
   return s;
 }

@@ -20,7 +20,8 @@ TrackingOptions TrackingOptions::fromScenario(const sim::Scenario& scenario)
 }
 
 TrackingResult runTracking(ExperimentRig& rig, const learning::FmfnnSet& networks,
-                           control::ServoParameters parameters, const TrackingOptions& options)
+                           const learning::TrajectoryLibrary& library, control::ServoParameters parameters,
+                           const TrackingOptions& options)
 {
   if (!(options.speed > 0.0) || !std::isfinite(options.speed))
     throw std::invalid_argument("tracking: speed: must be positive and finite");
@@ -36,7 +37,7 @@ TrackingResult runTracking(ExperimentRig& rig, const learning::FmfnnSet& network
                                 " visual samples, more than the " + std::to_string(options.max_samples) +
                                 " allowed (path too long or speed too low)");
   parameters.track = true;
-  ServoRunner runner(rig, networks, parameters);
+  ServoRunner runner(rig, networks, library, parameters);
   // The object's z axis, into the face, is robot +X turned by the yaw; T is Z_T in front.
   const Eigen::Vector3d into_face(std::cos(options.object_yaw), std::sin(options.object_yaw), 0.0);
   if (options.camera_start)

@@ -99,17 +99,6 @@ learning::TrajectoryLibrary makeLibrary(const std::vector<LinearMoveRecording>& 
   return learning::TrajectoryLibrary(sample_period, std::move(trajectories));
 }
 
-std::size_t fullSpeedClass(const learning::TrajectoryLibrary& library)
-{
-  if (library.size() == 0)
-    throw std::invalid_argument("fullSpeedClass: empty trajectory library");
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < library.size(); ++i)
-    if (library.trajectory(i).approachStepAtD() > library.trajectory(best).approachStepAtD())
-      best = i;
-  return best;
-}
-
 std::size_t trialsToConverge(const std::vector<double>& final_errors, double tolerance)
 {
   std::size_t first = final_errors.size();
@@ -129,41 +118,44 @@ control::ServoParameters trialParameters(const ExperimentRig& rig, const learnin
   return control::learningTrialParameters(rig.servoParameters(trajectory.f3_at_d), rig.tables().range, trajectory);
 }
 
-/// One run of a class from its start: A->D at the class's speed, then D->T with the steps `step`
-/// gives for `length` samples, along the line of sight. Returns the errors against F3^R(t);
-/// `samples` gets every image.
-TrialErrors runFromStart(ServoRunner& runner, const Eigen::Vector3d& start, const learning::DesiredTrajectory& trajectory,
-                         std::size_t length, std::size_t max_samples, const std::string& what,
-                         const std::function<double(double f3)>& step, std::vector<ServoSample>* samples,
-                         const std::function<void(ServoSample&)>& annotate = nullptr)
+/// A runner whose every begin() is a learning trial of class c over `networks` (the session
+/// gives it the trial's parameters), with `hold_samples` after F3^R.
+ServoRunner learningRunner(ExperimentRig& rig, const learning::TrajectoryLibrary& library, learning::FmfnnSet networks,
+                           std::size_t c, const learning::LearningParameters& parameters, std::size_t hold_samples)
 {
-  runner.begin(start, 0.0);
+  learning::OnlineLearning::Options o;
+  o.trajectory_class = static_cast<int>(c);
+  o.parameters = parameters;
+  o.hold_samples = hold_samples;
+  return ServoRunner(rig, control::makeServoTables(std::move(networks), library, rig.tables().range),
+                     rig.servoParameters(library.trajectory(c).f3_at_d), o);
+}
+
+/// Runs a trial begun on `runner` until it ends (ServoSample::trial_ended), appending every image
+/// to `samples`. Returns the errors of its D->T records against F3^R(t).
+TrialErrors runTrial(ServoRunner& runner, const Eigen::Vector3d& start, const learning::DesiredTrajectory& trajectory,
+                     std::size_t max_samples, const std::string& what, std::vector<ServoSample>* samples)
+{
   double squared = 0.0;
   double last_f3 = 0.0;
-  std::size_t t = 0;
-  while (t < length)
+  std::size_t n = 0;
+  for (bool ended = false; !ended;)
   {
     if (samples->size() >= max_samples)
       throw std::runtime_error(what + " from " + describe(start) + ": D->T not completed after " +
                                std::to_string(samples->size()) + " visual samples (F3 never reached F3^D " +
                                std::to_string(trajectory.f3_at_d) + " px^2, or the square was lost)");
-    bool in_d_to_t = false;
-    ServoSample s = runner.step([&](double f3) {
-      in_d_to_t = true;
-      squared += std::pow(trajectory.reference(t) - f3, 2);
-      last_f3 = f3;
-      return step(f3);
-    });
-    if (in_d_to_t)
+    ServoSample s = runner.step();
+    if (s.trajectory_sample)
     {
-      s.f3_reference = trajectory.reference(t);
-      if (annotate)
-        annotate(s);
-      ++t;
+      squared += std::pow(s.trajectory_sample->f3_reference - s.trajectory_sample->f3, 2);
+      last_f3 = s.trajectory_sample->f3;
+      ++n;
     }
+    ended = s.trial_ended;
     samples->push_back(std::move(s));
   }
-  return { std::sqrt(squared / static_cast<double>(length)), std::abs(last_f3 - trajectory.f3_at_t) };
+  return { std::sqrt(squared / static_cast<double>(n)), std::abs(last_f3 - trajectory.f3_at_t) };
 }
 }  // namespace
 
@@ -184,17 +176,15 @@ std::vector<Eigen::Vector3d> trainingStarts(ExperimentRig& rig, const learning::
     if (trajectory.distance_to_target.empty())
       throw std::invalid_argument("trainingStarts: class " + std::to_string(c) +
                                   ": the desired trajectory has no distances to T, so where its D lies is unknown");
-    control::ServoParameters parameters = trialParameters(rig, library, c);
+    const control::ServoParameters parameters = trialParameters(rig, library, c);
     // Where the class's move took its first image past F3^D; when that image was at F3^D itself
     // (crossing_offset 0, the move that defined D), a little past it, so that the servo's image
     // there is not left to the image noise to fall on either side of F3^D.
     const double d_at_d = std::min(trajectory.distance_to_target.front(),
                                    trajectory.distance_to_target.front() +
                                        trajectory.crossing_offset * parameters.approach_step - options.threshold_margin);
-    ServoRunner runner(rig, learning::FmfnnSet({ trajectory.delta_f3_at_d }, { learning::Fmfnn::initial(
-                                                   trajectory.f3_at_d, trajectory.f3_at_t, parameters.approach_step,
-                                                   learning::FmfnnLayout()) }),
-                       parameters);
+    // A servo with the trial's parameters: only its A->D phase is run.
+    ServoRunner runner(rig, learning::initialFmfnnSet(library, learning::FmfnnLayout()), library, parameters);
     // Far enough back to reach D at a steady speed; then moved until the first image with
     // F3 >= F3^D is taken where the class's own move took it.
     double distance = d_at_d + static_cast<double>(options.run_up_samples) * parameters.approach_step;
@@ -206,7 +196,7 @@ std::vector<Eigen::Vector3d> trainingStarts(ExperimentRig& rig, const learning::
       std::optional<double> reached;
       for (std::size_t k = 0; k < options.max_samples && !reached; ++k)
       {
-        const ServoSample s = runner.step([](double) { return 0.0; });
+        const ServoSample s = runner.step();
         if (s.status.phase == control::ServoPhase::DToT)
           reached = (s.camera.position - target).norm();
       }
@@ -234,17 +224,23 @@ std::vector<double> areaResponseToCommand(ExperimentRig& rig, const learning::Tr
 {
   if (!(change != 0.0) || !std::isfinite(change))
     throw std::invalid_argument("areaResponseToCommand: change: must be a finite step other than 0 [m]");
-  const learning::DesiredTrajectory& trajectory = library.trajectory(c);
-  ServoRunner runner(rig, learning::FmfnnSet({ trajectory.delta_f3_at_d }, { network }), trialParameters(rig, library, c));
   const std::size_t length = at + samples;
+  // Evaluation runs of `network` as class c's, at least `length` D->T samples long.
+  ServoRunner runner = learningRunner(rig, library,
+                                      learning::FmfnnSet(library.deltaF3Keys(), std::vector<learning::Fmfnn>(library.size(), network)),
+                                      c, learning::LearningParameters(), length);
   const auto areas = [&](double extra) {
+    runner.beginEvaluation(start, 0.0, { at, extra });
     std::vector<ServoSample> series;
     std::vector<double> f3;
-    std::size_t t = 0;
-    runFromStart(runner, start, trajectory, length, 100 + 2 * length, "areaResponseToCommand", [&](double area) {
-      f3.push_back(area);
-      return network.step(area) + (t++ == at ? extra : 0.0);
-    }, &series);
+    for (std::size_t k = 0; f3.size() < length; ++k)
+    {
+      if (k >= 100 + 2 * length)
+        throw std::runtime_error("areaResponseToCommand from " + describe(start) + ": D->T not reached");
+      const ServoSample s = runner.step();
+      if (s.trajectory_sample)
+        f3.push_back(s.trajectory_sample->f3);
+    }
     return f3;
   };
   const std::vector<double> nominal = areas(0.0), changed = areas(change);
@@ -256,48 +252,51 @@ std::vector<double> areaResponseToCommand(ExperimentRig& rig, const learning::Tr
 
 namespace
 {
-/// The trials of class c, each followed by its evaluation run; appends to `training` as they
-/// go, so that a run that fails (std::runtime_error) leaves what came before it.
-void trainClass(ExperimentRig& rig, const learning::TrajectoryLibrary& library, std::size_t c,
-                const Eigen::Vector3d& start, const TrainingOptions& options, learning::OnlineLearning& learning,
-                const std::function<void(const TrialResult&)>& progress, ClassTraining* training)
+/// The trials of class c over `networks`, each followed by its evaluation run; appends to
+/// `training` as they go, so that a run that fails (std::runtime_error) leaves what came before
+/// it. Returns the networks with what the trials taught.
+learning::FmfnnSet trainClass(ExperimentRig& rig, const learning::TrajectoryLibrary& library, std::size_t c,
+                              const Eigen::Vector3d& start, const TrainingOptions& options,
+                              const learning::FmfnnSet& networks,
+                              const std::function<void(const TrialResult&)>& progress, ClassTraining* training)
 {
   const learning::DesiredTrajectory& trajectory = library.trajectory(c);
-  ServoRunner runner(rig, learning::FmfnnSet({ library.deltaF3Keys()[c] }, { learning.networks().network(c) }),
-                     trialParameters(rig, library, c));
-  const std::size_t length = learning.trialLength(c);
-  const std::size_t max_samples = options.max_a_to_d_samples + 2 * length;
-  const auto evaluate = [&](const learning::Fmfnn& network, const std::string& what) {
+  ServoRunner runner = learningRunner(rig, library, networks, c, options.learning, options.hold_samples);
+  const learning::OnlineLearning& learning = *runner.session().learning();
+  const std::size_t max_samples = options.max_a_to_d_samples + 2 * learning.trialLength(c);
+  const auto evaluate = [&](const std::string& what) {
     std::vector<ServoSample> ignored;
-    return runFromStart(runner, start, trajectory, length, max_samples, what,
-                        [&](double f3) { return network.step(f3); }, &ignored);
+    runner.beginEvaluation(start, 0.0);
+    return runTrial(runner, start, trajectory, max_samples, what, &ignored);
   };
-  if (options.evaluate)
-    training->initial_evaluation = evaluate(learning.networks().network(c), "class " + std::to_string(c) + " initial");
-  for (std::size_t trial = 1; trial <= options.trials; ++trial)
+  try
   {
-    const std::string what = "class " + std::to_string(c) + " trial " + std::to_string(trial);
-    learning.beginTrial();
-    TrialResult t;
-    t.trajectory_class = c;
-    t.trial = trial;
-    std::optional<learning::TrajectorySample> record;
-    const TrialErrors errors = runFromStart(
-        runner, start, trajectory, length, max_samples, what,
-        [&](double f3) {
-          record = learning.step(f3, runner.controller().status().delta_f3);
-          // delta_X3 of §3: the controller moves it toward the square along the line of sight.
-          return record->commanded_dx3;
-        },
-        &t.samples, [&](ServoSample& s) { s.learning_sample = record; });
-    t.rms_f3_error = errors.rms_f3_error;
-    t.final_f3_error = errors.final_f3_error;
     if (options.evaluate)
-      t.evaluation = evaluate(learning.networks().network(c), what + " evaluation");
-    if (progress)
-      progress(t);
-    training->trials.push_back(std::move(t));
+      training->initial_evaluation = evaluate("class " + std::to_string(c) + " initial");
+    for (std::size_t trial = 1; trial <= options.trials; ++trial)
+    {
+      const std::string what = "class " + std::to_string(c) + " trial " + std::to_string(trial);
+      TrialResult t;
+      t.trajectory_class = c;
+      t.trial = trial;
+      runner.begin(start, 0.0);
+      const TrialErrors errors = runTrial(runner, start, trajectory, max_samples, what, &t.samples);
+      t.rms_f3_error = errors.rms_f3_error;
+      t.final_f3_error = errors.final_f3_error;
+      if (options.evaluate)
+        t.evaluation = evaluate(what + " evaluation");
+      if (progress)
+        progress(t);
+      training->trials.push_back(std::move(t));
+    }
   }
+  catch (const std::runtime_error& e)
+  {
+    if (options.throw_on_failed_run)
+      throw;
+    training->failure = e.what();
+  }
+  return learning.networks();
 }
 }  // namespace
 
@@ -315,22 +314,8 @@ TrainingResult trainNetworks(ExperimentRig& rig, const learning::TrajectoryLibra
   bool all_converged = true;
   for (std::size_t c = 0; c < library.size(); ++c)
   {
-    learning::OnlineLearning::Options learning_options;
-    learning_options.trajectory_class = static_cast<int>(c);
-    learning_options.parameters = options.learning;
-    learning_options.hold_samples = options.hold_samples;
-    learning::OnlineLearning learning(library, result.networks, learning_options);
     ClassTraining training;
-    try
-    {
-      trainClass(rig, library, c, starts[c], options, learning, progress, &training);
-    }
-    catch (const std::runtime_error& e)
-    {
-      if (options.throw_on_failed_run)
-        throw;
-      training.failure = e.what();
-    }
+    result.networks = trainClass(rig, library, c, starts[c], options, result.networks, progress, &training);
     std::vector<double> convergence_errors;
     for (const TrialResult& t : training.trials)
       convergence_errors.push_back(t.evaluation ? t.evaluation->rms_f3_error : t.final_f3_error);
@@ -340,7 +325,6 @@ TrainingResult trainNetworks(ExperimentRig& rig, const learning::TrajectoryLibra
         trialsToConverge(convergence_errors, options.convergence_fraction * library.trajectory(c).f3_at_t);
     all_converged = all_converged && training.trials_to_converge > 0;
     result.trials_to_converge = std::max(result.trials_to_converge, training.trials_to_converge);
-    result.networks = learning.networks();
     result.classes.push_back(std::move(training));
   }
   if (!all_converged)

@@ -253,6 +253,15 @@ TrajectoryLibrary::TrajectoryLibrary(double sample_period, std::vector<DesiredTr
     fail(owner, "trajectories" + problem->field + ".delta_f3_at_d", problem->message);
 }
 
+std::size_t TrajectoryLibrary::fullSpeedClass() const
+{
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < trajectories_.size(); ++i)
+    if (trajectories_[i].approachStepAtD() > trajectories_[best].approachStepAtD())
+      best = i;
+  return best;
+}
+
 bool TrajectoryLibrary::operator==(const TrajectoryLibrary& other) const
 {
   return sample_period_ == other.sample_period_ && trajectories_ == other.trajectories_;

@@ -70,6 +70,13 @@ FmfnnSetFile readSet(const io::YamlField& root)
 
 }  // namespace
 
+void recordLearning(const LearningParameters& learning, io::Provenance* provenance)
+{
+  provenance->parameters["learning_rule"] = toString(learning.rule);
+  provenance->setParameter("eta", learning.eta);
+  provenance->parameters["credit_delay"] = std::to_string(learning.credit_delay);
+}
+
 void recordTraining(const FmfnnLayout& layout, double slope, const LearningParameters& learning, std::size_t trials,
                     io::Provenance* provenance)
 {
@@ -79,9 +86,7 @@ void recordTraining(const FmfnnLayout& layout, double slope, const LearningParam
   provenance->setParameter("spacing_ratio", layout.spacing_ratio);
   provenance->setParameter("set_point_step_fraction", layout.set_point_step_fraction);
   provenance->setParameter("slope", slope);
-  provenance->parameters["learning_rule"] = toString(learning.rule);
-  provenance->setParameter("eta", learning.eta);
-  provenance->parameters["credit_delay"] = std::to_string(learning.credit_delay);
+  recordLearning(learning, provenance);
   provenance->parameters["trials"] = std::to_string(trials);
 }
 

@@ -94,6 +94,15 @@ TrajectorySample FmfnnTrainer::step(double f3)
   return advance(trial_, t, f3, trajectory_.reference(t));
 }
 
+TrajectorySample FmfnnTrainer::evaluate(double f3)
+{
+  if (trial_count_ == 0)
+    throw std::logic_error("FmfnnTrainer: evaluate() before beginTrial()");
+  requireFiniteArea(f3, "f3");
+  const std::size_t t = next_t_++;
+  return record(trial_, t, f3, trajectory_.reference(t));
+}
+
 TrajectorySample FmfnnTrainer::replay(const TrajectorySample& recorded)
 {
   if (recorded.trajectory_class != trajectory_class_)
@@ -132,7 +141,11 @@ TrajectorySample FmfnnTrainer::advance(std::size_t trial, std::size_t t, double 
   recent_f3_[t % kRing] = f3;
   recent_count_ = std::min(recent_count_ + 1, kRing);
   previous_t_ = t;
+  return record(trial, t, f3, f3_reference);
+}
 
+TrajectorySample FmfnnTrainer::record(std::size_t trial, std::size_t t, double f3, double f3_reference) const
+{
   TrajectorySample sample;
   sample.trial = trial;
   sample.trajectory_class = trajectory_class_;

@@ -29,6 +29,13 @@ void OnlineLearning::beginTrial()
   trial_.emplace();
 }
 
+void OnlineLearning::beginEvaluation(StepChange change)
+{
+  trial_.emplace();
+  trial_->learns = false;
+  trial_->change = change;
+}
+
 std::optional<std::size_t> OnlineLearning::trajectoryClass() const
 {
   if (options_.trajectory_class < 0)
@@ -56,14 +63,21 @@ TrajectorySample OnlineLearning::step(double f3, double delta_f3_at_d)
                                                    trial.trajectory_class, library_.samplePeriod(),
                                                    options_.parameters);
     trial.trainer->beginTrial();
-    trial.number = trials_of_class_[trial.trajectory_class]++;
+    trial.number = trials_of_class_[trial.trajectory_class];
+    if (trial.learns)
+      ++trials_of_class_[trial.trajectory_class];
   }
-  TrajectorySample record = trial.trainer->step(f3);
+  TrajectorySample record = trial.learns ? trial.trainer->step(f3) : trial.trainer->evaluate(f3);
   record.trial = trial.number;  // as one trainer running every trial of the class numbers them
+  if (!trial.learns && trial.samples == trial.change.at)
+    record.commanded_dx3 += trial.change.change;
   if (++trial.samples >= trialLength(trial.trajectory_class))
   {
-    networks_.replaceNetwork(trial.trajectory_class, trial.trainer->network());
-    ++completed_;
+    if (trial.learns)
+    {
+      networks_.replaceNetwork(trial.trajectory_class, trial.trainer->network());
+      ++completed_;
+    }
     trial_.reset();
   }
   return record;

@@ -274,16 +274,20 @@ LearningParameters recordedLearningParameters(const io::Provenance& provenance, 
     }
   }
   p.eta = recordedNumber(provenance, "eta", p.eta);
-  if (const std::string* delay = parameter(provenance, "credit_delay"))
-    p.credit_delay = parseCount("credit_delay", *delay);
+  p.credit_delay = recordedCount(provenance, "credit_delay", p.credit_delay);
   return p;
+}
+
+std::size_t recordedCount(const io::Provenance& provenance, const std::string& key, std::size_t fallback)
+{
+  const std::string* value = parameter(provenance, key);
+  return value ? parseCount(key, *value) : fallback;
 }
 
 FmfnnLayout recordedLayout(const io::Provenance& provenance, const FmfnnLayout& fallback)
 {
   FmfnnLayout layout = fallback;
-  if (const std::string* count = parameter(provenance, "rule_count"))
-    layout.rule_count = parseCount("rule_count", *count);
+  layout.rule_count = recordedCount(provenance, "rule_count", layout.rule_count);
   layout.lower_margin = recordedNumber(provenance, "lower_margin", layout.lower_margin);
   layout.upper_margin = recordedNumber(provenance, "upper_margin", layout.upper_margin);
   layout.spacing_ratio = recordedNumber(provenance, "spacing_ratio", layout.spacing_ratio);

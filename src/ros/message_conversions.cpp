@@ -1,9 +1,13 @@
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 
 #include <cmath>
+#include <string>
+#include <utility>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
+
+#include "fuzzy_visual_servo/learning/retraining.h"
 
 namespace fuzzy_visual_servo
 {
@@ -13,6 +17,10 @@ ImageFeatures toMsg(const features::QuadFeatures& f, const std_msgs::Header& hea
   msg.header = header;
   msg.valid = f.valid;
   msg.reason = f.reason;
+  msg.fx = f.fx;
+  msg.fy = f.fy;
+  msg.cx = f.cx;
+  msg.cy = f.cy;
   if (!f.valid)
     return msg;
   for (std::size_t i = 0; i < 4; ++i)
@@ -41,6 +49,10 @@ features::QuadFeatures fromMsg(const ImageFeatures& msg)
   features::QuadFeatures f;
   f.valid = msg.valid;
   f.reason = msg.reason;
+  f.fx = msg.fx;
+  f.fy = msg.fy;
+  f.cx = msg.cx;
+  f.cy = msg.cy;
   for (std::size_t i = 0; i < 4; ++i)
     f.corners[i] = Eigen::Vector2d(msg.corners_x[i], msg.corners_y[i]);
   f.f1 = msg.f1;
@@ -250,6 +262,90 @@ sensor_msgs::CameraInfo cameraInfoFromIntrinsics(const CameraIntrinsics& k)
   info.R = { 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0 };
   info.P = { k.fx, 0.0, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0 };
   return info;
+}
+
+bool ReferenceLibrary::operator==(const ReferenceLibrary& other) const
+{
+  return name == other.name && source == other.source && library == other.library && starts == other.starts;
+}
+
+ReferenceTrajectories toMsg(const learning::TrajectoryLibrary& library,
+                            const std::vector<std::optional<Eigen::Vector3d>>& starts, const std::string& name,
+                            const std::string& source, const std_msgs::Header& header)
+{
+  if (!starts.empty() && starts.size() != library.size())
+    throw std::invalid_argument("reference_trajectories: " + std::to_string(starts.size()) + " starts for " +
+                                std::to_string(library.size()) + " trajectory classes");
+  ReferenceTrajectories msg;
+  msg.header = header;
+  msg.name = name;
+  msg.source = source;
+  msg.sample_period = library.samplePeriod();
+  for (std::size_t i = 0; i < library.size(); ++i)
+  {
+    const learning::DesiredTrajectory& t = library.trajectory(i);
+    ReferenceTrajectory r;
+    r.delta_f3_at_d = t.delta_f3_at_d;
+    r.f3_at_d = t.f3_at_d;
+    r.f3_at_t = t.f3_at_t;
+    r.crossing_offset = t.crossing_offset;
+    r.f3 = t.f3;
+    r.distance_to_target = t.distance_to_target;
+    if (!starts.empty() && starts[i])
+    {
+      r.start_known = true;
+      r.start.x = starts[i]->x();
+      r.start.y = starts[i]->y();
+      r.start.z = starts[i]->z();
+    }
+    msg.trajectories.push_back(std::move(r));
+  }
+  return msg;
+}
+
+ReferenceTrajectories toMsg(const learning::TrajectoryLibraryFile& file, const std::string& path,
+                            const std_msgs::Header& header)
+{
+  return toMsg(file.library, learning::recordedStarts(file.provenance, file.library.size()), file.name, path, header);
+}
+
+ReferenceLibrary fromMsg(const ReferenceTrajectories& msg, const std::string& where)
+{
+  std::vector<learning::DesiredTrajectory> trajectories;
+  std::vector<std::optional<Eigen::Vector3d>> starts;
+  for (std::size_t i = 0; i < msg.trajectories.size(); ++i)
+  {
+    const ReferenceTrajectory& r = msg.trajectories[i];
+    learning::DesiredTrajectory t;
+    t.delta_f3_at_d = r.delta_f3_at_d;
+    t.f3_at_d = r.f3_at_d;
+    t.f3_at_t = r.f3_at_t;
+    t.crossing_offset = r.crossing_offset;
+    t.f3 = r.f3;
+    t.distance_to_target = r.distance_to_target;
+    trajectories.push_back(std::move(t));
+    if (!r.start_known)
+      starts.emplace_back();
+    else if (std::isfinite(r.start.x) && std::isfinite(r.start.y) && std::isfinite(r.start.z))
+      starts.emplace_back(Eigen::Vector3d(r.start.x, r.start.y, r.start.z));
+    else
+      throw std::invalid_argument(where + ": trajectories[" + std::to_string(i) + "].start: not a finite position");
+  }
+  if (trajectories.empty())
+    throw std::invalid_argument(where + ": trajectories: empty, a library needs at least one trajectory");
+  if (!std::isfinite(msg.sample_period) || !(msg.sample_period > 0.0))
+    throw std::invalid_argument(where + ": sample_period: must be a finite period > 0 [s], not " +
+                                std::to_string(msg.sample_period));
+  try
+  {
+    return ReferenceLibrary{ msg.name, msg.source, learning::TrajectoryLibrary(msg.sample_period, std::move(trajectories)),
+                             std::move(starts) };
+  }
+  catch (const std::invalid_argument& e)
+  {
+    // "TrajectoryLibrary: trajectories[i].<field>: ..." names the field of the message too.
+    throw std::invalid_argument(where + ": " + e.what());
+  }
 }
 
 }  // namespace fuzzy_visual_servo

@@ -216,6 +216,14 @@ void ScaraSimulator::advance()
   ++step_;
 }
 
+bool ScaraSimulator::stepControlPeriod()
+{
+  do
+    advance();
+  while (step_ % steps_per_control_ != 0);
+  return step_ % steps_per_visual_ == 0;
+}
+
 VisualSample ScaraSimulator::stepVisualSample()
 {
   do

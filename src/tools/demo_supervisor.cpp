@@ -17,7 +17,7 @@
 #include "fuzzy_visual_servo/control/law_file.h"
 #include "fuzzy_visual_servo/experiments/servo_runner.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
-#include "fuzzy_visual_servo/ros/servo_session.h"
+#include "fuzzy_visual_servo/ros/ros_servo_runner.h"
 #include "fuzzy_visual_servo/sim/scenario.h"
 #include "tool_support.h"
 
@@ -161,7 +161,7 @@ private:
 
   ros::NodeHandle nh_, pnh_;
   sim::Scenario scenario_;
-  RosServoSession session_;
+  RosServoRunner session_;
   std::size_t start_count_ = 0;
   std::string law_;
   std::optional<learning::TrajectoryLibrary> library_;

@@ -31,7 +31,7 @@ int main(int argc, char** argv)
     return 0;
   }
   const std::string dir = o.path("--rules-dir", "config/rules");
-  const auto tables = fvs::estimation::loadEstimatorTables({ dir + "/yaw.yaml", dir + "/pitch.yaml", dir + "/range.yaml" });
+  const auto tables = fvs::estimation::loadEstimatorTables(fvs::estimation::EstimatorTablePaths::inDirectory(dir));
   fvs::sim::ScaraSimulator simulator(
       fvs::sim::loadScenario(o.path("--scenario", "config/scenario_paper.yaml")),
       o.path("--urdf", "urdf/scara.urdf"));

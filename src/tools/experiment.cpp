@@ -19,7 +19,7 @@
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/learning/retraining.h"
-#include "experiment_bag.h"
+#include "fuzzy_visual_servo/ros/experiment_bag.h"
 #include "tool_support.h"
 
 namespace fvs = fuzzy_visual_servo;
@@ -70,40 +70,6 @@ std::set<std::string> with(std::set<std::string> a, const std::set<std::string>&
   return a;
 }
 
-std::vector<double> parseNumbers(const std::string& key, const std::string& text)
-{
-  std::vector<double> values;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ','))
-  {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(v))
-      throw fvs::tools::UsageError(key + ": not a number: '" + item + "' in '" + text + "'");
-    values.push_back(v);
-  }
-  if (!text.empty() && text.back() == ',')
-    throw fvs::tools::UsageError(key + ": trailing comma in '" + text + "'");
-  return values;
-}
-
-Eigen::Vector3d parsePoint(const std::string& key, const std::string& text)
-{
-  const std::vector<double> v = parseNumbers(key, text);
-  if (v.size() != 3)
-    throw fvs::tools::UsageError(key + ": expected x,y,z in metres, got '" + text + "'");
-  return Eigen::Vector3d(v[0], v[1], v[2]);
-}
-
-std::size_t positiveCount(const fvs::tools::Options& o, const std::string& key, std::size_t fallback)
-{
-  const double v = o.number(key, static_cast<double>(fallback));
-  if (!(v >= 1.0) || v != std::floor(v) || v > 1e6)
-    throw fvs::tools::UsageError(key + ": expected a positive integer");
-  return static_cast<std::size_t>(v);
-}
-
 /// --out, or the first runs/<name>-<n> that does not exist yet.
 fs::path outputFolder(const fvs::tools::Options& o, const std::string& name)
 {
@@ -134,7 +100,7 @@ Setup makeRig(const fvs::tools::Options& o)
   s.scenario_file = o.path("--scenario", "config/scenario_paper.yaml");
   const std::string dir = o.path("--rules-dir", "config/rules");
   const auto tables =
-      fvs::estimation::loadEstimatorTables({ dir + "/yaw.yaml", dir + "/pitch.yaml", dir + "/range.yaml" });
+      fvs::estimation::loadEstimatorTables(fvs::estimation::EstimatorTablePaths::inDirectory(dir));
   s.rig = std::make_unique<ex::ExperimentRig>(fvs::sim::loadScenario(s.scenario_file),
                                               o.path("--urdf", "urdf/scara.urdf"), tables);
   return s;
@@ -156,7 +122,7 @@ LearntTables loadLearntTables(const fvs::tools::Options& o)
   const std::string library = o.path("--trajectories", "config/rules/trajectories.yaml");
   LearntTables t{ fmfnn, library, fvs::learning::loadFmfnnSet(fmfnn), fvs::learning::loadTrajectoryLibrary(library), 0.0 };
   fvs::learning::requireMatchingClasses(t.file.set, t.library.library, fmfnn + " and " + library);
-  t.f3_at_d = t.library.library.trajectory(ex::fullSpeedClass(t.library.library)).f3_at_d;
+  t.f3_at_d = t.library.library.fullSpeedF3AtD();
   return t;
 }
 
@@ -199,7 +165,7 @@ std::vector<std::pair<Eigen::Vector3d, double>> parseStarts(const fvs::tools::Op
   std::vector<std::pair<Eigen::Vector3d, double>> starts;
   for (const std::string& text : o.all("--start"))
   {
-    const std::vector<double> v = parseNumbers("--start", text);
+    const std::vector<double> v = fvs::tools::parseNumbers("--start", text);
     if (v.size() != 3 && v.size() != 4)
       throw fvs::tools::UsageError("--start: expected x,y,z[,yaw] in metres and radians, got '" + text + "'");
     starts.emplace_back(Eigen::Vector3d(v[0], v[1], v[2]), v.size() == 4 ? v[3] : 0.0);
@@ -214,7 +180,7 @@ std::vector<std::pair<Eigen::Vector3d, double>> parseStarts(const fvs::tools::Op
 template <class Runs>
 void writeBag(const fvs::tools::Options& o, const LearntTables& learnt, Runs runs)
 {
-  fvs::tools::ExperimentBag bag(o.get("--bag", ""), learnt.library, learnt.library_path);
+  fvs::bag_io::ExperimentBag bag(o.get("--bag", ""), learnt.library, learnt.library_path);
   runs(bag);
   bag.close();
   std::printf("wrote %s\n", o.get("--bag", "").c_str());
@@ -232,10 +198,7 @@ fvs::learning::LearningParameters learningOptions(const fvs::tools::Options& o)
     throw fvs::tools::UsageError(std::string("--rule: ") + e.what());
   }
   p.eta = o.number("--eta", p.eta);
-  const double d = o.number("--credit-delay", static_cast<double>(p.credit_delay));
-  if (!(d >= 0.0) || d != std::floor(d) || d > 1e6)
-    throw fvs::tools::UsageError("--credit-delay: expected an integer >= 0");
-  p.credit_delay = static_cast<std::size_t>(d);
+  p.credit_delay = o.count("--credit-delay", p.credit_delay);
   try
   {
     p.validate();
@@ -329,9 +292,9 @@ int train(const fvs::tools::Options& o)
   Setup setup = makeRig(o);
   ex::ExperimentRig& rig = *setup.rig;
   ex::TrainingOptions options;
-  options.trials = positiveCount(o, "--trials", options.trials);
-  options.layout.rule_count = positiveCount(o, "--rules", options.layout.rule_count);
-  options.hold_samples = positiveCount(o, "--hold", options.hold_samples);
+  options.trials = o.count("--trials", options.trials, 1);
+  options.layout.rule_count = o.count("--rules", options.layout.rule_count, 1);
+  options.hold_samples = o.count("--hold", options.hold_samples, 1);
   options.learning = learningOptions(o);
   const fs::path out = outputFolder(o, "train");
   const fs::path tables_out = o.has("--tables-out") ? fs::path(o.get("--tables-out", "")) : out;
@@ -369,7 +332,7 @@ int train(const fvs::tools::Options& o)
                               (out / "initial_fmfnn.yaml").string());
   if (o.has("--bag"))
   {
-    fvs::tools::ExperimentBag bag(o.get("--bag", ""), library_file, (tables_out / "trajectories.yaml").string());
+    fvs::bag_io::ExperimentBag bag(o.get("--bag", ""), library_file, (tables_out / "trajectories.yaml").string());
     std::size_t trial = 0;
     for (const ex::ClassTraining& c : result.classes)
       for (const ex::TrialResult& t : c.trials)
@@ -456,7 +419,7 @@ int learningRules(const fvs::tools::Options& o)
   for (const std::string& c : configs)
     rules.push_back(parseRuleConfig(c));
   ex::TrainingOptions options;
-  options.trials = positiveCount(o, "--trials", 30);
+  options.trials = o.count("--trials", 30, 1);
   options.throw_on_failed_run = false;  // a rule that drives the camera away is a result here
   const fs::path out = outputFolder(o, "learning-rules");
   const RecordedClasses classes = recordClasses(rig, false);
@@ -474,7 +437,7 @@ int learningRules(const fvs::tools::Options& o)
   }
   // How one command shows in the area, for the full-speed class with the networks of Eq. (3):
   // the reason the error must be credited back (docs/paper_notes.md, Eq. 11).
-  const std::size_t full_speed = ex::fullSpeedClass(classes.library);
+  const std::size_t full_speed = classes.library.fullSpeedClass();
   const std::vector<double> response = ex::areaResponseToCommand(
       rig, classes.library, full_speed, classes.starts[full_speed],
       fvs::learning::initialFmfnnSet(classes.library, options.layout).network(full_speed), 3, 1e-3, 6);
@@ -495,7 +458,7 @@ int servo(const fvs::tools::Options& o)
     rig.placeCamera(position, yaw);
 
   const fs::path out = outputFolder(o, "servo");
-  ex::ServoRunner runner(rig, servo_setup.networks(), servo_setup.parameters);
+  ex::ServoRunner runner(rig, servo_setup.networks(), learnt.library.library, servo_setup.parameters);
   ex::ServoRunOptions run_options;
   run_options.library = &learnt.library.library;
   std::vector<ex::ServoRun> runs;
@@ -518,7 +481,7 @@ int servo(const fvs::tools::Options& o)
   write(out / "summary.json", ex::servoSummaryJson(runs, files, learnt.f3_at_d, servo_setup.settings()));
   std::printf("servo: wrote %s\n", (out / "summary.json").c_str());
   if (o.has("--bag"))
-    writeBag(o, learnt, [&](fvs::tools::ExperimentBag& bag) {
+    writeBag(o, learnt, [&](fvs::bag_io::ExperimentBag& bag) {
       for (std::size_t i = 0; i < runs.size(); ++i)
         bag.writeRun(runs[i].samples, i + 1);
     });
@@ -567,22 +530,22 @@ int track(const fvs::tools::Options& o)
   const LearntTables& learnt = servo_setup.learnt;
   ex::TrackingOptions options = ex::TrackingOptions::fromScenario(rig.scenario());
   if (o.has("--from"))
-    options.object_start = parsePoint("--from", o.get("--from", ""));
+    options.object_start = fvs::tools::parsePoint("--from", o.get("--from", ""));
   if (o.has("--to"))
-    options.object_end = parsePoint("--to", o.get("--to", ""));
+    options.object_end = fvs::tools::parsePoint("--to", o.get("--to", ""));
   if (o.has("--camera"))
-    options.camera_start = parsePoint("--camera", o.get("--camera", ""));
+    options.camera_start = fvs::tools::parsePoint("--camera", o.get("--camera", ""));
   options.speed = o.number("--speed", options.speed);
   if (!(options.speed > 0.0) || !std::isfinite(options.speed))
     throw fvs::tools::UsageError("--speed: must be positive [m/s]");
   options.object_yaw = o.number("--object-yaw", options.object_yaw);
 
-  const ex::TrackingResult result = ex::runTracking(rig, servo_setup.networks(), servo_setup.parameters, options);
+  const ex::TrackingResult result = ex::runTracking(rig, servo_setup.networks(), learnt.library.library, servo_setup.parameters, options);
   const fs::path out = outputFolder(o, "track");
   write(out / "track.csv", ex::formatSeriesCsv(result.samples));
   write(out / "summary.json", ex::trackingSummaryJson(result, options, "track.csv", servo_setup.settings()));
   if (o.has("--bag"))
-    writeBag(o, learnt, [&](fvs::tools::ExperimentBag& bag) { bag.writeRun(result.samples, 1); });
+    writeBag(o, learnt, [&](fvs::bag_io::ExperimentBag& bag) { bag.writeRun(result.samples, 1); });
   std::printf("track: square from (%.4f, %.4f, %.4f) to (%.4f, %.4f, %.4f) m at %.1f mm/s, law %s, network %s: "
               "steady-state error %.3f mm (max %.3f mm over %zu samples), along the camera's Y axis %.3f mm; wrote %s\n",
               options.object_start.x(), options.object_start.y(), options.object_start.z(), options.object_end.x(),

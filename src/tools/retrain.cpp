@@ -69,31 +69,6 @@ void requireDistinctOutput(const std::string& out, const std::vector<std::string
                                    "; retraining never overwrites its inputs, choose another output file");
 }
 
-Eigen::Vector3d parsePosition(const std::string& text)
-{
-  std::vector<double> values;
-  std::stringstream stream(text);
-  for (std::string part; std::getline(stream, part, ',');)
-  {
-    char* end = nullptr;
-    const double v = std::strtod(part.c_str(), &end);
-    if (part.empty() || *end != '\0' || !std::isfinite(v))
-      throw fvs::tools::UsageError("--start: not a position x,y,z [m]: '" + text + "'");
-    values.push_back(v);
-  }
-  if (values.size() != 3 || text.back() == ',')
-    throw fvs::tools::UsageError("--start: not a position x,y,z [m]: '" + text + "'");
-  return Eigen::Vector3d(values[0], values[1], values[2]);
-}
-
-std::size_t count(const fvs::tools::Options& o, const std::string& key, std::size_t fallback, std::size_t minimum)
-{
-  const double v = o.number(key, double(fallback));
-  if (!(v >= double(minimum)) || v != std::floor(v) || v > 1e9)
-    throw fvs::tools::UsageError(key + ": must be a whole number >= " + std::to_string(minimum));
-  return std::size_t(v);
-}
-
 std::string fixed(double value, int digits)
 {
   std::ostringstream s;
@@ -108,14 +83,14 @@ struct Inputs
   std::string table_path;
   fvs::learning::FmfnnSetFile table;
   fvs::bag_io::RetrainingInput recording;
-  fvs::bag_io::ReferenceLibrary reference;
+  fvs::ReferenceLibrary reference;
   std::string library_source;  ///< where the library was read, for messages
 
   const fvs::learning::TrajectoryLibrary& library() const { return reference.library; }
 };
 
 /// The library of the bags, or of --trajectories when they hold none; both must agree.
-fvs::bag_io::ReferenceLibrary chooseLibrary(const fvs::tools::Options& o, const fvs::bag_io::RetrainingInput& recording)
+fvs::ReferenceLibrary chooseLibrary(const fvs::tools::Options& o, const fvs::bag_io::RetrainingInput& recording)
 {
   if (!o.has("--trajectories"))
   {
@@ -127,7 +102,7 @@ fvs::bag_io::ReferenceLibrary chooseLibrary(const fvs::tools::Options& o, const 
   }
   const std::string path = o.get("--trajectories", "");
   fvs::learning::TrajectoryLibraryFile file = fvs::learning::loadTrajectoryLibrary(path);
-  fvs::bag_io::ReferenceLibrary library{ file.name, path, file.library,
+  fvs::ReferenceLibrary library{ file.name, path, file.library,
                                          fvs::learning::recordedStarts(file.provenance, file.library.size()) };
   if (recording.library && recording.library->library != library.library)
     throw std::runtime_error(path + " is another trajectory library than the reference_trajectories of " +
@@ -150,7 +125,7 @@ fvs::learning::LearningParameters learningParameters(const fvs::tools::Options& 
     }
   }
   p.eta = o.number("--eta", p.eta);
-  p.credit_delay = count(o, "--credit-delay", p.credit_delay, 0);
+  p.credit_delay = o.count("--credit-delay", p.credit_delay);
   try
   {
     p.validate();
@@ -185,9 +160,7 @@ fvs::learning::FmfnnSetFile retrainOpenLoop(const Inputs& in, const fvs::learnin
             << "largest change of a rule's step k lambda_i: " << fixed(s.max_step_change * 1e3, 4) << " mm\n";
 
   fvs::learning::FmfnnSetFile out{ in.table.name, in.table.provenance, result.networks };
-  out.provenance.parameters["learning_rule"] = fvs::learning::toString(learning.rule);
-  out.provenance.setParameter("eta", learning.eta);
-  out.provenance.parameters["credit_delay"] = std::to_string(learning.credit_delay);
+  fvs::learning::recordLearning(learning, &out.provenance);
   out.provenance.parameters["retrain_samples"] = std::to_string(s.samples);
   out.provenance.parameters["retrain_segments"] = std::to_string(s.segments.size());
   return out;
@@ -201,7 +174,7 @@ fvs::learning::FmfnnSetFile retrainClosedLoop(const fvs::tools::Options& o, cons
   const std::string rules_dir = o.path("--rules-dir", "config/rules");
   fvs::sim::Scenario scenario = fvs::sim::loadScenario(scenario_file);
   if (o.has("--seed"))
-    scenario.seed = std::uint64_t(count(o, "--seed", 0, 0));
+    scenario.seed = std::uint64_t(o.count("--seed", 0));
   if (std::abs(scenario.timing.visual_period - in.library().samplePeriod()) > 1e-12)
     throw std::runtime_error(scenario_file + ": timing.visual_period " + std::to_string(scenario.timing.visual_period) +
                              " s, but the reference trajectories (" + in.library_source + ") were recorded every " +
@@ -215,7 +188,7 @@ fvs::learning::FmfnnSetFile retrainClosedLoop(const fvs::tools::Options& o, cons
       throw fvs::tools::UsageError(std::to_string(given.size()) + " --start given for " +
                                    std::to_string(in.library().size()) + " trajectory classes (one per class, in class order)");
     for (const std::string& s : given)
-      starts.push_back(parsePosition(s));
+      starts.push_back(fvs::tools::parsePoint("--start", s));
   }
   else
     for (std::size_t c = 0; c < in.reference.starts.size(); ++c)
@@ -231,18 +204,13 @@ fvs::learning::FmfnnSetFile retrainClosedLoop(const fvs::tools::Options& o, cons
   options.learning = learning;
   options.layout = fvs::learning::recordedLayout(in.table.provenance, options.layout);
   options.slope = fvs::learning::recordedSlope(in.table.provenance, options.slope);
-  const auto recorded_hold = in.table.provenance.parameters.find("hold_samples");
-  if (recorded_hold != in.table.provenance.parameters.end())
-    options.hold_samples = std::size_t(std::strtoull(recorded_hold->second.c_str(), nullptr, 10));
-  options.hold_samples = count(o, "--hold", options.hold_samples, 0);
-  const auto recorded_trials = in.table.provenance.parameters.find("trials");
-  std::size_t trials = options.trials;
-  if (recorded_trials != in.table.provenance.parameters.end())
-    trials = std::size_t(std::strtoull(recorded_trials->second.c_str(), nullptr, 10));
-  options.trials = count(o, "--trials", trials > 0 ? trials : options.trials, 1);
+  options.hold_samples = o.count("--hold", fvs::learning::recordedCount(in.table.provenance, "hold_samples",
+                                                                      options.hold_samples));
+  const std::size_t trials = fvs::learning::recordedCount(in.table.provenance, "trials", options.trials);
+  options.trials = o.count("--trials", trials > 0 ? trials : options.trials, 1);
 
-  const auto tables = fvs::estimation::loadEstimatorTables(
-      { rules_dir + "/yaw.yaml", rules_dir + "/pitch.yaml", rules_dir + "/range.yaml" });
+  const auto tables =
+      fvs::estimation::loadEstimatorTables(fvs::estimation::EstimatorTablePaths::inDirectory(rules_dir));
   fvs::experiments::ExperimentRig rig(scenario, urdf_file, tables);
   const fvs::experiments::TrainingResult result =
       fvs::experiments::trainNetworks(rig, in.library(), starts, options, [&](const fvs::experiments::TrialResult& t) {
@@ -338,7 +306,7 @@ int main(int argc, char** argv)
     requirements.trajectory_samples = open_loop;
     requirements.reference_trajectories = !open_loop && !o.has("--trajectories");
     fvs::bag_io::RetrainingInput recording = fvs::bag_io::readRetrainingBags(bags, requirements);
-    fvs::bag_io::ReferenceLibrary reference = chooseLibrary(o, recording);
+    fvs::ReferenceLibrary reference = chooseLibrary(o, recording);
     const std::string library_source =
         o.has("--trajectories") ? reference.source : recording.library_bag + ", topic reference_trajectories";
     const Inputs in{ bags, table_path, std::move(table), std::move(recording), std::move(reference), library_source };

@@ -3,15 +3,18 @@
 
 // Command-line plumbing shared by the package's tools: --key value options with typed reads,
 // and the default locations of the package's files.
+#include <cmath>
 #include <cstdlib>
 #include <ctime>
 #include <iostream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
 #include <ros/package.h>
 
 namespace fuzzy_visual_servo
@@ -83,12 +86,50 @@ public:
       throw UsageError(key + ": not a number: '" + text + "'");
     return v;
   }
+  /// A whole number >= minimum, or fallback when the option is absent.
+  std::size_t count(const std::string& key, std::size_t fallback, std::size_t minimum = 0) const
+  {
+    const double v = number(key, static_cast<double>(fallback));
+    if (!(v >= static_cast<double>(minimum)) || v != std::floor(v) || v > 1e9)
+      throw UsageError(key + ": expected a whole number >= " + std::to_string(minimum));
+    return static_cast<std::size_t>(v);
+  }
   const std::vector<std::string>& positional() const { return positional_; }
 
 private:
   std::map<std::string, std::vector<std::string>> values_;
   std::vector<std::string> positional_;
 };
+
+/// Comma-separated finite numbers, e.g. "0.1,-0.2,0.3".
+/// @throws UsageError naming the option for an item that is no number, or a trailing comma.
+inline std::vector<double> parseNumbers(const std::string& key, const std::string& text)
+{
+  std::vector<double> values;
+  std::stringstream s(text);
+  std::string item;
+  while (std::getline(s, item, ','))
+  {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(v))
+      throw UsageError(key + ": not a number: '" + item + "' in '" + text + "'");
+    values.push_back(v);
+  }
+  if (text.empty() || text.back() == ',')
+    throw UsageError(key + ": expected comma-separated numbers, got '" + text + "'");
+  return values;
+}
+
+/// A position "x,y,z" [m].
+/// @throws UsageError naming the option.
+inline Eigen::Vector3d parsePoint(const std::string& key, const std::string& text)
+{
+  const std::vector<double> v = parseNumbers(key, text);
+  if (v.size() != 3)
+    throw UsageError(key + ": expected x,y,z in metres, got '" + text + "'");
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
 
 /// Runs a tool's body: usage errors print the message and the usage and give exit status 2,
 /// other exceptions the message and status 1; otherwise the body's status.

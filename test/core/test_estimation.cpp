@@ -42,7 +42,7 @@ protected:
           p.yaw = yaw;
           return view(p);
         },
-        sweep, k_.fx, provenance);
+        sweep, provenance);
     auto pitch = fvs::estimation::calibratePitchTable(
         [&](double pitch) {
           SquarePose p;
@@ -50,7 +50,7 @@ protected:
           p.pitch = pitch;
           return view(p);
         },
-        sweep, k_.fy, provenance);
+        sweep, provenance);
     auto range_table = fvs::estimation::calibrateRangeTable(
         [&](double z) {
           SquarePose p;
@@ -153,7 +153,7 @@ TEST(Calibration, NonMonotoneFeatureIsRejectedNamingTheAngle)
   flat.f4 = 1000.0;  // the same input at every angle: no table can invert it
   fvs::estimation::AngleSweep sweep;
   sweep.frames = 1;
-  EXPECT_THROW(fvs::estimation::calibrateYawTable([&](double) { return flat; }, sweep, 750.0, {}), std::runtime_error);
+  EXPECT_THROW(fvs::estimation::calibrateYawTable([&](double) { return flat; }, sweep, {}), std::runtime_error);
 }
 
 }  // namespace

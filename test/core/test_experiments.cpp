@@ -75,7 +75,7 @@ protected:
         estimation::loadEstimatorTables({ kRules + "yaw.yaml", kRules + "pitch.yaml", kRules + "range.yaml" }));
     learned = learning::loadFmfnnSet(kRules + "fmfnn.yaml");
     library = learning::loadTrajectoryLibrary(kRules + "trajectories.yaml").library;
-    f3_at_d = library->trajectory(fullSpeedClass(*library)).f3_at_d;
+    f3_at_d = library->fullSpeedF3AtD();
   }
 
   control::ServoParameters law(control::ControlLaw l) const
@@ -87,7 +87,7 @@ protected:
   ServoRun servoFrom(const Eigen::Vector3d& start, control::ControlLaw l = control::kDefaultLaw,
                      const NetworkChoice& network = NetworkChoice())
   {
-    ServoRunner runner(*rig, chooseNetworks(network, *learned, *library), law(l));
+    ServoRunner runner(*rig, chooseNetworks(network, *learned, *library), *library, law(l));
     ServoRunOptions options;
     options.library = &*library;
     return runServo(runner, start, 0.0, options);
@@ -153,7 +153,7 @@ TEST_F(ExperimentsTest, ServoFromTheSameStartIsDeterministic)
 
 TEST_F(ExperimentsTest, StartsOutOfReachOrWithoutTheSquareInViewAreRefused)
 {
-  ServoRunner runner(*rig, learned->set, law(control::kDefaultLaw));
+  ServoRunner runner(*rig, learned->set, *library, law(control::kDefaultLaw));
   EXPECT_THROW(runServo(runner, Eigen::Vector3d(2.0, 0.0, 0.1), 0.0), std::invalid_argument);
   EXPECT_THROW(runServo(runner, Eigen::Vector3d(0.13, 0.585, 2.0), 0.0), std::invalid_argument);
   // Looking away from the square.
@@ -190,7 +190,7 @@ TEST_F(ExperimentsTest, TheLearningMovesPassOneDAtDistinctSpeeds)
   EXPECT_EQ(l1.trajectory.crossing_offset, 0.0);  // its D is where F3^D was measured
   // L1, the longest move, is the one at full speed.
   const learning::TrajectoryLibrary fresh = makeLibrary(classes, rig->scenario().timing.visual_period);
-  EXPECT_LT((classes[fullSpeedClass(fresh)].start - l1.start).norm(), EPS);
+  EXPECT_LT((classes[fresh.fullSpeedClass()].start - l1.start).norm(), EPS);
 }
 
 TEST_F(ExperimentsTest, EquationTwelveBlendsTwoClassesOnMostTestStarts)
@@ -239,14 +239,14 @@ TEST_F(ExperimentsTest, TrialsReachDWhereTheirClassesMovesDid)
   for (std::size_t c = 0; c < library->size(); ++c)
   {
     // A servo at the class's speed from its start: its first image past F3^D is near the class's.
-    ServoRunner runner(*rig, learned->set,
+    ServoRunner runner(*rig, learned->set, *library,
                        control::learningTrialParameters(rig->servoParameters(f3_at_d), rig->tables().range,
                                                         library->trajectory(c)));
     runner.begin(starts[c], 0.0);
     std::optional<double> f3;
     for (int k = 0; k < 100 && !f3; ++k)
     {
-      const ServoSample s = runner.step([](double) { return 0.0; });
+      const ServoSample s = runner.step();
       if (s.status.phase == control::ServoPhase::DToT)
         f3 = s.features.f3;
     }
@@ -259,7 +259,7 @@ TEST_F(ExperimentsTest, ACommandShowsInTheAreaOnlyTwoSamplesLater)
 {
   // Why Eq. (11) charged to the current or the previous sample cannot converge here: the error
   // it sees was not made by the rules it changes (docs/paper_notes.md, Eq. 11).
-  const std::size_t c = fullSpeedClass(*library);
+  const std::size_t c = library->fullSpeedClass();
   const std::vector<Eigen::Vector3d> starts =
       trainingStarts(*rig, *library, rig->scenario().points.learning_starts.front());
   const std::vector<double> response =
@@ -325,8 +325,8 @@ TEST_F(AblationTest, TheLearntNetworksAreWhatServesWithThePapersLaw)
 TEST_F(ExperimentsTest, TrackingWithThePredictiveLawKeepsTheSteadyStateGoal)
 {
   const TrackingOptions options = TrackingOptions::fromScenario(rig->scenario());
-  const TrackingResult paper = runTracking(*rig, learned->set, law(control::ControlLaw::Paper), options);
-  const TrackingResult predictive = runTracking(*rig, learned->set, law(control::ControlLaw::Predictive), options);
+  const TrackingResult paper = runTracking(*rig, learned->set, *library, law(control::ControlLaw::Paper), options);
+  const TrackingResult predictive = runTracking(*rig, learned->set, *library, law(control::ControlLaw::Predictive), options);
   EXPECT_GT(predictive.steady_state_samples, 10u);
   EXPECT_EQ(predictive.lost_samples, 0u);
   EXPECT_LE(predictive.steadyStateErrorY(), kTrackingGoal);
@@ -338,7 +338,7 @@ TEST_F(ExperimentsTest, TrackingWithThePredictiveLawKeepsTheSteadyStateGoal)
   // The learnt networks are in the loop: a network that knows nothing tracks far worse.
   const TrackingResult constant = runTracking(*rig, chooseNetworks(NetworkChoice::parse("constant:11"), *learned,
                                                                    *library),
-                                              law(control::ControlLaw::Predictive), options);
+                                              *library, law(control::ControlLaw::Predictive), options);
   EXPECT_GT(constant.steady_state_error, 4.0 * predictive.steady_state_error);
 }
 

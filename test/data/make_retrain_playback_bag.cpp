@@ -12,23 +12,14 @@
 // tables and scenario give a byte-identical bag. Regenerate from the repository root with
 //
 //     .ws/devel/lib/fuzzy_visual_servo/make_retrain_playback_bag --out-dir test/data
-#include <cmath>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
-
-#include <geometry_msgs/PoseStamped.h>
-#include <tf2_eigen/tf2_eigen.h>
 
 #include "fuzzy_visual_servo/control/law_file.h"
-#include "fuzzy_visual_servo/control/servo_controller.h"
+#include "fuzzy_visual_servo/control/servo_session.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
-#include "fuzzy_visual_servo/experiments/experiment_rig.h"
-#include "fuzzy_visual_servo/learning/fmfnn_file.h"
-#include "fuzzy_visual_servo/learning/trajectory_library_file.h"
-#include "fuzzy_visual_servo/control/trajectory_sample_recorder.h"
-#include "fuzzy_visual_servo/ros/bag_io.h"
-#include "fuzzy_visual_servo/ros/message_conversions.h"
+#include "fuzzy_visual_servo/experiments/servo_runner.h"
+#include "fuzzy_visual_servo/ros/experiment_bag.h"
 #include "fuzzy_visual_servo/sim/scenario.h"
 #include "tool_support.h"
 
@@ -47,25 +38,6 @@ const char* const kUsage =
 constexpr const char* kTables[] = { "yaw.yaml", "pitch.yaml", "range.yaml", "fmfnn.yaml", "trajectories.yaml" };
 constexpr std::size_t kSettleSamples = 4;  // recorded after ARRIVED
 
-Eigen::Vector3d parsePosition(const std::string& text)
-{
-  std::stringstream stream(text);
-  Eigen::Vector3d p;
-  char comma1 = 0, comma2 = 0;
-  if (!(stream >> p.x() >> comma1 >> p.y() >> comma2 >> p.z()) || comma1 != ',' || comma2 != ',' || !stream.eof())
-    throw fvs::tools::UsageError("--start: not a position x,y,z [m]: '" + text + "'");
-  return p;
-}
-
-geometry_msgs::PoseStamped poseMsg(const Eigen::Isometry3d& pose, const ros::Time& stamp)
-{
-  geometry_msgs::PoseStamped msg;
-  msg.header.stamp = stamp;
-  msg.header.frame_id = "world";
-  msg.pose = tf2::toMsg(pose);
-  return msg;
-}
-
 }  // namespace
 
 int main(int argc, char** argv)
@@ -78,76 +50,50 @@ int main(int argc, char** argv)
     const fs::path out_dir = o.get("--out-dir", "");
     const fs::path rules_dir = o.path("--rules-dir", "config/rules");
     const fvs::sim::Scenario scenario = fvs::sim::loadScenario(o.path("--scenario", "config/scenario_paper.yaml"));
-    const std::size_t max_samples = std::size_t(o.number("--max-samples", 300));
+    const std::size_t max_samples = o.count("--max-samples", 300, 1);
     const Eigen::Vector3d start =
-        o.has("--start") ? parsePosition(o.get("--start", "")) : scenario.points.test_starts.at(0);
+        o.has("--start") ? fvs::tools::parsePoint("--start", o.get("--start", "")) : scenario.points.test_starts.at(0);
 
     const fs::path snapshot = out_dir / "retrain_playback";
     fs::create_directories(snapshot);
     for (const char* table : kTables)
       fs::copy_file(rules_dir / table, snapshot / table, fs::copy_options::overwrite_existing);
-    const auto tables = fvs::estimation::loadEstimatorTables(
-        { (snapshot / "yaw.yaml").string(), (snapshot / "pitch.yaml").string(), (snapshot / "range.yaml").string() });
-    const fvs::learning::FmfnnSetFile fmfnn = fvs::learning::loadFmfnnSet((snapshot / "fmfnn.yaml").string());
-    const fvs::learning::TrajectoryLibraryFile trajectories =
-        fvs::learning::loadTrajectoryLibrary((snapshot / "trajectories.yaml").string());
-    const fvs::learning::TrajectoryLibrary& library = trajectories.library;
-
-    fvs::experiments::ExperimentRig rig(scenario, o.path("--urdf", "urdf/scara.urdf"), tables);
-    // The ServoController nodelet's defaults: F3^D of the class with the largest delta F3, the
-    // library's sampling period, the scenario's limits (config/servo_controller.yaml), the
-    // default law's file (servo_controller.launch loads it).
+    const auto estimator_tables =
+        fvs::estimation::loadEstimatorTables(fvs::estimation::EstimatorTablePaths::inDirectory(snapshot.string()));
+    const auto tables = fvs::control::loadServoTables({ (snapshot / "fmfnn.yaml").string(),
+                                                        (snapshot / "trajectories.yaml").string(),
+                                                        (snapshot / "range.yaml").string() });
+    fvs::experiments::ExperimentRig rig(scenario, o.path("--urdf", "urdf/scara.urdf"), estimator_tables);
+    // The ServoController nodelet's defaults: F3^D of the full-speed class, the library's
+    // sampling period, the scenario's limits (config/servo_controller.yaml), the default law's
+    // file (servo_controller.launch loads it).
+    const fvs::learning::TrajectoryLibrary& library = tables->trajectories.library;
     fvs::control::ServoParameters parameters = fvs::control::applyLawFile(
         o.path("--laws-dir", "config") + "/law_" + fvs::control::toString(fvs::control::kDefaultLaw) + ".yaml",
-        rig.servoParameters(library.trajectories().back().f3_at_d));
+        rig.servoParameters(library.fullSpeedF3AtD()));
     parameters.sample_period = library.samplePeriod();
-    rig.placeCamera(start, 0.0);
-    fvs::control::ServoController controller(fmfnn.set, rig.tables().range, parameters);
-    controller.start();
-    const std::size_t trial = 1;  // the nodelet's count of start calls
+    fvs::experiments::ServoRunner runner(rig, tables, parameters);
+    fvs::experiments::ServoRunOptions run_options;
+    run_options.max_samples = max_samples;
+    run_options.settle_samples = kSettleSamples - 1;  // runServo() keeps settle_samples + 1 ARRIVED images
+    const fvs::experiments::ServoRun run = fvs::experiments::runServo(runner, start, 0.0, run_options);
+    if (!run.metrics.arrived)
+      throw std::runtime_error("the servo from the start has not arrived after " + std::to_string(max_samples) +
+                               " visual samples");
 
     const fs::path bag_path = out_dir / "retrain_playback.bag";
-    fvs::bag_io::BagWriter bag(bag_path.string());
-    fvs::control::TrajectorySampleRecorder recorder(library, parameters.sample_period);
-    std::size_t trajectory_class = 0;
-    std::size_t samples = 0, d_to_t_samples = 0, settled = 0;
-    while (settled < kSettleSamples)
-    {
-      if (samples++ >= max_samples)
-        throw std::runtime_error("the servo from the start has not arrived after " + std::to_string(max_samples) +
-                                 " visual samples");
-      const fvs::experiments::Observation obs = rig.observe();
-      std_msgs::Header header;
-      header.stamp = ros::Time(obs.sample.time);
-      header.frame_id = "camera_optical_frame";
-      if (samples == 1)
-        bag.write("/reference_trajectories", header.stamp,
-                  fvs::bag_io::toMsg(trajectories, "retrain_playback/trajectories.yaml", header));
-      bag.write("/features", header.stamp, fvs::toMsg(obs.features, header));
-      bag.write("/estimate", header.stamp, fvs::toMsg(obs.estimate, header));
-      const fvs::control::ServoCommand command = controller.update(obs.features, obs.estimate);
-      rig.simulator().command(command.increment);
-      bag.write("/camera_motion", header.stamp, fvs::toMsg(command.increment, header));
-
-      // The ServoController nodelet's D->T bookkeeping.
-      const fvs::control::ServoStatus& status = command.status;
-      const auto record = recorder.observe(status, header.stamp.toSec(), trial);
-      const double f3_reference = record.f3_reference;
-      if (record.sample)
-      {
-        trajectory_class = record.sample->trajectory_class;
-        bag.write("/trajectory_samples", header.stamp, fvs::toMsg(*record.sample, header));
-        ++d_to_t_samples;
-      }
-      bag.write("/servo_state", header.stamp, fvs::toMsg(status, trial, f3_reference, header));
-      bag.write("/ground_truth/camera_pose", header.stamp, poseMsg(rig.simulator().cameraOpticalPose(), header.stamp));
-      bag.write("/ground_truth/object_pose", header.stamp, poseMsg(rig.simulator().objectPose(), header.stamp));
-      if (status.phase == fvs::control::ServoPhase::Arrived)
-        ++settled;
-    }
+    fvs::bag_io::ExperimentBag bag(bag_path.string(), tables->trajectories, "retrain_playback/trajectories.yaml");
+    bag.writeRun(run.samples, 1);  // the first start call of a ServoController
     bag.close();
-    std::cout << "make_retrain_playback_bag: wrote " << bag_path.string() << " (" << samples << " visual samples, "
-              << d_to_t_samples << " in D->T, class " << trajectory_class << ") and the tables in "
+    std::size_t d_to_t_samples = 0, trajectory_class = 0;
+    for (const fvs::experiments::ServoSample& s : run.samples)
+      if (s.trajectory_sample)
+      {
+        ++d_to_t_samples;
+        trajectory_class = s.trajectory_sample->trajectory_class;
+      }
+    std::cout << "make_retrain_playback_bag: wrote " << bag_path.string() << " (" << run.samples.size()
+              << " visual samples, " << d_to_t_samples << " in D->T, class " << trajectory_class << ") and the tables in "
               << snapshot.string() << "\n";
     return 0;
   });

@@ -63,7 +63,7 @@ TEST_F(FuzzyEstimatorNodelet, EstimatesWhatTheCoreEstimates)
   ASSERT_TRUE(msg->valid) << msg->reason;
   const std::string dir = ros::NodeHandle("~").param<std::string>("rules_dir", "");
   const fvs::estimation::FuzzyPoseEstimator core(
-      fvs::estimation::loadEstimatorTables({ dir + "/yaw.yaml", dir + "/pitch.yaml", dir + "/range.yaml" }), {});
+      fvs::estimation::loadEstimatorTables(fvs::estimation::EstimatorTablePaths::inDirectory(dir)), {});
   const auto expected = core.estimate(fvs::fromMsg(fvs::toMsg(features_, {})));
   EXPECT_DOUBLE_EQ(msg->beta, expected.beta);
   EXPECT_DOUBLE_EQ(msg->z, expected.z);

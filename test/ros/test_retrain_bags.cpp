@@ -182,8 +182,8 @@ TEST_F(RetrainBagTest, SamplesReadBackEqualTheRecordsWritten)
 TEST_F(RetrainBagTest, ReferenceTrajectoriesMessageIsLosslessWithStarts)
 {
   const std::vector<std::optional<Eigen::Vector3d>> starts = { Eigen::Vector3d(0.19, 0.558, 0.108), std::nullopt };
-  const bag_io::ReferenceLibrary back =
-      bag_io::fromMsg(bag_io::toMsg(*library, starts, "lib", "lib.yaml", std_msgs::Header()), "test");
+  const ReferenceLibrary back =
+      fromMsg(toMsg(*library, starts, "lib", "lib.yaml", std_msgs::Header()), "test");
   EXPECT_EQ(back.library, *library);
   EXPECT_EQ(back.starts, starts);
   EXPECT_EQ(back.name, "lib");
@@ -193,32 +193,32 @@ TEST_F(RetrainBagTest, ReferenceTrajectoriesMessageIsLosslessWithStarts)
   learning::TrajectoryLibraryFile file{ "lib", {}, *library };
   learning::recordStarts({ Eigen::Vector3d(0.19, 0.558, 0.108), Eigen::Vector3d(1.0 / 3.0, 0.5, 0.1) },
                          &file.provenance);
-  const ReferenceTrajectories msg = bag_io::toMsg(file, "config/rules/trajectories.yaml", std_msgs::Header());
+  const ReferenceTrajectories msg = toMsg(file, "config/rules/trajectories.yaml", std_msgs::Header());
   ASSERT_EQ(msg.trajectories.size(), 2u);
   EXPECT_TRUE(msg.trajectories[1].start_known);
   EXPECT_EQ(msg.trajectories[1].start.x, 1.0 / 3.0);
   EXPECT_EQ(msg.source, "config/rules/trajectories.yaml");
-  EXPECT_THROW(bag_io::toMsg(*library, { std::nullopt }, "lib", "", std_msgs::Header()), std::invalid_argument);
+  EXPECT_THROW(toMsg(*library, { std::nullopt }, "lib", "", std_msgs::Header()), std::invalid_argument);
 }
 
 TEST_F(RetrainBagTest, InvalidReferenceTrajectoriesMessageNamesTheField)
 {
-  ReferenceTrajectories msg = bag_io::toMsg(*library, {}, "lib", "", std_msgs::Header());
+  ReferenceTrajectories msg = toMsg(*library, {}, "lib", "", std_msgs::Header());
   msg.trajectories[1].f3[3] = std::numeric_limits<double>::quiet_NaN();
   try
   {
-    bag_io::fromMsg(msg, "run.bag, topic reference_trajectories");
+    fromMsg(msg, "run.bag, topic reference_trajectories");
     FAIL() << "accepted";
   }
   catch (const std::invalid_argument& e)
   {
     expectContains(e.what(), { "run.bag, topic reference_trajectories", "trajectories[1].f3[3]" });
   }
-  msg = bag_io::toMsg(*library, {}, "lib", "", std_msgs::Header());
+  msg = toMsg(*library, {}, "lib", "", std_msgs::Header());
   msg.sample_period = 0.0;
-  EXPECT_THROW(bag_io::fromMsg(msg, "x"), std::invalid_argument);
+  EXPECT_THROW(fromMsg(msg, "x"), std::invalid_argument);
   msg.trajectories.clear();
-  EXPECT_THROW(bag_io::fromMsg(msg, "x"), std::invalid_argument);
+  EXPECT_THROW(fromMsg(msg, "x"), std::invalid_argument);
 }
 
 TEST_F(RetrainBagTest, RosbagInfoReadsOurBags)
@@ -330,9 +330,9 @@ TEST_F(RetrainBagTest, ReferenceTrajectoriesThatChangeWithinABagAreRefused)
   const std::string reloaded = (dir / "reloaded.bag").string();
   {
     bag_io::BagWriter writer(reloaded);
-    writer.write("/reference_trajectories", ros::Time(1.0), bag_io::toMsg(*library, {}, "a", "", std_msgs::Header()));
+    writer.write("/reference_trajectories", ros::Time(1.0), toMsg(*library, {}, "a", "", std_msgs::Header()));
     const learning::TrajectoryLibrary other(0.16, { library->trajectory(0) });
-    writer.write("/reference_trajectories", ros::Time(2.0), bag_io::toMsg(other, {}, "b", "", std_msgs::Header()));
+    writer.write("/reference_trajectories", ros::Time(2.0), toMsg(other, {}, "b", "", std_msgs::Header()));
     writer.close();
   }
   expectReadFails({ reloaded }, { reloaded, "topic reference_trajectories", "message 1", "reloaded" }, false);
@@ -459,7 +459,7 @@ TEST_F(RetrainBagTest, RetrainToolRefusesEmptyAndTooShortSegments)
   {
     bag_io::BagWriter writer(holey);
     std_msgs::Header header;
-    writer.write("/reference_trajectories", ros::Time(1.0), bag_io::toMsg(*library, {}, "a", "", header));
+    writer.write("/reference_trajectories", ros::Time(1.0), toMsg(*library, {}, "a", "", header));
     for (const learning::TrajectorySample& r : records)
     {
       header.stamp += ros::Duration(test_support::kSamplePeriod);

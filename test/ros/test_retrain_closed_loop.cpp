@@ -76,7 +76,7 @@ protected:
     std_msgs::Header header;
     header.stamp = ros::Time(1.0);
     writer.write("/reference_trajectories", header.stamp,
-                 fvs::bag_io::toMsg(file.library, starts, file.name, "trajectories.yaml", header));
+                 fvs::toMsg(file.library, starts, file.name, "trajectories.yaml", header));
     writer.close();
     return path;
   }

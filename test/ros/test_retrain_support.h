@@ -82,7 +82,7 @@ inline void writeRecording(const std::string& path, const learning::TrajectoryLi
   {
     std_msgs::Header header;
     header.stamp = stamp;
-    writer.write("/reference_trajectories", stamp, bag_io::toMsg(library, {}, "synthetic_library", "synthetic", header));
+    writer.write("/reference_trajectories", stamp, toMsg(library, {}, "synthetic_library", "synthetic", header));
   }
   for (std::size_t i = 0; i < records.size(); ++i)
   {

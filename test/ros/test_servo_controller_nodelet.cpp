@@ -62,7 +62,7 @@ protected:
 
     const std::string rules = ros::NodeHandle("~").param<std::string>("rules_dir", "");
     tables_ =
-        fvs::estimation::loadEstimatorTables({ rules + "/yaw.yaml", rules + "/pitch.yaml", rules + "/range.yaml" });
+        fvs::estimation::loadEstimatorTables(fvs::estimation::EstimatorTablePaths::inDirectory(rules));
     k_ = fvs::CameraIntrinsics::fromSensor(7.5e-3, 6.4e-3, 4.8e-3, 640, 480);
   }
 
@@ -202,7 +202,7 @@ TEST_F(ServoControllerNodelet, DToTPublishesTheSamplesOfItsDesiredTrajectory)
       fvs::learning::loadTrajectoryLibrary(ros::NodeHandle("~").param<std::string>("trajectory_library_file", ""))
           .library;
   // Just short of D, then one sample past it: D->T begins with the deltaF3 of that sample.
-  const double f3_at_d = library.trajectory(fvs::experiments::fullSpeedClass(library)).f3_at_d;
+  const double f3_at_d = library.fullSpeedF3AtD();
   const double depth_at_d = k_.fx * 0.04 / std::sqrt(f3_at_d);
   ASSERT_TRUE(call("servo_controller/start"));
   const Answer before = exchange(squareAt(depth_at_d + 0.004));

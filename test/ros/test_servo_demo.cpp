@@ -16,7 +16,7 @@
 #include "fuzzy_visual_servo/experiments/training.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
-#include "fuzzy_visual_servo/ros/servo_session.h"
+#include "fuzzy_visual_servo/ros/ros_servo_runner.h"
 #include "fuzzy_visual_servo/sim/scenario.h"
 
 namespace fvs = fuzzy_visual_servo;
@@ -43,7 +43,7 @@ protected:
     options.max_samples = ex::ServoRunOptions().max_samples;
     options.settle_samples = ex::ServoRunOptions().settle_samples;
     options.wall_timeout = kWallTimeout;
-    fvs::RosServoSession session(ros::NodeHandle(), scenario_, options);
+    fvs::RosServoRunner session(ros::NodeHandle(), scenario_, options);
     ros_failure_ = session.waitForPipeline();
     if (ros_failure_.empty())
     {
@@ -60,9 +60,9 @@ protected:
         fvs::learning::loadTrajectoryLibrary(learned + "/trajectories.yaml").library;
     ex::ExperimentRig rig(scenario_, pnh.param<std::string>("urdf_file", ""),
                           fvs::estimation::loadEstimatorTables(
-                              { rules + "/yaw.yaml", rules + "/pitch.yaml", rules + "/range.yaml" }));
-    ex::ServoRunner runner(rig, fvs::learning::loadFmfnnSet(learned + "/fmfnn.yaml").set,
-                           rig.servoParameters(library.trajectory(ex::fullSpeedClass(library)).f3_at_d));
+                              fvs::estimation::EstimatorTablePaths::inDirectory(rules)));
+    ex::ServoRunner runner(rig, fvs::learning::loadFmfnnSet(learned + "/fmfnn.yaml").set, library,
+                           rig.servoParameters(library.fullSpeedF3AtD()));
     headless_ = ex::runServo(runner, a1_, 0.0);
   }
 

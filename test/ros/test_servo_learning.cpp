@@ -21,7 +21,7 @@
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/retraining.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
-#include "fuzzy_visual_servo/ros/servo_session.h"
+#include "fuzzy_visual_servo/ros/ros_servo_runner.h"
 #include "fuzzy_visual_servo/sim/scenario.h"
 
 namespace fvs = fuzzy_visual_servo;
@@ -82,7 +82,7 @@ protected:
     // class 0 is the one compared).
     ex::ExperimentRig rig(scenario_, pnh.param<std::string>("urdf_file", ""),
                           fvs::estimation::loadEstimatorTables(
-                              { rules_ + "/yaw.yaml", rules_ + "/pitch.yaml", rules_ + "/range.yaml" }));
+                              fvs::estimation::EstimatorTablePaths::inDirectory(rules_)));
     ex::TrainingOptions options;
     options.trials = trials_;
     options.learning = learning_;
@@ -123,7 +123,7 @@ TEST_F(ServoLearning, LearningTrialsThroughRosTeachWhatTheHeadlessTrainingTeache
 
   fvs::RosServoOptions options;
   options.wall_timeout = 120.0;
-  fvs::RosServoSession session(ros::NodeHandle(), scenario_, options);
+  fvs::RosServoRunner session(ros::NodeHandle(), scenario_, options);
   ASSERT_EQ(session.waitForPipeline(), "");
   std::string message;
   ASSERT_TRUE(call("/servo_controller/reload_tables", &message)) << message;

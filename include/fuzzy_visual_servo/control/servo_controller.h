@@ -1,7 +1,6 @@
 #ifndef FUZZY_VISUAL_SERVO_CONTROL_SERVO_CONTROLLER_H
 #define FUZZY_VISUAL_SERVO_CONTROL_SERVO_CONTROLLER_H
 
-#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -125,10 +124,6 @@ double closingForDeltaF3(const io::RuleTable& range, double f3_at_d, double delt
 ServoParameters learningTrialParameters(ServoParameters servo, const io::RuleTable& range,
                                         const learning::DesiredTrajectory& trajectory);
 
-/// Replaces the FMFNN's step in D->T (used by training, where an FmfnnTrainer learns it):
-/// called once per D->T sample with the measured F3 [px^2]; returns deltaX3 [m].
-using ApproachStepSource = std::function<double(double f3)>;
-
 /// The two-phase visual servo of paper §4 (Fig. 1) on the fuzzy estimates:
 ///
 /// A->D: turn toward the square (Eq. 14, at most g_beta_m per sample), then approach it along the
@@ -141,6 +136,12 @@ using ApproachStepSource = std::function<double(double f3)>;
 /// lag a/(s + a), so the controller keeps the part of its earlier commands not yet executed
 /// (a world-fixed displacement and heading change) and plans from there: it cancels the part of
 /// that motion across the desired line; the step along it is the networks' (docs/paper_notes.md).
+///
+/// A visual sample is observe() then act(): update() does both. A learning trial of §3
+/// (startTrial()) is the one servo whose D->T step is not the networks': act(trial_step) takes
+/// the trial's deltaX3, which the caller computes from the status observe() returned (the F3 and
+/// the delta F3 identified at D), and moves it along the line of sight toward the square (Eq. 4);
+/// a trial never arrives, its caller ends it (stop()).
 class ServoController
 {
 public:
@@ -152,13 +153,35 @@ public:
   /// Begins a servo with the robot at rest (the motion model starts empty): A->D, or D->T at once
   /// if the square is already larger than F3^D.
   void start();
+  /// Begins a learning trial (§3) with the robot at rest: as start(), but in D->T the step is
+  /// the caller's (act(trial_step)) and the trial does not arrive.
+  void startTrial();
   /// Stops: Idle, no motion. The motion model keeps running.
   void stop();
+  /// A learning trial is under way (startTrial(), not stopped since).
+  bool inTrial() const { return trial_; }
 
-  /// One visual sample: the features and the fuzzy estimate of one image. Returns the increment
-  /// to execute from the next sample (zero when Idle, Arrived or Lost).
-  ServoCommand update(const features::QuadFeatures& features, const estimation::FuzzyEstimate& estimate,
-                      const ApproachStepSource& approach_step = nullptr);
+  /// One visual sample, the features and the fuzzy estimate of one image: update() is observe()
+  /// then act(), and returns the increment to execute from the next sample (zero when Idle,
+  /// Arrived or Lost).
+  /// @throws std::logic_error in a learning trial's D->T (it needs act(trial_step)).
+  ServoCommand update(const features::QuadFeatures& features, const estimation::FuzzyEstimate& estimate);
+
+  /// First half of a sample: the phase, the measured and identified quantities of the image
+  /// (ServoStatus but the command's approach_step, pitch_increment and limited).
+  /// @throws std::logic_error when the last observe() was not followed by act().
+  const ServoStatus& observe(const features::QuadFeatures& features, const estimation::FuzzyEstimate& estimate);
+  /// After observe(): whether this sample is a learning trial's D->T sample, whose step the
+  /// caller gives (act(trial_step)).
+  bool needsTrialStep() const;
+  /// Second half: the command, D->T with the networks' step.
+  /// @throws std::logic_error without observe() before, or when needsTrialStep().
+  ServoCommand act();
+  /// Second half of a learning trial's D->T sample: deltaX3 [m] toward the square along the line
+  /// of sight.
+  /// @throws std::logic_error without observe() before or unless needsTrialStep();
+  ///         std::invalid_argument for a step that is not finite.
+  ServoCommand act(double trial_step);
 
   ServoPhase phase() const { return status_.phase; }
   const ServoStatus& status() const { return status_; }
@@ -172,7 +195,33 @@ public:
   }
 
 private:
-  struct Geometry;
+  /// Everything the law needs, in the camera frame the robot will have when the new command
+  /// starts (one visual sample after the image), with the motion still pending then. For the
+  /// paper's law, which knows no robot model, nothing is pending and this is the image's frame.
+  struct Geometry
+  {
+    Eigen::Vector3d object = Eigen::Vector3d::Zero();      ///< the square's centre [m]
+    Eigen::Vector3d target = Eigen::Vector3d::Zero();      ///< T [m]
+    Eigen::Vector3d target_now = Eigen::Vector3d::Zero();  ///< T in the frame of the image itself [m]
+    /// Whether T lies between the camera and the square (or beside the camera), in the image's
+    /// frame: false once the camera has passed T toward the square.
+    bool before_target = true;
+    Eigen::Vector3d move = Eigen::Vector3d::Zero();     ///< camera displacement until the next image [m]
+    double turn = 0.0;                                  ///< camera turn until the next image [rad]
+    Eigen::Vector3d pending = Eigen::Vector3d::Zero();  ///< translation commanded, not yet executed [m]
+    double pending_yaw = 0.0;                           ///< rotation about camera y not yet executed [rad]
+    double distance_to_target_now = 0.0;                ///< at the image [m]
+  };
+  /// What observe() left for act().
+  enum class Observed
+  {
+    Nothing,  ///< no observe() since the last act()
+    Still,    ///< at rest or lost: no motion
+    Arrived,  ///< arrived with this image: no motion
+    Moving,   ///< a command to compute from geometry_
+  };
+  void begin(bool trial);
+  ServoCommand finish(std::optional<double> trial_step);
   void advanceModel();
   Geometry predictedGeometry(const estimation::FuzzyEstimate& e) const;
   bool predicts() const { return parameters_.law == ControlLaw::Predictive; }
@@ -199,6 +248,10 @@ private:
   ServoParameters parameters_;
   ServoStatus status_;
   ServoPhase resume_phase_ = ServoPhase::AToD;  ///< where Lost returns to
+  bool trial_ = false;                          ///< a learning trial (startTrial())
+  Observed observed_ = Observed::Nothing;
+  Geometry geometry_;                           ///< of the image observed, for act()
+  estimation::FuzzyEstimate estimate_;          ///< of the image observed, for act()
   double distance_at_d_ = 0.0;  ///< Z at F3^D on the L path, from the range table [m]
   std::optional<double> previous_distance_;  ///< estimated distance to T at the last image seen [m]
   std::vector<double> class_steps_;  ///< per class, the closing distance per sample it passed D with [m]

@@ -39,11 +39,10 @@ struct RangeSweep
 /// sight on the square's centre (paper Fig. 5). Rule i: input k_s f / (F4 + F1), output beta_i.
 /// @throws std::runtime_error naming the angle when a view is invalid or the inputs are not
 ///         strictly monotone in the angle (a table could not be inverted).
-io::RuleTable calibrateYawTable(const FeatureProbe& probe, const AngleSweep& sweep, double focal_px,
-                                const io::Provenance& provenance);
+io::RuleTable calibrateYawTable(const FeatureProbe& probe, const AngleSweep& sweep, const io::Provenance& provenance);
 
 /// As calibrateYawTable() for pitch, with input k_s f / (F5 + F2), output alpha.
-io::RuleTable calibratePitchTable(const FeatureProbe& probe, const AngleSweep& sweep, double focal_px,
+io::RuleTable calibratePitchTable(const FeatureProbe& probe, const AngleSweep& sweep,
                                   const io::Provenance& provenance);
 
 /// Eq. (16)-(18): probe(distance) must show the square fronto-parallel at that distance. Rule i:

@@ -26,6 +26,12 @@ struct EstimatorTables
 struct EstimatorTablePaths
 {
   std::string yaw, pitch, range;
+
+  /// DIR/yaw.yaml, DIR/pitch.yaml, DIR/range.yaml: the names calibrate writes and config/rules holds.
+  static EstimatorTablePaths inDirectory(const std::string& directory)
+  {
+    return { directory + "/yaw.yaml", directory + "/pitch.yaml", directory + "/range.yaml" };
+  }
 };
 
 /// Loads and validates all three tables, including that each has the variables its role needs;
@@ -38,18 +44,17 @@ std::shared_ptr<const EstimatorTables> loadEstimatorTables(const EstimatorTableP
 /// range: F3_hat -> Z).
 void checkEstimatorTables(const EstimatorTables& tables, const std::string& source);
 
-/// Input of the yaw rules, k_s f / (F4 + F1): F4 + F1 is the vanishing point's x relative to the
-/// principal point (the paper's R_vp), so this is tan of the yaw relative to the optical axis and
-/// stays right off-axis; continuous (zero) through parallel edges.
-double yawRuleInput(const features::QuadFeatures& f, double focal_px);
-/// Input of the pitch rules, k_s f / (F5 + F2).
-double pitchRuleInput(const features::QuadFeatures& f, double focal_px);
+/// Input of the yaw rules, k_s f / (F4 + F1) with k_s f = the features' fx: F4 + F1 is the
+/// vanishing point's x relative to the principal point (the paper's R_vp), so this is tan of the
+/// yaw relative to the optical axis and stays right off-axis; continuous (zero) through parallel
+/// edges.
+double yawRuleInput(const features::QuadFeatures& f);
+/// Input of the pitch rules, k_s f / (F5 + F2) with the features' fy.
+double pitchRuleInput(const features::QuadFeatures& f);
 
 /// The estimator's tunables besides its tables.
 struct EstimatorParameters
 {
-  double focal_x = 750.0;    ///< k_s f of Eq. (13)-(15) along image x [px]
-  double focal_y = 750.0;    ///< k_s f along image y [px]
   double roll_scale = 1.0;   ///< factor from F6 to the relative roll (paper §2) [1]
   /// true: correct F3 for the tilt as seen along the line of sight to the square (exact to first
   /// order off-axis); false: the paper's Eq. (17), F3 / (cos alpha cos beta), exact on the axis.
@@ -62,13 +67,18 @@ struct EstimatorParameters
 /// square is on the optical axis.
 double foreshortening(double alpha, double beta, double g_alpha, double g_beta);
 
-/// Fuzzy estimation of the relative pose from the features (paper §2, §4). Cheap to build: the
-/// tables are shared, so a caller can swap tables or parameters between two estimates.
+/// Fuzzy estimation of the relative pose from the features (paper §2, §4), with k_s f of
+/// Eq. (13)-(15) the focal lengths the features carry (those of the camera that took the
+/// image). Cheap to build: the tables are shared, so a caller can swap tables or parameters
+/// between two estimates.
+///
+/// The range table maps areas in px² to distances, so it belongs to the product fx fy of the
+/// camera it was calibrated with (config/rules: 750² px²); the yaw and pitch tables take
+/// normalised inputs and hold for any camera.
 class FuzzyPoseEstimator
 {
 public:
-  /// @throws std::invalid_argument when the tables' variables are not the expected ones or a
-  ///         focal length is not positive.
+  /// @throws std::invalid_argument when the tables' variables are not the expected ones.
   FuzzyPoseEstimator(std::shared_ptr<const EstimatorTables> tables, const EstimatorParameters& parameters);
 
   FuzzyEstimate estimate(const features::QuadFeatures& features) const;

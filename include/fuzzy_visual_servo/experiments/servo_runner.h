@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "fuzzy_visual_servo/control/servo_controller.h"
+#include "fuzzy_visual_servo/control/servo_session.h"
 #include "fuzzy_visual_servo/experiments/experiment_rig.h"
 #include "fuzzy_visual_servo/learning/desired_trajectory.h"
 #include "fuzzy_visual_servo/learning/fmfnn.h"
@@ -30,9 +31,11 @@ struct ServoSample
   sim::CameraPose camera;                ///< ground truth at the image
   Eigen::Vector3d object_centre = Eigen::Vector3d::Zero();  ///< ground truth at the image [m]
   sim::CameraPose desired;               ///< T relative to the square at the image (ExperimentRig::desiredCameraPose)
-  std::optional<double> f3_reference;    ///< F3^R(t) while training [px^2]
-  /// The trainer's record of this sample while training (what a bag's trajectory_samples holds).
-  std::optional<learning::TrajectorySample> learning_sample;
+  std::optional<double> f3_reference;    ///< F3^R in D->T (control::SessionSample) [px^2]
+  /// The D->T record of the sample (control::SessionSample): what a bag's trajectory_samples holds.
+  std::optional<learning::TrajectorySample> trajectory_sample;
+  std::size_t trial = 0;                 ///< the session's trial
+  bool trial_ended = false;              ///< the sample ended a learning or evaluation trial
   features::QuadFeatures features;      ///< of the image, as the controller saw them
   estimation::FuzzyEstimate estimate;     ///< of the image
   Eigen::Isometry3d camera_optical = Eigen::Isometry3d::Identity();  ///< ground truth, robot frame
@@ -44,34 +47,43 @@ struct ServoSample
 };
 
 /// The closed loop of the ROS pipeline without ROS, one visual sample per step():
-/// simulator image -> FeatureExtractor -> FuzzyPoseEstimator -> ServoController::update ->
-/// ScaraSimulator::command, executed from the next sample on, as ScaraSim does it in lockstep.
-/// Deterministic for a given scenario (its seed fixes the image noise).
+/// simulator image -> FeatureExtractor -> FuzzyPoseEstimator -> control::ServoSession (the
+/// ServoController nodelet's core) -> ScaraSimulator::command, executed from the next sample on,
+/// as ScaraSim does it in lockstep. Deterministic for a given scenario (its seed fixes the image
+/// noise).
 class ServoRunner
 {
 public:
-  ServoRunner(ExperimentRig& rig, learning::FmfnnSet networks, const control::ServoParameters& parameters);
+  /// @param learning with a value, each begin() is a learning trial (control::ServoSession)
+  ServoRunner(ExperimentRig& rig, std::shared_ptr<const control::ServoTables> tables,
+              const control::ServoParameters& parameters,
+              std::optional<learning::OnlineLearning::Options> learning = std::nullopt);
+  /// The networks with the library they were learnt on and the rig's range table.
+  ServoRunner(ExperimentRig& rig, learning::FmfnnSet networks, learning::TrajectoryLibrary library,
+              const control::ServoParameters& parameters);
 
-  /// Places the camera at rest (ExperimentRig::placeCamera) and starts a new controller, whose
-  /// motion model begins with the robot at rest.
+  /// Places the camera at rest (ExperimentRig::placeCamera) and starts the session's next trial
+  /// (ServoSession::start()), whose motion model begins with the robot at rest.
   /// @throws std::invalid_argument for a start out of reach or without the square in view.
   void begin(const Eigen::Vector3d& position, double yaw,
              const std::function<void(sim::ScaraSimulator&)>& arrange_scene = nullptr);
+  /// The same for an evaluation run (ServoSession::startEvaluation(); a learning runner only).
+  void beginEvaluation(const Eigen::Vector3d& position, double yaw,
+                       learning::StepChange change = learning::StepChange());
 
-  /// One visual sample. approach_step replaces the FMFNN in D->T (training).
+  /// One visual sample.
   /// @throws std::logic_error before begin().
-  ServoSample step(const control::ApproachStepSource& approach_step = nullptr);
+  ServoSample step();
 
-  /// @throws std::logic_error before begin().
-  control::ServoController& controller();
+  const control::ServoController& controller() const { return session_.controller(); }
+  const control::ServoSession& session() const { return session_; }
   ExperimentRig& rig() { return rig_; }
-  const control::ServoParameters& parameters() const { return parameters_; }
+  const control::ServoParameters& parameters() const { return session_.parameters(); }
 
 private:
   ExperimentRig& rig_;
-  learning::FmfnnSet networks_;
-  control::ServoParameters parameters_;
-  std::unique_ptr<control::ServoController> controller_;
+  control::ServoSession session_;
+  bool begun_ = false;
   std::size_t index_ = 0;
 };
 

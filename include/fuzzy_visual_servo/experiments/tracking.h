@@ -56,8 +56,10 @@ struct TrackingResult
 /// @throws std::invalid_argument for a speed that is not positive or a path so short or slow
 ///         that it would take more than max_samples, a start out of reach or without the square
 ///         in view.
+/// @param library the desired trajectories the networks were learnt on
 TrackingResult runTracking(ExperimentRig& rig, const learning::FmfnnSet& networks,
-                           control::ServoParameters parameters, const TrackingOptions& options);
+                           const learning::TrajectoryLibrary& library, control::ServoParameters parameters,
+                           const TrackingOptions& options);
 
 }  // namespace experiments
 }  // namespace fuzzy_visual_servo

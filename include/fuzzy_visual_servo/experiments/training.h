@@ -62,11 +62,6 @@ std::vector<LinearMoveRecording> sortByDeltaF3(std::vector<LinearMoveRecording> 
 /// The trajectories of sorted recordings as a library (sample period of the scenario).
 learning::TrajectoryLibrary makeLibrary(const std::vector<LinearMoveRecording>& sorted, double sample_period);
 
-/// The class the servo switches on: the one whose move passes D fastest, i.e. with the largest
-/// approach step at D (the full-speed class of a start far from T); its F3^D is the threshold.
-/// @throws std::invalid_argument for an empty library.
-std::size_t fullSpeedClass(const learning::TrajectoryLibrary& library);
-
 /// The A->D step of a learning trial of class c [m] (control::learningTrialParameters()).
 double classApproachStep(const ExperimentRig& rig, const learning::TrajectoryLibrary& library, std::size_t c);
 

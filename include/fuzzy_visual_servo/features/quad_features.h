@@ -36,15 +36,25 @@ struct QuadFeatures
   double f6 = 0.0;        ///< rotation of the quadrangle about the optical axis [rad]
   double f4_inverse = 0.0;  ///< fx / F4, continuous through parallel edges (~ tan of yaw) [1]
   double f5_inverse = 0.0;  ///< fy / F5, continuous through parallel edges (~ tan of pitch) [1]
+  /// The pinhole intrinsics the features were measured with (the image's CameraInfo), which
+  /// Eq. (13)-(15) need to turn F1, F2, F4, F5 into angles [px]; 0 when unknown.
+  double fx = 0.0;
+  double fy = 0.0;
+  double cx = 0.0;
+  double cy = 0.0;
   /// Homogeneous image coordinates (x, y, w), unit norm, of l12 ∩ l34 and l13 ∩ l24 in absolute
   /// pixels; w == 0 when the edges are parallel.
   Eigen::Vector3d vanishing_point_12_34 = Eigen::Vector3d::Zero();
   Eigen::Vector3d vanishing_point_13_24 = Eigen::Vector3d::Zero();
 };
 
-/// Eq. (1) from ordered corners (orderCorners()). Returns valid == false for a degenerate
-/// quadrangle (zero area, or a vanishing point on the centre), never NaN.
+/// Eq. (1) from ordered corners (orderCorners()), with the intrinsics recorded in the result.
+/// Returns valid == false for a degenerate quadrangle (zero area, or a vanishing point on the
+/// centre), never NaN.
 QuadFeatures computeImageFeatures(const QuadCorners& ordered_corners, const CameraIntrinsics& intrinsics);
+
+/// Features that are not valid, for `reason`, measured with `intrinsics`.
+QuadFeatures invalidFeatures(const std::string& reason, const CameraIntrinsics& intrinsics);
 
 }  // namespace features
 }  // namespace fuzzy_visual_servo

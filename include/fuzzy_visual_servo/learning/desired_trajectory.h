@@ -130,6 +130,14 @@ public:
   /// The pair of trajectories whose δF3 brackets a measured one, Eq. (12).
   ClassBracket bracket(double delta_f3) const { return bracketClass(keys_, delta_f3); }
 
+  /// The class the servo switches on: the one whose move passes D fastest, i.e. with the largest
+  /// approach step at D (the full-speed class of a start far from T); its F3^D is the servo's
+  /// threshold (ServoParameters::f3_at_d).
+  /// @throws std::logic_error when a trajectory has no distances (DesiredTrajectory::approachStepAtD()).
+  std::size_t fullSpeedClass() const;
+  /// F3^D of fullSpeedClass() [px²].
+  double fullSpeedF3AtD() const { return trajectory(fullSpeedClass()).f3_at_d; }
+
   bool operator==(const TrajectoryLibrary& other) const;
   bool operator!=(const TrajectoryLibrary& other) const { return !(*this == other); }
 

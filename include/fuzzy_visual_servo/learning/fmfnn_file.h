@@ -49,6 +49,10 @@ constexpr int kFmfnnSetSchemaVersion = 1;
 /// (rule_count, lower_margin, upper_margin, spacing_ratio, set_point_step_fraction), the slope,
 /// the learning parameters (learning_rule, eta, credit_delay) and the number of trials. Numbers
 /// at full precision; a tool adds its own parameters (e.g. a seed) beside them.
+/// Stores the learning parameters (learning_rule, eta, credit_delay) in provenance.parameters,
+/// as recordTraining() does and recordedLearningParameters() reads them.
+void recordLearning(const LearningParameters& learning, io::Provenance* provenance);
+
 void recordTraining(const FmfnnLayout& layout, double slope, const LearningParameters& learning, std::size_t trials,
                     io::Provenance* provenance);
 

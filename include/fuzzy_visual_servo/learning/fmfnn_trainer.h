@@ -120,6 +120,11 @@ public:
   ///         non-finite f3 (nothing is learnt then).
   TrajectorySample step(double f3);
 
+  /// The record step() would give for the next sample, with the weights left as they are: a run
+  /// of the network frozen (the evaluation after a trial, Fig. 9).
+  /// @throws as step().
+  TrajectorySample evaluate(double f3);
+
   /// Open loop: learns from a recorded sample exactly as step() did when it was recorded and
   /// returns the record with the command the current weights give. A record of another trial
   /// number than the one before starts a new trial. A sample missing from the recording (t not
@@ -137,6 +142,7 @@ public:
 
 private:
   TrajectorySample advance(std::size_t trial, std::size_t t, double f3, double f3_reference);
+  TrajectorySample record(std::size_t trial, std::size_t t, double f3, double f3_reference) const;
   void learn(double credited_f3, double error);
   void forgetAreas() { recent_count_ = 0; }
 

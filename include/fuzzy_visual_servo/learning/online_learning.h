@@ -14,6 +14,13 @@ namespace fuzzy_visual_servo
 {
 namespace learning
 {
+/// A change to one step of an evaluation run (experiments::areaResponseToCommand()).
+struct StepChange
+{
+  std::size_t at = 0;   ///< the D->T sample whose step changes, from 0
+  double change = 0.0;  ///< added to its deltaX3 [m]
+};
+
 /// The paper's learning trials (§3) as a running servo makes them, one after the other, over a
 /// set of networks: a trial trains one class's network with an FmfnnTrainer started from the
 /// class's current weights (Eq. 11 online on the D->T samples), and ends after the class's
@@ -37,12 +44,18 @@ public:
   ///         it, or invalid learning parameters.
   OnlineLearning(TrajectoryLibrary library, FmfnnSet networks, Options options);
 
-  /// Starts a trial; one that had not ended is dropped and teaches nothing.
+  /// Starts a learning trial; one that had not ended is dropped and teaches nothing.
   void beginTrial();
+  /// Starts an evaluation run: a trial of the same class and length whose steps are the class's
+  /// network as it is, nothing learnt and nothing replaced (the frozen runs of Fig. 9); `change`
+  /// alters one of its steps. One that had not ended is dropped.
+  void beginEvaluation(StepChange change = StepChange());
   /// Drops the trial under way; it teaches nothing.
   void abortTrial() { trial_.reset(); }
-  /// A trial has begun and not yet ended.
+  /// A trial (learning or evaluation) has begun and not yet ended.
   bool inTrial() const { return trial_.has_value(); }
+  /// The trial under way is an evaluation run.
+  bool inEvaluation() const { return trial_ && !trial_->learns; }
 
   /// D->T samples a trial of class c takes: its desired trajectory plus hold_samples.
   std::size_t trialLength(std::size_t c) const { return library_.trajectory(c).size() + options_.hold_samples; }
@@ -52,8 +65,8 @@ public:
 
   /// One D->T sample of the trial: F3 measured [px^2] and delta F3 at D [px^2/sample] (used by
   /// the first sample to choose the class). Returns the trainer's record, its trial the number
-  /// of the class's trials begun before; commanded_dx3 is the step to command. The last sample
-  /// of the trial ends it.
+  /// of the class's learning trials begun before; commanded_dx3 is the step to command. The last
+  /// sample of the trial ends it; a learning trial's network then replaces the class's.
   /// @throws std::logic_error outside a trial, std::invalid_argument as FmfnnTrainer::step().
   TrajectorySample step(double f3, double delta_f3_at_d);
 
@@ -69,7 +82,9 @@ private:
     std::size_t trajectory_class = 0;
     std::unique_ptr<FmfnnTrainer> trainer;  ///< from the trial's first D->T sample on
     std::size_t samples = 0;
-    std::size_t number = 0;  ///< trials of the class begun before this one
+    std::size_t number = 0;  ///< learning trials of the class begun before this one
+    bool learns = true;      ///< false: an evaluation run
+    StepChange change;       ///< of an evaluation run
   };
 
   TrajectoryLibrary library_;

@@ -110,6 +110,10 @@ RetrainingResult retrainOpenLoop(const FmfnnSet& initial, const TrajectoryLibrar
 /// @throws std::invalid_argument "provenance.parameters.<key>: ..." for a value that does not parse.
 LearningParameters recordedLearningParameters(const io::Provenance& provenance, const LearningParameters& fallback);
 
+/// A count recorded with a table (e.g. "trials", "hold_samples"), fallback when it is absent.
+/// @throws std::invalid_argument "provenance.parameters.<key>: ..." for a value that is not a count.
+std::size_t recordedCount(const io::Provenance& provenance, const std::string& key, std::size_t fallback);
+
 /// The layout and slope recorded with a table (recordTraining()), each defaulting to fallback's.
 /// @throws std::invalid_argument "provenance.parameters.<key>: ..." for a value that does not parse.
 FmfnnLayout recordedLayout(const io::Provenance& provenance, const FmfnnLayout& fallback);

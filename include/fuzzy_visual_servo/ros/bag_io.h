@@ -10,14 +10,13 @@
 #include <rosbag/bag.h>
 #include <std_msgs/Header.h>
 
-#include "fuzzy_visual_servo/ReferenceTrajectories.h"
+#include "fuzzy_visual_servo/ros/message_conversions.h"
 #include "fuzzy_visual_servo/learning/desired_trajectory.h"
 #include "fuzzy_visual_servo/learning/retraining.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 
-/// Recordings of D->T feature trajectories in rosbag files: the reference_trajectories message
-/// and its conversions, reading everything retraining needs from bags (validated before any of
-/// it is used), and writing bags of the same topics and types.
+/// Recordings of D->T feature trajectories in rosbag files: reading everything retraining needs
+/// from bags (validated before any of it is used), and writing bags of the same topics and types.
 namespace fuzzy_visual_servo
 {
 namespace bag_io
@@ -31,37 +30,6 @@ struct BagTopics
   std::string reference_trajectories = "reference_trajectories";  ///< ReferenceTrajectories, latched
   std::string servo_state = "servo_state";                        ///< ServoState, every image
 };
-
-/// A trajectory library as the reference_trajectories message carries it: the library, its
-/// name, the file it came from and the start L_i of each class where known.
-struct ReferenceLibrary
-{
-  std::string name;
-  std::string source;
-  learning::TrajectoryLibrary library;
-  std::vector<std::optional<Eigen::Vector3d>> starts;  ///< one per class
-
-  bool operator==(const ReferenceLibrary& other) const;
-  bool operator!=(const ReferenceLibrary& other) const { return !(*this == other); }
-};
-
-/// Field for field and lossless: fromMsg(toMsg(x)) == x.
-/// @param starts one per class of the library, or empty when none is known.
-/// @throws std::invalid_argument when starts is neither empty nor one per class.
-ReferenceTrajectories toMsg(const learning::TrajectoryLibrary& library,
-                            const std::vector<std::optional<Eigen::Vector3d>>& starts, const std::string& name,
-                            const std::string& source, const std_msgs::Header& header);
-
-/// The message for a library file, with the starts its provenance records
-/// (learning::recordedStarts()): what the ServoController publishes on reference_trajectories.
-/// @param path the file it was loaded from. @throws std::invalid_argument for malformed starts.
-ReferenceTrajectories toMsg(const learning::TrajectoryLibraryFile& file, const std::string& path,
-                            const std_msgs::Header& header);
-
-/// Validates and converts a message.
-/// @param where names the message in errors, e.g. "run.bag, topic reference_trajectories".
-/// @throws std::invalid_argument "<where>: trajectories[i].<field>: ..." (or sample_period).
-ReferenceLibrary fromMsg(const ReferenceTrajectories& msg, const std::string& where);
 
 /// How many messages a bag holds on the recording's topics, from its index.
 struct BagInventory

@@ -1,6 +1,11 @@
 #ifndef FUZZY_VISUAL_SERVO_ROS_MESSAGE_CONVERSIONS_H
 #define FUZZY_VISUAL_SERVO_ROS_MESSAGE_CONVERSIONS_H
 
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
 #include <geometry_msgs/Pose.h>
 #include <sensor_msgs/CameraInfo.h>
 
@@ -8,13 +13,16 @@
 #include "fuzzy_visual_servo/FeatureTrajectorySample.h"
 #include "fuzzy_visual_servo/ImageFeatures.h"
 #include "fuzzy_visual_servo/PoseEstimate.h"
+#include "fuzzy_visual_servo/ReferenceTrajectories.h"
 #include "fuzzy_visual_servo/ServoState.h"
 #include "fuzzy_visual_servo/common/camera_increment.h"
 #include "fuzzy_visual_servo/common/camera_intrinsics.h"
 #include "fuzzy_visual_servo/control/servo_controller.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 #include "fuzzy_visual_servo/features/feature_extractor.h"
+#include "fuzzy_visual_servo/learning/desired_trajectory.h"
 #include "fuzzy_visual_servo/learning/fmfnn_trainer.h"
+#include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/sim/scara_model.h"
 
 /// Translations between the ROS-free core types and this package's messages; the only place
@@ -52,6 +60,37 @@ sim::CameraPose cameraPoseFromMsg(const geometry_msgs::Pose& pose);
 
 /// CameraInfo of an undistorted pinhole camera (plumb_bob with zero distortion).
 sensor_msgs::CameraInfo cameraInfoFromIntrinsics(const CameraIntrinsics& intrinsics);
+
+/// A trajectory library as the reference_trajectories message carries it: the library, its
+/// name, the file it came from and the start L_i of each class where known.
+struct ReferenceLibrary
+{
+  std::string name;
+  std::string source;
+  learning::TrajectoryLibrary library;
+  std::vector<std::optional<Eigen::Vector3d>> starts;  ///< one per class
+
+  bool operator==(const ReferenceLibrary& other) const;
+  bool operator!=(const ReferenceLibrary& other) const { return !(*this == other); }
+};
+
+/// Field for field and lossless: fromMsg(toMsg(x)) == x.
+/// @param starts one per class of the library, or empty when none is known.
+/// @throws std::invalid_argument when starts is neither empty nor one per class.
+ReferenceTrajectories toMsg(const learning::TrajectoryLibrary& library,
+                            const std::vector<std::optional<Eigen::Vector3d>>& starts, const std::string& name,
+                            const std::string& source, const std_msgs::Header& header);
+
+/// The message for a library file, with the starts its provenance records
+/// (learning::recordedStarts()): what the ServoController publishes on reference_trajectories.
+/// @param path the file it was loaded from. @throws std::invalid_argument for malformed starts.
+ReferenceTrajectories toMsg(const learning::TrajectoryLibraryFile& file, const std::string& path,
+                            const std_msgs::Header& header);
+
+/// Validates and converts a message.
+/// @param where names the message in errors, e.g. "run.bag, topic reference_trajectories".
+/// @throws std::invalid_argument "<where>: trajectories[i].<field>: ..." (or sample_period).
+ReferenceLibrary fromMsg(const ReferenceTrajectories& msg, const std::string& where);
 
 }  // namespace fuzzy_visual_servo
 

@@ -105,6 +105,9 @@ public:
 
   /// One physics step.
   void advance();
+  /// Runs physics up to the end of the current control period.
+  /// @return whether that is a visual sample, whose image is due now
+  bool stepControlPeriod();
   /// Runs physics up to the next visual sample and takes its image.
   VisualSample stepVisualSample();
   /// Takes an image now (advances the noise sequence).

@@ -1,4 +1,4 @@
-#include "fuzzy_visual_servo/features/feature_extractor.h"
+#include "fuzzy_visual_servo/features/quad_features.h"
 
 #include <cmath>
 
@@ -39,9 +39,20 @@ bool vanishingFeature(const Eigen::Vector3d& v, int axis, double centre, double 
 }
 }  // namespace
 
-QuadFeatures computeImageFeatures(const QuadCorners& c, const CameraIntrinsics& k)
+QuadFeatures invalidFeatures(const std::string& reason, const CameraIntrinsics& k)
 {
   QuadFeatures f;
+  f.reason = reason;
+  f.fx = k.fx;
+  f.fy = k.fy;
+  f.cx = k.cx;
+  f.cy = k.cy;
+  return f;
+}
+
+QuadFeatures computeImageFeatures(const QuadCorners& c, const CameraIntrinsics& k)
+{
+  QuadFeatures f = invalidFeatures("", k);
   f.corners = c;
   // Work relative to the principal point: better conditioned, and the frame F1, F2 live in.
   const Eigen::Vector2d pp(k.cx, k.cy);
@@ -95,18 +106,6 @@ QuadFeatures computeImageFeatures(const QuadCorners& c, const CameraIntrinsics& 
   f.f6 = std::atan2((c[1].y() + c[3].y()) - (c[0].y() + c[2].y()), (c[1].x() + c[3].x()) - (c[0].x() + c[2].x()));
   f.valid = true;
   return f;
-}
-
-QuadFeatures FeatureExtractor::extract(const cv::Mat& image) const
-{
-  const QuadDetection detection = detector_.detect(image);
-  if (!detection.ok())
-  {
-    QuadFeatures f;
-    f.reason = detection.reason;
-    return f;
-  }
-  return computeImageFeatures(detection.corners, intrinsics_);
 }
 
 }  // namespace features

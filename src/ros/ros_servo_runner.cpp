@@ -1,4 +1,4 @@
-#include "fuzzy_visual_servo/ros/servo_session.h"
+#include "fuzzy_visual_servo/ros/ros_servo_runner.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +14,7 @@
 
 namespace fuzzy_visual_servo
 {
-RosServoSession::RosServoSession(ros::NodeHandle nh, const sim::Scenario& scenario, RosServoOptions options)
+RosServoRunner::RosServoRunner(ros::NodeHandle nh, const sim::Scenario& scenario, RosServoOptions options)
   : nh_(std::move(nh)), scenario_(scenario), options_(std::move(options))
 {
   // No Nagle delay: the sooner the end of a run is seen, the fewer idle images follow it.
@@ -27,7 +27,7 @@ RosServoSession::RosServoSession(ros::NodeHandle nh, const sim::Scenario& scenar
       ros::VoidConstPtr(), hints);
 }
 
-sim::CameraPose RosServoSession::desiredPose(const sim::Scenario& scenario)
+sim::CameraPose RosServoRunner::desiredPose(const sim::Scenario& scenario)
 {
   const Eigen::Vector3d to_object = scenario.object.centre - scenario.points.target;
   sim::CameraPose desired;
@@ -36,7 +36,7 @@ sim::CameraPose RosServoSession::desiredPose(const sim::Scenario& scenario)
   return desired;
 }
 
-std::string RosServoSession::waitForPipeline()
+std::string RosServoRunner::waitForPipeline()
 {
   for (const std::string& s : { std::string("pause_physics"), std::string("unpause_physics"), std::string("reset"),
                                 options_.controller + "/start" })
@@ -54,19 +54,19 @@ std::string RosServoSession::waitForPipeline()
   return "";
 }
 
-bool RosServoSession::pause()
+bool RosServoRunner::pause()
 {
   std_srvs::Empty call;
   return ros::service::call(nh_.resolveName("pause_physics"), call);
 }
 
-bool RosServoSession::unpause()
+bool RosServoRunner::unpause()
 {
   std_srvs::Empty call;
   return ros::service::call(nh_.resolveName("unpause_physics"), call);
 }
 
-RosServoRun RosServoSession::servoFrom(const Eigen::Vector3d& start, double yaw)
+RosServoRun RosServoRunner::servoFrom(const Eigen::Vector3d& start, double yaw)
 {
   RosServoRun r;
   // Paused, the simulator publishes nothing, and every image it published has been answered:

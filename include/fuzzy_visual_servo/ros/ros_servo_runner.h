@@ -1,5 +1,5 @@
-#ifndef FUZZY_VISUAL_SERVO_ROS_SERVO_SESSION_H
-#define FUZZY_VISUAL_SERVO_ROS_SERVO_SESSION_H
+#ifndef FUZZY_VISUAL_SERVO_ROS_ROS_SERVO_RUNNER_H
+#define FUZZY_VISUAL_SERVO_ROS_ROS_SERVO_RUNNER_H
 
 #include <cstddef>
 #include <map>
@@ -15,7 +15,7 @@
 
 namespace fuzzy_visual_servo
 {
-/// How a RosServoSession runs a servo.
+/// How a RosServoRunner runs a servo.
 struct RosServoOptions
 {
   std::string controller = "servo_controller";  ///< the ServoController nodelet's name (its start service)
@@ -40,10 +40,10 @@ struct RosServoRun
 /// the simulator's ground truth (ground_truth/camera_pose) at its image, until ARRIVED plus
 /// settle_samples, max_samples, or the controller's stop (IDLE, as a learning trial ends).
 /// Spins the global callback queue itself (spinUntil()); single-threaded use only.
-class RosServoSession
+class RosServoRunner
 {
 public:
-  RosServoSession(ros::NodeHandle nh, const sim::Scenario& scenario, RosServoOptions options);
+  RosServoRunner(ros::NodeHandle nh, const sim::Scenario& scenario, RosServoOptions options);
 
   /// Waits until the simulator's pause_physics, unpause_physics, reset and the controller's start
   /// services exist, unpauses the simulator (which may have started paused) and waits until the
@@ -75,4 +75,4 @@ private:
 
 }  // namespace fuzzy_visual_servo
 
-#endif  // FUZZY_VISUAL_SERVO_ROS_SERVO_SESSION_H
+#endif  // FUZZY_VISUAL_SERVO_ROS_ROS_SERVO_RUNNER_H

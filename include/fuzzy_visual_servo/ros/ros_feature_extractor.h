@@ -1,0 +1,42 @@
+#ifndef FUZZY_VISUAL_SERVO_ROS_ROS_FEATURE_EXTRACTOR_H
+#define FUZZY_VISUAL_SERVO_ROS_ROS_FEATURE_EXTRACTOR_H
+
+#include <memory>
+#include <mutex>
+
+#include <dynamic_reconfigure/server.h>
+#include <image_transport/image_transport.h>
+#include <ros/ros.h>
+
+#include "fuzzy_visual_servo/FeatureExtractorConfig.h"
+#include "fuzzy_visual_servo/features/quad_detector.h"
+
+namespace fuzzy_visual_servo
+{
+/// camera/image_raw + camera_info -> features (ImageFeatures, with the intrinsics of the
+/// camera_info) and features/debug_image. Subscribes only while somebody listens, as
+/// image_proc's nodelets do. dynamic_reconfigure on pnh (cfg/FeatureExtractor.cfg).
+class RosFeatureExtractor
+{
+public:
+  RosFeatureExtractor(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+private:
+  void configure(const FeatureExtractorConfig& config);
+  void connectCb();
+  void imageCb(const sensor_msgs::ImageConstPtr& image, const sensor_msgs::CameraInfoConstPtr& info);
+
+  ros::NodeHandle nh_, pnh_;
+  std::string name_;  ///< for the log
+  std::unique_ptr<image_transport::ImageTransport> it_;
+  std::unique_ptr<dynamic_reconfigure::Server<FeatureExtractorConfig>> reconfigure_;
+  std::mutex connect_mutex_, config_mutex_;
+  features::QuadDetectorConfig detector_config_;
+  image_transport::CameraSubscriber camera_sub_;
+  ros::Publisher features_pub_;
+  image_transport::Publisher debug_pub_;
+};
+
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_ROS_ROS_FEATURE_EXTRACTOR_H

@@ -1,0 +1,45 @@
+#ifndef FUZZY_VISUAL_SERVO_ROS_ROS_FUZZY_ESTIMATOR_H
+#define FUZZY_VISUAL_SERVO_ROS_ROS_FUZZY_ESTIMATOR_H
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <dynamic_reconfigure/server.h>
+#include <ros/ros.h>
+
+#include "fuzzy_visual_servo/FuzzyEstimatorConfig.h"
+#include "fuzzy_visual_servo/ImageFeatures.h"
+#include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
+
+namespace fuzzy_visual_servo
+{
+/// features -> estimate (PoseEstimate, same header), with the rule tables named by ~yaw_table,
+/// ~pitch_table, ~range_table and the focal lengths the features carry. ~reload_tables validates
+/// the files now named and swaps only when all three are good. dynamic_reconfigure on pnh
+/// (cfg/FuzzyEstimator.cfg).
+class RosFuzzyEstimator
+{
+public:
+  /// @throws std::runtime_error or std::invalid_argument naming the parameter or file.
+  RosFuzzyEstimator(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+private:
+  estimation::EstimatorTablePaths tablePaths() const;
+  bool reload(std::string* message);
+  void featuresCb(const ImageFeatures& msg);
+
+  ros::NodeHandle nh_, pnh_;
+  std::string name_;  ///< for the log
+  std::mutex mutex_;
+  std::shared_ptr<const estimation::EstimatorTables> tables_;
+  FuzzyEstimatorConfig config_;
+  std::unique_ptr<dynamic_reconfigure::Server<FuzzyEstimatorConfig>> reconfigure_;
+  ros::Publisher estimate_pub_;
+  ros::Subscriber features_sub_;
+  ros::ServiceServer reload_srv_;
+};
+
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_ROS_ROS_FUZZY_ESTIMATOR_H

@@ -1,0 +1,94 @@
+#ifndef FUZZY_VISUAL_SERVO_ROS_ROS_SCARA_SIM_H
+#define FUZZY_VISUAL_SERVO_ROS_ROS_SCARA_SIM_H
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include <dynamic_reconfigure/server.h>
+#include <image_transport/image_transport.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include "fuzzy_visual_servo/CameraMotion.h"
+#include "fuzzy_visual_servo/LinearMove.h"
+#include "fuzzy_visual_servo/ResetCamera.h"
+#include "fuzzy_visual_servo/ScaraSimConfig.h"
+#include "fuzzy_visual_servo/SetObjectMotion.h"
+#include "fuzzy_visual_servo/sim/live_run.h"
+#include "fuzzy_visual_servo/sim/scara_simulator.h"
+
+namespace fuzzy_visual_servo
+{
+/// The Bullet-simulated SCARA and its camera on ROS: drives /clock (use with /use_sim_time),
+/// publishes joint_states, TF world -> base_link and world -> object, camera images and
+/// camera_info at the visual rate and ground truth; executes camera_motion. While a controller
+/// publishes camera_motion, each image waits (up to command_timeout of wall time) for the motion
+/// answering it (sim::CommandLockstep), so a run is as deterministic as the headless simulator
+/// however fast the machine is; pause_physics, reset, the controller's start, unpause_physics
+/// begin a run exactly as the headless runner does. The simulation restarts its clock at every
+/// reset; the ROS clock it drives does not: each reset starts the new run on a whole second at
+/// least a second after the last stamp published, so that /clock, TF and a recorded bag only
+/// ever go forward. Parameters: config/scara_sim.yaml and the README.
+///
+/// A nodelet, a node or a test holds one; its simulation thread runs from construction to
+/// destruction.
+class RosScaraSim
+{
+public:
+  /// @throws std::runtime_error or std::invalid_argument naming the parameter or file for a
+  ///         missing parameter, a bad scenario or URDF.
+  RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~RosScaraSim();
+  RosScaraSim(const RosScaraSim&) = delete;
+  RosScaraSim& operator=(const RosScaraSim&) = delete;
+
+private:
+  void configure(const ScaraSimConfig& config);
+  void run();
+  void publishState(const ros::Time& stamp);
+  void publishImage(const cv::Mat& image, const ros::Time& stamp);
+  void awaitCommand(const ros::Time& image_stamp);
+  void motionCb(const CameraMotion& motion);
+  bool resetCb(ResetCamera::Request& req, ResetCamera::Response& res);
+  bool moveCb(LinearMove::Request& req, LinearMove::Response& res);
+  bool objectCb(SetObjectMotion::Request& req, SetObjectMotion::Response& res);
+  bool pausePhysics();
+  /// The ROS time of sim time t of the current run; called with sim_mutex_ held.
+  ros::Time rosTime(double t) const { return epoch_ + ros::Duration(t); }
+
+  ros::NodeHandle nh_, pnh_;
+  std::string name_;  ///< for the log
+  std::unique_ptr<sim::ScaraSimulator> sim_;
+  std::mutex sim_mutex_;
+  sensor_msgs::CameraInfo camera_info_;
+  std::atomic<double> real_time_factor_{ 0.0 };
+  std::atomic<double> command_timeout_{ 5.0 };
+  ros::Time epoch_;       ///< ROS time of sim time 0 of the current run (guarded by sim_mutex_)
+  ros::Time last_stamp_;  ///< the last ROS time published (guarded by sim_mutex_)
+
+  sim::PauseGate pause_;
+  sim::CommandLockstep lockstep_;
+  sim::RealTimePacer pacer_;
+  ros::CallbackQueue pause_queue_;  ///< pause_physics and unpause_physics
+  std::unique_ptr<ros::AsyncSpinner> pause_spinner_;
+  std::atomic<bool> running_{ false };
+  std::thread thread_;
+
+  std::unique_ptr<image_transport::ImageTransport> it_;
+  image_transport::CameraPublisher camera_pub_;
+  ros::Publisher clock_pub_, joint_pub_, camera_truth_pub_, object_truth_pub_;
+  ros::Subscriber motion_sub_;
+  ros::ServiceServer reset_srv_, move_srv_, object_srv_, pause_srv_, unpause_srv_;
+  tf2_ros::TransformBroadcaster tf_;
+  tf2_ros::StaticTransformBroadcaster static_tf_;
+  std::unique_ptr<dynamic_reconfigure::Server<ScaraSimConfig>> reconfigure_;
+};
+
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_ROS_ROS_SCARA_SIM_H

@@ -1,0 +1,66 @@
+#ifndef FUZZY_VISUAL_SERVO_ROS_ROS_SERVO_CONTROLLER_H
+#define FUZZY_VISUAL_SERVO_ROS_ROS_SERVO_CONTROLLER_H
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <dynamic_reconfigure/server.h>
+#include <ros/ros.h>
+
+#include "fuzzy_visual_servo/ImageFeatures.h"
+#include "fuzzy_visual_servo/PoseEstimate.h"
+#include "fuzzy_visual_servo/ServoControllerConfig.h"
+#include "fuzzy_visual_servo/control/servo_session.h"
+#include "fuzzy_visual_servo/ros/exact_stamp_pairing.h"
+
+namespace fuzzy_visual_servo
+{
+/// The ServoController on ROS: a control::ServoSession fed by the features and the estimate of
+/// the same image (paired by stamp), publishing camera_motion (stamped with that image, which is
+/// what ScaraSim's lockstep waits for), servo_state, trajectory_samples in D->T and the latched
+/// reference_trajectories. Every image is answered, with zero motion when idle, arrived or lost.
+/// Services ~start, ~stop, ~reload_tables, ~save_tables; dynamic_reconfigure on pnh
+/// (cfg/ServoController.cfg). Parameters: config/servo_controller.yaml and the README.
+///
+/// A nodelet, a node or a test holds one; it is ready when constructed.
+class RosServoController
+{
+public:
+  /// @param nh topics; @param pnh parameters, services and dynamic_reconfigure
+  /// @throws std::runtime_error or std::invalid_argument naming the parameter or file when a
+  ///         table is missing or bad or a parameter is invalid: there is nothing to fall back on.
+  RosServoController(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+private:
+  /// A session on the tables and fixed parameters ~ names now (what start-up and ~reload_tables
+  /// read), with the tunable parameters of `tunable`, counting trials after trials_before.
+  /// @throws naming the parameter or file; nothing is changed then.
+  std::unique_ptr<control::ServoSession> makeSession(const control::ServoParameters& tunable,
+                                                      std::size_t trials_before) const;
+  control::ServoTablePaths tablePaths() const;
+  void publishReferenceTrajectories();
+  void configure(const ServoControllerConfig& config);
+  bool start(std::string* message);
+  bool stop(std::string* message);
+  bool reload(std::string* message);
+  bool save(std::string* message);
+  void answer(const ImageFeatures& features, const PoseEstimate& estimate);
+  template <class Arrival>
+  void arrived(const Arrival& a, const char* topic);
+
+  ros::NodeHandle nh_, pnh_;
+  std::string name_;  ///< for the log
+  std::mutex mutex_;
+  std::unique_ptr<control::ServoSession> session_;
+  ExactStampPairing<ImageFeatures, PoseEstimate> pairing_;
+
+  std::unique_ptr<dynamic_reconfigure::Server<ServoControllerConfig>> reconfigure_;
+  ros::Publisher motion_pub_, state_pub_, sample_pub_, reference_pub_;
+  ros::Subscriber features_sub_, estimate_sub_;
+  ros::ServiceServer start_srv_, stop_srv_, reload_srv_, save_srv_;
+};
+
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_ROS_ROS_SERVO_CONTROLLER_H

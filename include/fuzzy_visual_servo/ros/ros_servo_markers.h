@@ -1,0 +1,56 @@
+#ifndef FUZZY_VISUAL_SERVO_ROS_ROS_SERVO_MARKERS_H
+#define FUZZY_VISUAL_SERVO_ROS_ROS_SERVO_MARKERS_H
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/Marker.h>
+
+#include "fuzzy_visual_servo/PoseEstimate.h"
+#include "fuzzy_visual_servo/ServoState.h"
+
+namespace fuzzy_visual_servo
+{
+/// What a person looks at in rviz while the servo runs (or a bag plays): servo_markers with the
+/// target T, the point D, the desired line D->T, the camera's path so far, the square's face and
+/// the phase; and the estimator's view of the square as the TF frame object_estimate, beside the
+/// simulator's object. Needs only servo_state, estimate and TF, so it works from a bag too.
+/// Parameters: config/servo_markers.yaml.
+class RosServoMarkers
+{
+public:
+  RosServoMarkers(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+private:
+  void estimateCb(const PoseEstimate& msg);
+  void stateCb(const ServoState& state);
+  visualization_msgs::Marker marker(const std::string& ns, int type, const std::string& frame,
+                                    const ros::Time& stamp) const;
+  void publish(const ServoState& state);
+
+  ros::NodeHandle nh_, pnh_;
+  std::string name_;  ///< for the log
+  std::string world_frame_, object_frame_, camera_frame_;
+  double target_distance_ = 0.247, object_side_ = 0.04;
+  std::size_t max_path_points_ = 4000;
+  tf2_ros::Buffer buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> listener_;
+  tf2_ros::TransformBroadcaster broadcaster_;
+  ros::Publisher markers_pub_;
+  ros::Subscriber state_sub_, estimate_sub_;
+  std::vector<Eigen::Vector3d> path_;
+  std::optional<Eigen::Vector3d> d_;
+  std::uint8_t last_phase_ = ServoState::IDLE;
+};
+
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_ROS_ROS_SERVO_MARKERS_H

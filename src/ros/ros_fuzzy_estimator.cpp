@@ -1,0 +1,73 @@
+#include "fuzzy_visual_servo/ros/ros_fuzzy_estimator.h"
+
+#include <utility>
+
+#include <std_srvs/Trigger.h>
+
+#include "fuzzy_visual_servo/PoseEstimate.h"
+#include "fuzzy_visual_servo/ros/message_conversions.h"
+#include "fuzzy_visual_servo/ros/parameters.h"
+
+namespace fuzzy_visual_servo
+{
+RosFuzzyEstimator::RosFuzzyEstimator(ros::NodeHandle nh, ros::NodeHandle pnh)
+  : nh_(std::move(nh)), pnh_(std::move(pnh)), name_(pnh_.getNamespace())
+{
+  // A bad table at start-up is fatal: there is nothing older to fall back on.
+  tables_ = estimation::loadEstimatorTables(tablePaths());
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<FuzzyEstimatorConfig>>(pnh_);
+  reconfigure_->setCallback([this](FuzzyEstimatorConfig& c, uint32_t) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    config_ = c;
+  });
+  estimate_pub_ = nh_.advertise<PoseEstimate>("estimate", 10);
+  features_sub_ =
+      nh_.subscribe<ImageFeatures>("features", 10, [this](const ImageFeatures::ConstPtr& m) { featuresCb(*m); });
+  reload_srv_ = pnh_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+      "reload_tables", [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+        res.success = reload(&res.message);
+        return true;
+      });
+}
+
+estimation::EstimatorTablePaths RosFuzzyEstimator::tablePaths() const
+{
+  return { ros_parameters::requiredPath(pnh_, "yaw_table"), ros_parameters::requiredPath(pnh_, "pitch_table"),
+           ros_parameters::requiredPath(pnh_, "range_table") };
+}
+
+bool RosFuzzyEstimator::reload(std::string* message)
+{
+  try
+  {
+    const estimation::EstimatorTablePaths paths = tablePaths();
+    auto fresh = estimation::loadEstimatorTables(paths);
+    std::lock_guard<std::mutex> lock(mutex_);
+    tables_ = fresh;
+    *message = "loaded " + paths.yaw + ", " + paths.pitch + ", " + paths.range;
+    ROS_INFO_NAMED(name_, "%s", message->c_str());
+    return true;
+  }
+  catch (const std::exception& e)
+  {
+    *message = std::string("tables unchanged: ") + e.what();
+    ROS_ERROR_NAMED(name_, "reload_tables: %s", message->c_str());
+    return false;
+  }
+}
+
+void RosFuzzyEstimator::featuresCb(const ImageFeatures& msg)
+{
+  std::shared_ptr<const estimation::EstimatorTables> tables;
+  estimation::EstimatorParameters parameters;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    tables = tables_;
+    parameters.roll_scale = config_.roll_scale;
+    parameters.perspective_size_correction = config_.perspective_size_correction;
+  }
+  const estimation::FuzzyPoseEstimator estimator(tables, parameters);
+  estimate_pub_.publish(toMsg(estimator.estimate(fromMsg(msg)), msg.header));
+}
+
+}  // namespace fuzzy_visual_servo

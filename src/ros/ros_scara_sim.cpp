@@ -1,0 +1,287 @@
+#include "fuzzy_visual_servo/ros/ros_scara_sim.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include <cv_bridge/cv_bridge.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/JointState.h>
+#include <std_srvs/Empty.h>
+#include <tf2_eigen/tf2_eigen.h>
+
+#include "fuzzy_visual_servo/ros/message_conversions.h"
+#include "fuzzy_visual_servo/ros/parameters.h"
+
+namespace fuzzy_visual_servo
+{
+namespace
+{
+/// [s] of wall time an image waits for its answer before any answer ever came
+constexpr double kConnectTimeout = 0.2;
+
+void publishPose(ros::Publisher& pub, const Eigen::Isometry3d& pose, const ros::Time& stamp)
+{
+  geometry_msgs::PoseStamped msg;
+  msg.header.stamp = stamp;
+  msg.header.frame_id = "world";
+  msg.pose = tf2::toMsg(pose);
+  pub.publish(msg);
+}
+}  // namespace
+
+RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
+  : nh_(std::move(nh))
+  , pnh_(std::move(pnh))
+  , name_(pnh_.getNamespace())
+  // Started paused, the simulation waits for unpause_physics before its first step (set before
+  // the service is offered, so that an early unpause is not undone).
+  , pause_(pnh_.param("start_paused", false))
+{
+  const std::string scenario_file = ros_parameters::requiredPath(pnh_, "scenario_file");
+  const std::string urdf_file = ros_parameters::requiredPath(pnh_, "urdf_file");
+  sim_ = std::make_unique<sim::ScaraSimulator>(sim::loadScenario(scenario_file), urdf_file);
+  camera_info_ = cameraInfoFromIntrinsics(sim_->intrinsics());
+  camera_info_.header.frame_id = "camera_optical_frame";
+
+  it_ = std::make_unique<image_transport::ImageTransport>(nh_);
+  camera_pub_ = it_->advertiseCamera("camera/image_raw", 2);
+  clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+  // Deep queues: a recorder or a slow subscriber must not miss the truth of an image.
+  camera_truth_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("ground_truth/camera_pose", 100);
+  object_truth_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("ground_truth/object_pose", 100);
+  motion_sub_ =
+      nh_.subscribe<CameraMotion>("camera_motion", 10, [this](const CameraMotion::ConstPtr& m) { motionCb(*m); });
+  reset_srv_ = nh_.advertiseService<ResetCamera::Request, ResetCamera::Response>(
+      "reset", [this](ResetCamera::Request& req, ResetCamera::Response& res) { return resetCb(req, res); });
+  move_srv_ = nh_.advertiseService<LinearMove::Request, LinearMove::Response>(
+      "linear_move", [this](LinearMove::Request& req, LinearMove::Response& res) { return moveCb(req, res); });
+  object_srv_ = nh_.advertiseService<SetObjectMotion::Request, SetObjectMotion::Response>(
+      "set_object_motion",
+      [this](SetObjectMotion::Request& req, SetObjectMotion::Response& res) { return objectCb(req, res); });
+  // On a queue and thread of their own: a pause waits for the simulation to stop, which may wait
+  // for a camera_motion, whose callback the manager may have queued on the very worker thread a
+  // pause on the node's queues would block.
+  ros::NodeHandle pause_nh(nh_);
+  pause_nh.setCallbackQueue(&pause_queue_);
+  pause_srv_ = pause_nh.advertiseService<std_srvs::Empty::Request, std_srvs::Empty::Response>(
+      "pause_physics", [this](std_srvs::Empty::Request&, std_srvs::Empty::Response&) { return pausePhysics(); });
+  unpause_srv_ = pause_nh.advertiseService<std_srvs::Empty::Request, std_srvs::Empty::Response>(
+      "unpause_physics", [this](std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
+        pause_.unpause();
+        return true;
+      });
+  pause_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &pause_queue_);
+  pause_spinner_->start();
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<ScaraSimConfig>>(pnh_);
+  reconfigure_->setCallback([this](ScaraSimConfig& c, uint32_t) { configure(c); });
+
+  geometry_msgs::TransformStamped base;
+  base.header.frame_id = "world";
+  base.child_frame_id = "base_link";
+  base.transform.rotation.w = 1.0;
+  static_tf_.sendTransform(base);
+
+  running_ = true;
+  thread_ = std::thread([this] { run(); });
+}
+
+RosScaraSim::~RosScaraSim()
+{
+  running_ = false;
+  lockstep_.shutdown();
+  pause_.shutdown();
+  if (pause_spinner_)
+    pause_spinner_->stop();
+  if (thread_.joinable())
+    thread_.join();
+}
+
+void RosScaraSim::configure(const ScaraSimConfig& c)
+{
+  std::lock_guard<std::mutex> lock(sim_mutex_);
+  sim::RenderSettings render = sim_->renderer().settings();
+  render.noise_sigma = c.noise_sigma;
+  render.blur_sigma = c.blur_sigma;
+  sim_->renderer().setSettings(render);
+  real_time_factor_ = c.real_time_factor;
+  command_timeout_ = c.command_timeout;
+}
+
+void RosScaraSim::run()
+{
+  while (running_ && ros::ok())
+  {
+    if (pause_.holdWhilePaused())
+      pacer_.restart();  // the pacing starts afresh after a pause
+    cv::Mat image;
+    double t = 0.0;
+    ros::Time stamp;
+    {
+      std::lock_guard<std::mutex> lock(sim_mutex_);
+      const bool visual = sim_->stepControlPeriod();
+      t = sim_->time();
+      stamp = rosTime(t);
+      last_stamp_ = stamp;
+      publishState(stamp);
+      if (visual)
+        image = sim_->renderImage();
+    }
+    if (!image.empty())
+    {
+      publishImage(image, stamp);
+      awaitCommand(stamp);
+    }
+    pacer_.pace(t, real_time_factor_);
+  }
+}
+
+bool RosScaraSim::pausePhysics()
+{
+  const double timeout = command_timeout_ + 1.0;
+  const bool stopped = pause_.pause(timeout);
+  if (!stopped)
+    ROS_ERROR_NAMED(name_, "pause_physics: the simulation did not stop within %.1f s", timeout);
+  return stopped;
+}
+
+void RosScaraSim::publishState(const ros::Time& stamp)
+{
+  rosgraph_msgs::Clock clock;
+  clock.clock = stamp;
+  clock_pub_.publish(clock);
+
+  sensor_msgs::JointState joints;
+  joints.header.stamp = stamp;
+  joints.name = sim_->jointNames();
+  const sim::JointVector q = sim_->jointPositions(), qd = sim_->jointVelocities();
+  joints.position.assign(q.data(), q.data() + q.size());
+  joints.velocity.assign(qd.data(), qd.data() + qd.size());
+  joint_pub_.publish(joints);
+
+  geometry_msgs::TransformStamped object = tf2::eigenToTransform(sim_->objectPose());
+  object.header.stamp = stamp;
+  object.header.frame_id = "world";
+  object.child_frame_id = "object";
+  tf_.sendTransform(object);
+  publishPose(object_truth_pub_, sim_->objectPose(), stamp);
+  publishPose(camera_truth_pub_, sim_->cameraOpticalPose(), stamp);
+}
+
+void RosScaraSim::publishImage(const cv::Mat& image, const ros::Time& stamp)
+{
+  std_msgs::Header header;
+  header.stamp = stamp;
+  header.frame_id = "camera_optical_frame";
+  sensor_msgs::CameraInfo info = camera_info_;
+  info.header = header;
+  camera_pub_.publish(*cv_bridge::CvImage(header, "mono8", image).toImageMsg(), info);
+}
+
+void RosScaraSim::awaitCommand(const ros::Time& image_stamp)
+{
+  // Lockstep only with a connected controller.
+  if (motion_sub_.getNumPublishers() == 0 || command_timeout_ <= 0.0)
+    return;
+  const bool answered_before = lockstep_.answeredOnce();
+  const sim::CommandLockstep::Wait wait =
+      lockstep_.await(static_cast<std::int64_t>(image_stamp.toNSec()), command_timeout_, kConnectTimeout);
+  if (wait == sim::CommandLockstep::Wait::TimedOut && answered_before)
+    ROS_WARN_THROTTLE_NAMED(5.0, name_, "no camera_motion answered the image of t = %.3f s within %.2f s",
+                            image_stamp.toSec(), command_timeout_.load());
+}
+
+void RosScaraSim::motionCb(const CameraMotion& m)
+{
+  const CameraIncrement increment = fromMsg(m);
+  bool accepted;
+  sim::CommandStatistics stats;
+  {
+    std::lock_guard<std::mutex> lock(sim_mutex_);
+    // The answer to an image of before the last reset belongs to a run that is over (a zero
+    // stamp, a motion not answering an image, is executed).
+    if (!m.header.stamp.isZero() && m.header.stamp < epoch_)
+    {
+      ROS_DEBUG_NAMED(name_, "camera_motion of t = %.3f s answers an image of before the reset, ignored",
+                      m.header.stamp.toSec());
+      return;
+    }
+    accepted = sim_->command(increment);
+    stats = sim_->commandStatistics();
+  }
+  if (!accepted)
+    ROS_WARN_THROTTLE_NAMED(2.0, name_, "camera_motion with NaN/inf refused, robot held still (%zu so far)",
+                            stats.rejected_non_finite);
+  if (stats.unactuated > 0)
+    ROS_WARN_ONCE_NAMED(name_, "camera_motion rotation about camera x (pitch) and z (roll) cannot be executed by the "
+                               "SCARA and is ignored; only translations and the rotation about y are actuable");
+  lockstep_.answered(static_cast<std::int64_t>(m.header.stamp.toNSec()));
+}
+
+bool RosScaraSim::resetCb(ResetCamera::Request& req, ResetCamera::Response& res)
+{
+  std::lock_guard<std::mutex> lock(sim_mutex_);
+  try
+  {
+    sim_->reset(Eigen::Vector3d(req.position.x, req.position.y, req.position.z), req.yaw);
+  }
+  catch (const std::exception& e)
+  {
+    res.message = e.what();
+    return true;
+  }
+  // The simulation's clock restarted at zero; the ROS clock goes on from the first whole second
+  // at least one second after the last stamp, so that no stamp of the new run repeats one of an
+  // earlier run and the runs are easy to tell apart in a bag.
+  epoch_ = ros::Time(std::ceil(last_stamp_.toSec()) + 1.0);
+  res.success = true;
+  res.start_time = epoch_;
+  lockstep_.reset();
+  return true;
+}
+
+bool RosScaraSim::moveCb(LinearMove::Request& req, LinearMove::Response& res)
+{
+  try
+  {
+    std::lock_guard<std::mutex> lock(sim_mutex_);
+    const Eigen::Vector3d target(req.target.x, req.target.y, req.target.z);
+    const sim::LinearMoveInfo info =
+        req.change_yaw ? sim_->startLinearMove(target, req.yaw) : sim_->startLinearMove(target);
+    res.success = true;
+    res.start_time = rosTime(info.start_time);
+    res.acceleration_end_time = rosTime(info.acceleration_end_time);
+    res.deceleration_start_time = rosTime(info.deceleration_start_time);
+    res.a = tf2::toMsg(info.a);
+    res.d = tf2::toMsg(info.d);
+  }
+  catch (const std::exception& e)
+  {
+    res.message = e.what();
+  }
+  return true;
+}
+
+bool RosScaraSim::objectCb(SetObjectMotion::Request& req, SetObjectMotion::Response& res)
+{
+  try
+  {
+    std::lock_guard<std::mutex> lock(sim_mutex_);
+    const Eigen::Vector3d start(req.start.x, req.start.y, req.start.z), end(req.end.x, req.end.y, req.end.z);
+    sim_->setObjectOrientation(req.yaw, req.pitch);
+    if (req.speed > 0.0)
+      sim_->setObjectMotion(start, end, req.speed);
+    else
+      sim_->setObjectCentre(start);
+    res.success = true;
+  }
+  catch (const std::exception& e)
+  {
+    res.message = e.what();
+  }
+  return true;
+}
+
+}  // namespace fuzzy_visual_servo

@@ -1,0 +1,263 @@
+#include "fuzzy_visual_servo/ros/ros_servo_controller.h"
+
+#include <algorithm>
+#include <ctime>
+#include <utility>
+
+#include <std_srvs/Trigger.h>
+
+#include "fuzzy_visual_servo/CameraMotion.h"
+#include "fuzzy_visual_servo/FeatureTrajectorySample.h"
+#include "fuzzy_visual_servo/ReferenceTrajectories.h"
+#include "fuzzy_visual_servo/ServoState.h"
+#include "fuzzy_visual_servo/control/law_file.h"
+#include "fuzzy_visual_servo/learning/retraining.h"
+#include "fuzzy_visual_servo/ros/message_conversions.h"
+#include "fuzzy_visual_servo/ros/parameters.h"
+
+namespace fuzzy_visual_servo
+{
+namespace
+{
+/// Unpaired messages kept per topic; in lockstep there is at most one in flight.
+constexpr std::size_t kPairingQueue = 8;
+
+std::string wallDate()
+{
+  const std::time_t now = std::time(nullptr);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return text;
+}
+
+using Trigger = std_srvs::Trigger;
+
+/// A ~service answering Trigger with `body`.
+template <class Body>
+ros::ServiceServer advertiseTrigger(ros::NodeHandle& pnh, const std::string& name, Body body)
+{
+  return pnh.advertiseService<Trigger::Request, Trigger::Response>(
+      name, [body](Trigger::Request&, Trigger::Response& res) {
+        res.success = body(&res.message);
+        return true;
+      });
+}
+}  // namespace
+
+RosServoController::RosServoController(ros::NodeHandle nh, ros::NodeHandle pnh)
+  : nh_(std::move(nh)), pnh_(std::move(pnh)), name_(pnh_.getNamespace()), pairing_(kPairingQueue)
+{
+  session_ = makeSession(control::ServoParameters(), 0);
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<ServoControllerConfig>>(pnh_);
+  reconfigure_->setCallback([this](ServoControllerConfig& c, uint32_t) { configure(c); });
+
+  motion_pub_ = nh_.advertise<CameraMotion>("camera_motion", 10);
+  state_pub_ = nh_.advertise<ServoState>("servo_state", 10);
+  sample_pub_ = nh_.advertise<FeatureTrajectorySample>("trajectory_samples", 100);
+  // Latched, so that a bag recorded at any time holds the desired trajectories retraining needs.
+  reference_pub_ = nh_.advertise<ReferenceTrajectories>("reference_trajectories", 1, true);
+  publishReferenceTrajectories();
+  features_sub_ = nh_.subscribe<ImageFeatures>("features", 10, [this](const ImageFeatures::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    arrived(pairing_.addFirst(m), "features");
+  });
+  estimate_sub_ = nh_.subscribe<PoseEstimate>("estimate", 10, [this](const PoseEstimate::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    arrived(pairing_.addSecond(m), "estimate");
+  });
+  start_srv_ = advertiseTrigger(pnh_, "start", [this](std::string* m) { return start(m); });
+  stop_srv_ = advertiseTrigger(pnh_, "stop", [this](std::string* m) { return stop(m); });
+  reload_srv_ = advertiseTrigger(pnh_, "reload_tables", [this](std::string* m) { return reload(m); });
+  save_srv_ = advertiseTrigger(pnh_, "save_tables", [this](std::string* m) { return save(m); });
+}
+
+control::ServoTablePaths RosServoController::tablePaths() const
+{
+  return { ros_parameters::requiredPath(pnh_, "fmfnn_file"), ros_parameters::requiredPath(pnh_, "trajectory_library_file"),
+           ros_parameters::requiredPath(pnh_, "range_table") };
+}
+
+std::unique_ptr<control::ServoSession> RosServoController::makeSession(const control::ServoParameters& tunable,
+                                                                         std::size_t trials_before) const
+{
+  const control::ServoTablePaths paths = tablePaths();
+  const std::shared_ptr<const control::ServoTables> tables = control::loadServoTables(paths);
+  const learning::TrajectoryLibrary& library = tables->trajectories.library;
+  // The parameters that are not dynamically reconfigurable; F3^D and the sampling period default
+  // to what the trajectory library was recorded with (F3^D of the class that passes D at full
+  // speed, where an approach at full speed has to begin braking, as in the experiments).
+  control::ServoParameters p = tunable;
+  p.f3_at_d = pnh_.param("f3_at_d", library.fullSpeedF3AtD());
+  p.sample_period = pnh_.param("sample_period", library.samplePeriod());
+  p.target_distance = pnh_.param("target_distance", p.target_distance);
+  p.lag_pole = pnh_.param("lag_pole", p.lag_pole);
+  p.pitch_and_roll_actuated = pnh_.param("pitch_and_roll_actuated", p.pitch_and_roll_actuated);
+  p.law = ros_parameters::parsed(pnh_, "law", control::toString(control::kDefaultLaw), control::parseControlLaw);
+
+  // ~learn, ~learn_class, ~learning_rule, ~eta, ~credit_delay, ~learning_hold_samples; the
+  // learning parameters default to those fmfnn_file records (retrain's defaults too).
+  std::optional<learning::OnlineLearning::Options> learning;
+  if (pnh_.param("learn", false))
+  {
+    learning::OnlineLearning::Options o;
+    o.trajectory_class = pnh_.param("learn_class", -1);
+    o.parameters = learning::recordedLearningParameters(tables->fmfnn.provenance, learning::LearningParameters());
+    o.parameters.rule =
+        ros_parameters::parsed(pnh_, "learning_rule", learning::toString(o.parameters.rule), learning::parseLearningRule);
+    o.parameters.eta = pnh_.param("eta", o.parameters.eta);
+    o.parameters.credit_delay = ros_parameters::count(pnh_, "credit_delay", o.parameters.credit_delay);
+    o.hold_samples = ros_parameters::count(pnh_, "learning_hold_samples", o.hold_samples);
+    learning = o;
+  }
+  try
+  {
+    return std::make_unique<control::ServoSession>(tables, p, learning, trials_before);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw std::invalid_argument(pnh_.getNamespace() + " with " + paths.fmfnn + " and " + paths.trajectory_library +
+                                ": " + e.what());
+  }
+}
+
+void RosServoController::publishReferenceTrajectories()
+{
+  std_msgs::Header header;
+  header.stamp = ros::Time::now();
+  reference_pub_.publish(toMsg(session_->tables().trajectories, session_->tables().paths.trajectory_library, header));
+}
+
+void RosServoController::configure(const ServoControllerConfig& c)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  control::ServoParameters p = session_->parameters();
+  p.kp = c.kp;
+  p.position_tolerance = c.position_tolerance;
+  p.angle_tolerance = c.angle_tolerance;
+  p.approach_step = c.approach_step;
+  p.max_translation = c.max_translation;
+  p.max_rotation = c.max_rotation;
+  p.roll_gain = c.roll_gain;
+  p.track = c.track;
+  p.predict_target_motion = c.predict_target_motion;
+  p.target_position_gain = c.target_position_gain;
+  p.target_velocity_gain = c.target_velocity_gain;
+  try
+  {
+    session_->setParameters(p);
+  }
+  catch (const std::exception& e)
+  {
+    ROS_ERROR_NAMED(name_, "parameters unchanged: %s", e.what());
+  }
+}
+
+bool RosServoController::start(std::string* message)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  try
+  {
+    *message = session_->start();
+  }
+  catch (const std::exception& e)
+  {
+    *message = std::string("not started: ") + e.what();
+    ROS_ERROR_NAMED(name_, "start: %s", message->c_str());
+    return false;
+  }
+  ROS_INFO_NAMED(name_, "servo started, %s", message->c_str());
+  return true;
+}
+
+bool RosServoController::stop(std::string* message)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  *message = session_->stop();
+  ROS_INFO_NAMED(name_, "servo %s", message->c_str());
+  return true;
+}
+
+bool RosServoController::reload(std::string* message)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const control::ServoPhase phase = session_->controller().phase();
+  if (phase != control::ServoPhase::Idle && phase != control::ServoPhase::Arrived)
+  {
+    *message = std::string("tables unchanged: the servo is in ") + control::phaseName(phase) +
+               "; call stop first, a servo keeps the tables it started with";
+    ROS_ERROR_NAMED(name_, "reload_tables: %s", message->c_str());
+    return false;
+  }
+  try
+  {
+    session_ = makeSession(session_->parameters(), session_->trial());
+    publishReferenceTrajectories();
+    const control::ServoTablePaths& paths = session_->tables().paths;
+    *message = "loaded " + paths.fmfnn + ", " + paths.trajectory_library + ", " + paths.range_table;
+    ROS_INFO_NAMED(name_, "%s", message->c_str());
+    return true;
+  }
+  catch (const std::exception& e)
+  {
+    *message = std::string("tables unchanged: ") + e.what();
+    ROS_ERROR_NAMED(name_, "reload_tables: %s", message->c_str());
+    return false;
+  }
+}
+
+bool RosServoController::save(std::string* message)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::string path;
+  if (!pnh_.getParam("learned_fmfnn_file", path) || path.empty())
+  {
+    *message = pnh_.resolveName("learned_fmfnn_file") + ": parameter not set (where to save)";
+    return false;
+  }
+  if (path == session_->tables().paths.fmfnn)
+  {
+    *message = path + " is fmfnn_file, the table the controller was loaded from: save elsewhere";
+    return false;
+  }
+  try
+  {
+    if (!session_->learning())
+      throw std::invalid_argument(pnh_.resolveName("learn") + " is false: no learning trials, nothing learnt to save");
+    learning::saveFmfnnSet(session_->learnedTables(wallDate()), path);
+    *message = "saved " + path + " (" + std::to_string(session_->learning()->completedTrials()) + " learning trials)";
+    ROS_INFO_NAMED(name_, "%s", message->c_str());
+    return true;
+  }
+  catch (const std::exception& e)
+  {
+    *message = std::string("nothing saved: ") + e.what();
+    ROS_ERROR_NAMED(name_, "save_tables: %s", message->c_str());
+    return false;
+  }
+}
+
+template <class Arrival>
+void RosServoController::arrived(const Arrival& a, const char* topic)
+{
+  if (a.clock_went_back)
+    session_->clockWentBack();
+  if (a.dropped)
+    ROS_WARN_THROTTLE_NAMED(5.0, name_, "%s at t = %.3f s was never paired, dropped", topic, a.dropped->toSec());
+  if (a.pair)
+    answer(*a.pair->first, *a.pair->second);
+}
+
+void RosServoController::answer(const ImageFeatures& features, const PoseEstimate& estimate)
+{
+  const std_msgs::Header& header = features.header;
+  const control::SessionSample out = session_->update(fromMsg(features), fromMsg(estimate), header.stamp.toSec());
+  motion_pub_.publish(toMsg(out.command.increment, header));
+  if (out.trajectory_sample)
+    sample_pub_.publish(toMsg(*out.trajectory_sample, header));
+  state_pub_.publish(toMsg(out.command.status, out.trial, out.f3_reference, header));
+  if (out.trial_ended && out.trajectory_sample)
+    ROS_INFO_NAMED(name_, "learning trial %zu of class %zu done after %zu D->T samples; its network is updated",
+                   out.trial, out.trajectory_sample->trajectory_class, out.trajectory_sample->t + 1);
+}
+
+}  // namespace fuzzy_visual_servo
