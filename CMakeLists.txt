@@ -124,7 +124,8 @@ set(FVS_ROS_PACKAGES ${catkin_FIND_COMPONENTS} ros rosconsole roscpp_serializati
 add_custom_command(TARGET ${PROJECT_NAME}_core POST_BUILD
   COMMAND ${CMAKE_COMMAND} -DOBJECT_DIR=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/${PROJECT_NAME}_core.dir
     "-DROS_PACKAGES=${FVS_ROS_PACKAGES}" -DPACKAGE_INCLUDE=${PROJECT_SOURCE_DIR}/include/${PROJECT_NAME}
-    -DDEVEL_INCLUDE=${CATKIN_DEVEL_PREFIX}/include -P ${PROJECT_SOURCE_DIR}/cmake/check_core_layer.cmake
+    -DDEVEL_INCLUDE=${CATKIN_DEVEL_PREFIX}/include -DLIBRARY=$<TARGET_FILE:${PROJECT_NAME}_core>
+    -P ${PROJECT_SOURCE_DIR}/cmake/check_core_layer.cmake
   VERBATIM)
 
 # --- ROS glue: message conversions, bags, the ROS objects the nodelets are --------------------
@@ -174,6 +175,14 @@ install(FILES nodelet_plugins.xml
 # --- tests: core gtests, then rostests with the nodelets in a manager ------------------------
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  # A rostest: the gtest `name` built from the sources after `launch`, run by that launch file
+  # against the nodelets.
+  function(fvs_rostest name launch)
+    add_rostest_gtest(${name} ${launch} ${ARGN})
+    fvs_use_ros(${name})
+    target_compile_options(${name} PRIVATE ${FVS_WARNINGS})
+    add_dependencies(${name} ${PROJECT_NAME}_nodelets)
+  endfunction()
   catkin_add_gtest(test_features
     test/core/render_support.cpp
     test/core/test_features.cpp)
@@ -192,6 +201,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_sim_polygon_rasterizer.cpp
     test/core/test_sim_scara_model.cpp
     test/core/test_sim_scara_simulator.cpp
+    test/core/test_sim_live_run.cpp
     test/core/test_sim_scenario.cpp)
   target_link_libraries(test_sim ${PROJECT_NAME}_core gtest_main)
   target_compile_definitions(test_sim PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -218,7 +228,7 @@ if(CATKIN_ENABLE_TESTING)
 
   foreach(t fuzzy_takagi_sugeno_table fuzzy_triangular_partition io_rule_table_file io_yaml_io
             learning_approach learning_desired_trajectory learning_files learning_fmfnn learning_online
-            learning_retraining learning_trainer)
+            learning_retraining learning_trainer control_session)
     catkin_add_gtest(test_${t} test/core/test_${t}.cpp)
     target_link_libraries(test_${t} ${PROJECT_NAME}_core gtest_main)
     target_compile_options(test_${t} PRIVATE ${FVS_WARNINGS})
@@ -242,47 +252,47 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_extract_features_tool PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_extract_features_tool extract_features)
 
-  add_rostest_gtest(test_feature_extractor_nodelet test/ros/feature_extractor.test
+  fvs_rostest(test_feature_extractor_nodelet test/ros/feature_extractor.test
     test/core/render_support.cpp
     test/ros/test_feature_extractor_nodelet.cpp)
-  fvs_use_ros(test_feature_extractor_nodelet)
-  target_compile_options(test_feature_extractor_nodelet PRIVATE ${FVS_WARNINGS})
-  add_dependencies(test_feature_extractor_nodelet ${PROJECT_NAME}_nodelets)
 
-  add_rostest_gtest(test_fuzzy_estimator_nodelet test/ros/fuzzy_estimator.test
+  fvs_rostest(test_fuzzy_estimator_nodelet test/ros/fuzzy_estimator.test
     test/core/render_support.cpp
     test/ros/test_fuzzy_estimator_nodelet.cpp)
-  fvs_use_ros(test_fuzzy_estimator_nodelet)
-  target_compile_options(test_fuzzy_estimator_nodelet PRIVATE ${FVS_WARNINGS})
-  add_dependencies(test_fuzzy_estimator_nodelet ${PROJECT_NAME}_nodelets)
 
-  add_rostest_gtest(test_scara_sim_nodelet test/ros/scara_sim.test test/ros/test_scara_sim_nodelet.cpp)
-  fvs_use_ros(test_scara_sim_nodelet)
-  target_compile_options(test_scara_sim_nodelet PRIVATE ${FVS_WARNINGS})
-  add_dependencies(test_scara_sim_nodelet ${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
+  # The pipeline on a camera with fx != fy and an off-centre principal point, against the truth.
+  fvs_rostest(test_anisotropic_camera test/ros/anisotropic_camera.test test/ros/test_anisotropic_camera.cpp)
 
-  add_rostest_gtest(test_servo_controller_nodelet test/ros/servo_controller.test
+  # A nodelet that cannot start says why on /rosout.
+  fvs_rostest(test_startup_errors test/ros/startup_errors.test test/ros/test_startup_errors.cpp)
+
+  fvs_rostest(test_scara_sim_nodelet test/ros/scara_sim.test test/ros/test_scara_sim_nodelet.cpp)
+
+  fvs_rostest(test_servo_controller_nodelet test/ros/servo_controller.test
     test/core/render_support.cpp
     test/ros/test_servo_controller_nodelet.cpp)
-  fvs_use_ros(test_servo_controller_nodelet)
-  target_compile_options(test_servo_controller_nodelet PRIVATE ${FVS_WARNINGS})
-  add_dependencies(test_servo_controller_nodelet ${PROJECT_NAME}_nodelets)
 
   # rviz with the package's config under Xvfb against the pipeline and against a recorded run
   # played back (test/ros/rviz_view_check.py).
   add_rostest(test/ros/rviz_view.test)
   add_rostest(test/ros/rviz_bag_view.test)
 
-  add_rostest_gtest(test_servo_demo test/ros/demo_servo.test test/ros/test_servo_demo.cpp)
-  fvs_use_ros(test_servo_demo)
-  target_compile_options(test_servo_demo PRIVATE ${FVS_WARNINGS})
-  add_dependencies(test_servo_demo ${PROJECT_NAME}_nodelets)
+  fvs_rostest(test_servo_demo test/ros/demo_servo.test test/ros/test_servo_demo.cpp)
 
   # Online learning through the pipeline against the headless training.
-  add_rostest_gtest(test_servo_learning test/ros/servo_learning.test test/ros/test_servo_learning.cpp)
-  fvs_use_ros(test_servo_learning)
-  target_compile_options(test_servo_learning PRIVATE ${FVS_WARNINGS})
-  add_dependencies(test_servo_learning ${PROJECT_NAME}_nodelets)
+  fvs_rostest(test_servo_learning test/ros/servo_learning.test test/ros/test_servo_learning.cpp)
+
+  # Header, .cfg, config/*.yaml and README agree on every default.
+  catkin_add_gtest(test_parameter_defaults test/ros/test_parameter_defaults.cpp)
+  fvs_use_ros(test_parameter_defaults)
+  target_link_libraries(test_parameter_defaults gtest_main)
+  target_compile_definitions(test_parameter_defaults PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(test_parameter_defaults PRIVATE ${FVS_WARNINGS})
+
+  catkin_add_gtest(test_exact_stamp_pairing test/ros/test_exact_stamp_pairing.cpp)
+  fvs_use_ros(test_exact_stamp_pairing)
+  target_link_libraries(test_exact_stamp_pairing gtest_main)
+  target_compile_options(test_exact_stamp_pairing PRIVATE ${FVS_WARNINGS})
 
   # Bags of D->T feature trajectories and the retrain tool; no ROS master needed.
   catkin_add_gtest(test_retrain_bags test/ros/test_retrain_bags.cpp)
@@ -308,10 +318,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(make_retrain_playback_bag PRIVATE ${FVS_WARNINGS})
   add_dependencies(make_retrain_playback_bag ${${PROJECT_NAME}_EXPORTED_TARGETS})
   install(TARGETS make_retrain_playback_bag RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-  add_rostest_gtest(test_retrain_playback test/ros/retrain_playback.test test/ros/test_retrain_playback.cpp)
-  fvs_use_ros(test_retrain_playback)
-  target_compile_options(test_retrain_playback PRIVATE ${FVS_WARNINGS})
-  add_dependencies(test_retrain_playback ${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
+  fvs_rostest(test_retrain_playback test/ros/retrain_playback.test test/ros/test_retrain_playback.cpp)
 
   # Benchmarks (Google Benchmark), run by `make bench`; not tests, so never timed against a limit.
   find_package(benchmark REQUIRED)

@@ -5,7 +5,8 @@
 # the compiler's dependency files (*.o.d) say what each object did read.
 #
 # cmake -DOBJECT_DIR=<core target dir> -DROS_PACKAGES=<a;b;...> -DPACKAGE_INCLUDE=<include/pkg>
-#       -DDEVEL_INCLUDE=<devel/include> -P check_core_layer.cmake
+#       -DDEVEL_INCLUDE=<devel/include> -DLIBRARY=<the core library> -P check_core_layer.cmake
+# On failure the library is removed, so that the next build links and checks it again.
 file(GLOB_RECURSE depfiles "${OBJECT_DIR}/*.o.d")
 if(NOT depfiles)
   message(WARNING "check_core_layer: no compiler dependency files in ${OBJECT_DIR} (a generator that "
@@ -35,6 +36,9 @@ endforeach()
 if(violations)
   list(REMOVE_DUPLICATES violations)
   string(REPLACE ";" "\n  " listing "${violations}")
+  if(LIBRARY)
+    file(REMOVE "${LIBRARY}")
+  endif()
   message(FATAL_ERROR "fuzzy_visual_servo_core must stay ROS-free, but its objects included:\n  ${listing}\n"
                       "Move the code that needs ROS to src/ros/ (the fuzzy_visual_servo_ros library).")
 endif()

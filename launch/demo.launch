@@ -51,11 +51,10 @@
     <arg name="range_table" value="$(arg rules_dir)/range.yaml"/>
     <arg name="law" value="$(arg law)"/>
   </include>
-  <arg name="bond_flag" value="$(eval '' if str(arg('bond')).lower() == 'true' else '--no-bond')"/>
-  <node pkg="nodelet" type="nodelet" name="servo_markers"
-        args="load fuzzy_visual_servo/ServoMarkers $(arg manager) $(arg bond_flag)">
-    <rosparam command="load" file="$(find fuzzy_visual_servo)/config/servo_markers.yaml"/>
-  </node>
+  <include file="$(find fuzzy_visual_servo)/launch/servo_markers.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="bond" value="$(arg bond)"/>
+  </include>
   <include if="$(arg rviz)" file="$(find fuzzy_visual_servo)/launch/view.launch">
     <arg name="markers" value="false"/>
   </include>

@@ -11,9 +11,6 @@
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <param name="robot_description" textfile="$(arg urdf)"/>
 
-  <node if="$(arg markers)" pkg="nodelet" type="nodelet" name="servo_markers"
-        args="standalone fuzzy_visual_servo/ServoMarkers">
-    <rosparam command="load" file="$(find fuzzy_visual_servo)/config/servo_markers.yaml"/>
-  </node>
+  <include if="$(arg markers)" file="$(find fuzzy_visual_servo)/launch/servo_markers.launch"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg config)" required="true"/>
 </launch>

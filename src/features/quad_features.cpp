@@ -102,8 +102,10 @@ QuadFeatures computeImageFeatures(const QuadCorners& c, const CameraIntrinsics& 
   f.vanishing_point_13_24 = absolute(v1324);
 
   // F6: direction from the left edge's midpoint to the right edge's midpoint (zero for an
-  // upright square, positive clockwise on screen as image y points down).
-  f.f6 = std::atan2((c[1].y() + c[3].y()) - (c[0].y() + c[2].y()), (c[1].x() + c[3].x()) - (c[0].x() + c[2].x()));
+  // upright square, positive clockwise on screen as image y points down), in normalised image
+  // coordinates, so that a camera with fx != fy does not see a roll where there is none.
+  f.f6 = std::atan2(((c[1].y() + c[3].y()) - (c[0].y() + c[2].y())) / k.fy,
+                    ((c[1].x() + c[3].x()) - (c[0].x() + c[2].x())) / k.fx);
   f.valid = true;
   return f;
 }

@@ -85,21 +85,23 @@ void FmfnnTrainer::beginTrial()
   forgetAreas();
 }
 
-TrajectorySample FmfnnTrainer::step(double f3)
+std::size_t FmfnnTrainer::nextSample(double f3, const char* caller)
 {
   if (trial_count_ == 0)
-    throw std::logic_error("FmfnnTrainer: step() before beginTrial()");
+    throw std::logic_error(std::string("FmfnnTrainer: ") + caller + "() before beginTrial()");
   requireFiniteArea(f3, "f3");
-  const std::size_t t = next_t_++;
+  return next_t_++;
+}
+
+TrajectorySample FmfnnTrainer::step(double f3)
+{
+  const std::size_t t = nextSample(f3, "step");
   return advance(trial_, t, f3, trajectory_.reference(t));
 }
 
 TrajectorySample FmfnnTrainer::evaluate(double f3)
 {
-  if (trial_count_ == 0)
-    throw std::logic_error("FmfnnTrainer: evaluate() before beginTrial()");
-  requireFiniteArea(f3, "f3");
-  const std::size_t t = next_t_++;
+  const std::size_t t = nextSample(f3, "evaluate");
   return record(trial_, t, f3, trajectory_.reference(t));
 }
 

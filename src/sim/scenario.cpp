@@ -1,6 +1,7 @@
 #include "fuzzy_visual_servo/sim/scenario.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -32,6 +33,20 @@ public:
     catch (const YAML::Exception&)
     {
       fail(field, "must be a number");
+    }
+  }
+
+  /// Whether an optional field is given.
+  bool has(const std::string& field) const
+  {
+    try
+    {
+      find(field);
+      return true;
+    }
+    catch (const std::invalid_argument&)
+    {
+      return false;
     }
   }
 
@@ -116,15 +131,40 @@ private:
   std::string source_;
 };
 
-bool isMultiple(double period, double step)
+constexpr int kMaxExtends = 8;
+
+YAML::Node loadTree(const std::string& yaml_text, const std::string& source, int depth);
+
+/// `over` laid over `base`: mappings merged key by key, anything else replaced.
+YAML::Node overlay(const YAML::Node& base, const YAML::Node& over)
 {
-  const double ratio = period / step;
-  return ratio >= 1.0 - 1e-9 && std::fabs(ratio - std::round(ratio)) < 1e-6;
+  if (!base.IsMap() || !over.IsMap())
+    return YAML::Clone(over);
+  YAML::Node merged = YAML::Clone(base);
+  for (const auto& item : over)
+  {
+    const std::string key = item.first.as<std::string>();
+    merged[key] = merged[key] ? overlay(merged[key], item.second) : YAML::Clone(item.second);
+  }
+  return merged;
 }
 
-}  // namespace
+std::string readScenarioFile(const std::string& path)
+{
+  std::ifstream file(path);
+  if (!file)
+    throw std::runtime_error(path + ": cannot open scenario file");
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
 
-Scenario parseScenario(const std::string& yaml_text, const std::string& source)
+YAML::Node loadFileTree(const std::string& path, int depth)
+{
+  return loadTree(readScenarioFile(path), path, depth);
+}
+
+YAML::Node loadTree(const std::string& yaml_text, const std::string& source, int depth)
 {
   YAML::Node root;
   try
@@ -137,6 +177,31 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source)
   }
   if (!root.IsMap())
     throw std::runtime_error(source + ": expected a YAML mapping at the top level");
+  const YAML::Node extends = root["extends"];
+  if (!extends)
+    return root;
+  if (!extends.IsScalar())
+    throw std::invalid_argument(source + ": field 'extends' must be the path of another scenario file");
+  if (depth >= kMaxExtends)
+    throw std::runtime_error(source + ": field 'extends' chains more than " + std::to_string(kMaxExtends) +
+                             " files (a loop?)");
+  const std::filesystem::path base = std::filesystem::path(source).parent_path() / extends.as<std::string>();
+  YAML::Node own = YAML::Clone(root);
+  own.remove("extends");
+  return overlay(loadFileTree(base.string(), depth + 1), own);
+}
+
+bool isMultiple(double period, double step)
+{
+  const double ratio = period / step;
+  return ratio >= 1.0 - 1e-9 && std::fabs(ratio - std::round(ratio)) < 1e-6;
+}
+
+}  // namespace
+
+Scenario parseScenario(const std::string& yaml_text, const std::string& source)
+{
+  const YAML::Node root = loadTree(yaml_text, source, 0);
   const FieldReader r(root, source);
 
   Scenario s;
@@ -173,6 +238,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source)
     r.fail("camera.height", "must be between 1 and 100000");
   s.camera.width = static_cast<int>(width);
   s.camera.height = static_cast<int>(height);
+  if (r.has("camera.principal_point_offset"))
+    s.camera.principal_point_offset = r.vector<2>("camera.principal_point_offset");
 
   s.render.background = r.number("render.background");
   s.render.foreground = r.number("render.foreground");
@@ -207,12 +274,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source)
 
 Scenario loadScenario(const std::string& path)
 {
-  std::ifstream file(path);
-  if (!file)
-    throw std::runtime_error(path + ": cannot open scenario file");
-  std::stringstream text;
-  text << file.rdbuf();
-  return parseScenario(text.str(), path);
+  return parseScenario(readScenarioFile(path), path);
 }
 
 void validateScenario(const Scenario& s)
@@ -266,6 +328,9 @@ void validateScenario(const Scenario& s)
     fail("camera.width", "must be positive");
   if (s.camera.height < 1)
     fail("camera.height", "must be positive");
+  const CameraIntrinsics k = s.camera.intrinsics();
+  if (!(k.cx > 0.0 && k.cx < s.camera.width - 1.0 && k.cy > 0.0 && k.cy < s.camera.height - 1.0))
+    fail("camera.principal_point_offset", "puts the principal point outside the image");
 
   if (!std::isfinite(s.render.background))
     fail("render.background", "must be finite");

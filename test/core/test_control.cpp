@@ -9,6 +9,7 @@
 #include "fuzzy_visual_servo/control/law_file.h"
 #include "fuzzy_visual_servo/control/servo_controller.h"
 #include "fuzzy_visual_servo/control/trajectory_sample_recorder.h"
+#include "../support/synthetic_approach.h"
 
 namespace fvs = fuzzy_visual_servo;
 using fvs::control::ServoController;
@@ -16,41 +17,15 @@ using fvs::control::ServoPhase;
 
 namespace
 {
-constexpr double kArea = 750.0 * 750.0 * 0.04 * 0.04;  // F3 * Z^2 of the 4 cm square [px^2 m^2]
-constexpr double kTarget = 0.247;
-
-fvs::io::RuleTable rangeTable()
-{
-  std::vector<double> f3, z;
-  for (double d = 0.40; d >= 0.13; d -= 0.01)
-  {
-    f3.push_back(kArea / (d * d));
-    z.push_back(d);
-  }
-  return fvs::io::RuleTable{ "range_from_f3", { "F3_hat", "px^2" }, { "Z", "m" }, fvs::fuzzy::TakagiSugenoTable(f3, z),
-                             {} };
-}
+constexpr double kArea = fvs::test_support::kAreaTimesDepthSquared;  // F3 * Z^2 of the 4 cm square [px^2 m^2]
+constexpr double kTarget = fvs::test_support::kTargetDepth;
+using fvs::test_support::rangeTable;
+using fvs::test_support::view;
 
 fvs::learning::FmfnnSet networks()
 {
   const double f3_d = kArea / (0.267 * 0.267), f3_t = kArea / (kTarget * kTarget);
   return fvs::learning::FmfnnSet({ 500.0 }, { fvs::learning::Fmfnn::initial(f3_d, f3_t, 0.011, {}) });
-}
-
-/// Features and estimate of the square seen at depth z with gaze angle g_beta and relative yaw beta.
-std::pair<fvs::features::QuadFeatures, fvs::estimation::FuzzyEstimate> view(double z, double g_beta, double beta)
-{
-  fvs::features::QuadFeatures f;
-  f.valid = true;
-  f.f3 = kArea / (z * z) * std::cos(beta);
-  f.f1 = 750.0 * std::tan(g_beta);
-  fvs::estimation::FuzzyEstimate e;
-  e.valid = true;
-  e.z = z;
-  e.g_beta = g_beta;
-  e.beta = beta;
-  e.f3_hat = kArea / (z * z);
-  return { f, e };
 }
 
 class ControlTest : public ::testing::Test
@@ -274,6 +249,52 @@ TEST_F(ControlTest, PitchOfEquationTwentyThreeIsComputedButNotCommandedOnTheScar
   six_dof.start();
   const auto free = six_dof.update(f, e);
   EXPECT_DOUBLE_EQ(free.increment.rotation.x(), free.status.pitch_increment);
+}
+
+TEST_F(ControlTest, ALearningTrialTakesItsStepAlongTheLineOfSightAndNeverArrives)
+{
+  fvs::control::ServoParameters p = parameters();
+  p.law = fvs::control::ControlLaw::Paper;
+  controller_.setParameters(p);
+  controller_.startTrial();
+  EXPECT_TRUE(controller_.inTrial());
+  // At T itself, where a servo arrives (AtTheTargetItArrivesAndStops), a trial goes on with the
+  // step it is given, toward the square along the line of sight (here off the optical axis).
+  const double g_beta = 0.02;
+  auto [f, e] = view(kTarget, g_beta, 0.0);
+  for (int i = 0; i < 10; ++i)
+  {
+    const fvs::control::ServoStatus& status = controller_.observe(f, e);
+    EXPECT_EQ(status.phase, ServoPhase::DToT);
+    ASSERT_TRUE(controller_.needsTrialStep());
+    const double step = 0.001 * (i + 1);
+    const fvs::control::ServoCommand c = controller_.act(step);
+    EXPECT_EQ(c.status.approach_step, step);
+    EXPECT_NEAR(c.increment.translation.norm(), step, 1e-12);
+    EXPECT_NEAR(std::atan2(c.increment.translation.x(), c.increment.translation.z()), g_beta, 1e-9);
+  }
+  controller_.stop();
+  EXPECT_FALSE(controller_.inTrial());
+}
+
+TEST_F(ControlTest, ASampleIsObserveThenActAndOnlyATrialTakesAStep)
+{
+  auto [f, e] = view(kTarget + 0.005, 0.0, 0.0);
+  controller_.start();
+  EXPECT_THROW(controller_.act(), std::logic_error);  // nothing observed
+  controller_.observe(f, e);
+  EXPECT_THROW(controller_.observe(f, e), std::logic_error);  // the last image not acted on
+  EXPECT_FALSE(controller_.needsTrialStep());
+  EXPECT_THROW(controller_.act(0.001), std::logic_error);  // a servo's step is the networks'
+  EXPECT_NO_THROW(controller_.act());
+  controller_.startTrial();
+  controller_.observe(f, e);
+  ASSERT_TRUE(controller_.needsTrialStep());
+  EXPECT_THROW(controller_.act(), std::logic_error);  // a trial's D->T sample needs its step
+  EXPECT_THROW(controller_.act(std::nan("")), std::invalid_argument);
+  EXPECT_NO_THROW(controller_.act(0.001));
+  // update() is observe() then act(): in a trial's D->T it cannot be used.
+  EXPECT_THROW(controller_.update(f, e), std::logic_error);
 }
 
 TEST(TrajectorySampleRecorder, RecordsBeginWhereTheNetworksAreaCrossesFThreeDAndCarryTheTimeSinceIt)

@@ -1,9 +1,11 @@
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -137,6 +139,49 @@ TEST_F(ScenarioTest, ValidationCatchesBadValuesSetInCode)
   s = loadScenario(path_);
   s.render.blur_sigma = std::nan("");
   EXPECT_THROW(validateScenario(s), std::invalid_argument);
+}
+
+TEST_F(ScenarioTest, AFileThatExtendsAnotherOverridesOnlyWhatItNames)
+{
+  const std::string dir = std::string(FVS_SOURCE_DIR) + "/test/ros";
+  const Scenario base = loadScenario(path_);
+  const Scenario other = loadScenario(dir + "/scenario_anisotropic_camera.yaml");
+  // The camera block is merged key by key: what the file names changes, the rest is the base's.
+  EXPECT_EQ(other.camera.focal_length, base.camera.focal_length);
+  EXPECT_EQ(other.camera.width, base.camera.width);
+  EXPECT_NEAR(other.camera.intrinsics().fx, 800.0, 1e-9);
+  EXPECT_NEAR(other.camera.intrinsics().fy, 703.125, 1e-9);
+  EXPECT_NEAR(other.camera.intrinsics().cx, 300.0, 1e-9);
+  EXPECT_NEAR(other.camera.intrinsics().cy, 260.0, 1e-9);
+  EXPECT_EQ(other.points.target, base.points.target);
+  EXPECT_EQ(other.timing.visual_period, base.timing.visual_period);
+  // Relative to the file that extends, and named in errors.
+  const std::string relative = "extends: scenario_paper.yaml\nseed: 7\n";
+  EXPECT_EQ(parseScenario(relative, std::string(FVS_SOURCE_DIR) + "/config/edited.yaml").seed, 7u);
+  try
+  {
+    parseScenario("extends: missing.yaml\n", dir + "/edited.yaml");
+    ADD_FAILURE() << "a missing base was accepted";
+  }
+  catch (const std::runtime_error& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("missing.yaml"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(ScenarioTest, ExtendsLoopsAndPrincipalPointsOutsideTheImageAreRefused)
+{
+  const std::string self = std::string(::testing::TempDir()) + "/fvs_scenario_loop.yaml";
+  {
+    std::ofstream file(self);
+    file << "extends: fvs_scenario_loop.yaml\n";
+  }
+  EXPECT_THROW(loadScenario(self), std::runtime_error);
+  std::remove(self.c_str());
+  const std::string message = rejection(edited([](YAML::Node& root) {
+    root["camera"]["principal_point_offset"] = std::vector<double>{ 400.0, 0.0 };
+  }));
+  EXPECT_NE(message.find("camera.principal_point_offset"), std::string::npos) << message;
 }
 
 }  // namespace

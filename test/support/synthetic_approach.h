@@ -6,7 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <utility>
+#include <vector>
 
+#include "fuzzy_visual_servo/estimation/fuzzy_estimate.h"
+#include "fuzzy_visual_servo/features/quad_features.h"
+#include "fuzzy_visual_servo/io/rule_table_file.h"
 #include "fuzzy_visual_servo/learning/desired_trajectory.h"
 
 namespace fuzzy_visual_servo
@@ -43,6 +48,36 @@ inline learning::DesiredTrajectory makeTrajectory(double step, std::size_t sampl
   t.f3_at_t = t.f3.back();
   t.delta_f3_at_d = t.f3_at_d - areaAt(kTargetDepth + t.distance_to_target[0] + step);
   return t;
+}
+
+/// The range table of that square: F3_hat -> Z over 13..40 cm.
+inline io::RuleTable rangeTable()
+{
+  std::vector<double> f3, z;
+  for (double d = 0.40; d >= 0.13; d -= 0.01)
+  {
+    f3.push_back(areaAt(d));
+    z.push_back(d);
+  }
+  return io::RuleTable{ "range_from_f3", { "F3_hat", "px^2" }, { "Z", "m" }, fuzzy::TakagiSugenoTable(f3, z), {} };
+}
+
+/// Features and estimate of the square seen at depth z with gaze angle g_beta and relative yaw
+/// beta [m, rad], by that camera.
+inline std::pair<features::QuadFeatures, estimation::FuzzyEstimate> view(double z, double g_beta, double beta)
+{
+  features::QuadFeatures f;
+  f.valid = true;
+  f.fx = f.fy = 750.0;
+  f.f3 = areaAt(z) * std::cos(beta);
+  f.f1 = 750.0 * std::tan(g_beta);
+  estimation::FuzzyEstimate e;
+  e.valid = true;
+  e.z = z;
+  e.g_beta = g_beta;
+  e.beta = beta;
+  e.f3_hat = areaAt(z);
+  return { f, e };
 }
 
 }  // namespace test_support

@@ -26,7 +26,9 @@ struct QuadFeatures
 {
   bool valid = false;
   std::string reason;     ///< why not valid; empty when valid
-  QuadCorners corners{};  ///< ordered corners 1..4, absolute image coordinates [px]
+  /// ordered corners 1..4, absolute image coordinates [px]
+  QuadCorners corners = { Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                          Eigen::Vector2d::Zero() };
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< image of the square's centre, absolute [px]
   double f1 = 0.0;        ///< centre x relative to the principal point, x right [px]
   double f2 = 0.0;        ///< centre y relative to the principal point, y down [px]

@@ -141,6 +141,8 @@ public:
   std::size_t trialCount() const { return trial_count_; }
 
 private:
+  /// t of the next online sample; @throws as step().
+  std::size_t nextSample(double f3, const char* caller);
   TrajectorySample advance(std::size_t trial, std::size_t t, double f3, double f3_reference);
   TrajectorySample record(std::size_t trial, std::size_t t, double f3, double f3_reference) const;
   void learn(double credited_f3, double error);

@@ -53,10 +53,15 @@ struct CameraConfig
   double sensor_height = 0.0048;  ///< [m]
   int width = 640;                ///< [px]
   int height = 480;               ///< [px]
+  /// Principal point minus the image centre, x right, y down [px]; optional in files (0, 0).
+  Eigen::Vector2d principal_point_offset = Eigen::Vector2d::Zero();
 
   CameraIntrinsics intrinsics() const
   {
-    return CameraIntrinsics::fromSensor(focal_length, sensor_width, sensor_height, width, height);
+    CameraIntrinsics k = CameraIntrinsics::fromSensor(focal_length, sensor_width, sensor_height, width, height);
+    k.cx += principal_point_offset.x();
+    k.cy += principal_point_offset.y();
+    return k;
   }
 };
 
@@ -103,13 +108,17 @@ struct Scenario
   TrackingConfig tracking;
 };
 
-/// Reads and validates a scenario file.
-/// @throws std::runtime_error naming the file when it cannot be read or is not YAML;
+/// Reads and validates a scenario file. A file may begin with `extends: OTHER.yaml` (a path
+/// relative to the file): it then holds only what differs from OTHER, whose mappings it
+/// overrides key by key (lists and values whole), e.g. another camera.
+/// @throws std::runtime_error naming the file when it cannot be read or is not YAML, or when
+///         `extends` chains more than 8 files deep;
 ///         std::invalid_argument naming the file and the field (e.g. "timing.control_period")
 ///         when a field is missing, of the wrong type or out of range.
 Scenario loadScenario(const std::string& path);
 
-/// Same, from YAML text; `source` names it in messages.
+/// Same, from YAML text; `source` names it in messages and is the directory an `extends` path
+/// is relative to.
 Scenario parseScenario(const std::string& yaml_text, const std::string& source);
 
 /// Checks the ranges and relations of all fields.
