@@ -41,7 +41,7 @@ public:
   DemoSupervisor()
     : pnh_("~"),
       scenario_(sim::loadScenario(pnh_.param("scenario_file", tools::packageFile("config/scenario_paper.yaml")))),
-      session_(nh_, scenario_, sessionOptions(pnh_, scenario_))
+      runner_(nh_, scenario_, runnerOptions(pnh_, scenario_))
   {
     start_count_ = std::size_t(std::max(0, pnh_.param("start_count", int(scenario_.points.test_starts.size()))));
     // The controller's law and desired trajectories, for the summary and its F3 error.
@@ -54,7 +54,7 @@ public:
 
   int run()
   {
-    const std::string missing = session_.waitForPipeline();
+    const std::string missing = runner_.waitForPipeline();
     if (!missing.empty())
     {
       std::cerr << "demo_supervisor: " << missing << "\n";
@@ -65,7 +65,7 @@ public:
       results.push_back(servoFrom("A" + std::to_string(i + 1), scenario_.points.test_starts[i]));
     // Each run ends paused: the robot stays where the last one ended, and a recording beside
     // the demo ends with it rather than with idle images until the launch is down.
-    if (!pnh_.param("pause_when_done", true) && !session_.unpause())
+    if (!pnh_.param("pause_when_done", true) && !runner_.unpause())
       std::cerr << "demo_supervisor: unpause_physics failed after the last run\n";
     const std::string text = summary(results);
     std::cout << "\n" << text << std::flush;
@@ -76,8 +76,8 @@ public:
   }
 
 private:
-  /// The session's limits from the private parameters, defaulting to the headless runner's.
-  static RosServoOptions sessionOptions(const ros::NodeHandle& pnh, const sim::Scenario& scenario)
+  /// The runner's limits from the private parameters, defaulting to the headless runner's.
+  static RosServoOptions runnerOptions(const ros::NodeHandle& pnh, const sim::Scenario& scenario)
   {
     const experiments::ServoRunOptions defaults;
     const double period = scenario.timing.visual_period;
@@ -102,7 +102,7 @@ private:
     RunResult r;
     r.label = label;
     r.start = start;
-    const RosServoRun run = session_.servoFrom(start);
+    const RosServoRun run = runner_.servoFrom(start);
     r.samples = run.samples.size();
     r.failure = run.failure;
     if (run.samples.empty())
@@ -161,7 +161,7 @@ private:
 
   ros::NodeHandle nh_, pnh_;
   sim::Scenario scenario_;
-  RosServoRunner session_;
+  RosServoRunner runner_;
   std::size_t start_count_ = 0;
   std::string law_;
   std::optional<learning::TrajectoryLibrary> library_;

@@ -43,11 +43,11 @@ protected:
     options.max_samples = ex::ServoRunOptions().max_samples;
     options.settle_samples = ex::ServoRunOptions().settle_samples;
     options.wall_timeout = kWallTimeout;
-    fvs::RosServoRunner session(ros::NodeHandle(), scenario_, options);
-    ros_failure_ = session.waitForPipeline();
+    fvs::RosServoRunner ros_runner(ros::NodeHandle(), scenario_, options);
+    ros_failure_ = ros_runner.waitForPipeline();
     if (ros_failure_.empty())
     {
-      fvs::RosServoRun run = session.servoFrom(a1_);
+      fvs::RosServoRun run = ros_runner.servoFrom(a1_);
       ros_samples_ = std::move(run.samples);
       ros_failure_ = run.failure;
     }

@@ -123,15 +123,15 @@ TEST_F(ServoLearning, LearningTrialsThroughRosTeachWhatTheHeadlessTrainingTeache
 
   fvs::RosServoOptions options;
   options.wall_timeout = 120.0;
-  fvs::RosServoRunner session(ros::NodeHandle(), scenario_, options);
-  ASSERT_EQ(session.waitForPipeline(), "");
+  fvs::RosServoRunner runner(ros::NodeHandle(), scenario_, options);
+  ASSERT_EQ(runner.waitForPipeline(), "");
   std::string message;
   ASSERT_TRUE(call("/servo_controller/reload_tables", &message)) << message;
 
   const std::size_t length = library_->trajectory(0).size() + ex::TrainingOptions().hold_samples;
   for (std::size_t trial = 1; trial <= trials_; ++trial)
   {
-    const fvs::RosServoRun run = session.servoFrom(starts_[0]);
+    const fvs::RosServoRun run = runner.servoFrom(starts_[0]);
     ASSERT_EQ(run.failure, "") << "trial " << trial;
     ASSERT_FALSE(run.samples.empty());
     // The trial ends by itself (IDLE) after the trajectory's length plus the hold, in D->T.
