@@ -263,6 +263,9 @@ if(CATKIN_ENABLE_TESTING)
   # The pipeline on a camera with fx != fy and an off-centre principal point, against the truth.
   fvs_rostest(test_anisotropic_camera test/ros/anisotropic_camera.test test/ros/test_anisotropic_camera.cpp)
 
+  # Degenerate images and malformed messages into the running pipeline; it servos afterwards.
+  fvs_rostest(test_hostile_inputs test/ros/hostile_inputs.test test/ros/test_hostile_inputs.cpp)
+
   # A nodelet that cannot start says why on /rosout.
   fvs_rostest(test_startup_errors test/ros/startup_errors.test test/ros/test_startup_errors.cpp)
 

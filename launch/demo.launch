@@ -25,30 +25,16 @@
 
   <param name="/use_sim_time" value="true"/>
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
-  <include file="$(find fuzzy_visual_servo)/launch/sim.launch">
-    <arg name="manager" value="$(arg manager)"/>
-    <arg name="bond" value="$(arg bond)"/>
-    <arg name="scenario" value="$(arg scenario)"/>
-    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
-    <!-- demo_supervisor unpauses it once it is up: so the clock does not race through the
-         start-up of the other nodes, and a recording beside the demo begins with its runs. -->
-    <arg name="start_paused" value="true"/>
-  </include>
-  <include file="$(find fuzzy_visual_servo)/launch/feature_extractor.launch">
-    <arg name="manager" value="$(arg manager)"/>
-    <arg name="bond" value="$(arg bond)"/>
-  </include>
-  <include file="$(find fuzzy_visual_servo)/launch/fuzzy_estimator.launch">
+  <!-- demo_supervisor unpauses the simulation once it is up: so the clock does not race through
+       the start-up of the other nodes, and a recording beside the demo begins with its runs. -->
+  <include file="$(find fuzzy_visual_servo)/launch/pipeline.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="bond" value="$(arg bond)"/>
     <arg name="rules_dir" value="$(arg rules_dir)"/>
-  </include>
-  <include file="$(find fuzzy_visual_servo)/launch/servo_controller.launch">
-    <arg name="manager" value="$(arg manager)"/>
-    <arg name="bond" value="$(arg bond)"/>
-    <arg name="fmfnn_file" value="$(arg learned_dir)/fmfnn.yaml"/>
-    <arg name="trajectory_library_file" value="$(arg learned_dir)/trajectories.yaml"/>
-    <arg name="range_table" value="$(arg rules_dir)/range.yaml"/>
+    <arg name="learned_dir" value="$(arg learned_dir)"/>
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="start_paused" value="true"/>
     <arg name="law" value="$(arg law)"/>
   </include>
   <include file="$(find fuzzy_visual_servo)/launch/servo_markers.launch">

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -35,6 +36,20 @@ double elevation(const Eigen::Vector3d& p)
 Eigen::Vector3d across(const Eigen::Vector3d& v, const Eigen::Vector3d& u)
 {
   return v - v.dot(u) * u;
+}
+
+/// Features and estimate the law can act on: valid, and what it reads finite and in range (a
+/// message from elsewhere may say valid with anything in it). Anything else is a lost target.
+bool usable(const features::QuadFeatures& f, const estimation::FuzzyEstimate& e)
+{
+  const auto finite = [](std::initializer_list<double> values) {
+    for (double v : values)
+      if (!std::isfinite(v))
+        return false;
+    return true;
+  };
+  return f.valid && e.valid && finite({ f.f3, e.z, e.alpha, e.beta, e.gamma, e.g_alpha, e.g_beta, e.f3_hat }) &&
+         f.f3 > 0.0 && e.z > 0.0 && e.f3_hat > 0.0 && std::abs(e.g_alpha) < M_PI_2 && std::abs(e.g_beta) < M_PI_2;
 }
 
 Eigen::Vector3d unit(const Eigen::Vector3d& v)
@@ -459,7 +474,7 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
 {
   if (observed_ != Observed::Nothing)
     throw std::logic_error("ServoController::observe: the last image was observed but not acted on (act())");
-  const bool seen = f.valid && e.valid;
+  const bool seen = usable(f, e);
   status_.limited = false;
   advanceModel();
   if (seen)
@@ -537,6 +552,13 @@ ServoCommand ServoController::act(double trial_step)
   if (!std::isfinite(trial_step))
     throw std::invalid_argument("ServoController::act: trial_step: not finite");
   return finish(trial_step);
+}
+
+void ServoController::discardObservation()
+{
+  if (observed_ != Observed::Nothing)
+    remember(CameraIncrement());
+  observed_ = Observed::Nothing;
 }
 
 ServoCommand ServoController::finish(std::optional<double> trial_step)

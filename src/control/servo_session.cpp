@@ -109,15 +109,23 @@ SessionSample ServoSession::update(const features::QuadFeatures& features, const
   out.trial = trial_;
   const ServoStatus& observed = controller_.observe(features, estimate);
   std::optional<learning::TrajectorySample> learnt;
-  if (controller_.needsTrialStep())
+  try
   {
-    // The trial's step for the area measured, with the class chosen by the delta F3 at D.
-    learnt = learning_->step(features.f3, observed.delta_f3);
-    out.command = controller_.act(learnt->commanded_dx3);
+    if (controller_.needsTrialStep())
+    {
+      // The trial's step for the area measured, with the class chosen by the delta F3 at D.
+      learnt = learning_->step(features.f3, observed.delta_f3);
+      out.command = controller_.act(learnt->commanded_dx3);
+    }
+    else
+    {
+      out.command = controller_.act();
+    }
   }
-  else
+  catch (...)
   {
-    out.command = controller_.act();
+    controller_.discardObservation();  // no motion for this image; the next one is observed afresh
+    throw;
   }
   const TrajectorySampleRecorder::Record record = recorder_.observe(out.command.status, time, trial_);
   out.trajectory_sample = learnt ? learnt : record.sample;

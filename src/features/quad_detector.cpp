@@ -206,13 +206,19 @@ QuadDetection QuadDetector::detect(const cv::Mat& image) const
 {
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
     return failure(DetectionStatus::EmptyImage, "expected a non-empty mono8 or bgr8 image");
+  // A square inside the border needs at least 3 x 3 pixels, and min_area of them.
+  if (image.cols < 3 || image.rows < 3 || double(image.cols) * image.rows < config_.min_area)
+    return failure(DetectionStatus::NoBlob, "image of " + std::to_string(image.cols) + " x " +
+                                                std::to_string(image.rows) + " px cannot hold a square of " +
+                                                std::to_string(config_.min_area) + " px^2 inside its border");
   cv::Mat grey = image;
   if (image.channels() == 3)
     cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
 
   // Coarse pass on a decimated copy: finds and vets the candidates at a fraction of the cost,
-  // then only a window around the winner is examined at full resolution.
-  const int dec = config_.decimation;
+  // then only a window around the winner is examined at full resolution. An image too small to
+  // decimate is searched at full size.
+  const int dec = grey.cols >= 4 * config_.decimation && grey.rows >= 4 * config_.decimation ? config_.decimation : 1;
   cv::Mat coarse = grey;
   if (dec > 1)
     cv::resize(grey, coarse, cv::Size(), 1.0 / dec, 1.0 / dec, cv::INTER_NEAREST);  // 15x cheaper than INTER_AREA

@@ -106,6 +106,12 @@ QuadFeatures computeImageFeatures(const QuadCorners& c, const CameraIntrinsics& 
   // coordinates, so that a camera with fx != fy does not see a roll where there is none.
   f.f6 = std::atan2(((c[1].y() + c[3].y()) - (c[0].y() + c[2].y())) / k.fy,
                     ((c[1].x() + c[3].x()) - (c[0].x() + c[2].x())) / k.fx);
+  for (double v : { f.f1, f.f2, f.f3, f.f4, f.f5, f.f6, f.f4_inverse, f.f5_inverse })
+    if (!std::isfinite(v))
+    {
+      f.reason = "degenerate_quadrilateral: features not finite (corners or intrinsics not finite?)";
+      return f;
+    }
   f.valid = true;
   return f;
 }

@@ -1,6 +1,8 @@
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <stdexcept>
@@ -228,16 +230,15 @@ learning::TrajectorySample fromMsg(const FeatureTrajectorySample& msg)
 
 CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info)
 {
-  if (!(info.K[0] > 0.0) || !(info.K[4] > 0.0))
-    throw std::invalid_argument("camera_info: K has no positive focal lengths (K[0]=" + std::to_string(info.K[0]) +
-                                ", K[4]=" + std::to_string(info.K[4]) + ")");
   CameraIntrinsics k;
   k.fx = info.K[0];
   k.fy = info.K[4];
   k.cx = info.K[2];
   k.cy = info.K[5];
   k.width = int(info.width);
-  k.height = int(info.height);
+  k.height = int(std::min<std::uint32_t>(info.height, 1u << 30));
+  k.width = int(std::min<std::uint32_t>(info.width, 1u << 30));
+  checkIntrinsics(k, "camera_info: K");
   return k;
 }
 

@@ -1,8 +1,11 @@
 #include "fuzzy_visual_servo/ros/ros_feature_extractor.h"
 
+#include <cstdint>
+#include <string>
 #include <utility>
 
 #include <cv_bridge/cv_bridge.h>
+#include <sensor_msgs/image_encodings.h>
 
 #include "fuzzy_visual_servo/ImageFeatures.h"
 #include "fuzzy_visual_servo/features/feature_extractor.h"
@@ -52,20 +55,53 @@ void RosFeatureExtractor::connectCb()
                                               const sensor_msgs::CameraInfoConstPtr& info) { imageCb(image, info); });
 }
 
+namespace
+{
+/// Why the pixels of an Image message cannot be read as its header says, or empty: cv_bridge
+/// trusts step and the data's length, and reading past them is out of bounds.
+std::string imageProblem(const sensor_msgs::Image& m)
+{
+  if (m.width == 0 || m.height == 0)
+    return "";  // no pixels: the detector says so
+  const int bytes = sensor_msgs::image_encodings::bitDepth(m.encoding) / 8 *
+                    sensor_msgs::image_encodings::numChannels(m.encoding);
+  if (std::uint64_t(m.step) < std::uint64_t(m.width) * std::uint64_t(bytes))
+    return "step " + std::to_string(m.step) + " is less than width " + std::to_string(m.width) + " x " +
+           std::to_string(bytes) + " bytes per pixel of " + m.encoding;
+  if (std::uint64_t(m.data.size()) < std::uint64_t(m.step) * std::uint64_t(m.height))
+    return "data holds " + std::to_string(m.data.size()) + " bytes, step x height is " +
+           std::to_string(std::uint64_t(m.step) * m.height);
+  return "";
+}
+}  // namespace
+
 void RosFeatureExtractor::imageCb(const sensor_msgs::ImageConstPtr& image, const sensor_msgs::CameraInfoConstPtr& info)
 {
-  cv_bridge::CvImageConstPtr cv_image;
-  CameraIntrinsics intrinsics;
+  // Whatever the image or its camera_info hold, the answer is a features message: valid, or
+  // not valid with the reason, so that the controller stops rather than the pipeline.
   try
   {
-    cv_image = cv_bridge::toCvShare(image, image->encoding == "bgr8" ? "bgr8" : "mono8");
-    intrinsics = intrinsicsFromCameraInfo(*info);
+    process(image, info);
   }
   catch (const std::exception& e)
   {
-    ROS_ERROR_THROTTLE_NAMED(5.0, name_, "dropping image on %s: %s", camera_sub_.getTopic().c_str(), e.what());
-    return;
+    const std::string reason = std::string("bad_image: ") + camera_sub_.getTopic() + ": " + e.what();
+    ROS_ERROR_THROTTLE_NAMED(5.0, name_, "%s", reason.c_str());
+    features::QuadFeatures invalid;
+    invalid.reason = reason;
+    if (features_pub_.getNumSubscribers() > 0)
+      features_pub_.publish(toMsg(invalid, image->header));
   }
+}
+
+void RosFeatureExtractor::process(const sensor_msgs::ImageConstPtr& image, const sensor_msgs::CameraInfoConstPtr& info)
+{
+  const CameraIntrinsics intrinsics = intrinsicsFromCameraInfo(*info);
+  const std::string problem = imageProblem(*image);
+  if (!problem.empty())
+    throw std::invalid_argument(problem);
+  const cv_bridge::CvImageConstPtr cv_image =
+      cv_bridge::toCvShare(image, image->encoding == "bgr8" ? "bgr8" : "mono8");
   features::QuadDetectorConfig config;
   {
     std::lock_guard<std::mutex> lock(config_mutex_);

@@ -66,8 +66,19 @@ void RosFuzzyEstimator::featuresCb(const ImageFeatures& msg)
     parameters.roll_scale = config_.roll_scale;
     parameters.perspective_size_correction = config_.perspective_size_correction;
   }
-  const estimation::FuzzyPoseEstimator estimator(tables, parameters);
-  estimate_pub_.publish(toMsg(estimator.estimate(fromMsg(msg)), msg.header));
+  estimation::FuzzyEstimate estimate;
+  try
+  {
+    estimate = estimation::FuzzyPoseEstimator(tables, parameters).estimate(fromMsg(msg));
+  }
+  catch (const std::exception& e)
+  {
+    // Features from elsewhere may hold anything: the estimate says it is not valid, and why.
+    estimate = estimation::FuzzyEstimate();
+    estimate.reason = std::string("estimator_error: ") + e.what();
+    ROS_ERROR_THROTTLE_NAMED(5.0, name_, "features at t = %.3f s: %s", msg.header.stamp.toSec(), e.what());
+  }
+  estimate_pub_.publish(toMsg(estimate, msg.header));
 }
 
 }  // namespace fuzzy_visual_servo

@@ -250,7 +250,18 @@ void RosServoController::arrived(const Arrival& a, const char* topic)
 void RosServoController::answer(const ImageFeatures& features, const PoseEstimate& estimate)
 {
   const std_msgs::Header& header = features.header;
-  const control::SessionSample out = session_->update(fromMsg(features), fromMsg(estimate), header.stamp.toSec());
+  control::SessionSample out;
+  try
+  {
+    out = session_->update(fromMsg(features), fromMsg(estimate), header.stamp.toSec());
+  }
+  catch (const std::exception& e)
+  {
+    // The image is still answered, with no motion, so that the robot stops rather than waits.
+    ROS_ERROR_THROTTLE_NAMED(5.0, name_, "image of t = %.3f s not servoed: %s", header.stamp.toSec(), e.what());
+    motion_pub_.publish(toMsg(CameraIncrement(), header));
+    return;
+  }
   motion_pub_.publish(toMsg(out.command.increment, header));
   if (out.trajectory_sample)
     sample_pub_.publish(toMsg(*out.trajectory_sample, header));

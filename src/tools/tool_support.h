@@ -46,10 +46,10 @@ public:
     for (int i = 1; i < argc; ++i)
     {
       const std::string a = argv[i];
-      if (a.rfind("--", 0) != 0)
-        positional_.push_back(a);
-      else if (flags.count(a))
+      if (flags.count(a))
         values_[a].push_back("");
+      else if (a.rfind("--", 0) != 0)
+        positional_.push_back(a);
       else if (valued.count(a))
       {
         if (i + 1 >= argc)
@@ -75,6 +75,7 @@ public:
   {
     return has(key) ? values_.at(key) : std::vector<std::string>{};
   }
+  /// A finite number, or fallback when the option is absent.
   double number(const std::string& key, double fallback) const
   {
     if (!has(key))
@@ -82,8 +83,17 @@ public:
     const std::string& text = values_.at(key).back();
     char* end = nullptr;
     const double v = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0')
-      throw UsageError(key + ": not a number: '" + text + "'");
+    if (text.empty() || *end != '\0' || !std::isfinite(v))
+      throw UsageError(key + ": not a finite number: '" + text + "'");
+    return v;
+  }
+  /// A finite number in [lowest, highest], or fallback when the option is absent.
+  double number(const std::string& key, double fallback, double lowest, double highest) const
+  {
+    const double v = number(key, fallback);
+    if (has(key) && !(v >= lowest && v <= highest))
+      throw UsageError(key + ": " + values_.at(key).back() + " is outside [" + std::to_string(lowest) + ", " +
+                       std::to_string(highest) + "]");
     return v;
   }
   /// A whole number >= minimum, or fallback when the option is absent.

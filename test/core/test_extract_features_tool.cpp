@@ -99,4 +99,31 @@ TEST_F(ExtractFeaturesTool, UnknownOptionIsAUsageError)
   EXPECT_EQ(runTool("--no-such-option " + (dir_ / "square.png").string(), dir_).status, 2);
 }
 
+TEST_F(ExtractFeaturesTool, ATinyImageBetweenGoodOnesIsReportedNotFatal)
+{
+  // A 1 x 1 image used to end the tool in cv::resize, without any output.
+  cv::imwrite((dir_ / "one_pixel.png").string(), cv::Mat(1, 1, CV_8UC1, cv::Scalar(255)));
+  const std::string good = (dir_ / "square.png").string();
+  const ToolRun run = runTool(good + " " + (dir_ / "one_pixel.png").string() + " " + good, dir_);
+  EXPECT_EQ(run.status, 0) << run.err;
+  const YAML::Node doc = YAML::Load(run.out);
+  ASSERT_EQ(doc.size(), 3u);
+  EXPECT_TRUE(doc[0]["valid"].as<bool>());
+  EXPECT_FALSE(doc[1]["valid"].as<bool>());
+  EXPECT_TRUE(doc[2]["valid"].as<bool>());
+}
+
+TEST_F(ExtractFeaturesTool, NumbersThatAreNotFiniteOrOutOfRangeAreUsageErrors)
+{
+  const std::string image = " " + (dir_ / "square.png").string();
+  for (const char* bad : { "--fx nan", "--fy inf", "--cx inf", "--fx -750", "--fx 0", "--fixed-threshold 300",
+                           "--fixed-threshold -1", "--fixed-threshold 1.5" })
+  {
+    const ToolRun run = runTool(bad + image, dir_);
+    EXPECT_EQ(run.status, 2) << bad;
+    EXPECT_NE(run.err.find(std::string(bad).substr(0, std::string(bad).find(' '))), std::string::npos) << run.err;
+    EXPECT_TRUE(run.out.empty()) << bad << ": " << run.out;
+  }
+}
+
 }  // namespace

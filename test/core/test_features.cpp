@@ -10,6 +10,7 @@
 
 namespace fvs = fuzzy_visual_servo;
 using fvs::features::FeatureExtractor;
+using fvs::features::QuadDetectorConfig;
 using fvs::features::QuadFeatures;
 using fvs::test::renderSquare;
 using fvs::test::SquarePose;
@@ -238,6 +239,28 @@ TEST_F(InvalidImageTest, EmptyImageIsRejected)
 {
   expectInvalid(cv::Mat(), "empty_image");
   expectInvalid(cv::Mat(480, 640, CV_16UC1, cv::Scalar(0)), "empty_image");
+}
+
+TEST_F(InvalidImageTest, ImagesTooSmallOrTooThinForASquareAreNoBlobAndNeverThrow)
+{
+  // Smaller than the decimation, a line, a column, a few pixels: no view of a square, and no
+  // exception out of OpenCV (a 1 x 1 image used to end the process in cv::resize).
+  for (const cv::Size size : { cv::Size(1, 1), cv::Size(2, 2), cv::Size(3, 5), cv::Size(5, 3), cv::Size(100000, 1),
+                               cv::Size(1, 100000), cv::Size(7, 7), cv::Size(15, 11) })
+  {
+    SCOPED_TRACE(std::to_string(size.width) + " x " + std::to_string(size.height));
+    cv::Mat bright(size, CV_8UC1, cv::Scalar(20));
+    bright(cv::Rect(size.width / 3, size.height / 3, std::max(1, size.width / 3), std::max(1, size.height / 3))) = 235;
+    EXPECT_NO_THROW(expectInvalid(bright, "no_blob"));
+  }
+  // With a decimation larger than the image, a square it can hold is still found.
+  QuadDetectorConfig coarse;
+  coarse.decimation = 8;
+  coarse.min_area = 20.0;
+  cv::Mat small(30, 30, CV_8UC1, cv::Scalar(20));
+  small(cv::Rect(10, 10, 10, 10)) = 235;
+  const QuadFeatures f = FeatureExtractor(coarse, k_).extract(small);
+  EXPECT_TRUE(f.valid) << f.reason;
 }
 
 TEST_F(InvalidImageTest, SquareCutByBorder)

@@ -1,6 +1,10 @@
 #ifndef FUZZY_VISUAL_SERVO_COMMON_CAMERA_INTRINSICS_H
 #define FUZZY_VISUAL_SERVO_COMMON_CAMERA_INTRINSICS_H
 
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
 #include <Eigen/Core>
 
 namespace fuzzy_visual_servo
@@ -40,6 +44,25 @@ struct CameraIntrinsics
     return true;
   }
 };
+
+/// @throws std::invalid_argument "<what>: <field> ..." unless fx, fy are finite and > 0, cx, cy
+///         finite and the image size positive.
+inline void checkIntrinsics(const CameraIntrinsics& k, const std::string& what)
+{
+  const auto fail = [&](const std::string& field, double value, const char* rule) {
+    throw std::invalid_argument(what + ": " + field + " = " + std::to_string(value) + ": " + rule);
+  };
+  if (!(std::isfinite(k.fx) && k.fx > 0.0))
+    fail("fx", k.fx, "must be a finite focal length > 0 [px]");
+  if (!(std::isfinite(k.fy) && k.fy > 0.0))
+    fail("fy", k.fy, "must be a finite focal length > 0 [px]");
+  if (!std::isfinite(k.cx))
+    fail("cx", k.cx, "must be finite [px]");
+  if (!std::isfinite(k.cy))
+    fail("cy", k.cy, "must be finite [px]");
+  if (k.width < 1 || k.height < 1)
+    fail(k.width < 1 ? "width" : "height", k.width < 1 ? k.width : k.height, "must be at least 1 [px]");
+}
 
 }  // namespace fuzzy_visual_servo
 

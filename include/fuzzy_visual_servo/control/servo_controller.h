@@ -182,6 +182,9 @@ public:
   /// @throws std::logic_error without observe() before or unless needsTrialStep();
   ///         std::invalid_argument for a step that is not finite.
   ServoCommand act(double trial_step);
+  /// Drops the image observe() took without a command (no motion for it), e.g. when the trial's
+  /// step could not be computed; the next observe() may follow.
+  void discardObservation();
 
   ServoPhase phase() const { return status_.phase; }
   const ServoStatus& status() const { return status_; }

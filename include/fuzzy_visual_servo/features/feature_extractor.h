@@ -13,11 +13,10 @@ namespace features
 class FeatureExtractor
 {
 public:
-  FeatureExtractor(const QuadDetectorConfig& config, const CameraIntrinsics& intrinsics)
-    : detector_(config), intrinsics_(intrinsics)
-  {
-  }
+  /// @throws std::invalid_argument for intrinsics that are not finite with fx, fy > 0.
+  FeatureExtractor(const QuadDetectorConfig& config, const CameraIntrinsics& intrinsics);
 
+  /// Never throws for any image: what is no view of the square is valid == false with a reason.
   QuadFeatures extract(const cv::Mat& image) const;
 
   const QuadDetector& detector() const { return detector_; }

@@ -50,8 +50,8 @@ control::ServoStatus fromMsg(const ServoState& msg);
 FeatureTrajectorySample toMsg(const learning::TrajectorySample& sample, const std_msgs::Header& header);
 learning::TrajectorySample fromMsg(const FeatureTrajectorySample& msg);
 
-/// Intrinsics from the K matrix and size of a CameraInfo; throws std::invalid_argument when K
-/// has no positive focal lengths.
+/// Intrinsics from the K matrix and size of a CameraInfo.
+/// @throws std::invalid_argument "camera_info: K: <field> ..." (checkIntrinsics()).
 CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info);
 
 /// The camera pose (optical centre, heading of the line of sight) of a ground_truth/camera_pose

@@ -15,7 +15,9 @@ namespace fuzzy_visual_servo
 {
 /// camera/image_raw + camera_info -> features (ImageFeatures, with the intrinsics of the
 /// camera_info) and features/debug_image. Subscribes only while somebody listens, as
-/// image_proc's nodelets do. dynamic_reconfigure on pnh (cfg/FeatureExtractor.cfg).
+/// image_proc's nodelets do. dynamic_reconfigure on pnh (cfg/FeatureExtractor.cfg). An image it
+/// cannot read (wrong encoding, step or length, a camera_info without a usable K) is answered
+/// with features that are not valid, the reason naming the topic, and logged (throttled).
 class RosFeatureExtractor
 {
 public:
@@ -25,6 +27,8 @@ private:
   void configure(const FeatureExtractorConfig& config);
   void connectCb();
   void imageCb(const sensor_msgs::ImageConstPtr& image, const sensor_msgs::CameraInfoConstPtr& info);
+  /// @throws for an image or camera_info that cannot be read
+  void process(const sensor_msgs::ImageConstPtr& image, const sensor_msgs::CameraInfoConstPtr& info);
 
   ros::NodeHandle nh_, pnh_;
   std::string name_;  ///< for the log

@@ -1,0 +1,40 @@
+<launch>
+  <!-- The servo pipeline loaded into an existing nodelet manager (run it with /use_sim_time
+       true): the simulated SCARA and camera, the feature extractor, the fuzzy estimator and the
+       servo controller. camera/image_raw -> features -> estimate -> camera_motion -> ScaraSim. -->
+  <arg name="manager" doc="name of the nodelet manager to load into"/>
+  <arg name="bond" default="true" doc="false in rostests: Debian's nodelet aborts at teardown with bond"/>
+  <arg name="rules_dir" default="$(find fuzzy_visual_servo)/config/rules" doc="folder of the estimator's tables"/>
+  <arg name="learned_dir" default="$(arg rules_dir)" doc="folder of fmfnn.yaml and trajectories.yaml"/>
+  <arg name="scenario" default="$(find fuzzy_visual_servo)/config/scenario_paper.yaml"/>
+  <arg name="urdf" default="$(find fuzzy_visual_servo)/urdf/scara.urdf"/>
+  <arg name="real_time_factor" default="0.0" doc="simulated seconds per wall second; 0 = as fast as possible"/>
+  <arg name="start_paused" default="false" doc="true: the simulation waits for unpause_physics"/>
+  <arg name="law" default="predictive" doc="control law, config/law_LAW.yaml: paper or predictive"/>
+
+  <include file="$(find fuzzy_visual_servo)/launch/sim.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="bond" value="$(arg bond)"/>
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="urdf" value="$(arg urdf)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="start_paused" value="$(arg start_paused)"/>
+  </include>
+  <include file="$(find fuzzy_visual_servo)/launch/feature_extractor.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="bond" value="$(arg bond)"/>
+  </include>
+  <include file="$(find fuzzy_visual_servo)/launch/fuzzy_estimator.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="bond" value="$(arg bond)"/>
+    <arg name="rules_dir" value="$(arg rules_dir)"/>
+  </include>
+  <include file="$(find fuzzy_visual_servo)/launch/servo_controller.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="bond" value="$(arg bond)"/>
+    <arg name="fmfnn_file" value="$(arg learned_dir)/fmfnn.yaml"/>
+    <arg name="trajectory_library_file" value="$(arg learned_dir)/trajectories.yaml"/>
+    <arg name="range_table" value="$(arg rules_dir)/range.yaml"/>
+    <arg name="law" value="$(arg law)"/>
+  </include>
+</launch>

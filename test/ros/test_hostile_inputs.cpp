@@ -1,0 +1,203 @@
+// The running pipeline (ScaraSim, FeatureExtractor, FuzzyEstimator, ServoController in one
+// manager) against inputs it cannot use: degenerate images (0x0, 1x1, 3x5, 100000x1, a wrong
+// encoding, a wrong step, too little data, an unusable camera_info), features and estimates
+// that say valid with nothing usable in them, non-finite motions. Every bad image is answered
+// with features that are not valid and say why; nothing dies; and a servo from A1 afterwards
+// still arrives at T.
+#include <cmath>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <image_transport/image_transport.h>
+#include <ros/ros.h>
+#include <sensor_msgs/image_encodings.h>
+
+#include "fuzzy_visual_servo/CameraMotion.h"
+#include "fuzzy_visual_servo/ImageFeatures.h"
+#include "fuzzy_visual_servo/PoseEstimate.h"
+#include "fuzzy_visual_servo/ros/message_conversions.h"
+#include "fuzzy_visual_servo/ros/ros_servo_runner.h"
+#include "fuzzy_visual_servo/ros/spin_until.h"
+#include "fuzzy_visual_servo/sim/scenario.h"
+
+namespace fvs = fuzzy_visual_servo;
+
+namespace
+{
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// An image message as a hostile publisher may send it.
+sensor_msgs::Image image(std::uint32_t width, std::uint32_t height, const std::string& encoding, std::uint32_t step,
+                         std::size_t bytes)
+{
+  sensor_msgs::Image m;
+  m.width = width;
+  m.height = height;
+  m.encoding = encoding;
+  m.step = step;
+  m.data.assign(bytes, 200);
+  return m;
+}
+
+class HostileInputs : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    ros::NodeHandle pnh("~");
+    scenario_ = fvs::sim::loadScenario(pnh.param<std::string>("scenario_file", ""));
+    features_sub_ = nh_.subscribe<fvs::ImageFeatures>(
+        "features", 1000, [this](const fvs::ImageFeatures::ConstPtr& m) { features_[m->header.stamp] = m; });
+    motion_sub_ = nh_.subscribe<fvs::CameraMotion>(
+        "camera_motion", 1000, [this](const fvs::CameraMotion::ConstPtr& m) { motions_[m->header.stamp] = m; });
+  }
+
+  /// A stamp none of the simulator's images has: after its last, off its 40 ms grid.
+  ros::Time freshStamp()
+  {
+    last_ = std::max(last_, ros::Time::now()) + ros::Duration(0.0007);
+    return last_;
+  }
+
+  ros::NodeHandle nh_;
+  fvs::sim::Scenario scenario_;
+  ros::Subscriber features_sub_, motion_sub_;
+  std::map<ros::Time, fvs::ImageFeatures::ConstPtr> features_;
+  std::map<ros::Time, fvs::CameraMotion::ConstPtr> motions_;
+  ros::Time last_;
+};
+
+TEST_F(HostileInputs, BadInputsAreAnsweredAndTheServoStillArrives)
+{
+  fvs::RosServoOptions options;
+  options.wall_timeout = 120.0;
+  fvs::RosServoRunner runner(nh_, scenario_, options);
+  ASSERT_EQ(runner.waitForPipeline(), "");
+  ASSERT_TRUE(runner.pause());  // the simulator's own images stop; ours go on
+
+  image_transport::ImageTransport it(nh_);
+  image_transport::CameraPublisher camera = it.advertiseCamera("camera/image_raw", 100);
+  ASSERT_TRUE(fvs::spinUntil([&] { return camera.getNumSubscribers() > 0; }, 20.0));
+  const sensor_msgs::CameraInfo good_info = fvs::cameraInfoFromIntrinsics(scenario_.camera.intrinsics());
+  sensor_msgs::CameraInfo no_focal = good_info, nan_centre = good_info;
+  no_focal.K[0] = 0.0;
+  nan_centre.K[2] = kNaN;
+  struct Case
+  {
+    const char* what;
+    sensor_msgs::Image image;
+    sensor_msgs::CameraInfo info;
+  };
+  const std::vector<Case> cases = {
+    { "0x0", image(0, 0, "mono8", 0, 0), good_info },
+    { "1x1", image(1, 1, "mono8", 1, 1), good_info },
+    { "3x5", image(3, 5, "mono8", 3, 15), good_info },
+    { "100000x1", image(100000, 1, "mono8", 100000, 100000), good_info },
+    { "1x100000", image(1, 100000, "mono8", 1, 100000), good_info },
+    { "float encoding", image(64, 48, "32FC1", 64 * 4, 64 * 48 * 4), good_info },
+    { "unknown encoding", image(64, 48, "no_such_encoding", 64, 64 * 48), good_info },
+    { "step below the width", image(640, 480, "mono8", 100, 100 * 480), good_info },
+    { "data shorter than step x height", image(640, 480, "mono8", 640, 1000), good_info },
+    { "bgr8 with a mono8 step", image(640, 480, "bgr8", 640, 640 * 480), good_info },
+    { "camera_info without focal length", image(640, 480, "mono8", 640, 640 * 480), no_focal },
+    { "camera_info with a NaN centre", image(640, 480, "mono8", 640, 640 * 480), nan_centre },
+  };
+  std::vector<ros::Time> stamps;
+  for (const Case& c : cases)
+  {
+    sensor_msgs::Image m = c.image;
+    sensor_msgs::CameraInfo info = c.info;
+    m.header.stamp = info.header.stamp = freshStamp();
+    m.header.frame_id = info.header.frame_id = "camera_optical_frame";
+    stamps.push_back(m.header.stamp);
+    camera.publish(m, info);
+    ros::WallDuration(0.02).sleep();
+  }
+  ASSERT_TRUE(fvs::spinUntil(
+      [&] {
+        for (const ros::Time& s : stamps)
+          if (!features_.count(s))
+            return false;
+        return true;
+      },
+      20.0))
+      << "not every bad image was answered with features";
+  for (std::size_t i = 0; i < cases.size(); ++i)
+  {
+    SCOPED_TRACE(cases[i].what);
+    const fvs::ImageFeatures& f = *features_.at(stamps[i]);
+    EXPECT_FALSE(f.valid);
+    EXPECT_FALSE(f.reason.empty());
+  }
+
+  // Features and estimates that say valid with nothing usable in them, paired by stamp: the
+  // controller answers each, with no motion.
+  ros::Publisher features_pub = nh_.advertise<fvs::ImageFeatures>("features", 100);
+  ros::Publisher estimate_pub = nh_.advertise<fvs::PoseEstimate>("estimate", 100);
+  ros::Publisher motion_pub = nh_.advertise<fvs::CameraMotion>("camera_motion", 100);
+  ASSERT_TRUE(fvs::spinUntil(
+      [&] { return features_pub.getNumSubscribers() > 0 && estimate_pub.getNumSubscribers() > 0; }, 20.0));
+  const auto malformed = [&](double value) {
+    fvs::ImageFeatures f;
+    fvs::PoseEstimate e;
+    f.header.stamp = e.header.stamp = freshStamp();
+    f.valid = e.valid = true;
+    f.f1 = f.f2 = f.f3 = f.f4 = f.f5 = f.f6 = value;
+    f.fx = f.fy = value;
+    e.z = e.alpha = e.beta = e.gamma = e.g_alpha = e.g_beta = e.f3_hat = value;
+    features_pub.publish(f);
+    estimate_pub.publish(e);
+    return f.header.stamp;
+  };
+  std::vector<ros::Time> paired;
+  for (double value : { kNaN, std::numeric_limits<double>::infinity(), -1.0, 0.0, 1e300 })
+    paired.push_back(malformed(value));
+  ASSERT_TRUE(fvs::spinUntil(
+      [&] {
+        for (const ros::Time& s : paired)
+          if (!motions_.count(s))
+            return false;
+        return true;
+      },
+      20.0))
+      << "not every malformed pair was answered";
+  for (const ros::Time& s : paired)
+  {
+    const fvs::CameraMotion& m = *motions_.at(s);
+    for (double v : { m.translation.x, m.translation.y, m.translation.z, m.rotation.x, m.rotation.y, m.rotation.z })
+      EXPECT_EQ(v, 0.0);
+  }
+
+  // Non-finite motions: refused by the simulator, which holds the robot still.
+  ASSERT_TRUE(fvs::spinUntil([&] { return motion_pub.getNumSubscribers() > 0; }, 20.0));
+  for (double value : { kNaN, std::numeric_limits<double>::infinity() })
+  {
+    fvs::CameraMotion bad;
+    bad.header.stamp = freshStamp();
+    bad.translation.x = bad.rotation.y = value;
+    motion_pub.publish(bad);
+  }
+  ros::WallDuration(0.2).sleep();
+
+  // Afterwards, a servo from A1 arrives.
+  const fvs::RosServoRun run = runner.servoFrom(scenario_.points.test_starts.at(0));
+  ASSERT_EQ(run.failure, "");
+  ASSERT_FALSE(run.samples.empty());
+  EXPECT_EQ(run.samples.back().status.phase, fvs::control::ServoPhase::Arrived);
+  EXPECT_LT(run.samples.back().positionError(), 1e-3);
+  // The whole pipeline is still there.
+  for (const char* service : { "reset", "pause_physics", "servo_controller/start", "fuzzy_estimator/reload_tables" })
+    EXPECT_TRUE(ros::service::exists(service, false)) << service;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_hostile_inputs");
+  return RUN_ALL_TESTS();
+}
