@@ -98,13 +98,16 @@ void RealTimePacer::pace(double sim_time, double factor)
     anchored_factor_ = -1.0;
     return;
   }
-  // Re-anchor whenever the factor changes, so that it applies from now on.
-  if (anchored_factor_ != factor)
+  // Re-anchor whenever the factor changes, so that it applies from now on, and when the
+  // simulation's clock went back (a reset restarts it at 0; measured from the old anchor, the
+  // new run would race until it caught up with the old one).
+  if (anchored_factor_ != factor || sim_time < last_sim_time_)
   {
     wall_start_ = std::chrono::steady_clock::now();
     sim_start_ = sim_time;
     anchored_factor_ = factor;
   }
+  last_sim_time_ = sim_time;
   std::this_thread::sleep_until(wall_start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                   std::chrono::duration<double>((sim_time - sim_start_) / factor)));
 }

@@ -103,6 +103,18 @@ TEST(RealTimePacer, SimulationTimeRunsNoFasterThanTheFactorAllows)
   EXPECT_LT(std::chrono::steady_clock::now() - again, std::chrono::seconds(30));
 }
 
+TEST(RealTimePacer, AResetThatRestartsTheClockIsPacedFromThere)
+{
+  // At real time, a run reset to sim time 0 after 1 s used to race until its clock caught up.
+  RealTimePacer pacer;
+  pacer.pace(0.96, 1.0);
+  pacer.pace(1.0, 1.0);
+  const auto reset = std::chrono::steady_clock::now();
+  pacer.pace(0.0, 1.0);
+  pacer.pace(0.05, 1.0);
+  EXPECT_GE(std::chrono::steady_clock::now() - reset, milliseconds(45));
+}
+
 }  // namespace
 }  // namespace sim
 }  // namespace fuzzy_visual_servo

@@ -74,7 +74,8 @@ private:
 };
 
 /// Holds the simulation thread back to a real-time factor: sim time advances `factor` times as
-/// fast as wall time, measured from where the factor last changed or the pacing restarted.
+/// fast as wall time, measured from where the factor last changed, the pacing restarted or the
+/// simulation's clock went back (a reset).
 class RealTimePacer
 {
 public:
@@ -88,6 +89,7 @@ private:
   std::chrono::steady_clock::time_point wall_start_;
   double sim_start_ = 0.0;
   double anchored_factor_ = -1.0;
+  double last_sim_time_ = 0.0;
 };
 
 }  // namespace sim
