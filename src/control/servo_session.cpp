@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 #include "fuzzy_visual_servo/learning/retraining.h"
 
 namespace fuzzy_visual_servo
@@ -16,6 +17,7 @@ void ServoTables::validate() const
       paths.trajectory_library.empty() ? "the trajectory library" : paths.trajectory_library;
   learning::requireMatchingClasses(fmfnn.set, trajectories.library,
                                    fmfnn_name + " and " + library_name + " (the files do not belong together)");
+  estimation::checkRangeTable(range, paths.range_table.empty() ? "the range table" : paths.range_table);
 }
 
 std::shared_ptr<const ServoTables> loadServoTables(const ServoTablePaths& paths)

@@ -18,11 +18,39 @@ double ruleInput(double vanishing_feature, double centre, double focal_px)
   return offset == 0.0 ? 0.0 : focal_px / offset;
 }
 
-void expectVariables(const io::RuleTable& t, const std::string& source, const char* input, const char* output)
+/// What a table of one role maps, and the physical range of its values (docs/file_formats.md).
+struct Role
 {
-  if (t.input.name != input || t.output.name != output)
-    throw std::invalid_argument(source + ": table '" + t.name + "': expected input.name " + input +
-                                " and output.name " + output + ", found " + t.input.name + " -> " + t.output.name);
+  const char* input;
+  const char* output;
+  double input_low, input_high;    ///< of the centres
+  double output_low, output_high;  ///< of the outputs
+  const char* unit;                ///< of the outputs
+};
+// tan of +-89.9 deg bounds the angle inputs; the angles are within +-90 deg; areas of a 640 x 480
+// px image at most and more than nothing; distances from 1 mm to 10 m.
+const Role kYaw{ "tan_yaw_feature", "beta", -600.0, 600.0, -M_PI_2, M_PI_2, "rad" };
+const Role kPitch{ "tan_pitch_feature", "alpha", -600.0, 600.0, -M_PI_2, M_PI_2, "rad" };
+const Role kRange{ "F3_hat", "Z", 1e-9, 1e8, 1e-3, 10.0, "m" };
+
+void expectRole(const io::RuleTable& t, const std::string& source, const Role& role)
+{
+  if (t.input.name != role.input || t.output.name != role.output)
+    throw std::invalid_argument(source + ": table '" + t.name + "': expected input.name " + role.input +
+                                " and output.name " + role.output + ", found " + t.input.name + " -> " +
+                                t.output.name);
+  const std::vector<double>& centres = t.table.centres();
+  const std::vector<double>& outputs = t.table.outputs();
+  for (std::size_t i = 0; i < centres.size(); ++i)
+    if (!(centres[i] >= role.input_low && centres[i] <= role.input_high))
+      throw std::invalid_argument(source + ": input.centres[" + std::to_string(i) + "]: " + std::to_string(centres[i]) +
+                                  " is outside [" + std::to_string(role.input_low) + ", " +
+                                  std::to_string(role.input_high) + "] (docs/file_formats.md)");
+  for (std::size_t i = 0; i < outputs.size(); ++i)
+    if (!(outputs[i] >= role.output_low && outputs[i] <= role.output_high))
+      throw std::invalid_argument(source + ": output.values[" + std::to_string(i) + "]: " + std::to_string(outputs[i]) +
+                                  " " + role.unit + " is outside [" + std::to_string(role.output_low) + ", " +
+                                  std::to_string(role.output_high) + "] (docs/file_formats.md)");
 }
 }  // namespace
 
@@ -56,18 +84,31 @@ double pitchRuleInput(const features::QuadFeatures& f)
 
 void checkEstimatorTables(const EstimatorTables& t, const std::string& source)
 {
-  expectVariables(t.yaw, source + " (yaw)", "tan_yaw_feature", "beta");
-  expectVariables(t.pitch, source + " (pitch)", "tan_pitch_feature", "alpha");
-  expectVariables(t.range, source + " (range)", "F3_hat", "Z");
+  expectRole(t.yaw, source + " (yaw)", kYaw);
+  expectRole(t.pitch, source + " (pitch)", kPitch);
+  checkRangeTable(t.range, source + " (range)");
+}
+
+void checkRangeTable(const io::RuleTable& range, const std::string& source)
+{
+  expectRole(range, source, kRange);
+  // Inverted by the controller for the area the L path shows at a distance: the distance must
+  // fall as the area grows.
+  const std::vector<double>& z = range.table.outputs();
+  for (std::size_t i = 1; i < z.size(); ++i)
+    if (!(z[i] < z[i - 1]))
+      throw std::invalid_argument(source + ": output.values[" + std::to_string(i) + "]: " + std::to_string(z[i]) +
+                                  " m is not less than the distance before it, " + std::to_string(z[i - 1]) +
+                                  " m; distances must fall strictly as F3 grows");
 }
 
 std::shared_ptr<const EstimatorTables> loadEstimatorTables(const EstimatorTablePaths& paths)
 {
   auto t = std::make_shared<EstimatorTables>(
       EstimatorTables{ io::loadRuleTable(paths.yaw), io::loadRuleTable(paths.pitch), io::loadRuleTable(paths.range) });
-  expectVariables(t->yaw, paths.yaw, "tan_yaw_feature", "beta");
-  expectVariables(t->pitch, paths.pitch, "tan_pitch_feature", "alpha");
-  expectVariables(t->range, paths.range, "F3_hat", "Z");
+  expectRole(t->yaw, paths.yaw, kYaw);
+  expectRole(t->pitch, paths.pitch, kPitch);
+  checkRangeTable(t->range, paths.range);
   return t;
 }
 

@@ -68,9 +68,9 @@ std::optional<FieldProblem> DesiredTrajectory::findProblem() const
                                                    " distances given for " + std::to_string(f3.size()) +
                                                    " samples; give one per sample or none" };
   for (std::size_t i = 0; i < distance_to_target.size(); ++i)
-    if (!std::isfinite(distance_to_target[i]) || distance_to_target[i] < 0.0)
+    if (!std::isfinite(distance_to_target[i]) || distance_to_target[i] < 0.0 || distance_to_target[i] > 10.0)
       return FieldProblem{ indexed("distance_to_target", i),
-                           "must be a finite distance >= 0, not " + text(distance_to_target[i]) };
+                           "must be a distance in [0, 10] m, not " + text(distance_to_target[i]) };
   return std::nullopt;
 }
 
@@ -239,8 +239,8 @@ TrajectoryLibrary::TrajectoryLibrary(double sample_period, std::vector<DesiredTr
   : sample_period_(sample_period), trajectories_(std::move(trajectories))
 {
   const std::string owner = "TrajectoryLibrary";
-  if (!std::isfinite(sample_period_) || !(sample_period_ > 0.0))
-    fail(owner, "sample_period", "must be a finite period > 0 [s], not " + text(sample_period_));
+  if (!std::isfinite(sample_period_) || !(sample_period_ > 0.0) || sample_period_ > 10.0)
+    fail(owner, "sample_period", "must be a period in (0, 10] s, not " + text(sample_period_));
   if (trajectories_.empty())
     fail(owner, "trajectories", "empty, at least one trajectory is needed");
   for (std::size_t i = 0; i < trajectories_.size(); ++i)

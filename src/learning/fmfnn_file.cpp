@@ -1,5 +1,6 @@
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -34,6 +35,12 @@ Fmfnn readNetwork(const io::YamlField& entry, double* delta_f3)
   if (weights.size() != centres.size())
     weights_field.fail(std::to_string(weights.size()) + " weights given for " + std::to_string(centres.size()) +
                        " centres");
+  if (!(centres.front() > 0.0))
+    centres_field.element(0).fail(io::formatDouble(centres.front()) + " is no area > 0 [px^2]");
+  for (std::size_t i = 0; i < weights.size(); ++i)
+    if (!(std::abs(slope * weights[i]) <= kMaxNetworkStep))
+      weights_field.element(i).fail("a step k lambda = " + io::formatDouble(slope * weights[i]) + " m per sample is beyond " +
+                                    io::formatDouble(kMaxNetworkStep) + " m (docs/file_formats.md)");
   // The checks above are those of the table's constructor, so it only fails for what a file
   // cannot express, e.g. centres so far apart that their distance overflows.
   try
@@ -136,7 +143,17 @@ std::string formatFmfnnSet(const FmfnnSetFile& file)
 
 void saveFmfnnSet(const FmfnnSetFile& file, const std::string& path)
 {
-  io::writeFileAtomically(path, formatFmfnnSet(file));
+  // What could not be read back is not written: a file is never replaced by an invalid one.
+  const std::string text = formatFmfnnSet(file);
+  try
+  {
+    parseFmfnnSet(text, path + " (not written)");
+  }
+  catch (const std::runtime_error& e)
+  {
+    throw std::invalid_argument(e.what());
+  }
+  io::writeFileAtomically(path, text);
 }
 
 }  // namespace learning

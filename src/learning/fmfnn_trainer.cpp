@@ -48,8 +48,9 @@ LearningRule parseLearningRule(const std::string& text)
 
 void LearningParameters::validate() const
 {
-  if (!std::isfinite(eta) || !(eta > 0.0))
-    throw std::invalid_argument("LearningParameters: eta: must be a finite rate > 0, not " + std::to_string(eta));
+  if (!std::isfinite(eta) || !(eta > 0.0) || !(eta <= kMaxEta))
+    throw std::invalid_argument("LearningParameters: eta: must be a rate in (0, " + std::to_string(kMaxEta) +
+                                "] m/px^2, not " + std::to_string(eta));
   if (credit_delay > kMaxCreditDelay)
     throw std::invalid_argument("LearningParameters: credit_delay: " + std::to_string(credit_delay) +
                                 " samples, must be in [0, " + std::to_string(kMaxCreditDelay) + "]");

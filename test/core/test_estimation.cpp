@@ -2,6 +2,7 @@
 // views, then estimates on other, noisy views against the truth.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -144,6 +145,34 @@ TEST_F(EstimationTest, TablesWithWrongVariablesAreRefused)
   auto swapped = std::make_shared<fvs::estimation::EstimatorTables>(*tables_);
   std::swap(swapped->yaw, swapped->pitch);
   EXPECT_THROW(FuzzyPoseEstimator(swapped, fvs::estimation::EstimatorParameters()), std::invalid_argument);
+}
+
+TEST_F(EstimationTest, TablesOutsideTheirPhysicalRangeAreRefusedNamingTheField)
+{
+  // A yaw table whose outputs parse but are no angle (+-1e308) used to be accepted.
+  const auto refusal = [&](const std::function<void(fvs::estimation::EstimatorTables&)>& edit) {
+    fvs::estimation::EstimatorTables t = *tables_;
+    edit(t);
+    try
+    {
+      fvs::estimation::checkEstimatorTables(t, "tables");
+    }
+    catch (const std::invalid_argument& e)
+    {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const auto message = refusal([](auto& t) { t.yaw.table.setOutput(3, 1e308); });
+  EXPECT_NE(message.find("(yaw): output.values[3]"), std::string::npos) << message;
+  EXPECT_NE(refusal([](auto& t) { t.pitch.table.setOutput(0, -2.0); }).find("(pitch): output.values[0]"),
+            std::string::npos);
+  EXPECT_NE(refusal([](auto& t) { t.range.table.setOutput(1, 50.0); }).find("(range): output.values[1]"),
+            std::string::npos);
+  // A range table whose distance does not fall as the area grows cannot be inverted.
+  const std::string flat = refusal([](auto& t) { t.range.table.setOutput(1, t.range.table.outputs()[0]); });
+  EXPECT_NE(flat.find("must fall strictly"), std::string::npos) << flat;
+  EXPECT_EQ(refusal([](auto&) {}), "");
 }
 
 TEST(Calibration, NonMonotoneFeatureIsRejectedNamingTheAngle)

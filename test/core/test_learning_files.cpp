@@ -323,6 +323,23 @@ TEST_F(LearningFilesTest, BadFmfnnFilesAreRejectedNamingTheField)
   expectFmfnnRejected(edited(text, "    slope: 1.0\n", ""), "networks[0].slope");
 }
 
+TEST_F(LearningFilesTest, NetworksThatParseButCommandNoPhysicalStepAreRejected)
+{
+  // Weights of +-1e300 used to be accepted and drove the camera into the square.
+  expectFmfnnRejected(edited(kFmfnnText, "weights: [0.02, 0.0]", "weights: [1e300, 0.0]"), "networks[1].weights[0]");
+  expectFmfnnRejected(edited(kFmfnnText, "weights: [0.02, 0.0]", "weights: [0.02, -0.25]"), "networks[1].weights[1]");
+  expectFmfnnRejected(edited(kFmfnnText, "centres: [10000.0, 14000.0]", "centres: [-10.0, 14000.0]"),
+                      "networks[1].centres[0]");
+  // ... and a set that would not read back is not written, the file it would replace untouched.
+  const std::string file = write("fmfnn.yaml", kFmfnnText);
+  FmfnnSetFile runaway = loadFmfnnSet(file);
+  Fmfnn network = runaway.set.network(0);
+  network.addToWeight(0, 1e300);
+  runaway.set.replaceNetwork(0, network);
+  EXPECT_THROW(saveFmfnnSet(runaway, file), std::invalid_argument);
+  EXPECT_EQ(io::readTextFile(file), kFmfnnText);
+}
+
 TEST_F(LearningFilesTest, CentresWhoseDistanceOverflowsAreRejected)
 {
   expectFmfnnRejected(edited(kFmfnnText, "centres: [10000.0, 14000.0]", "centres: [-1.7e308, 1.7e308]"),

@@ -41,8 +41,12 @@ std::shared_ptr<const EstimatorTables> loadEstimatorTables(const EstimatorTableP
 
 /// Throws std::invalid_argument, prefixed with `source`, unless the tables have the variables
 /// their roles need (yaw: tan_yaw_feature -> beta, pitch: tan_pitch_feature -> alpha,
-/// range: F3_hat -> Z).
+/// range: F3_hat -> Z) and values in the physical range of their role (docs/file_formats.md).
 void checkEstimatorTables(const EstimatorTables& tables, const std::string& source);
+
+/// The same for a range table alone (the servo controller's): F3_hat -> Z in range, and the
+/// distance falling strictly as the area grows.
+void checkRangeTable(const io::RuleTable& range, const std::string& source);
 
 /// Input of the yaw rules, k_s f / (F4 + F1) with k_s f = the features' fx: F4 + F1 is the
 /// vanishing point's x relative to the principal point (the paper's R_vp), so this is tan of the

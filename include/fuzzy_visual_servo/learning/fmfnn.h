@@ -19,6 +19,11 @@ namespace learning
 /// gaps that shrink by spacing_ratio from one to the next, F3^T itself is a centre (its weight
 /// is the command at the set point), and one last centre at F3^T (1 + upper_margin) covers an
 /// overshoot.
+/// The largest step a network may command, |k lambda_i| [m per visual sample]: nine times the
+/// robot's 11 mm (§5). A file or a training that gives more is no network of this robot
+/// (docs/file_formats.md).
+constexpr double kMaxNetworkStep = 0.1;
+
 struct FmfnnLayout
 {
   std::size_t rule_count = 11;  ///< q >= 3; the paper's experiment uses 11 rules (Fig. 8)

@@ -51,6 +51,9 @@ struct LearningParameters
 {
   /// Largest credit_delay accepted [samples].
   static constexpr std::size_t kMaxCreditDelay = 8;
+  /// Largest eta accepted [m/px²]: with it an error of 1 % of a 10⁴ px² area changes a weight by
+  /// 1 cm in one sample, beyond any useful rate (docs/file_formats.md).
+  static constexpr double kMaxEta = 1e-4;
 
   LearningRule rule = LearningRule::PaperSign;
   /// Learning rate eta of Eq. (11), > 0 [m/px²] for k = 1 (lambda is in m/k, so in general eta
