@@ -88,6 +88,7 @@ add_library(${PROJECT_NAME}_core
   src/fuzzy/takagi_sugeno_table.cpp
   src/fuzzy/triangular_partition.cpp
   src/io/fll_export.cpp
+  src/io/output_path.cpp
   src/io/provenance.cpp
   src/io/rule_table_file.cpp
   src/io/yaml_io.cpp

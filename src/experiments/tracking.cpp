@@ -28,6 +28,13 @@ TrackingResult runTracking(ExperimentRig& rig, const learning::FmfnnSet& network
   if (!options.object_start.allFinite() || !options.object_end.allFinite() || !std::isfinite(options.object_yaw) ||
       (options.camera_start && !options.camera_start->allFinite()))
     throw std::invalid_argument("tracking: object start, end and yaw and the camera start must be finite");
+  if (!((options.object_end - options.object_start).norm() > 1e-6))
+    throw std::invalid_argument("tracking: the square's start and end are the same point: there is no motion to track");
+  // What the robot can follow: its largest translation per visual sample.
+  const double fastest = rig.scenario().motion.max_translation_per_sample / rig.scenario().timing.visual_period;
+  if (options.speed > fastest)
+    throw std::invalid_argument("tracking: speed " + std::to_string(options.speed) + " m/s is more than the robot's " +
+                                std::to_string(fastest) + " m/s (motion.max_translation_per_sample per visual period)");
   const double period = rig.scenario().timing.visual_period;
   TrackingResult result;
   result.motion_duration = (options.object_end - options.object_start).norm() / options.speed;

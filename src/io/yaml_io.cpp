@@ -1,4 +1,5 @@
 #include "fuzzy_visual_servo/io/yaml_io.h"
+#include "fuzzy_visual_servo/io/output_path.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -377,6 +378,14 @@ std::string readTextFile(const std::string& path)
 
 void writeFileAtomically(const std::string& path, const std::string& contents)
 {
+  try
+  {
+    requireOutputPath(path);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw std::runtime_error(e.what());
+  }
   const std::filesystem::path target(path);
   const std::string directory = target.has_parent_path() ? target.parent_path().string() : std::string(".");
   std::string temporary = (target.parent_path() / ("." + target.filename().string() + ".tmp.XXXXXX")).string();

@@ -9,12 +9,14 @@
 #include <system_error>
 #include <utility>
 
+#include <ros/exception.h>
 #include <rosbag/exceptions.h>
 #include <rosbag/query.h>
 #include <rosbag/view.h>
 
 #include "fuzzy_visual_servo/FeatureTrajectorySample.h"
 #include "fuzzy_visual_servo/ServoState.h"
+#include "fuzzy_visual_servo/io/output_path.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 
 namespace fuzzy_visual_servo
@@ -84,7 +86,18 @@ std::vector<typename Message::ConstPtr> readTopic(const rosbag::Bag& bag, const 
   messages.reserve(view.size());
   for (const rosbag::MessageInstance& m : view)
   {
-    typename Message::ConstPtr msg = m.instantiate<Message>();
+    typename Message::ConstPtr msg;
+    try
+    {
+      msg = m.instantiate<Message>();
+    }
+    catch (const ros::Exception& e)  // the bytes do not decode as the connection's declared type
+    {
+      throw std::runtime_error(path + ": topic " + m.getTopic() + ": message at t = " +
+                               std::to_string(m.getTime().toSec()) + " s does not decode as " +
+                               ros::message_traits::DataType<Message>::value() + " (" + e.what() +
+                               "); it was written with another type on the same connection");
+    }
     if (!msg)
       throw std::runtime_error(path + ": topic " + m.getTopic() + ": message at t = " + std::to_string(m.getTime().toSec()) +
                                " s is no " + ros::message_traits::DataType<Message>::value());
@@ -264,8 +277,18 @@ RetrainingInput readRetrainingBags(const std::vector<std::string>& paths, const 
   return input;
 }
 
-BagWriter::BagWriter(const std::string& path) : path_(path), active_path_(path + kActiveSuffix)
+BagWriter::BagWriter(const std::string& path, bool replace) : path_(path), active_path_(path + kActiveSuffix)
 {
+  try
+  {
+    io::requireOutputPath(path, {}, replace ? io::Replace::RegularFile : io::Replace::Nothing, "bag");
+    // An unfinished recording of somebody's (rosbag record leaves *.bag.active) is no scratch file.
+    io::requireOutputPath(active_path_, {}, io::Replace::Nothing, "bag in progress");
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw std::runtime_error(e.what());
+  }
   try
   {
     bag_.open(active_path_, rosbag::bagmode::Write);

@@ -26,8 +26,8 @@ geometry_msgs::PoseStamped poseMsg(const Eigen::Isometry3d& p, const ros::Time& 
 }  // namespace
 
 ExperimentBag::ExperimentBag(const std::string& path, const learning::TrajectoryLibraryFile& library,
-                             const std::string& library_path)
-  : bag_(path), offset_(kFirstStamp)
+                             const std::string& library_path, bool replace)
+  : bag_(path, replace), offset_(kFirstStamp)
 {
   std_msgs::Header header;
   header.stamp = ros::Time(kFirstStamp);

@@ -4,6 +4,7 @@
 
 #include "fuzzy_visual_servo/estimation/sim_calibration.h"
 #include "fuzzy_visual_servo/io/fll_export.h"
+#include "fuzzy_visual_servo/io/output_path.h"
 #include "tool_support.h"
 
 namespace fvs = fuzzy_visual_servo;
@@ -39,18 +40,37 @@ int main(int argc, char** argv)
   const std::string out_dir = o.get("--out-dir", ".");
 
   fvs::estimation::CalibrationSettings s;
-  s.yaw.max_angle = s.pitch.max_angle = o.number("--beta-max", s.yaw.max_angle);
-  s.yaw.step = s.pitch.step = o.number("--beta-step", s.yaw.step);
-  s.yaw.frames = s.pitch.frames = int(o.number("--angle-frames", s.yaw.frames));
-  s.range.near_distance = o.number("--range-near", s.range.near_distance);
-  s.range.far_distance = o.number("--range-far", s.range.far_distance);
-  s.range.rules = int(o.number("--range-rules", s.range.rules));
-  s.range.frames = int(o.number("--range-frames", s.range.frames));
+  s.yaw.max_angle = s.pitch.max_angle = o.number("--beta-max", s.yaw.max_angle, 0.01, 1.4);
+  s.yaw.step = s.pitch.step = o.number("--beta-step", s.yaw.step, 1e-4, s.yaw.max_angle);
+  s.yaw.frames = s.pitch.frames = int(o.count("--angle-frames", s.yaw.frames, 1));
+  s.range.near_distance = o.number("--range-near", s.range.near_distance, 0.01, 10.0);
+  s.range.far_distance = o.number("--range-far", s.range.far_distance, 0.01, 10.0);
+  if (!(s.range.near_distance < s.range.far_distance))
+    throw fvs::tools::UsageError("--range-near " + std::to_string(s.range.near_distance) + " m must be less than --range-far " +
+                                 std::to_string(s.range.far_distance) + " m");
+  s.range.rules = int(o.count("--range-rules", s.range.rules, 2));
+  s.range.frames = int(o.count("--range-frames", s.range.frames, 1));
+  // Nothing is written over an input or over anything but a regular file.
+  std::vector<std::string> outputs;
+  for (const char* file : { "yaw", "pitch", "range" })
+    for (const char* extension : { ".yaml", ".fll" })
+      if (std::string(extension) == ".yaml" || o.has("--fll"))
+      {
+        outputs.push_back(out_dir + "/" + file + extension);
+        try
+        {
+          fvs::io::requireOutputPath(outputs.back(), { scenario_file, urdf_file });
+        }
+        catch (const std::invalid_argument& e)
+        {
+          throw fvs::tools::UsageError(e.what());
+        }
+      }
 
   fvs::io::Provenance provenance;
   provenance.tool = "fuzzy_visual_servo/calibrate";
   provenance.scenario = fvs::tools::baseName(scenario_file);
-  provenance.date = o.get("--date", fvs::tools::provenanceDate());
+  provenance.date = fvs::tools::provenanceDate(o);
   provenance.setParameter("beta_max", s.yaw.max_angle);
   provenance.setParameter("beta_step", s.yaw.step);
   provenance.setParameter("angle_frames", s.yaw.frames);

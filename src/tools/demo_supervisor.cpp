@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <ros/ros.h>
 
+#include "fuzzy_visual_servo/io/yaml_io.h"
 #include "fuzzy_visual_servo/control/law_file.h"
 #include "fuzzy_visual_servo/experiments/servo_runner.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
@@ -70,8 +71,15 @@ public:
     const std::string text = summary(results);
     std::cout << "\n" << text << std::flush;
     const std::string file = pnh_.param<std::string>("summary_file", "");
-    if (!file.empty() && !(std::ofstream(file) << text))
-      std::cerr << "demo_supervisor: cannot write " << file << "\n";
+    if (!file.empty())
+      try
+      {
+        io::writeFileAtomically(file, text);  // only ever over a regular file
+      }
+      catch (const std::exception& e)
+      {
+        std::cerr << "demo_supervisor: " << e.what() << "\n";
+      }
     return allArrived(results) ? 0 : 1;
   }
 

@@ -35,8 +35,12 @@ int main(int argc, char** argv)
   fvs::sim::ScaraSimulator simulator(
       fvs::sim::loadScenario(o.path("--scenario", "config/scenario_paper.yaml")),
       o.path("--urdf", "urdf/scara.urdf"));
-  const auto grid = fvs::estimation::accuracyGrid(o.number("--max-yaw", 20.0 * M_PI / 180.0), o.number("--near", 0.15),
-                                                  o.number("--far", 0.35), int(o.number("--steps", 7)));
+  const double near = o.number("--near", 0.15, 0.01, 10.0), far = o.number("--far", 0.35, 0.01, 10.0);
+  if (!(near < far))
+    throw fvs::tools::UsageError("--near " + std::to_string(near) + " m must be less than --far " + std::to_string(far) +
+                                 " m");
+  const auto grid = fvs::estimation::accuracyGrid(o.number("--max-yaw", 20.0 * M_PI / 180.0, 0.0, 1.4), near, far,
+                                                  int(o.count("--steps", 7, 2)));
   const fvs::estimation::AccuracyReport r =
       fvs::estimation::measureAccuracy(simulator, tables, grid, fvs::features::QuadDetectorConfig());
   std::printf("estimator_accuracy: %zu of %zu views (noise sigma %.1f grey levels)\n", r.views, grid.size(),

@@ -8,13 +8,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "fuzzy_visual_servo/control/law_file.h"
+#include "fuzzy_visual_servo/control/servo_session.h"
 #include "fuzzy_visual_servo/experiments/ablation.h"
 #include "fuzzy_visual_servo/experiments/report.h"
 #include "fuzzy_visual_servo/experiments/tracking.h"
 #include "fuzzy_visual_servo/experiments/training.h"
+#include "fuzzy_visual_servo/io/output_path.h"
 #include "fuzzy_visual_servo/io/yaml_io.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
@@ -36,7 +39,7 @@ const char* const kUsage =
     "       experiment track [--from x,y,z] [--to x,y,z] [--speed V] [--object-yaw RAD] [--camera x,y,z]\n"
     "                        [--law L] [--network N] [LEARNT] [COMMON]\n"
     "       experiment ablation [--start x,y,z[,yaw]]... [--networks N,N,...] [LEARNT] [COMMON]\n"
-    "COMMON: [--out DIR] [--scenario FILE] [--urdf FILE] [--rules-dir DIR] [--bag OUT.bag]\n"
+    "COMMON: [--out DIR] [--scenario FILE] [--urdf FILE] [--rules-dir DIR] [--bag OUT.bag [--force]]\n"
     "LEARNT: [--fmfnn FILE] [--trajectories FILE] [--laws-dir DIR]\n"
     "train records the linear moves L1..L4 -> T (one D, that of L1), trains one FMFNN per class for N trials\n"
     "  (default 10; Eq. 11 on the firing rules, d = 1 by default), each followed by a run with learning frozen,\n"
@@ -56,7 +59,9 @@ const char* const kUsage =
     "Output: --out DIR (default a new runs/<subcommand>-<n>) gets summary.json and CSV time series\n"
     "  (train also initial_fmfnn.yaml, the networks before learning; ablation and learning-rules a Markdown\n"
     "  table); --bag OUT.bag also writes the runs with the topics record.launch records (features, estimate,\n"
-    "  camera_motion, servo_state, trajectory_samples, ground_truth/*, reference_trajectories).\n"
+    "  camera_motion, servo_state, trajectory_samples, ground_truth/*, reference_trajectories); an existing\n"
+    "  OUT.bag is replaced only with --force. Nothing is written over an input or anything but a regular file,\n"
+    "  and a subcommand that fails writes nothing: the outputs are written once everything ran.\n"
     "Tables: --rules-dir DIR holds the estimator's yaw.yaml, pitch.yaml, range.yaml (default the package's\n"
     "  config/rules); --fmfnn and --trajectories default to config/rules/fmfnn.yaml, trajectories.yaml.\n";
 
@@ -70,23 +75,105 @@ std::set<std::string> with(std::set<std::string> a, const std::set<std::string>&
   return a;
 }
 
-/// --out, or the first runs/<name>-<n> that does not exist yet.
-fs::path outputFolder(const fvs::tools::Options& o, const std::string& name)
-{
-  fs::path out;
-  if (o.has("--out"))
-    out = o.get("--out", "");
-  else
-    for (int n = 1; out.empty() || fs::exists(out); ++n)
-      out = fs::path("runs") / (name + "-" + std::to_string(n));
-  fs::create_directories(out);
-  return out;
-}
+/// The files a subcommand reads, by option, with the package's defaults.
+const std::map<std::string, std::string> kInputDefaults = { { "--scenario", "config/scenario_paper.yaml" },
+                                                            { "--urdf", "urdf/scara.urdf" },
+                                                            { "--fmfnn", "config/rules/fmfnn.yaml" },
+                                                            { "--trajectories", "config/rules/trajectories.yaml" } };
 
-void write(const fs::path& path, const std::string& text)
+/// Where a subcommand writes, all of it checked before anything runs and written only once
+/// everything ran: the output folder (--out, or the first runs/<name>-<n> that does not exist
+/// yet), created with its first file, other files it names, and --bag. Nothing is written over
+/// an input or over anything that is not a regular file, and a bag over nothing at all unless
+/// --force (io::requireOutputPath()). A subcommand that fails leaves no folder and no bag.
+class Outputs
 {
-  fvs::io::writeFileAtomically(path.string(), text);
-}
+public:
+  /// @param reads the options naming files the subcommand reads (kInputDefaults), besides the
+  ///        estimator's tables in --rules-dir and, with laws, the law files in --laws-dir
+  Outputs(const fvs::tools::Options& o, const std::string& name, const std::vector<std::string>& reads, bool laws)
+  {
+    for (const std::string& key : reads)
+      inputs_.push_back(o.path(key, kInputDefaults.at(key)));
+    const fvs::estimation::EstimatorTablePaths tables =
+        fvs::estimation::EstimatorTablePaths::inDirectory(o.path("--rules-dir", "config/rules"));
+    inputs_.insert(inputs_.end(), { tables.yaw, tables.pitch, tables.range });
+    if (laws)
+      for (const char* law : { "paper", "predictive" })
+        inputs_.push_back(o.path("--laws-dir", "config") + "/law_" + law + ".yaml");
+    if (o.has("--out"))
+      folder_ = o.get("--out", "");
+    else
+      for (int n = 1; folder_.empty() || fs::exists(fs::symlink_status(folder_)); ++n)
+        folder_ = fs::path("runs") / (name + "-" + std::to_string(n));
+    const fs::file_status status = fs::symlink_status(folder_);
+    if (fs::exists(status) && !fs::is_directory(status))
+      throw fvs::tools::UsageError("--out " + folder_.string() + ": exists and is not a directory");
+    if (o.has("--bag"))
+    {
+      bag_ = o.get("--bag", "");
+      std::vector<std::string> taken = inputs_;
+      taken.push_back(folder_.string());
+      check(bag_, taken, o.has("--force") ? fvs::io::Replace::RegularFile : fvs::io::Replace::Nothing, "--bag");
+      const fs::path parent = fs::path(bag_).parent_path();
+      if (!parent.empty() && !fs::is_directory(parent))
+        throw fvs::tools::UsageError("--bag " + bag_ + ": no directory " + parent.string());
+      force_bag_ = o.has("--force");
+    }
+  }
+
+  /// A file the subcommand will write outside the folder (train's --tables-out), checked now.
+  std::string claim(const fs::path& path) const
+  {
+    check(path.string(), inputs_, fvs::io::Replace::RegularFile, "output");
+    return path.string();
+  }
+
+  /// The files the subcommand will write into the folder, checked now, before anything runs.
+  void claimInFolder(const std::vector<std::string>& files) const
+  {
+    for (const std::string& file : files)
+      claim(folder_ / file);
+  }
+
+  /// Writes `text` to `file` in the output folder, creating the folder.
+  void write(const std::string& file, const std::string& text) const
+  {
+    const fs::path path = folder_ / file;
+    check(path.string(), inputs_, fvs::io::Replace::RegularFile, "output");
+    fs::create_directories(folder_);
+    fvs::io::writeFileAtomically(path.string(), text);
+  }
+
+  const fs::path& folder() const { return folder_; }
+  bool hasBag() const { return !bag_.empty(); }
+  /// The --bag, opened now: write the runs into it and close it.
+  std::unique_ptr<fvs::bag_io::ExperimentBag> openBag(const fvs::learning::TrajectoryLibraryFile& library,
+                                                      const std::string& library_path) const
+  {
+    return std::make_unique<fvs::bag_io::ExperimentBag>(bag_, library, library_path, force_bag_);
+  }
+  const std::string& bag() const { return bag_; }
+
+private:
+  static void check(const std::string& path, const std::vector<std::string>& not_these, fvs::io::Replace replace,
+                    const std::string& what)
+  {
+    try
+    {
+      fvs::io::requireOutputPath(path, not_these, replace, what);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw fvs::tools::UsageError(e.what());
+    }
+  }
+
+  std::vector<std::string> inputs_;
+  fs::path folder_;
+  std::string bag_;
+  bool force_bag_ = false;
+};
 
 struct Setup
 {
@@ -118,12 +205,12 @@ struct LearntTables
 
 LearntTables loadLearntTables(const fvs::tools::Options& o)
 {
-  const std::string fmfnn = o.path("--fmfnn", "config/rules/fmfnn.yaml");
-  const std::string library = o.path("--trajectories", "config/rules/trajectories.yaml");
-  LearntTables t{ fmfnn, library, fvs::learning::loadFmfnnSet(fmfnn), fvs::learning::loadTrajectoryLibrary(library), 0.0 };
-  fvs::learning::requireMatchingClasses(t.file.set, t.library.library, fmfnn + " and " + library);
-  t.f3_at_d = t.library.library.fullSpeedF3AtD();
-  return t;
+  // Validated as the ServoController nodelet validates its tables.
+  const auto tables = fvs::control::loadServoTables(
+      { o.path("--fmfnn", kInputDefaults.at("--fmfnn")), o.path("--trajectories", kInputDefaults.at("--trajectories")),
+        fvs::estimation::EstimatorTablePaths::inDirectory(o.path("--rules-dir", "config/rules")).range });
+  return LearntTables{ tables->paths.fmfnn, tables->paths.trajectory_library, tables->fmfnn, tables->trajectories,
+                       tables->trajectories.library.fullSpeedF3AtD() };
 }
 
 /// The scenario's servo parameters with a law file's: law_<name>.yaml in --laws-dir (default the
@@ -176,14 +263,17 @@ std::vector<std::pair<Eigen::Vector3d, double>> parseStarts(const fvs::tools::Op
   return starts;
 }
 
-/// --bag for servo and track: the runs with the learnt tables' trajectory library.
-template <class Runs>
-void writeBag(const fvs::tools::Options& o, const LearntTables& learnt, Runs runs)
+/// --bag, when given: the runs (each as the next trial) with the library they used.
+void writeBag(const Outputs& out, const fvs::learning::TrajectoryLibraryFile& library, const std::string& library_path,
+              const std::vector<const std::vector<ex::ServoSample>*>& runs)
 {
-  fvs::bag_io::ExperimentBag bag(o.get("--bag", ""), learnt.library, learnt.library_path);
-  runs(bag);
-  bag.close();
-  std::printf("wrote %s\n", o.get("--bag", "").c_str());
+  if (!out.hasBag())
+    return;
+  const std::unique_ptr<fvs::bag_io::ExperimentBag> bag = out.openBag(library, library_path);
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    bag->writeRun(*runs[i], i + 1);
+  bag->close();
+  std::printf("wrote %s\n", out.bag().c_str());
 }
 
 fvs::learning::LearningParameters learningOptions(const fvs::tools::Options& o)
@@ -242,12 +332,13 @@ RecordedClasses recordClasses(ex::ExperimentRig& rig, bool print)
 }
 
 /// summary.json and a Markdown table into the output folder, the table also printed.
-void writeSummaryAndTable(const fs::path& out, const std::string& summary, const std::string& table,
+void writeSummaryAndTable(const Outputs& out, const std::string& summary, const std::string& table,
                           const std::string& table_file)
 {
-  write(out / "summary.json", summary);
-  write(out / table_file, table);
-  std::printf("%swrote %s and %s\n", table.c_str(), (out / "summary.json").c_str(), (out / table_file).c_str());
+  out.write("summary.json", summary);
+  out.write(table_file, table);
+  std::printf("%swrote %s and %s\n", table.c_str(), (out.folder() / "summary.json").c_str(),
+              (out.folder() / table_file).c_str());
 }
 
 /// What servo and track run on: the rig, the learnt tables, the law and the networks chosen.
@@ -289,16 +380,19 @@ std::string percentList(const std::vector<double>& values)
 
 int train(const fvs::tools::Options& o)
 {
-  Setup setup = makeRig(o);
-  ex::ExperimentRig& rig = *setup.rig;
   ex::TrainingOptions options;
   options.trials = o.count("--trials", options.trials, 1);
-  options.layout.rule_count = o.count("--rules", options.layout.rule_count, 1);
+  options.layout.rule_count = o.count("--rules", options.layout.rule_count, 3);
   options.hold_samples = o.count("--hold", options.hold_samples, 1);
   options.learning = learningOptions(o);
-  const fs::path out = outputFolder(o, "train");
-  const fs::path tables_out = o.has("--tables-out") ? fs::path(o.get("--tables-out", "")) : out;
-  fs::create_directories(tables_out);
+  const std::string date = fvs::tools::provenanceDate(o);
+  const Outputs out(o, "train", { "--scenario", "--urdf" }, false);
+  const fs::path tables_out = o.has("--tables-out") ? fs::path(o.get("--tables-out", "")) : out.folder();
+  out.claimInFolder({ "initial_fmfnn.yaml", "trials.csv", "linear_moves.csv", "summary.json" });
+  const std::string library_out = out.claim(tables_out / "trajectories.yaml");
+  const std::string fmfnn_out = out.claim(tables_out / "fmfnn.yaml");
+  Setup setup = makeRig(o);
+  ex::ExperimentRig& rig = *setup.rig;
 
   const RecordedClasses classes = recordClasses(rig, true);
   const fvs::learning::TrajectoryLibrary& library = classes.library;
@@ -315,31 +409,27 @@ int train(const fvs::tools::Options& o)
   fvs::io::Provenance provenance;
   provenance.tool = "fuzzy_visual_servo/experiment train";
   provenance.scenario = fvs::tools::baseName(setup.scenario_file);
-  provenance.date = o.get("--date", fvs::tools::provenanceDate());
+  provenance.date = date;
   fvs::io::Provenance library_provenance = provenance;
   library_provenance.setParameter("linear_move_acceleration", rig.scenario().motion.linear_move_acceleration);
   library_provenance.parameters["starts"] = "trial_starts";
   // Closed-loop retraining and the nodelet's learning trials servo from them.
   fvs::learning::recordStarts(classes.starts, &library_provenance);
   const fvs::learning::TrajectoryLibraryFile library_file{ "approach_l1_to_l4", library_provenance, library };
-  fvs::learning::saveTrajectoryLibrary(library_file, (tables_out / "trajectories.yaml").string());
   fvs::learning::recordTraining(options.layout, options.slope, options.learning, options.trials, &provenance);
   provenance.parameters["hold_samples"] = std::to_string(options.hold_samples);
-  fvs::learning::saveFmfnnSet({ "approach_fmfnn", provenance, result.networks }, (tables_out / "fmfnn.yaml").string());
+  std::vector<const std::vector<ex::ServoSample>*> trials;
+  for (const ex::ClassTraining& c : result.classes)
+    for (const ex::TrialResult& t : c.trials)
+      trials.push_back(&t.samples);
+  writeBag(out, library_file, library_out, trials);
+  fs::create_directories(tables_out);
+  fvs::learning::saveTrajectoryLibrary(library_file, library_out);
+  fvs::learning::saveFmfnnSet({ "approach_fmfnn", provenance, result.networks }, fmfnn_out);
   // The networks before learning, which open-loop retraining from this run's bag starts from.
-  fvs::learning::saveFmfnnSet({ "approach_fmfnn_initial", provenance,
-                                fvs::learning::initialFmfnnSet(library, options.layout, options.slope) },
-                              (out / "initial_fmfnn.yaml").string());
-  if (o.has("--bag"))
-  {
-    fvs::bag_io::ExperimentBag bag(o.get("--bag", ""), library_file, (tables_out / "trajectories.yaml").string());
-    std::size_t trial = 0;
-    for (const ex::ClassTraining& c : result.classes)
-      for (const ex::TrialResult& t : c.trials)
-        bag.writeRun(t.samples, ++trial);
-    bag.close();
-    std::printf("train: wrote %s\n", o.get("--bag", "").c_str());
-  }
+  out.write("initial_fmfnn.yaml",
+            fvs::learning::formatFmfnnSet({ "approach_fmfnn_initial", provenance,
+                                            fvs::learning::initialFmfnnSet(library, options.layout, options.slope) }));
 
   std::string csv;
   for (const ex::ClassTraining& c : result.classes)
@@ -350,8 +440,8 @@ int train(const fvs::tools::Options& o)
       };
       csv += csv.empty() ? ex::formatSeriesCsv(t.samples, labels) : ex::formatSeriesCsvRows(t.samples, labels);
     }
-  write(out / "trials.csv", csv);
-  write(out / "linear_moves.csv", ex::formatLinearMovesCsv(classes.recordings));
+  out.write("trials.csv", csv);
+  out.write("linear_moves.csv", ex::formatLinearMovesCsv(classes.recordings));
   const ex::RunSettings settings = { { "trials", std::to_string(options.trials) },
                                      { "rule", fvs::learning::toString(options.learning.rule) },
                                      { "eta", fvs::io::formatDouble(options.learning.eta) },
@@ -360,7 +450,7 @@ int train(const fvs::tools::Options& o)
                                      { "hold", std::to_string(options.hold_samples) },
                                      { "scenario", setup.scenario_file },
                                      { "tables_out", tables_out.string() } };
-  write(out / "summary.json", ex::trainingSummaryJson(result, classes.recordings, settings));
+  out.write("summary.json", ex::trainingSummaryJson(result, classes.recordings, settings));
   for (std::size_t c = 0; c < result.classes.size(); ++c)
     std::printf("train: class %zu: frozen-run RMS [%% of F3^T] before and after each trial: %s; trials_to_converge %s\n",
                 c, percentList(ex::evaluationPercent(result.classes[c], library.trajectory(c).f3_at_t)).c_str(),
@@ -368,8 +458,7 @@ int train(const fvs::tools::Options& o)
                                                      : "never");
   std::printf("train: trials_to_converge %s; wrote %s, %s and %s\n",
               result.trials_to_converge ? std::to_string(result.trials_to_converge).c_str() : "never",
-              (tables_out / "fmfnn.yaml").c_str(), (tables_out / "trajectories.yaml").c_str(),
-              (out / "summary.json").c_str());
+              fmfnn_out.c_str(), library_out.c_str(), (out.folder() / "summary.json").c_str());
   return 0;
 }
 
@@ -404,8 +493,10 @@ fvs::learning::LearningParameters parseRuleConfig(const std::string& text)
 
 int learningRules(const fvs::tools::Options& o)
 {
-  Setup setup = makeRig(o);
-  ex::ExperimentRig& rig = *setup.rig;
+  const Outputs out(o, "learning-rules", { "--scenario", "--urdf" }, false);
+  if (out.hasBag())
+    throw fvs::tools::UsageError("--bag: learning-rules writes no runs");
+  out.claimInFolder({ "summary.json", "learning_rules.md" });
   std::vector<std::string> configs = o.all("--config");
   if (configs.empty())
     configs = { // Eq. (11) as printed: every weight, the error of the current sample.
@@ -421,7 +512,8 @@ int learningRules(const fvs::tools::Options& o)
   ex::TrainingOptions options;
   options.trials = o.count("--trials", 30, 1);
   options.throw_on_failed_run = false;  // a rule that drives the camera away is a result here
-  const fs::path out = outputFolder(o, "learning-rules");
+  Setup setup = makeRig(o);
+  ex::ExperimentRig& rig = *setup.rig;
   const RecordedClasses classes = recordClasses(rig, false);
   std::vector<ex::RuleComparisonRow> rows;
   for (std::size_t i = 0; i < rules.size(); ++i)
@@ -449,6 +541,7 @@ int learningRules(const fvs::tools::Options& o)
 
 int servo(const fvs::tools::Options& o)
 {
+  const Outputs out(o, "servo", { "--scenario", "--urdf", "--fmfnn", "--trajectories" }, true);
   const ServoSetup servo_setup = makeServoSetup(o);
   ex::ExperimentRig& rig = *servo_setup.setup.rig;
   const LearntTables& learnt = servo_setup.learnt;
@@ -457,17 +550,19 @@ int servo(const fvs::tools::Options& o)
   for (const auto& [position, yaw] : starts)
     rig.placeCamera(position, yaw);
 
-  const fs::path out = outputFolder(o, "servo");
+  std::vector<std::string> files;
+  for (std::size_t i = 0; i < starts.size(); ++i)
+    files.push_back("servo_" + std::to_string(i + 1) + ".csv");
+  std::vector<std::string> claimed = files;
+  claimed.push_back("summary.json");
+  out.claimInFolder(claimed);
   ex::ServoRunner runner(rig, servo_setup.networks(), learnt.library.library, servo_setup.parameters);
   ex::ServoRunOptions run_options;
   run_options.library = &learnt.library.library;
   std::vector<ex::ServoRun> runs;
-  std::vector<std::string> files;
   for (std::size_t i = 0; i < starts.size(); ++i)
   {
     runs.push_back(ex::runServo(runner, starts[i].first, starts[i].second, run_options));
-    files.push_back("servo_" + std::to_string(i + 1) + ".csv");
-    write(out / files.back(), ex::formatSeriesCsv(runs.back().samples));
     const ex::ServoMetrics& m = runs.back().metrics;
     std::printf("servo: start (%.4f, %.4f, %.4f) m yaw %.3f: %s after %zu samples (A->D %zu), final error %.3f mm, "
                 "D->T path error mean %.3f mm max %.3f mm, overshoot %.3f mm, F3 RMS error %.2f %%, Eq. 12 classes "
@@ -478,13 +573,14 @@ int servo(const fvs::tools::Options& o)
                 m.overshoot * 1000.0, m.f3_rms_error_pct, m.eq12.lower, m.eq12.upper, m.eq12.upper_weight,
                 m.ad_path_ratio);
   }
-  write(out / "summary.json", ex::servoSummaryJson(runs, files, learnt.f3_at_d, servo_setup.settings()));
-  std::printf("servo: wrote %s\n", (out / "summary.json").c_str());
-  if (o.has("--bag"))
-    writeBag(o, learnt, [&](fvs::bag_io::ExperimentBag& bag) {
-      for (std::size_t i = 0; i < runs.size(); ++i)
-        bag.writeRun(runs[i].samples, i + 1);
-    });
+  std::vector<const std::vector<ex::ServoSample>*> series;
+  for (const ex::ServoRun& r : runs)
+    series.push_back(&r.samples);
+  writeBag(out, learnt.library, learnt.library_path, series);
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    out.write(files[i], ex::formatSeriesCsv(runs[i].samples));
+  out.write("summary.json", ex::servoSummaryJson(runs, files, learnt.f3_at_d, servo_setup.settings()));
+  std::printf("servo: wrote %s\n", (out.folder() / "summary.json").c_str());
   bool all = true;
   for (const ex::ServoRun& r : runs)
     all = all && r.metrics.arrived;
@@ -493,6 +589,10 @@ int servo(const fvs::tools::Options& o)
 
 int ablation(const fvs::tools::Options& o)
 {
+  const Outputs out(o, "ablation", { "--scenario", "--urdf", "--fmfnn", "--trajectories" }, true);
+  if (out.hasBag())
+    throw fvs::tools::UsageError("--bag: ablation writes no runs");
+  out.claimInFolder({ "summary.json", "ablation.md" });
   Setup setup = makeRig(o);
   ex::ExperimentRig& rig = *setup.rig;
   const LearntTables learnt = loadLearntTables(o);
@@ -512,7 +612,6 @@ int ablation(const fvs::tools::Options& o)
   std::vector<fvs::control::ServoParameters> laws;
   for (const char* law : { "paper", "predictive" })
     laws.push_back(lawParameters(o, rig, learnt.f3_at_d, law));
-  const fs::path out = outputFolder(o, "ablation");
   const std::vector<ex::AblationRun> rows =
       ex::runAblation(rig, laws, networks, starts, learnt.file, learnt.library.library);
   const ex::RunSettings settings = { { "scenario", setup.scenario_file },
@@ -525,6 +624,8 @@ int ablation(const fvs::tools::Options& o)
 
 int track(const fvs::tools::Options& o)
 {
+  const Outputs out(o, "track", { "--scenario", "--urdf", "--fmfnn", "--trajectories" }, true);
+  out.claimInFolder({ "track.csv", "summary.json" });
   const ServoSetup servo_setup = makeServoSetup(o);
   ex::ExperimentRig& rig = *servo_setup.setup.rig;
   const LearntTables& learnt = servo_setup.learnt;
@@ -536,22 +637,34 @@ int track(const fvs::tools::Options& o)
   if (o.has("--camera"))
     options.camera_start = fvs::tools::parsePoint("--camera", o.get("--camera", ""));
   options.speed = o.number("--speed", options.speed);
-  if (!(options.speed > 0.0) || !std::isfinite(options.speed))
-    throw fvs::tools::UsageError("--speed: must be positive [m/s]");
-  options.object_yaw = o.number("--object-yaw", options.object_yaw);
-
-  const ex::TrackingResult result = ex::runTracking(rig, servo_setup.networks(), learnt.library.library, servo_setup.parameters, options);
-  const fs::path out = outputFolder(o, "track");
-  write(out / "track.csv", ex::formatSeriesCsv(result.samples));
-  write(out / "summary.json", ex::trackingSummaryJson(result, options, "track.csv", servo_setup.settings()));
-  if (o.has("--bag"))
-    writeBag(o, learnt, [&](fvs::bag_io::ExperimentBag& bag) { bag.writeRun(result.samples, 1); });
+  options.object_yaw = o.number("--object-yaw", options.object_yaw, -M_PI, M_PI);
+  ex::TrackingResult result;
+  try
+  {
+    result = ex::runTracking(rig, servo_setup.networks(), learnt.library.library, servo_setup.parameters, options);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw fvs::tools::UsageError(e.what());
+  }
+  writeBag(out, learnt.library, learnt.library_path, { &result.samples });
+  out.write("track.csv", ex::formatSeriesCsv(result.samples));
+  out.write("summary.json", ex::trackingSummaryJson(result, options, "track.csv", servo_setup.settings()));
   std::printf("track: square from (%.4f, %.4f, %.4f) to (%.4f, %.4f, %.4f) m at %.1f mm/s, law %s, network %s: "
               "steady-state error %.3f mm (max %.3f mm over %zu samples), along the camera's Y axis %.3f mm; wrote %s\n",
               options.object_start.x(), options.object_start.y(), options.object_start.z(), options.object_end.x(),
               options.object_end.y(), options.object_end.z(), options.speed * 1000.0, servo_setup.law.c_str(),
               servo_setup.network.name().c_str(), result.steady_state_error * 1000.0, result.steady_state_error_max * 1000.0,
-              result.steady_state_samples, result.steadyStateErrorY() * 1000.0, (out / "summary.json").c_str());
+              result.steady_state_samples, result.steadyStateErrorY() * 1000.0, (out.folder() / "summary.json").c_str());
+  // A run that lost the square or never reached the steady state is no tracking result.
+  if (result.lost_samples > 0 || result.steady_state_samples == 0)
+  {
+    std::fprintf(stderr, "experiment: track: %s\n",
+                 result.lost_samples > 0 ? ("the square was lost in " + std::to_string(result.lost_samples) +
+                                            " samples (out of view or out of reach)").c_str()
+                                         : "no sample in the steady state (the second half of the square's motion)");
+    return 1;
+  }
   return 0;
 }
 }  // namespace
@@ -569,7 +682,7 @@ int main(int argc, char** argv)
     const std::string command = argv[1];
     const std::set<std::string> learnt = { "--fmfnn", "--trajectories" };
     const auto options = [&](const std::set<std::string>& valued) {
-      fvs::tools::Options o(argc - 1, argv + 1, valued);
+      fvs::tools::Options o(argc - 1, argv + 1, valued, { "--force" });
       if (!o.positional().empty())
         throw fvs::tools::UsageError("unexpected argument " + o.positional().front());
       return o;

@@ -14,6 +14,7 @@
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 #include "fuzzy_visual_servo/experiments/experiment_rig.h"
 #include "fuzzy_visual_servo/experiments/training.h"
+#include "fuzzy_visual_servo/io/output_path.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/retraining.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
@@ -52,21 +53,18 @@ std::string joined(const std::vector<std::string>& items, const char* separator)
   return text;
 }
 
-fs::path canonicalOf(const std::string& path)
+/// Refuses an output that is one of the inputs (also through another spelling or a link), or
+/// that exists and is not a regular file.
+void requireOutput(const std::string& out, const std::vector<std::string>& inputs)
 {
-  std::error_code error;
-  const fs::path canonical = fs::weakly_canonical(fs::absolute(path, error), error);
-  return error ? fs::path(path) : canonical;
-}
-
-/// Refuses an output that is one of the inputs, also through another spelling or a link.
-void requireDistinctOutput(const std::string& out, const std::vector<std::string>& inputs)
-{
-  const fs::path target = canonicalOf(out);
-  for (const std::string& input : inputs)
-    if (canonicalOf(input) == target)
-      throw fvs::tools::UsageError("--out " + out + " is the input " + input +
-                                   "; retraining never overwrites its inputs, choose another output file");
+  try
+  {
+    fvs::io::requireOutputPath(out, inputs, fvs::io::Replace::RegularFile, "--out");
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw fvs::tools::UsageError(e.what());
+  }
 }
 
 std::string fixed(double value, int digits)
@@ -276,7 +274,8 @@ int main(int argc, char** argv)
     for (const char* key : { "--trajectories", "--scenario", "--urdf" })
       if (o.has(key))
         inputs.push_back(o.get(key, ""));
-    requireDistinctOutput(out_path, inputs);
+    requireOutput(out_path, inputs);
+    const std::string date = fvs::tools::provenanceDate(o);
 
     std::string mode = o.get("--mode", "");
     if (!mode.empty() && mode != "open-loop" && mode != "closed-loop")
@@ -325,7 +324,7 @@ int main(int argc, char** argv)
     out.provenance.parameters["retrain_mode"] = mode;
     out.provenance.parameters["retrain_bags"] = joined(bag_names, ",");
     out.provenance.parameters["retrain_table"] = fvs::tools::baseName(in.table_path);
-    out.provenance.date = o.get("--date", fvs::tools::provenanceDate());
+    out.provenance.date = date;
     fvs::learning::saveFmfnnSet(out, out_path);
     std::cout << "retrain: wrote " << out_path << "\n";
     return 0;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <ctime>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <set>
@@ -171,6 +172,31 @@ inline std::string provenanceDate()
   char buffer[16];
   std::strftime(buffer, sizeof buffer, "%Y-%m-%d", std::gmtime(&t));
   return buffer;
+}
+
+/// --date YYYY-MM-DD (a real calendar day), else provenanceDate().
+/// @throws UsageError naming --date for anything else.
+inline std::string provenanceDate(const Options& o)
+{
+  if (!o.has("--date"))
+    return provenanceDate();
+  const std::string text = o.get("--date", "");
+  std::tm day{};
+  std::istringstream in(text);
+  in >> std::get_time(&day, "%Y-%m-%d");
+  std::tm check = day;
+  check.tm_isdst = 0;
+  const bool parsed = !in.fail() && in.peek() == std::char_traits<char>::eof() && text.size() == 10;
+  // A day that does not exist (2026-02-30) comes back from timegm as another one.
+  char round_trip[16] = "";
+  if (parsed)
+  {
+    const std::time_t t = timegm(&check);
+    std::strftime(round_trip, sizeof round_trip, "%Y-%m-%d", std::gmtime(&t));
+  }
+  if (!parsed || text != round_trip)
+    throw UsageError("--date: '" + text + "' is no calendar day YYYY-MM-DD");
+  return text;
 }
 
 /// The last path component.

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -23,6 +25,7 @@
 #include "fuzzy_visual_servo/experiments/training.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
+#include "../support/run_command.h"
 
 namespace fuzzy_visual_servo
 {
@@ -515,6 +518,162 @@ TEST(ExperimentTool, AblationWritesOneRowPerLawNetworkAndStart)
                                           "predictive/initial", "predictive/constant:11" }));
   EXPECT_NE(slurp(out / "ablation.md").find("| predictive | learned |"), std::string::npos);
   fs::remove_all(out);
+}
+
+/// A fresh folder for one test, removed afterwards.
+class ExperimentOutputs : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    dir_ = fs::temp_directory_path() / ("fvs_outputs_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    common_ = " --scenario " + kSource + "/config/scenario_paper.yaml --urdf " + kSource + "/urdf/scara.urdf --rules-dir " +
+              kRules + " --laws-dir " + kSource + "/config --trajectories " + kRules + "trajectories.yaml";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  /// `experiment servo` from A1 with the shipped networks and `extra` options.
+  test_support::CommandResult servo(const std::string& extra) const
+  {
+    return test_support::runCommand(std::string(EXPERIMENT_TOOL) + " servo --start 0.13,0.585,0.108 --fmfnn " + kRules +
+                                    "fmfnn.yaml" + common_ + extra);
+  }
+
+  /// Every entry of the folder, for "nothing new was written".
+  std::set<std::string> entries() const
+  {
+    std::set<std::string> names;
+    for (const auto& e : fs::recursive_directory_iterator(dir_))
+      names.insert(fs::relative(e.path(), dir_).string());
+    return names;
+  }
+
+  fs::path dir_;
+  std::string common_;
+};
+
+TEST_F(ExperimentOutputs, NothingIsWrittenOverAnInputOrAnythingButARegularFile)
+{
+  // An input, under its own name and under another spelling of it.
+  const fs::path fmfnn = dir_ / "my.yaml";
+  fs::copy_file(kRules + "fmfnn.yaml", fmfnn);
+  const std::string before = slurp(fmfnn);
+  const std::string with_mine = std::string(EXPERIMENT_TOOL) + " servo --start 0.13,0.585,0.108 --fmfnn " +
+                                fmfnn.string() + common_ + " --out " + (dir_ / "out").string();
+  for (const std::string& bag : { fmfnn.string(), (dir_ / "." / "my.yaml").string() })
+  {
+    const test_support::CommandResult r = test_support::runCommand(with_mine + " --bag " + bag + " --force");
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("is the input"), std::string::npos) << r.output;
+  }
+  EXPECT_EQ(slurp(fmfnn), before);
+  // A FIFO and a symbolic link are not regular files, with or without --force.
+  const fs::path fifo = dir_ / "fifo.bag", link = dir_ / "link.bag";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  fs::create_symlink(fmfnn, link);
+  for (const fs::path& p : { fifo, link })
+  {
+    const test_support::CommandResult r = servo(" --out " + (dir_ / "out").string() + " --bag " + p.string() + " --force");
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("not a regular file"), std::string::npos) << r.output;
+  }
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(slurp(fmfnn), before);
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  // A summary.json that is a FIFO in the output folder is refused too, before anything runs.
+  fs::create_directories(dir_ / "fifo_out");
+  ASSERT_EQ(::mkfifo((dir_ / "fifo_out" / "summary.json").c_str(), 0600), 0);
+  EXPECT_EQ(servo(" --out " + (dir_ / "fifo_out").string()).status, 2);
+  EXPECT_TRUE(fs::is_fifo(dir_ / "fifo_out" / "summary.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "fifo_out" / "servo_1.csv"));
+}
+
+TEST_F(ExperimentOutputs, ABagIsNotReplacedWithoutForce)
+{
+  const fs::path bag = dir_ / "run.bag";
+  {
+    std::ofstream(bag) << "somebody's recording";
+  }
+  const test_support::CommandResult refused = servo(" --out " + (dir_ / "a").string() + " --bag " + bag.string());
+  EXPECT_EQ(refused.status, 2) << refused.output;
+  EXPECT_NE(refused.output.find("--force"), std::string::npos) << refused.output;
+  EXPECT_EQ(slurp(bag), "somebody's recording");
+  EXPECT_FALSE(fs::exists(dir_ / "a"));
+  const test_support::CommandResult forced = servo(" --out " + (dir_ / "a").string() + " --bag " + bag.string() + " --force");
+  EXPECT_EQ(forced.status, 0) << forced.output;
+  EXPECT_NE(slurp(bag), "somebody's recording");
+  EXPECT_FALSE(fs::exists(bag.string() + ".active"));
+}
+
+TEST_F(ExperimentOutputs, ASubcommandThatFailsLeavesNothingBehind)
+{
+  // A bag in a folder that does not exist, the bag where the output folder goes, a bad range
+  // table, too few rules: refused before anything runs, nothing written.
+  fs::create_directories(dir_ / "bad_rules");
+  for (const char* table : { "yaw.yaml", "pitch.yaml" })
+    fs::copy_file(kRules + table, dir_ / "bad_rules" / table);
+  {
+    std::ofstream(dir_ / "bad_rules" / "range.yaml") << "not: a rule table\n";
+  }
+  const std::set<std::string> before = entries();
+  const std::string out = " --out " + (dir_ / "o6").string();
+  for (const std::string& bad : { servo(out + " --bag " + (dir_ / "nodir" / "x.bag").string()).output,
+                                  servo(out + " --bag " + (dir_ / "o6").string()).output })
+    EXPECT_FALSE(bad.empty());
+  const test_support::CommandResult bad_table = test_support::runCommand(
+      std::string(EXPERIMENT_TOOL) + " servo --start 0.13,0.585,0.108 --fmfnn " + kRules + "fmfnn.yaml --scenario " +
+      kSource + "/config/scenario_paper.yaml --urdf " + kSource + "/urdf/scara.urdf --rules-dir " +
+      (dir_ / "bad_rules").string() + " --laws-dir " + kSource + "/config --trajectories " + kRules +
+      "trajectories.yaml" + out);
+  EXPECT_NE(bad_table.status, 0);
+  EXPECT_NE(bad_table.output.find("range.yaml"), std::string::npos) << bad_table.output;
+  const test_support::CommandResult rules = test_support::runCommand(
+      std::string(EXPERIMENT_TOOL) + " train --rules 1 --trials 1" + common_ + out);
+  EXPECT_EQ(rules.status, 2) << rules.output;
+  const test_support::CommandResult date = test_support::runCommand(
+      std::string(EXPERIMENT_TOOL) + " train --date 2026-13-45 --trials 1" + common_ + out);
+  EXPECT_EQ(date.status, 2) << date.output;
+  EXPECT_NE(date.output.find("--date"), std::string::npos) << date.output;
+  EXPECT_EQ(entries(), before);
+}
+
+TEST_F(ExperimentOutputs, TablesThatDoNotBelongTogetherAreRefusedAsTheNodeletRefusesThem)
+{
+  // Three networks for a library of four classes: accepted headless before, refused by the
+  // nodelet's reload; now one validation (control::ServoTables::validate) for both.
+  learning::FmfnnSetFile shipped = learning::loadFmfnnSet(kRules + "fmfnn.yaml");
+  std::vector<double> keys(shipped.set.deltaF3Keys().begin(), shipped.set.deltaF3Keys().end() - 1);
+  std::vector<learning::Fmfnn> networks;
+  for (std::size_t i = 0; i + 1 < shipped.set.size(); ++i)
+    networks.push_back(shipped.set.network(i));
+  shipped.set = learning::FmfnnSet(keys, networks);
+  const fs::path three = dir_ / "three.yaml";
+  learning::saveFmfnnSet(shipped, three.string());
+  const test_support::CommandResult r = test_support::runCommand(
+      std::string(EXPERIMENT_TOOL) + " servo --fmfnn " + three.string() + common_ + " --out " + (dir_ / "s").string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("do not belong together"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "s"));
+}
+
+TEST_F(ExperimentOutputs, TrackingThatCannotBeOrLosesTheSquareFails)
+{
+  const std::string track = std::string(EXPERIMENT_TOOL) + " track --fmfnn " + kRules + "fmfnn.yaml" + common_ +
+                            " --out " + (dir_ / "t").string();
+  for (const char* bad : { " --speed 10", " --speed 1e-12", " --from 0.43,0.558,0.43 --to 0.43,0.558,0.43",
+                           " --speed nan" })
+  {
+    const test_support::CommandResult r = test_support::runCommand(track + bad);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "t"));
+  // The square carried out of view: a non-zero exit that says so.
+  const test_support::CommandResult lost = test_support::runCommand(track + " --to 0.5,2.0,0.108 --speed 0.05");
+  EXPECT_EQ(lost.status, 1) << lost.output;
+  EXPECT_NE(lost.output.find("lost"), std::string::npos) << lost.output;
 }
 
 }  // namespace

@@ -11,7 +11,7 @@
 // ground_truth/camera_pose and ground_truth/object_pose at each image. Deterministic: the same
 // tables and scenario give a byte-identical bag. Regenerate from the repository root with
 //
-//     .ws/devel/lib/fuzzy_visual_servo/make_retrain_playback_bag --out-dir test/data
+//     .ws/devel/lib/fuzzy_visual_servo/make_retrain_playback_bag --out-dir test/data --force
 #include <filesystem>
 #include <iostream>
 
@@ -19,6 +19,7 @@
 #include "fuzzy_visual_servo/control/servo_session.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 #include "fuzzy_visual_servo/experiments/servo_runner.h"
+#include "fuzzy_visual_servo/io/yaml_io.h"
 #include "fuzzy_visual_servo/ros/experiment_bag.h"
 #include "fuzzy_visual_servo/sim/scenario.h"
 #include "tool_support.h"
@@ -30,10 +31,11 @@ namespace
 {
 const char* const kUsage =
     "usage: make_retrain_playback_bag --out-dir DIR [--scenario FILE] [--urdf FILE] [--rules-dir DIR] [--laws-dir DIR]\n"
-    "                                 [--start x,y,z] [--max-samples N]\n"
+    "                                 [--start x,y,z] [--max-samples N] [--force]\n"
     "Servos from --start (default A1 of the scenario) to T in the headless simulator with the tables of\n"
     "--rules-dir (yaw, pitch, range, fmfnn, trajectories .yaml; default the package's config/rules) and\n"
-    "writes DIR/retrain_playback.bag plus a copy of the tables in DIR/retrain_playback/.\n";
+    "writes DIR/retrain_playback.bag plus a copy of the tables in DIR/retrain_playback/; --force replaces\n"
+    "an existing bag.\n";
 
 constexpr const char* kTables[] = { "yaw.yaml", "pitch.yaml", "range.yaml", "fmfnn.yaml", "trajectories.yaml" };
 constexpr std::size_t kSettleSamples = 4;  // recorded after ARRIVED
@@ -44,7 +46,8 @@ int main(int argc, char** argv)
 {
   return fvs::tools::runTool("make_retrain_playback_bag", kUsage, [&] {
     const fvs::tools::Options o(argc, argv,
-                                { "--out-dir", "--scenario", "--urdf", "--rules-dir", "--laws-dir", "--start", "--max-samples" });
+                                { "--out-dir", "--scenario", "--urdf", "--rules-dir", "--laws-dir", "--start", "--max-samples" },
+                                { "--force" });
     if (!o.has("--out-dir"))
       throw fvs::tools::UsageError("--out-dir is required");
     const fs::path out_dir = o.get("--out-dir", "");
@@ -57,7 +60,7 @@ int main(int argc, char** argv)
     const fs::path snapshot = out_dir / "retrain_playback";
     fs::create_directories(snapshot);
     for (const char* table : kTables)
-      fs::copy_file(rules_dir / table, snapshot / table, fs::copy_options::overwrite_existing);
+      fvs::io::writeFileAtomically((snapshot / table).string(), fvs::io::readTextFile((rules_dir / table).string()));
     const auto estimator_tables =
         fvs::estimation::loadEstimatorTables(fvs::estimation::EstimatorTablePaths::inDirectory(snapshot.string()));
     const auto tables = fvs::control::loadServoTables({ (snapshot / "fmfnn.yaml").string(),
@@ -82,7 +85,8 @@ int main(int argc, char** argv)
                                " visual samples");
 
     const fs::path bag_path = out_dir / "retrain_playback.bag";
-    fvs::bag_io::ExperimentBag bag(bag_path.string(), tables->trajectories, "retrain_playback/trajectories.yaml");
+    fvs::bag_io::ExperimentBag bag(bag_path.string(), tables->trajectories, "retrain_playback/trajectories.yaml",
+                                   o.has("--force"));
     bag.writeRun(run.samples, 1);  // the first start call of a ServoController
     bag.close();
     std::size_t d_to_t_samples = 0, trajectory_class = 0;

@@ -1,5 +1,7 @@
 // Recording D->T feature trajectories to bags and retraining from them: bag_io and the retrain
 // tool on bags written in the fixture (no ROS master needed).
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -385,10 +387,40 @@ TEST_F(RetrainBagTest, RetrainToolNeverWritesOverAnInput)
   const std::string before = readBytes(table);
   const CommandResult r = retrain("--bag " + bag + " --table " + table + " --out " + (dir / "." / "current.yaml").string());
   EXPECT_EQ(r.status, 2) << r.output;
-  expectContains(r.output, { "is the input", "never overwrites" });
+  expectContains(r.output, { "is the input", "nothing is written over an input" });
   EXPECT_EQ(readBytes(table), before);
   EXPECT_EQ(retrain("--bag " + bag + " --table " + table + " --out " + bag).status, 2);
   EXPECT_GT(fs::file_size(bag), 0u);
+}
+
+TEST_F(RetrainBagTest, RetrainToolReplacesOnlyARegularFile)
+{
+  // A FIFO and a symbolic link were replaced by a regular file.
+  const fs::path fifo = dir / "out.fifo", link = dir / "out.link", target = dir / "elsewhere.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::ofstream(target) << "somebody's file";
+  fs::create_symlink(target, link);
+  for (const fs::path& out : { fifo, link, dir })
+  {
+    const CommandResult r = retrain("--bag " + bag + " --table " + table + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    expectContains(r.output, { "not a regular file" });
+  }
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(readBytes(target.string()), "somebody's file");
+}
+
+TEST_F(RetrainBagTest, RetrainToolRefusesALearningRateBeyondAnyUse)
+{
+  const std::string out = (dir / "new.yaml").string();
+  for (const char* eta : { "1e300", "1e-3", "nan", "-1e-6" })
+  {
+    const CommandResult r = retrain("--bag " + bag + " --table " + table + " --out " + out + " --eta " + eta);
+    EXPECT_EQ(r.status, 2) << eta << ": " << r.output;
+    expectContains(r.output, { "eta" });
+  }
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST_F(RetrainBagTest, RetrainToolRefusesATruncatedBag)
@@ -444,6 +476,23 @@ TEST_F(RetrainBagTest, RetrainToolRefusesWrongMessageTypes)
   expectToolRefuses(openLoopArguments(wrong),
                     { wrong, "topic /reference_trajectories", "holds std_msgs/String messages",
                       "expected fuzzy_visual_servo/ReferenceTrajectories" });
+}
+
+TEST_F(RetrainBagTest, RetrainToolRefusesATopicWithTwoMessageTypes)
+{
+  // rosbag's C++ writer keys connections by topic, so the std_msgs/String lands on the
+  // FeatureTrajectorySample connection: its bytes used to end in rosbag's bare "Buffer Overrun".
+  const std::string mixed = (dir / "mixed.bag").string();
+  {
+    bag_io::BagWriter writer(mixed);
+    writer.write("/trajectory_samples", ros::Time(1.0), toMsg(records.front(), std_msgs::Header()));
+    writer.write("/trajectory_samples", ros::Time(1.1), std_msgs::String());
+    writer.write("/trajectory_samples", ros::Time(1.2), toMsg(records[1], std_msgs::Header()));
+    writer.close();
+  }
+  expectToolRefuses(openLoopArguments(mixed),
+                    { mixed, "topic /trajectory_samples", "t = 1.100000 s",
+                      "does not decode as fuzzy_visual_servo/FeatureTrajectorySample" });
 }
 
 TEST_F(RetrainBagTest, RetrainToolRefusesEmptyAndTooShortSegments)

@@ -115,7 +115,8 @@ std::string readTextFile(const std::string& path);
 /// Replaces path by a file holding contents, atomically: writes a temporary file in the same
 /// directory, flushes it to disk and renames it over path. Readers see the old or the new file,
 /// never a partial one. On failure path is untouched and the temporary file removed. A new file
-/// gets mode 0644, a replaced file keeps its mode.
+/// gets mode 0644, a replaced file keeps its mode. Only a regular file is replaced: a directory,
+/// a symbolic link, a FIFO or a device at path is refused (requireOutputPath()).
 /// @throws std::runtime_error naming path and the failing step.
 void writeFileAtomically(const std::string& path, const std::string& contents);
 

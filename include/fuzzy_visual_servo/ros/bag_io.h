@@ -85,12 +85,13 @@ RetrainingInput readRetrainingBags(const std::vector<std::string>& paths, const 
 
 /// Writes a bag of the recording's topics: to `path`.active while open (as rosbag record does),
 /// renamed to path by close(). A writer destroyed without close() removes its file, so a failed
-/// run leaves nothing that looks finished.
+/// run leaves nothing that looks finished. An existing path is refused unless `replace` (a
+/// tool's --force), and then only if it is a regular file; an existing path.active always.
 class BagWriter
 {
 public:
-  /// @throws std::runtime_error naming the file when it cannot be created.
-  explicit BagWriter(const std::string& path);
+  /// @throws std::runtime_error naming the file when it exists (as above) or cannot be created.
+  explicit BagWriter(const std::string& path, bool replace = false);
   ~BagWriter();
   BagWriter(const BagWriter&) = delete;
   BagWriter& operator=(const BagWriter&) = delete;

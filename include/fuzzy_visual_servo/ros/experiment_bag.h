@@ -25,8 +25,9 @@ public:
   /// @param library the desired trajectories the runs used, published once as reference_trajectories
   /// @param library_path the file it was read from (the message's source)
   /// @throws std::runtime_error naming the file when it cannot be created
+  /// @param replace replace an existing regular file at path (BagWriter)
   ExperimentBag(const std::string& path, const learning::TrajectoryLibraryFile& library,
-                const std::string& library_path);
+                const std::string& library_path, bool replace = false);
 
   /// One run as trial `trial` of the bag. Each run's sim clock restarts at 0, so runs are laid one
   /// after the other in the bag's time, a second apart; the trial number tells them apart.
