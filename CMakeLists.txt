@@ -102,6 +102,7 @@ add_library(${PROJECT_NAME}_core
   src/learning/retraining.cpp
   src/learning/trajectory_library_file.cpp
   src/sim/bullet_scara.cpp
+  src/sim/camera_faults.cpp
   src/sim/camera_renderer.cpp
   src/sim/linear_move.cpp
   src/sim/live_run.cpp
@@ -219,6 +220,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_control ${PROJECT_NAME}_core gtest_main)
   target_compile_definitions(test_control PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(test_control PRIVATE ${FVS_WARNINGS})
+
+  catkin_add_gtest(test_camera_faults test/core/test_camera_faults.cpp)
+  target_link_libraries(test_camera_faults ${PROJECT_NAME}_core gtest_main)
+  target_compile_definitions(test_camera_faults PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(test_camera_faults PRIVATE ${FVS_WARNINGS})
 
   catkin_add_gtest(test_experiments test/core/test_experiments.cpp)
   target_link_libraries(test_experiments ${PROJECT_NAME}_core gtest_main)

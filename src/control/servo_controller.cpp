@@ -228,6 +228,7 @@ void ServoController::begin(bool trial)
   pending_yaw_ = 0.0;
   queued_ = CameraIncrement();
   previous_distance_.reset();
+  samples_since_previous_ = 1;
   expected_target_.reset();
   target_motion_.setZero();
   status_.delta_f3 = 0.0;
@@ -314,7 +315,10 @@ void ServoController::identifyApproach(double distance_to_target)
   }
   else
   {
-    status_.delta_f3 = areaChangeAtD(area_at_distance_, distance_at_d_, *previous_distance_ - distance_to_target);
+    // Per visual sample, also across samples without an image.
+    status_.delta_f3 = areaChangeAtD(area_at_distance_, distance_at_d_,
+                                     (*previous_distance_ - distance_to_target) /
+                                         static_cast<double>(samples_since_previous_));
   }
   status_.bracket = networks_.bracket(status_.delta_f3);
 }
@@ -501,7 +505,7 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
       enter(ServoPhase::Lost);
       previous_distance_.reset();  // the closing speed must be measured over one sample
     }
-    observed_ = Observed::Still;
+    observed_ = resting ? Observed::Still : Observed::Lost;
     return status_;
   }
   if (status_.phase == ServoPhase::Lost)
@@ -514,6 +518,7 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
   if (status_.phase != ServoPhase::DToT)
     identifyApproach(distance);  // frozen at D
   previous_distance_ = distance;
+  samples_since_previous_ = 1;
 
   if (status_.phase == ServoPhase::AToD && f.f3 >= parameters_.f3_at_d)
     enter(ServoPhase::DToT);
@@ -554,6 +559,34 @@ ServoCommand ServoController::act(double trial_step)
   return finish(trial_step);
 }
 
+CameraIncrement ServoController::stopIncrement() const
+{
+  CameraIncrement c;
+  if (!predicts())
+    return c;
+  // What the model has still to execute when this command is applied, in that frame (as
+  // predictedGeometry() moves it there), taken back.
+  const double keep = std::exp(-parameters_.lag_pole * parameters_.sample_period);
+  c.translation = -turned(pending_translation_ * keep, pending_yaw_ * (1.0 - keep));
+  c.rotation.y() = -pending_yaw_ * keep;
+  return c;
+}
+
+void ServoController::skipSamples(std::size_t samples)
+{
+  if (samples == 0)
+    return;
+  if (observed_ != Observed::Nothing)
+    throw std::logic_error("ServoController::skipSamples: the last image was observed but not acted on (act())");
+  for (std::size_t i = 0; i < samples; ++i)
+  {
+    advanceModel();
+    remember(CameraIncrement());  // nothing was commanded for the missing image
+  }
+  samples_since_previous_ += samples;
+  expected_target_.reset();  // the tracker predicts one sample ahead; it restarts from the next image
+}
+
 void ServoController::discardObservation()
 {
   if (observed_ != Observed::Nothing)
@@ -570,8 +603,17 @@ ServoCommand ServoController::finish(std::optional<double> trial_step)
   ServoCommand out;
   if (observed != Observed::Moving)
   {
-    remember(CameraIncrement());
-    if (observed == Observed::Still)
+    if (observed == Observed::Lost)
+    {
+      // Stop where the robot will be when this command is executed: what is still under way
+      // is taken back, so the camera stops within the one sample the command delay lets it move
+      // (the paper's law has no model of it: it commands nothing, and the lag runs out).
+      bool limited = false;
+      out.increment = limit(stopIncrement(), &limited);
+      status_.limited = limited;
+    }
+    remember(out.increment);
+    if (observed != Observed::Arrived)
       ++status_.samples_in_phase;
     out.status = status_;
     return out;

@@ -1,5 +1,7 @@
 #include "fuzzy_visual_servo/control/servo_session.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
@@ -73,6 +75,7 @@ std::string ServoSession::start()
 {
   controller_.setParameters(trialParameters());
   recorder_.reset();
+  last_time_.reset();
   ++trial_;
   if (learning_)
   {
@@ -89,6 +92,7 @@ std::string ServoSession::startEvaluation(learning::StepChange change)
   requireLearning("startEvaluation");
   controller_.setParameters(trialParameters());
   recorder_.reset();
+  last_time_.reset();
   ++trial_;
   learning_->beginEvaluation(change);
   controller_.startTrial();
@@ -109,6 +113,23 @@ SessionSample ServoSession::update(const features::QuadFeatures& features, const
 {
   SessionSample out;
   out.trial = trial_;
+  if (!std::isfinite(time))
+    throw std::invalid_argument("ServoSession::update: the image time is not finite");
+  if (last_time_)
+  {
+    const double samples = (time - *last_time_) / parameters_.sample_period;
+    if (!(samples >= 0.5))
+    {
+      // A repeated frame (or one older than the last): no motion for it, as for no image.
+      out.stale = true;
+      out.command.status = controller_.status();
+      return out;
+    }
+    // Beyond a minute without an image the robot model has run out anyway.
+    out.missed_samples = static_cast<std::size_t>(std::lround(std::min(samples, 375.0))) - 1;
+  }
+  controller_.skipSamples(out.missed_samples);
+  last_time_ = time;
   const ServoStatus& observed = controller_.observe(features, estimate);
   std::optional<learning::TrajectorySample> learnt;
   try

@@ -54,6 +54,7 @@ void ExperimentRig::placeCamera(const Eigen::Vector3d& position, double yaw,
   {
     throw std::invalid_argument(start + ": outside the workspace (out of reach of the robot)");
   }
+  faults_.reset();
   if (arrange_scene)
     arrange_scene(simulator_);
   const CameraIntrinsics& k = simulator_.intrinsics();
@@ -70,7 +71,18 @@ void ExperimentRig::placeCamera(const Eigen::Vector3d& position, double yaw,
 Observation ExperimentRig::observe()
 {
   Observation o;
-  o.sample = simulator_.stepVisualSample();
+  simulator_.setObjectHidden(faults_.occludesNext());
+  sim::VisualSample exposure = simulator_.stepVisualSample();
+  simulator_.setObjectHidden(false);
+  o.sample.time = exposure.time;
+  o.sample.camera = exposure.camera;
+  std::optional<sim::VisualSample> delivered = faults_.deliver(std::move(exposure));
+  if (!delivered)
+  {
+    o.delivered = false;
+    return o;
+  }
+  o.sample = std::move(*delivered);
   o.features = extractor_.extract(o.sample.image);
   o.estimate = estimator_.estimate(o.features);
   return o;

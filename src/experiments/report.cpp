@@ -174,6 +174,20 @@ void runMetrics(YAML::Emitter& out, const ServoRun& run)
   key(out, "eq12_weights");
   io::emitDoubles(out, { 1.0 - m.eq12.upper_weight, m.eq12.upper_weight });
   count(out, "cap_bound_samples", m.cap_bound_samples);
+  number(out, "largest_translation_command_mm", m.largest_translation_command * kMillimetre);
+  number(out, "largest_rotation_command_deg", m.largest_rotation_command * 180.0 / M_PI);
+  count(out, "saturated_commands", run.saturated_commands);
+  count(out, "lost_samples", m.lost_samples);
+  key(out, "final_phase");
+  text(out, control::phaseName(m.final_phase));
+  key(out, "camera_faults") << YAML::BeginMap;
+  count(out, "exposures", run.faults.exposures);
+  count(out, "delivered", run.faults.delivered);
+  count(out, "dropped", run.faults.dropped);
+  count(out, "repeated", run.faults.repeated);
+  count(out, "occluded", run.faults.occluded);
+  count(out, "samples_without_image", m.samples_without_image);
+  out << YAML::EndMap;
 }
 }  // namespace
 

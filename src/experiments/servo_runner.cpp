@@ -46,13 +46,29 @@ ServoSample ServoRunner::step()
   if (!begun_)
     throw std::logic_error("ServoRunner: begin() was not called");
   const Observation o = rig_.observe();
-  const control::SessionSample out = session_.update(o.features, o.estimate, o.sample.time);
   ServoSample s;
   s.index = ++index_;
-  s.time = o.sample.time;
+  // Ground truth now, which is the exposure's unless the image is a delayed or repeated one.
+  s.time = rig_.simulator().time();
+  s.camera = rig_.simulator().cameraPose();
+  s.image_time = o.sample.time;
+  control::SessionSample out;
+  if (o.delivered)
+  {
+    out = session_.update(o.features, o.estimate, o.sample.time);
+  }
+  else
+  {
+    // No image, no command: the robot runs out what it was commanded (as ScaraSim without a
+    // camera_motion answering an image).
+    s.delivered = false;
+    out.command.status = session_.controller().status();
+    out.trial = session_.trial();
+  }
+  if (out.command.status.phase == control::ServoPhase::DToT)
+    rig_.faults().markD();
   s.features_valid = o.features.valid;
   s.status = out.command.status;
-  s.camera = o.sample.camera;
   s.features = o.features;
   s.estimate = o.estimate;
   s.camera_optical = rig_.simulator().cameraOpticalPose();
@@ -65,7 +81,8 @@ ServoSample ServoRunner::step()
   s.trajectory_sample = out.trajectory_sample;
   s.trial = out.trial;
   s.trial_ended = out.trial_ended;
-  rig_.simulator().command(s.command);
+  if (o.delivered)
+    rig_.simulator().command(s.command);
   return s;
 }
 
@@ -219,6 +236,14 @@ ServoMetrics servoMetrics(const std::vector<ServoSample>& samples, const Eigen::
     m.cap_bound_samples += it->status.limited ? 1 : 0;
   if (library)
     std::tie(m.f3_rms_error_pct, m.f3_reference_samples) = referenceError(samples, first_dt, *library, m.eq12);
+  for (const ServoSample& s : samples)
+  {
+    m.largest_translation_command = std::max(m.largest_translation_command, s.command.translation.cwiseAbs().maxCoeff());
+    m.largest_rotation_command = std::max(m.largest_rotation_command, s.command.rotation.cwiseAbs().maxCoeff());
+    m.samples_without_image += s.delivered ? 0 : 1;
+    m.lost_samples += s.status.phase == control::ServoPhase::Lost ? 1 : 0;
+  }
+  m.final_phase = samples.back().status.phase;
   return m;
 }
 
@@ -253,12 +278,14 @@ ServoRun runServo(ServoRunner& runner, const Eigen::Vector3d& start, double yaw,
   {
     run.samples.push_back(runner.step());
     const ServoSample& s = run.samples.back();
-    if (s.index == 1 && !s.features_valid)
+    if (s.index == 1 && !s.features_valid && !runner.rig().faults().settings().any())
       throw std::invalid_argument("start " + describePose(start, yaw) + ": the target is not detected in the first image");
     if (s.status.phase == control::ServoPhase::Arrived && settling++ >= options.settle_samples &&
         (!options.library || referenceEnded(run.samples, *options.library)))
       break;
   }
+  run.faults = runner.rig().faults().counts();
+  run.saturated_commands = runner.rig().simulator().commandStatistics().saturated;
   run.metrics = servoMetrics(run.samples, start,
                              static_cast<std::size_t>(runner.rig().scenario().timing.command_delay_samples),
                              options.library);

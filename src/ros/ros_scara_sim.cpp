@@ -106,6 +106,25 @@ void RosScaraSim::configure(const ScaraSimConfig& c)
   render.noise_sigma = c.noise_sigma;
   render.blur_sigma = c.blur_sigma;
   sim_->renderer().setSettings(render);
+  sim::FaultSettings faults;
+  faults.drop_probability = c.drop_probability;
+  faults.delay_samples = c.delay_samples;
+  faults.repeat_probability = c.repeat_probability;
+  faults.occlusion_start = c.occlusion_start;
+  faults.occlusion_samples = c.occlusion_samples;
+  faults.seed = static_cast<std::uint64_t>(c.fault_seed);
+  try
+  {
+    faults_.setSettings(faults);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    ROS_ERROR_NAMED(name_, "faults unchanged: %s", e.what());
+  }
+  if (faults.any())
+    ROS_WARN_NAMED(name_, "camera faults on: drop %.2f, delay %d, repeat %.2f, occlusion %d from image %d",
+                   faults.drop_probability, faults.delay_samples, faults.repeat_probability, faults.occlusion_samples,
+                   faults.occlusion_start);
   real_time_factor_ = c.real_time_factor;
   command_timeout_ = c.command_timeout;
 }
@@ -118,7 +137,7 @@ void RosScaraSim::run()
       pacer_.restart();  // the pacing starts afresh after a pause
     cv::Mat image;
     double t = 0.0;
-    ros::Time stamp;
+    ros::Time stamp, image_stamp;
     {
       std::lock_guard<std::mutex> lock(sim_mutex_);
       const bool visual = sim_->stepControlPeriod();
@@ -127,12 +146,25 @@ void RosScaraSim::run()
       last_stamp_ = stamp;
       publishState(stamp);
       if (visual)
-        image = sim_->renderImage();
+      {
+        // The camera faults decide what, if anything, is published for this exposure.
+        sim_->setObjectHidden(faults_.occludesNext());
+        sim::VisualSample exposure;
+        exposure.image = sim_->renderImage();
+        sim_->setObjectHidden(false);
+        exposure.time = t;
+        exposure.camera = sim_->cameraPose();
+        if (std::optional<sim::VisualSample> delivered = faults_.deliver(std::move(exposure)))
+        {
+          image = delivered->image;
+          image_stamp = rosTime(delivered->time);
+        }
+      }
     }
     if (!image.empty())
     {
-      publishImage(image, stamp);
-      awaitCommand(stamp);
+      publishImage(image, image_stamp);
+      awaitCommand(image_stamp);
     }
     pacer_.pace(t, real_time_factor_);
   }
@@ -235,6 +267,7 @@ bool RosScaraSim::resetCb(ResetCamera::Request& req, ResetCamera::Response& res)
   // The simulation's clock restarted at zero; the ROS clock goes on from the first whole second
   // at least one second after the last stamp, so that no stamp of the new run repeats one of an
   // earlier run and the runs are easy to tell apart in a bag.
+  faults_.reset();  // an occlusion counts from the new run's first image; nothing delayed survives
   epoch_ = ros::Time(std::ceil(last_stamp_.toSec()) + 1.0);
   res.success = true;
   res.start_time = epoch_;

@@ -238,6 +238,8 @@ VisualSample ScaraSimulator::stepVisualSample()
 
 cv::Mat ScaraSimulator::renderImage()
 {
+  if (object_hidden_)
+    return renderer_.render({});
   const auto corners = objectCornersInCamera();
   return renderer_.render(std::vector<Eigen::Vector3d>(corners.begin(), corners.end()));
 }

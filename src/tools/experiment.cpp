@@ -35,7 +35,7 @@ const char* const kUsage =
     "usage: experiment train [--trials N] [--rule printed|paper_sign|membership_weighted] [--eta X]\n"
     "                        [--credit-delay D] [--rules Q] [--hold N] [--date YYYY-MM-DD] [--tables-out DIR] [COMMON]\n"
     "       experiment learning-rules [--trials N] [--config RULE:ETA:D]... [COMMON]\n"
-    "       experiment servo [--start x,y,z[,yaw]]... [--law L] [--network N] [LEARNT] [COMMON]\n"
+    "       experiment servo [--start x,y,z[,yaw]]... [--law L] [--network N] [--fault SPEC] [LEARNT] [COMMON]\n"
     "       experiment track [--from x,y,z] [--to x,y,z] [--speed V] [--object-yaw RAD] [--camera x,y,z]\n"
     "                        [--law L] [--network N] [LEARNT] [COMMON]\n"
     "       experiment ablation [--start x,y,z[,yaw]]... [--networks N,N,...] [LEARNT] [COMMON]\n"
@@ -49,6 +49,10 @@ const char* const kUsage =
     "  side by side and writes one table; no tables are written.\n"
     "servo servos from each --start (default A1..A4 of the scenario) to T; positions in metres in the robot\n"
     "  frame, yaw in radians (default 0: looking along robot +X).\n"
+    "  --fault SPEC: camera faults, comma-separated: drop=P (chance an image is lost), delay=K (images arrive K\n"
+    "  samples late), repeat=P (the previous frame again instead of the new one), occlude=N[@S|@D+S] (the square\n"
+    "  hidden for N samples, N = forever for good, from sample S or S samples after D), noise=SIGMA [grey],\n"
+    "  blur=SIGMA [px], seed=N; e.g. --fault drop=0.1 or --fault occlude=3@D+2 (docs/file_formats.md, Faults).\n"
     "track moves the square from --from to --to at --speed [m/s] with the camera starting at rest at --camera,\n"
     "  looking at it (default the scenario's tracking block, Fig. 11).\n"
     "ablation servos from each start with both laws and each of --networks (default learned,initial,constant:11).\n"
@@ -546,6 +550,19 @@ int servo(const fvs::tools::Options& o)
   ex::ExperimentRig& rig = *servo_setup.setup.rig;
   const LearntTables& learnt = servo_setup.learnt;
   const std::vector<std::pair<Eigen::Vector3d, double>> starts = parseStarts(o, rig);
+  if (o.has("--fault"))
+  {
+    fvs::sim::RenderSettings render = rig.simulator().renderer().settings();
+    try
+    {
+      rig.setFaults(fvs::sim::parseFaultSpec(o.get("--fault", ""), &render));
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw fvs::tools::UsageError(std::string("--fault: ") + e.what());
+    }
+    rig.simulator().renderer().setSettings(render);
+  }
   // Refuse bad starts before anything runs or is written.
   for (const auto& [position, yaw] : starts)
     rig.placeCamera(position, yaw);
@@ -579,7 +596,10 @@ int servo(const fvs::tools::Options& o)
   writeBag(out, learnt.library, learnt.library_path, series);
   for (std::size_t i = 0; i < runs.size(); ++i)
     out.write(files[i], ex::formatSeriesCsv(runs[i].samples));
-  out.write("summary.json", ex::servoSummaryJson(runs, files, learnt.f3_at_d, servo_setup.settings()));
+  ex::RunSettings settings = servo_setup.settings();
+  if (o.has("--fault"))
+    settings["fault"] = o.get("--fault", "");
+  out.write("summary.json", ex::servoSummaryJson(runs, files, learnt.f3_at_d, settings));
   std::printf("servo: wrote %s\n", (out.folder() / "summary.json").c_str());
   bool all = true;
   for (const ex::ServoRun& r : runs)
@@ -693,7 +713,7 @@ int main(int argc, char** argv)
     if (command == "learning-rules")
       return learningRules(options(with(kCommon, { "--trials", "--config" })));
     if (command == "servo")
-      return servo(options(with(with(with(kCommon, learnt), kLaw), { "--start", "--law", "--network" })));
+      return servo(options(with(with(with(kCommon, learnt), kLaw), { "--start", "--law", "--network", "--fault" })));
     if (command == "ablation")
       return ablation(options(with(with(with(kCommon, learnt), kLaw), { "--start", "--networks" })));
     if (command == "track")

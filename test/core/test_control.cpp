@@ -14,6 +14,9 @@
 namespace fvs = fuzzy_visual_servo;
 using fvs::control::ServoController;
 using fvs::control::ServoPhase;
+using fvs::control::ControlLaw;
+using fvs::control::ServoParameters;
+using fvs::CameraIncrement;
 
 namespace
 {
@@ -75,20 +78,37 @@ TEST_F(ControlTest, CommandsStayWithinTheRobotsLimits)
 
 TEST_F(ControlTest, LostTargetStopsAndResumesThePhaseItLeft)
 {
-  controller_.start();
-  auto [f, e] = view(0.26, 0.05, 0.02);
-  controller_.update(f, e);
-  ASSERT_EQ(controller_.phase(), ServoPhase::DToT);
-  fvs::features::QuadFeatures lost;
-  lost.reason = "cut_by_border";
-  for (int i = 0; i < 3; ++i)
+  // The predictive law's first command on losing the square takes back what its robot model
+  // still has under way, so the camera stops within the sample the command delay gives it; the
+  // paper's law has no such model and commands nothing. Both command nothing more while lost.
+  for (const ControlLaw law : { ControlLaw::Predictive, ControlLaw::Paper })
   {
-    const auto c = controller_.update(lost, fvs::estimation::FuzzyEstimate());
-    EXPECT_EQ(c.status.phase, ServoPhase::Lost);
-    EXPECT_EQ(c.increment.translation.norm(), 0.0);
-    EXPECT_EQ(c.increment.rotation.norm(), 0.0);
+    ServoParameters p = controller_.parameters();
+    p.law = law;
+    controller_.setParameters(p);
+    controller_.start();
+    auto [f, e] = view(0.26, 0.05, 0.02);
+    const CameraIncrement moving = controller_.update(f, e).increment;
+    ASSERT_EQ(controller_.phase(), ServoPhase::DToT);
+    ASSERT_GT(moving.translation.norm(), 1e-4);
+    fvs::features::QuadFeatures lost;
+    lost.reason = "cut_by_border";
+    for (int i = 0; i < 3; ++i)
+    {
+      const auto c = controller_.update(lost, fvs::estimation::FuzzyEstimate());
+      EXPECT_EQ(c.status.phase, ServoPhase::Lost);
+      if (i == 0 && law == ControlLaw::Predictive)
+      {
+        // Against the motion, no longer than it (the lag has executed part of it by then).
+        EXPECT_LT(c.increment.translation.dot(moving.translation), 0.0);
+        EXPECT_LT(c.increment.translation.norm(), moving.translation.norm());
+        continue;
+      }
+      EXPECT_EQ(c.increment.translation.norm(), 0.0) << fvs::control::toString(law) << ", lost image " << i;
+      EXPECT_EQ(c.increment.rotation.norm(), 0.0) << fvs::control::toString(law) << ", lost image " << i;
+    }
+    EXPECT_EQ(controller_.update(f, e).status.phase, ServoPhase::DToT);
   }
-  EXPECT_EQ(controller_.update(f, e).status.phase, ServoPhase::DToT);
 }
 
 TEST_F(ControlTest, GazeTurnsTowardTheSquareAtMostOneStepPerSample)

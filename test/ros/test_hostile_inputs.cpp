@@ -18,6 +18,7 @@
 #include "fuzzy_visual_servo/CameraMotion.h"
 #include "fuzzy_visual_servo/ImageFeatures.h"
 #include "fuzzy_visual_servo/PoseEstimate.h"
+#include <dynamic_reconfigure/Reconfigure.h>
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 #include "fuzzy_visual_servo/ros/ros_servo_runner.h"
 #include "fuzzy_visual_servo/ros/spin_until.h"
@@ -191,6 +192,57 @@ TEST_F(HostileInputs, BadInputsAreAnsweredAndTheServoStillArrives)
   // The whole pipeline is still there.
   for (const char* service : { "reset", "pause_physics", "servo_controller/start", "fuzzy_estimator/reload_tables" })
     EXPECT_TRUE(ros::service::exists(service, false)) << service;
+}
+
+/// Sets ScaraSim's camera faults through its dynamic_reconfigure service (the others keep their values).
+bool setFaults(double drop, int occlusion_start, int occlusion_samples)
+{
+  dynamic_reconfigure::Reconfigure srv;
+  dynamic_reconfigure::DoubleParameter d;
+  d.name = "drop_probability";
+  d.value = drop;
+  srv.request.config.doubles.push_back(d);
+  for (const auto& [name, value] : { std::pair<const char*, int>{ "occlusion_start", occlusion_start },
+                                     { "occlusion_samples", occlusion_samples }, { "fault_seed", 3 } })
+  {
+    dynamic_reconfigure::IntParameter i;
+    i.name = name;
+    i.value = value;
+    srv.request.config.ints.push_back(i);
+  }
+  return ros::service::call("scara_sim/set_parameters", srv);
+}
+
+TEST_F(HostileInputs, UnderCameraFaultsTheServoArrivesOrStopsAndSaysLost)
+{
+  fvs::RosServoOptions options;
+  options.wall_timeout = 120.0;
+  options.max_samples = 60;
+  fvs::RosServoRunner runner(nh_, scenario_, options);
+  ASSERT_EQ(runner.waitForPipeline(), "");
+  const double period = scenario_.timing.visual_period;
+
+  // 10 % of the images never published: the servo arrives, and images were missing.
+  ASSERT_TRUE(setFaults(0.1, 0, 1));
+  fvs::RosServoRun run = runner.servoFrom(scenario_.points.test_starts.at(0));
+  ASSERT_EQ(run.failure, "");
+  ASSERT_GT(run.samples.size(), 2u);
+  EXPECT_EQ(run.samples.back().status.phase, fvs::control::ServoPhase::Arrived);
+  EXPECT_LT(run.samples.back().positionError(), 5e-4);
+  std::size_t gaps = 0;
+  for (std::size_t i = 1; i < run.samples.size(); ++i)
+    gaps += run.samples[i].time - run.samples[i - 1].time > 1.5 * period ? 1 : 0;
+  EXPECT_GT(gaps, 0u) << "no image was dropped: the fault did not reach the pipeline";
+
+  // The square hidden for good from the 8th image: LOST, and the camera stops.
+  ASSERT_TRUE(setFaults(0.0, 8, -1));
+  run = runner.servoFrom(scenario_.points.test_starts.at(0));
+  ASSERT_TRUE(setFaults(0.0, 0, 1));
+  ASSERT_GT(run.samples.size(), 12u) << run.failure;
+  EXPECT_EQ(run.samples.back().status.phase, fvs::control::ServoPhase::Lost);
+  const auto& samples = run.samples;
+  EXPECT_LT((samples.back().camera.position - samples[samples.size() - 4].camera.position).norm(), 1e-5)
+      << "the camera still moves with the square gone";
 }
 
 }  // namespace

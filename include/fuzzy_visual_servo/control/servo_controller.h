@@ -185,6 +185,10 @@ public:
   /// Drops the image observe() took without a command (no motion for it), e.g. when the trial's
   /// step could not be computed; the next observe() may follow.
   void discardObservation();
+  /// `samples` visual samples passed without an image (dropped or occluded upstream) since the
+  /// last one: the robot executed no new command in them. The robot model runs them out, and the
+  /// next image's closing speed is measured over all of them.
+  void skipSamples(std::size_t samples);
 
   ServoPhase phase() const { return status_.phase; }
   const ServoStatus& status() const { return status_; }
@@ -219,12 +223,14 @@ private:
   enum class Observed
   {
     Nothing,  ///< no observe() since the last act()
-    Still,    ///< at rest or lost: no motion
+    Still,    ///< at rest: no motion
+    Lost,     ///< the target is lost: stop (the predictive law cancels the motion still under way)
     Arrived,  ///< arrived with this image: no motion
     Moving,   ///< a command to compute from geometry_
   };
   void begin(bool trial);
   ServoCommand finish(std::optional<double> trial_step);
+  CameraIncrement stopIncrement() const;
   void advanceModel();
   Geometry predictedGeometry(const estimation::FuzzyEstimate& e) const;
   bool predicts() const { return parameters_.law == ControlLaw::Predictive; }
@@ -257,6 +263,7 @@ private:
   estimation::FuzzyEstimate estimate_;          ///< of the image observed, for act()
   double distance_at_d_ = 0.0;  ///< Z at F3^D on the L path, from the range table [m]
   std::optional<double> previous_distance_;  ///< estimated distance to T at the last image seen [m]
+  std::size_t samples_since_previous_ = 1;   ///< visual samples from that image to the next one
   std::vector<double> class_steps_;  ///< per class, the closing distance per sample it passed D with [m]
   // Motion commanded but not yet executed, in the frame of the last image: the remainder right
   // after the last applied command and the command that will be applied next.

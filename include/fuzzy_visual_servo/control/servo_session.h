@@ -58,6 +58,9 @@ struct SessionSample
   /// replays exactly; for any other servo TrajectorySampleRecorder's, from F3^D on.
   std::optional<learning::TrajectorySample> trajectory_sample;
   bool trial_ended = false;  ///< this sample ended a learning or evaluation trial; the servo has stopped
+  /// The image is not newer than the last one (a repeated frame): ignored, no motion.
+  bool stale = false;
+  std::size_t missed_samples = 0;  ///< visual samples without an image since the last one (dropped or occluded upstream)
 };
 
 /// One servo session over a set of tables: the controller, the learning trials of §3 as an
@@ -92,9 +95,16 @@ public:
   /// @return "stopped in trial N"
   std::string stop();
   /// The clock went back (a bag played in a loop): what was seen of the D->T phase is forgotten.
-  void clockWentBack() { recorder_.reset(); }
+  void clockWentBack()
+  {
+    recorder_.reset();
+    last_time_.reset();
+  }
 
-  /// One visual sample at time `time` [s] (sim or ROS time of the image).
+  /// One visual sample at time `time` [s] (sim or ROS time of the image's exposure). The
+  /// controller's robot model counts the visual samples since the last image from the times:
+  /// for those without an image the robot executed no new command. An image not newer than the
+  /// last by half a sample period is a repeated frame and gives no motion (SessionSample::stale).
   SessionSample update(const features::QuadFeatures& features, const estimation::FuzzyEstimate& estimate,
                        double time);
 
@@ -127,6 +137,7 @@ private:
   std::optional<learning::OnlineLearning> learning_;
   TrajectorySampleRecorder recorder_;  ///< over tables_->trajectories
   std::size_t trial_ = 0;
+  std::optional<double> last_time_;  ///< of the last image servoed in this trial [s]
 };
 
 }  // namespace control

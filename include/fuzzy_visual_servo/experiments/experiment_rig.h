@@ -10,6 +10,7 @@
 #include "fuzzy_visual_servo/control/servo_controller.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 #include "fuzzy_visual_servo/features/feature_extractor.h"
+#include "fuzzy_visual_servo/sim/camera_faults.h"
 #include "fuzzy_visual_servo/sim/scara_simulator.h"
 
 namespace fuzzy_visual_servo
@@ -20,6 +21,11 @@ namespace experiments
 /// robot's own kinematics), and what the feature extractor and the fuzzy estimator made of it.
 struct Observation
 {
+  /// Whether the camera delivered an image at this sample (sim::CameraFaults); without one,
+  /// sample holds the time and camera pose of the exposure only, features and estimate are empty.
+  bool delivered = true;
+  /// The image delivered (with its own exposure time and pose: an earlier one when delayed or
+  /// repeated).
   sim::VisualSample sample;
   features::QuadFeatures features;
   estimation::FuzzyEstimate estimate;
@@ -58,9 +64,15 @@ public:
   void placeCamera(const Eigen::Vector3d& position, double yaw,
                    const std::function<void(sim::ScaraSimulator&)>& arrange_scene = nullptr);
 
-  /// Runs the simulator to the next visual sample and passes its image through the extractor
-  /// and the estimator.
+  /// Runs the simulator to the next visual sample and passes the image the camera delivers
+  /// (all of them, unless faults are set) through the extractor and the estimator.
   Observation observe();
+
+  /// Camera faults from now on, restarted at every placeCamera(); none by default.
+  /// @throws std::invalid_argument (sim::validateFaultSettings)
+  void setFaults(const sim::FaultSettings& faults) { faults_.setSettings(faults); }
+  sim::CameraFaults& faults() { return faults_; }
+  const sim::CameraFaults& faults() const { return faults_; }
 
   /// The control law's parameters for this scenario: maximum speed and rotation per sample, Z_T,
   /// the robot's lag and the visual sampling period; F3^D as given [px^2], the rest defaults.
@@ -70,6 +82,7 @@ private:
   sim::ScaraSimulator simulator_;
   features::FeatureExtractor extractor_;
   estimation::FuzzyPoseEstimator estimator_;
+  sim::CameraFaults faults_;
 };
 
 /// "(x, y, z) m, yaw Y rad", for messages.

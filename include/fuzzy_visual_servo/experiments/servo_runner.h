@@ -25,7 +25,11 @@ namespace experiments
 struct ServoSample
 {
   std::size_t index = 0;  ///< visual samples since the camera was placed, from 1
-  double time = 0.0;      ///< sim time of the image [s]
+  double time = 0.0;      ///< sim time of the sample [s]
+  /// An image reached the controller at this sample (sim::CameraFaults); without one, nothing
+  /// was commanded and status is the last one.
+  bool delivered = true;
+  double image_time = 0.0;  ///< exposure time of the image the controller saw [s] (time unless delayed or repeated)
   bool features_valid = false;
   control::ServoStatus status;           ///< phase, F3, delta_F3, Psi, estimated errors after the update
   sim::CameraPose camera;                ///< ground truth at the image
@@ -135,6 +139,13 @@ struct ServoMetrics
   /// NaN without a library or when the area never reached F3^D.
   double f3_rms_error_pct = std::numeric_limits<double>::quiet_NaN();
   std::size_t f3_reference_samples = 0;  ///< samples in f3_rms_error_pct
+  /// Largest commanded translation on any axis [m] and heading change [rad] of one sample: never
+  /// beyond the robot's per-sample limits (ServoParameters::max_translation, max_rotation).
+  double largest_translation_command = 0.0;
+  double largest_rotation_command = 0.0;
+  std::size_t samples_without_image = 0;  ///< no image reached the controller (sim::CameraFaults)
+  std::size_t lost_samples = 0;           ///< the controller's phase was LOST
+  control::ServoPhase final_phase = control::ServoPhase::Idle;
 };
 
 /// Metrics of a servo that started at rest at `a` [m]. The controller switches to D->T on an
@@ -160,6 +171,8 @@ struct ServoRun
   double start_yaw = 0.0;
   std::vector<ServoSample> samples;
   ServoMetrics metrics;
+  sim::FaultCounts faults;            ///< what the camera faults did (ExperimentRig::setFaults)
+  std::size_t saturated_commands = 0; ///< commands the simulator had to clip (sim::CommandStatistics::saturated)
 };
 
 /// Servos from a start at rest to T with the learnt networks until ARRIVED (plus

@@ -19,6 +19,7 @@
 #include "fuzzy_visual_servo/ResetCamera.h"
 #include "fuzzy_visual_servo/ScaraSimConfig.h"
 #include "fuzzy_visual_servo/SetObjectMotion.h"
+#include "fuzzy_visual_servo/sim/camera_faults.h"
 #include "fuzzy_visual_servo/sim/live_run.h"
 #include "fuzzy_visual_servo/sim/scara_simulator.h"
 
@@ -64,6 +65,7 @@ private:
   ros::NodeHandle nh_, pnh_;
   std::string name_;  ///< for the log
   std::unique_ptr<sim::ScaraSimulator> sim_;
+  sim::CameraFaults faults_;  ///< between the renderer and camera/image_raw; under sim_mutex_
   std::mutex sim_mutex_;
   sensor_msgs::CameraInfo camera_info_;
   std::atomic<double> real_time_factor_{ 0.0 };

@@ -112,6 +112,10 @@ public:
   VisualSample stepVisualSample();
   /// Takes an image now (advances the noise sequence).
   cv::Mat renderImage();
+  /// Images show the background only, as if something covered the square (CameraFaults); a
+  /// reset does not change it.
+  void setObjectHidden(bool hidden) { object_hidden_ = hidden; }
+  bool objectHidden() const { return object_hidden_; }
 
   double time() const { return static_cast<double>(step_) * dt_; }  ///< sim time [s]
   std::uint64_t physicsSteps() const { return step_; }
@@ -179,6 +183,7 @@ private:
   std::optional<LinearMoveProfile> move_;
   std::optional<LinearMoveInfo> move_info_;
   CommandStatistics stats_;
+  bool object_hidden_ = false;
 };
 
 }  // namespace sim

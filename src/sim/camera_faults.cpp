@@ -1,0 +1,191 @@
+#include "fuzzy_visual_servo/sim/camera_faults.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace fuzzy_visual_servo
+{
+namespace sim
+{
+namespace
+{
+void requireRange(double value, double lo, double hi, const std::string& what, const char* field)
+{
+  if (!(std::isfinite(value) && value >= lo && value <= hi))
+  {
+    std::ostringstream m;
+    m << what << ": " << field << " " << value << " is outside [" << lo << ", " << hi << "]";
+    throw std::invalid_argument(m.str());
+  }
+}
+
+double parseNumber(const std::string& key, const std::string& text)
+{
+  std::size_t used = 0;
+  double value = 0.0;
+  try
+  {
+    value = std::stod(text, &used);
+  }
+  catch (const std::exception&)
+  {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(value))
+    throw std::invalid_argument("fault " + key + ": '" + text + "' is not a finite number");
+  return value;
+}
+
+int parseCount(const std::string& key, const std::string& text)
+{
+  const double value = parseNumber(key, text);
+  if (value != std::floor(value) || std::abs(value) > 1e9)
+    throw std::invalid_argument("fault " + key + ": '" + text + "' is not a whole number");
+  return static_cast<int>(value);
+}
+}  // namespace
+
+void validateFaultSettings(const FaultSettings& s, const std::string& what)
+{
+  requireRange(s.drop_probability, 0.0, 0.9, what, "drop_probability");
+  requireRange(s.repeat_probability, 0.0, 0.9, what, "repeat_probability");
+  requireRange(s.delay_samples, 0, 10, what, "delay_samples [visual samples]");
+  requireRange(s.occlusion_start, 0, 1e6, what, "occlusion_start [visual samples]");
+  if (s.occlusion_start > 0 && s.occlusion_samples != -1)
+    requireRange(s.occlusion_samples, 1, 10000, what, "occlusion_samples [visual samples] (-1 = for good)");
+}
+
+FaultSettings parseFaultSpec(const std::string& spec, RenderSettings* render)
+{
+  FaultSettings s;
+  RenderSettings r = render ? *render : RenderSettings();
+  std::istringstream in(spec);
+  std::string item;
+  while (std::getline(in, item, ','))
+  {
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw std::invalid_argument("fault '" + item + "': expected key=value (drop, delay, repeat, occlude, noise, blur, seed)");
+    const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+    if (key == "drop")
+      s.drop_probability = parseNumber(key, value);
+    else if (key == "repeat")
+      s.repeat_probability = parseNumber(key, value);
+    else if (key == "delay")
+      s.delay_samples = parseCount(key, value);
+    else if (key == "seed")
+    {
+      const double seed = parseNumber(key, value);
+      if (seed < 0 || seed != std::floor(seed) || seed > 1e15)
+        throw std::invalid_argument("fault seed: '" + value + "' is not a whole number >= 0");
+      s.seed = static_cast<std::uint64_t>(seed);
+    }
+    else if (key == "noise" || key == "blur")
+    {
+      const double sigma = parseNumber(key, value);
+      requireRange(sigma, 0.0, key == "noise" ? 50.0 : 5.0, "fault " + key, "sigma");
+      (key == "noise" ? r.noise_sigma : r.blur_sigma) = sigma;
+    }
+    else if (key == "occlude")
+    {
+      const std::size_t at = value.find('@');
+      const std::string count = value.substr(0, at);
+      s.occlusion_samples = count == "forever" ? -1 : parseCount(key, count);
+      s.occlusion_start = 1;
+      if (at != std::string::npos)
+      {
+        std::string start = value.substr(at + 1);
+        if (start.rfind("D+", 0) == 0)
+        {
+          s.occlusion_from_d = true;
+          start = start.substr(2);
+        }
+        s.occlusion_start = parseCount(key, start);
+        if (s.occlusion_start < 1)
+          throw std::invalid_argument("fault occlude: the start '" + value.substr(at + 1) + "' must be 1 or later");
+      }
+    }
+    else
+      throw std::invalid_argument("fault '" + key + "': unknown (drop, delay, repeat, occlude, noise, blur, seed)");
+  }
+  validateFaultSettings(s, "fault '" + spec + "'");
+  if (render)
+    *render = r;
+  return s;
+}
+
+CameraFaults::CameraFaults(const FaultSettings& settings)
+{
+  setSettings(settings);
+}
+
+void CameraFaults::setSettings(const FaultSettings& settings)
+{
+  validateFaultSettings(settings, "camera faults");
+  settings_ = settings;
+  reset();
+}
+
+void CameraFaults::reset()
+{
+  random_.seed(settings_.seed);
+  in_flight_.clear();
+  last_sent_.reset();
+  d_exposure_.reset();
+  counts_ = FaultCounts();
+}
+
+void CameraFaults::markD()
+{
+  if (!d_exposure_)
+    d_exposure_ = counts_.exposures;
+}
+
+bool CameraFaults::occludesNext() const
+{
+  if (settings_.occlusion_start <= 0)
+    return false;
+  const std::size_t next = counts_.exposures + 1;
+  std::size_t first = static_cast<std::size_t>(settings_.occlusion_start);
+  if (settings_.occlusion_from_d)
+  {
+    if (!d_exposure_)
+      return false;
+    first += *d_exposure_;
+  }
+  return next >= first &&
+         (settings_.occlusion_samples < 0 || next < first + static_cast<std::size_t>(settings_.occlusion_samples));
+}
+
+std::optional<VisualSample> CameraFaults::deliver(VisualSample exposure)
+{
+  if (occludesNext())
+    ++counts_.occluded;
+  const std::size_t number = ++counts_.exposures;
+  // Both draws on every exposure, so that one fault's setting does not shift the other's sequence.
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const bool drop = uniform(random_) < settings_.drop_probability;
+  const bool repeat = uniform(random_) < settings_.repeat_probability;
+  if (drop)
+    ++counts_.dropped;
+  else if (repeat && last_sent_)
+  {
+    ++counts_.repeated;
+    in_flight_.emplace_back(number, *last_sent_);
+  }
+  else
+  {
+    last_sent_ = exposure;
+    in_flight_.emplace_back(number, std::move(exposure));
+  }
+  if (in_flight_.empty() || in_flight_.front().first + static_cast<std::size_t>(settings_.delay_samples) > number)
+    return std::nullopt;
+  VisualSample out = std::move(in_flight_.front().second);
+  in_flight_.pop_front();
+  ++counts_.delivered;
+  return out;
+}
+
+}  // namespace sim
+}  // namespace fuzzy_visual_servo

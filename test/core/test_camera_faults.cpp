@@ -1,0 +1,358 @@
+// Camera faults (issue 13): what sim::CameraFaults does to a stream of exposures, its spec
+// syntax, and the servo under them on the real simulator: A1..A4 with 10 % dropped images or 3
+// samples of occlusion in D->T still arrive within 0.5 mm without ever commanding beyond the
+// robot's limits, and with the square gone for good the robot stops and reports LOST.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "fuzzy_visual_servo/control/law_file.h"
+#include "fuzzy_visual_servo/control/servo_session.h"
+#include "fuzzy_visual_servo/experiments/servo_runner.h"
+#include "fuzzy_visual_servo/learning/fmfnn_file.h"
+#include "fuzzy_visual_servo/learning/trajectory_library_file.h"
+#include "fuzzy_visual_servo/sim/camera_faults.h"
+
+namespace fuzzy_visual_servo
+{
+namespace
+{
+const std::string kSource = FVS_SOURCE_DIR;
+const std::string kRules = kSource + "/config/rules/";
+constexpr double kFinalErrorGoal = 5e-4;  // [m], issue 13
+
+/// Exposure n: time n [s], an image whose one pixel says n.
+sim::VisualSample exposure(int n)
+{
+  sim::VisualSample s;
+  s.time = n;
+  s.image = cv::Mat(1, 1, CV_8UC1, cv::Scalar(n % 256));
+  return s;
+}
+
+/// Runs `count` exposures through the faults; what was delivered at each (nullopt: nothing).
+std::vector<std::optional<sim::VisualSample>> stream(sim::CameraFaults& faults, int count,
+                                                      std::vector<bool>* occluded = nullptr)
+{
+  std::vector<std::optional<sim::VisualSample>> out;
+  for (int n = 1; n <= count; ++n)
+  {
+    if (occluded)
+      occluded->push_back(faults.occludesNext());
+    out.push_back(faults.deliver(exposure(n)));
+  }
+  return out;
+}
+
+TEST(CameraFaults, WithoutFaultsEveryExposureIsDeliveredAsTaken)
+{
+  sim::CameraFaults faults;
+  std::vector<bool> occluded;
+  const auto out = stream(faults, 50, &occluded);
+  for (int n = 1; n <= 50; ++n)
+  {
+    ASSERT_TRUE(out[n - 1]) << n;
+    EXPECT_EQ(out[n - 1]->time, n);
+    EXPECT_FALSE(occluded[n - 1]);
+  }
+  EXPECT_EQ(faults.counts().delivered, 50u);
+  EXPECT_FALSE(faults.settings().any());
+}
+
+TEST(CameraFaults, DropsAreAsLikelyAsSetAndDeterministicPerSeed)
+{
+  for (const double p : { 0.1, 0.5 })
+  {
+    sim::FaultSettings s;
+    s.drop_probability = p;
+    s.seed = 11;
+    sim::CameraFaults faults(s);
+    const int n = 4000;
+    const auto out = stream(faults, n);
+    std::size_t dropped = 0;
+    for (const auto& o : out)
+      dropped += o ? 0 : 1;
+    EXPECT_EQ(dropped, faults.counts().dropped);
+    EXPECT_EQ(faults.counts().delivered + faults.counts().dropped, static_cast<std::size_t>(n));
+    const double sigma = std::sqrt(n * p * (1.0 - p));
+    EXPECT_NEAR(static_cast<double>(dropped), n * p, 4.0 * sigma) << "p = " << p;
+    // A delivered image is the exposure of its sample, never another.
+    for (int i = 0; i < n; ++i)
+      EXPECT_TRUE(!out[i] || out[i]->time == i + 1) << i;
+
+    // The same seed after a reset, the same drops; another seed, others.
+    faults.reset();
+    const auto again = stream(faults, n);
+    for (int i = 0; i < n; ++i)
+      EXPECT_EQ(static_cast<bool>(out[i]), static_cast<bool>(again[i])) << i;
+    s.seed = 12;
+    sim::CameraFaults other(s);
+    const auto different = stream(other, n);
+    int differ = 0;
+    for (int i = 0; i < n; ++i)
+      differ += static_cast<bool>(out[i]) != static_cast<bool>(different[i]) ? 1 : 0;
+    EXPECT_GT(differ, 0);
+  }
+}
+
+TEST(CameraFaults, ADelayedImageArrivesExactlyKSamplesLateWithItsOwnStamp)
+{
+  for (const int k : { 1, 3, 10 })
+  {
+    sim::FaultSettings s;
+    s.delay_samples = k;
+    sim::CameraFaults faults(s);
+    const auto out = stream(faults, 40);
+    for (int n = 1; n <= 40; ++n)
+    {
+      if (n <= k)
+      {
+        EXPECT_FALSE(out[n - 1]) << "k = " << k << ", sample " << n;
+        continue;
+      }
+      ASSERT_TRUE(out[n - 1]) << "k = " << k << ", sample " << n;
+      EXPECT_EQ(out[n - 1]->time, n - k);
+      EXPECT_EQ(out[n - 1]->image.at<unsigned char>(0, 0), (n - k) % 256);
+    }
+  }
+}
+
+TEST(CameraFaults, ARepeatedFrameIsThePreviousOneStampAndPixels)
+{
+  sim::FaultSettings s;
+  s.repeat_probability = 0.3;
+  s.seed = 5;
+  sim::CameraFaults faults(s);
+  const auto out = stream(faults, 500);
+  std::size_t repeats = 0;
+  for (std::size_t i = 1; i < out.size(); ++i)
+  {
+    ASSERT_TRUE(out[i]);
+    if (out[i]->time != static_cast<double>(i + 1))
+    {
+      ++repeats;
+      EXPECT_EQ(out[i]->time, out[i - 1]->time) << "a repeat is the frame before, not an older one";
+      EXPECT_EQ(out[i]->image.at<unsigned char>(0, 0), out[i - 1]->image.at<unsigned char>(0, 0));
+    }
+  }
+  EXPECT_EQ(repeats, faults.counts().repeated);
+  EXPECT_GT(repeats, 100u);
+  EXPECT_LT(repeats, 200u);
+}
+
+TEST(CameraFaults, AnOcclusionHidesExactlyItsSamplesFromItsStartOrFromD)
+{
+  sim::FaultSettings s;
+  s.occlusion_start = 4;
+  s.occlusion_samples = 3;
+  sim::CameraFaults faults(s);
+  std::vector<bool> occluded;
+  stream(faults, 12, &occluded);
+  for (int n = 1; n <= 12; ++n)
+    EXPECT_EQ(occluded[n - 1], n >= 4 && n < 7) << n;
+  EXPECT_EQ(faults.counts().occluded, 3u);
+
+  s.occlusion_from_d = true;
+  s.occlusion_start = 2;
+  s.occlusion_samples = -1;  // for good
+  faults.setSettings(s);
+  occluded.clear();
+  stream(faults, 5, &occluded);  // before D nothing is hidden
+  faults.markD();                // D on the image of exposure 5
+  faults.markD();                // only the first counts
+  stream(faults, 30, &occluded);
+  for (int n = 1; n <= 35; ++n)
+    EXPECT_EQ(occluded[n - 1], n >= 7) << n;
+}
+
+TEST(CameraFaults, SpecsParseAndBadOnesAreRefusedNamingTheKey)
+{
+  sim::RenderSettings render;
+  const sim::FaultSettings s = sim::parseFaultSpec("drop=0.1,delay=2,repeat=0.05,occlude=3@D+4,noise=10,blur=1.5,seed=9",
+                                                   &render);
+  EXPECT_DOUBLE_EQ(s.drop_probability, 0.1);
+  EXPECT_EQ(s.delay_samples, 2);
+  EXPECT_DOUBLE_EQ(s.repeat_probability, 0.05);
+  EXPECT_EQ(s.occlusion_samples, 3);
+  EXPECT_EQ(s.occlusion_start, 4);
+  EXPECT_TRUE(s.occlusion_from_d);
+  EXPECT_EQ(s.seed, 9u);
+  EXPECT_DOUBLE_EQ(render.noise_sigma, 10.0);
+  EXPECT_DOUBLE_EQ(render.blur_sigma, 1.5);
+  EXPECT_EQ(sim::parseFaultSpec("occlude=forever@12", nullptr).occlusion_samples, -1);
+  EXPECT_EQ(sim::parseFaultSpec("occlude=2", nullptr).occlusion_start, 1);
+
+  const std::vector<std::pair<std::string, std::string>> bad = {
+    { "drop=1.5", "drop_probability" }, { "drop=nan", "drop" },      { "delay=-1", "delay_samples" },
+    { "delay=0.5", "delay" },           { "repeat=x", "repeat" },    { "occlude=0", "occlusion_samples" },
+    { "occlude=3@0", "occlude" },       { "noise=60", "noise" },     { "blur=-1", "blur" },
+    { "speed=3", "unknown" },           { "drop", "key=value" },     { "seed=-2", "seed" },
+  };
+  for (const auto& [spec, named] : bad)
+  {
+    try
+    {
+      render = sim::RenderSettings();
+      sim::parseFaultSpec(spec, &render);
+      ADD_FAILURE() << spec << " was accepted";
+    }
+    catch (const std::invalid_argument& e)
+    {
+      EXPECT_NE(std::string(e.what()).find(named), std::string::npos) << spec << ": " << e.what();
+      EXPECT_DOUBLE_EQ(render.noise_sigma, sim::RenderSettings().noise_sigma) << spec << " changed the render settings";
+    }
+  }
+}
+
+/// The servo of Fig. 10 with the shipped tables, under faults.
+class FaultedServoTest : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    rig = std::make_unique<experiments::ExperimentRig>(
+        sim::loadScenario(kSource + "/config/scenario_paper.yaml"), kSource + "/urdf/scara.urdf",
+        estimation::loadEstimatorTables({ kRules + "yaw.yaml", kRules + "pitch.yaml", kRules + "range.yaml" }));
+    networks = learning::loadFmfnnSet(kRules + "fmfnn.yaml").set;
+    library = learning::loadTrajectoryLibrary(kRules + "trajectories.yaml").library;
+  }
+
+  control::ServoParameters parameters(control::ControlLaw law = control::kDefaultLaw) const
+  {
+    return control::applyLawFile(kSource + "/config/law_" + control::toString(law) + ".yaml",
+                                 rig->servoParameters(library->fullSpeedF3AtD()));
+  }
+
+  experiments::ServoRun servo(const Eigen::Vector3d& start, const std::string& spec)
+  {
+    rig->setFaults(sim::parseFaultSpec(spec, nullptr));
+    experiments::ServoRunner runner(*rig, *networks, *library, parameters());
+    experiments::ServoRunOptions options;
+    options.library = &*library;
+    return experiments::runServo(runner, start, 0.0, options);
+  }
+
+  /// Arrived within the goal, never beyond the robot's per-sample limits.
+  void expectArrivedWithinLimits(const experiments::ServoRun& run, const std::string& what)
+  {
+    const experiments::ServoMetrics& m = run.metrics;
+    EXPECT_TRUE(m.arrived) << what;
+    EXPECT_LE(m.final_error, kFinalErrorGoal) << what;
+    EXPECT_LE(m.largest_translation_command, rig->scenario().motion.max_translation_per_sample + 1e-12) << what;
+    EXPECT_LE(m.largest_rotation_command, rig->scenario().motion.max_rotation_per_sample + 1e-12) << what;
+    EXPECT_EQ(run.saturated_commands, 0u) << what << ": the simulator had to clip a command";
+  }
+
+  std::unique_ptr<experiments::ExperimentRig> rig;
+  std::optional<learning::FmfnnSet> networks;
+  std::optional<learning::TrajectoryLibrary> library;
+};
+
+TEST_F(FaultedServoTest, TenPercentDroppedImagesStillArriveFromA1ToA4)
+{
+  for (const std::uint64_t seed : { 1, 2 })
+    for (const Eigen::Vector3d& a : rig->scenario().points.test_starts)
+    {
+      const experiments::ServoRun run = servo(a, "drop=0.1,seed=" + std::to_string(seed));
+      const std::string what = "from " + experiments::describePose(a, 0.0) + ", seed " + std::to_string(seed);
+      EXPECT_GT(run.faults.dropped, 0u) << what << ": the fault did not happen";
+      EXPECT_EQ(run.metrics.samples_without_image, run.faults.dropped) << what;
+      expectArrivedWithinLimits(run, what);
+    }
+}
+
+TEST_F(FaultedServoTest, ThreeSamplesOfOcclusionInDToTStillArriveFromA1ToA4)
+{
+  for (const std::string spec : { "occlude=3@D+1", "occlude=3@D+4" })
+    for (const Eigen::Vector3d& a : rig->scenario().points.test_starts)
+    {
+      const experiments::ServoRun run = servo(a, spec);
+      const std::string what = spec + " from " + experiments::describePose(a, 0.0);
+      EXPECT_EQ(run.faults.occluded, 3u) << what;
+      EXPECT_EQ(run.metrics.lost_samples, 3u) << what << ": each occluded image is a LOST sample";
+      expectArrivedWithinLimits(run, what);
+    }
+}
+
+TEST_F(FaultedServoTest, WithTheSquareGoneForGoodTheRobotStopsAndReportsLost)
+{
+  // Lost in D->T, and at full speed in A->D; with the default law, which stops, and the paper's,
+  // which commands nothing and lets the lag run out (the ablation that shows the stop matters).
+  for (const control::ControlLaw law : { control::kDefaultLaw, control::ControlLaw::Paper })
+  for (const std::string spec : { "occlude=forever@D+2", "occlude=forever@6" })
+  {
+    rig->setFaults(sim::parseFaultSpec(spec, nullptr));
+    experiments::ServoRunner runner(*rig, *networks, *library, parameters(law));
+    runner.begin(rig->scenario().points.test_starts.front(), 0.0);
+    std::vector<experiments::ServoSample> samples;
+    for (int i = 0; i < 60; ++i)
+      samples.push_back(runner.step());
+    const std::string what = spec + " from A1, law " + control::toString(law);
+    EXPECT_EQ(samples.back().status.phase, control::ServoPhase::Lost) << what;
+    std::size_t first = 0;
+    while (first < samples.size() && samples[first].status.phase != control::ServoPhase::Lost)
+      ++first;
+    ASSERT_LT(first, samples.size()) << what;
+    ASSERT_GT(first, 0u) << what;
+    // The first image without the square stops what is under way; after it nothing is commanded.
+    for (std::size_t i = first + 1; i < samples.size(); ++i)
+      EXPECT_EQ(samples[i].command.translation.norm() + samples[i].command.rotation.norm(), 0.0) << what << ", " << i;
+    // The robot moves on for the one sample its command delay gives it, by no more than it moved
+    // in the sample before, and is then at rest.
+    const Eigen::Vector3d at_loss = samples[first].camera.position;
+    const double last_step = (at_loss - samples[first - 1].camera.position).norm();
+    const double travel = (samples.back().camera.position - at_loss).norm();
+    EXPECT_GT(last_step, 1e-3) << what << ": the robot was not moving when the square went";
+    std::printf("%s: last step %.2f mm, ran on %.2f mm\n", what.c_str(), last_step * 1e3, travel * 1e3);
+    if (law == control::ControlLaw::Paper)
+    {
+      EXPECT_GT(travel, 1.2 * last_step) << what << ": without the stop the lag runs out over more than a sample";
+      continue;
+    }
+    // One sample at the speed it had: 2 % more than the last step while still accelerating in A->D.
+    EXPECT_LE(travel, 1.02 * last_step) << what << ": ran on " << travel * 1e3 << " mm after a last step of "
+                                        << last_step * 1e3 << " mm";
+    EXPECT_LE(travel, std::sqrt(3.0) * rig->scenario().motion.max_translation_per_sample) << what;
+    EXPECT_LT((samples[first + 2].camera.position - samples.back().camera.position).norm(), 1e-5)
+        << what << ": not at rest two samples after the loss";
+  }
+}
+
+TEST(ServoSessionTiming, SamplesWithoutAnImageAreCountedAndARepeatedFrameGivesNoMotion)
+{
+  const auto tables = control::loadServoTables({ kRules + "fmfnn.yaml", kRules + "trajectories.yaml", kRules + "range.yaml" });
+  control::ServoParameters p;
+  p.f3_at_d = tables->trajectories.library.fullSpeedF3AtD();
+  p.sample_period = 0.16;
+  control::ServoSession session(tables, p);
+  session.start();
+  // Any valid view; what matters here is the timing.
+  features::QuadFeatures f;
+  f.valid = true;
+  f.f3 = 2000.0;
+  estimation::FuzzyEstimate e;
+  e.valid = true;
+  e.z = 0.3;
+  e.f3_hat = 2000.0;
+  const control::SessionSample first = session.update(f, e, 1.00);
+  EXPECT_FALSE(first.stale);
+  EXPECT_EQ(first.missed_samples, 0u);
+  const control::SessionSample repeated = session.update(f, e, 1.00);
+  EXPECT_TRUE(repeated.stale);
+  EXPECT_EQ(repeated.command.increment.translation.norm(), 0.0);
+  EXPECT_EQ(session.update(f, e, 1.16).missed_samples, 0u);
+  EXPECT_EQ(session.update(f, e, 1.48).missed_samples, 1u);  // one image missing
+  EXPECT_EQ(session.update(f, e, 2.12).missed_samples, 3u);
+  EXPECT_THROW(session.update(f, e, NAN), std::invalid_argument);
+  session.clockWentBack();  // a bag played again: earlier times are new images
+  EXPECT_FALSE(session.update(f, e, 0.16).stale);
+}
+
+}  // namespace
+}  // namespace fuzzy_visual_servo
