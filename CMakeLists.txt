@@ -263,6 +263,11 @@ if(CATKIN_ENABLE_TESTING)
     test/core/render_support.cpp
     test/ros/test_feature_extractor_nodelet.cpp)
 
+  # Images at 1 kHz into the FeatureExtractor: it stays up, answers the newest, memory flat.
+  fvs_rostest(test_feature_extractor_load test/ros/feature_extractor_load.test
+    test/core/render_support.cpp
+    test/ros/test_feature_extractor_load.cpp)
+
   fvs_rostest(test_fuzzy_estimator_nodelet test/ros/fuzzy_estimator.test
     test/core/render_support.cpp
     test/ros/test_fuzzy_estimator_nodelet.cpp)
@@ -356,3 +361,4 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(bench_retrain ${${PROJECT_NAME}_EXPORTED_TARGETS})
   install(TARGETS bench_control bench_features bench_fuzzy bench_learning bench_retrain bench_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
+
