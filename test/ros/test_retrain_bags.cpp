@@ -578,4 +578,63 @@ TEST_F(RetrainBagTest, RecordLaunchRecordsTheTopicsRetrainingNeeds)
 }
 
 }  // namespace
+TEST_F(RetrainBagTest, PlotExperimentRefusesBadBagsAndOutputsCleanlyLeavingNoFolder)
+{
+  // The figures of a good recording, then the same run refused for each bad bag and each output it
+  // must not replace; a refused run leaves no folder behind.
+  const std::string plot = std::string("/usr/bin/python3 ") + PLOT_TOOL;
+  const fs::path figures = dir / "figures";
+  CommandResult r = runCommand(plot + " --bag " + bag + " --out " + figures.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::is_regular_file(figures / "fig9_feature_trajectories.png")) << r.output;
+
+  const std::string truncated = (dir / "truncated.bag").string();
+  {
+    const std::string bytes = readBytes(bag);
+    std::ofstream(truncated, std::ios::binary) << bytes.substr(0, bytes.size() / 3);
+  }
+  const std::string strings = (dir / "strings.bag").string();
+  {
+    bag_io::BagWriter writer(strings);
+    writer.write("/trajectory_samples", ros::Time(1.0), std_msgs::String());
+    writer.close();
+  }
+  const std::string text = (dir / "text.bag").string();
+  std::ofstream(text) << "not a bag\n";
+  const std::vector<std::pair<std::string, std::string>> bad = {
+    { truncated, "not a readable bag" },
+    { strings, "topic /trajectory_samples holds std_msgs/String messages, expected "
+               "fuzzy_visual_servo/FeatureTrajectorySample" },
+    { text, "not a readable bag" },
+    { (dir / "missing.bag").string(), "no such bag file" },
+  };
+  for (const auto& [input, message] : bad)
+  {
+    const fs::path folder = dir / ("out_" + fs::path(input).stem().string());
+    r = runCommand(plot + " --bag " + input + " --out " + folder.string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    expectContains(r.output, { "plot_experiment: " + input, message });
+    EXPECT_EQ(r.output.find("Traceback"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(folder)) << input << ": left " << folder;
+  }
+
+  // A FIFO or a link where the figure goes is not replaced (the synthetic recording has no
+  // camera poses, so Fig. 9 is its one figure).
+  const fs::path guarded = dir / "guarded";
+  const fs::path figure = guarded / "fig9_feature_trajectories.png";
+  fs::create_directories(guarded);
+  ASSERT_EQ(::mkfifo(figure.c_str(), 0644), 0);
+  r = runCommand(plot + " --bag " + bag + " --out " + guarded.string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  expectContains(r.output, { figure.string(), "not a regular file" });
+  EXPECT_TRUE(fs::is_fifo(figure));
+  fs::remove(figure);
+  fs::create_symlink(bag, figure);
+  const std::string before = readBytes(bag);
+  r = runCommand(plot + " --bag " + bag + " --out " + guarded.string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_TRUE(fs::is_symlink(figure));
+  EXPECT_EQ(readBytes(bag), before) << "the bag behind the link was written over";
+}
+
 }  // namespace fuzzy_visual_servo
