@@ -14,3 +14,18 @@ command_timeout: 5.0
 # true: the simulation waits for the unpause_physics service before its first step (demo.launch
 # sets it, and demo_supervisor unpauses once the pipeline is up). Read at start-up only.
 start_paused: false
+
+# Camera faults (sim::CameraFaults; docs/file_formats.md, Faults), all off. They restart with
+# every reset.
+# Chance an image is never published [1].
+drop_probability: 0.0
+# Every image is published this many visual samples late, with its own stamp [samples].
+delay_samples: 0
+# Chance the previous image (same stamp and pixels) is published again instead of the new one [1].
+repeat_probability: 0.0
+# The square is hidden from this image on, counted from 1 after a reset; 0 = never [images].
+occlusion_start: 0
+# ... for this many images; -1 = for good [images].
+occlusion_samples: 1
+# Seed of the drop and repeat draws.
+fault_seed: 1

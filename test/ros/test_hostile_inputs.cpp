@@ -109,13 +109,20 @@ TEST_F(HostileInputs, BadInputsAreAnsweredAndTheServoStillArrives)
   std::vector<ros::Time> stamps;
   for (const Case& c : cases)
   {
+    // One at a time, sent again (with a new stamp) until answered: the extractor's queue keeps
+    // only the newest images, as it should under load, and the first camera_info may go out
+    // before its subscriber is connected. A case never answered fails below.
     sensor_msgs::Image m = c.image;
     sensor_msgs::CameraInfo info = c.info;
-    m.header.stamp = info.header.stamp = freshStamp();
-    m.header.frame_id = info.header.frame_id = "camera_optical_frame";
+    for (int attempt = 0; attempt < 5; ++attempt)
+    {
+      m.header.stamp = info.header.stamp = freshStamp();
+      m.header.frame_id = info.header.frame_id = "camera_optical_frame";
+      camera.publish(m, info);
+      if (fvs::spinUntil([&] { return features_.count(m.header.stamp) > 0; }, 2.0))
+        break;
+    }
     stamps.push_back(m.header.stamp);
-    camera.publish(m, info);
-    ros::WallDuration(0.02).sleep();
   }
   ASSERT_TRUE(fvs::spinUntil(
       [&] {
