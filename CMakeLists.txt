@@ -293,6 +293,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/rviz_bag_view.test)
 
   fvs_rostest(test_servo_demo test/ros/demo_servo.test test/ros/test_servo_demo.cpp)
+  # The same with one process per component (issue 15: the pipeline need not share a manager).
+  add_rostest(test/ros/demo_servo_split.test DEPENDENCIES test_servo_demo)
 
   # Online learning through the pipeline against the headless training.
   fvs_rostest(test_servo_learning test/ros/servo_learning.test test/ros/test_servo_learning.cpp)

@@ -1,5 +1,6 @@
 <launch>
-  <!-- The whole pipeline in one nodelet manager under simulated time: the simulated SCARA, the
+  <!-- The whole pipeline in one nodelet manager (split:=true: one process per component) under
+       simulated time: the simulated SCARA, the
        feature extractor, the fuzzy estimator and the servo controller with the shipped learned
        tables, and the rviz markers. demo_supervisor servos from A1..A4 in turn, prints a summary
        table and exits (0 iff every start arrived), which ends the launch (rviz:=false). -->
@@ -21,10 +22,12 @@
        doc="[s] of wall time before the simulation starts: for a recorder to connect first (default 2 with record, else 0)"/>
   <arg name="supervisor_required" default="$(eval str(arg('rviz')).lower() != 'true')"
        doc="the supervisor's end ends the launch (default: unless rviz is open)"/>
-  <arg name="manager" value="fvs_manager"/>
+  <arg name="split" default="false"
+       doc="true: each component (simulator, extractor, estimator, controller, markers) in its own process, no shared manager"/>
+  <arg name="manager" value="$(eval '' if str(arg('split')).lower() == 'true' else 'fvs_manager')"/>
 
   <param name="/use_sim_time" value="true"/>
-  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
+  <node unless="$(arg split)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
   <!-- demo_supervisor unpauses the simulation once it is up: so the clock does not race through
        the start-up of the other nodes, and a recording beside the demo begins with its runs. -->
   <include file="$(find fuzzy_visual_servo)/launch/pipeline.launch">

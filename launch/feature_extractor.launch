@@ -1,14 +1,16 @@
 <launch>
-  <!-- Loads the FeatureExtractor nodelet into an existing manager.
+  <!-- Loads the FeatureExtractor nodelet into an existing manager, or runs it standalone when no
+       manager is given.
        camera/image_raw + camera/camera_info -> features, features/debug_image -->
-  <arg name="manager" doc="name of the nodelet manager to load into"/>
+  <arg name="manager" default="" doc="name of the nodelet manager to load into; empty: a standalone nodelet in its own process"/>
   <arg name="bond" default="true" doc="false in rostests: Debian's nodelet aborts at teardown with bond"/>
   <arg name="camera" default="camera" doc="namespace of image_raw and camera_info"/>
   <arg name="params" default="$(find fuzzy_visual_servo)/config/feature_extractor.yaml"/>
   <arg name="bond_flag" value="$(eval '' if str(arg('bond')).lower() == 'true' else '--no-bond')"/>
+  <arg name="command" value="$(eval 'standalone' if arg('manager') == '' else 'load')"/>
 
   <node pkg="nodelet" type="nodelet" name="feature_extractor"
-        args="load fuzzy_visual_servo/FeatureExtractor $(arg manager) $(arg bond_flag)">
+        args="$(arg command) fuzzy_visual_servo/FeatureExtractor $(arg manager) $(arg bond_flag)">
     <rosparam command="load" file="$(arg params)"/>
     <remap from="camera/image_raw" to="$(arg camera)/image_raw"/>
     <remap from="camera/camera_info" to="$(arg camera)/camera_info"/>

@@ -1,8 +1,10 @@
 <launch>
   <!-- The servo pipeline loaded into an existing nodelet manager (run it with /use_sim_time
-       true): the simulated SCARA and camera, the feature extractor, the fuzzy estimator and the
-       servo controller. camera/image_raw -> features -> estimate -> camera_motion -> ScaraSim. -->
-  <arg name="manager" doc="name of the nodelet manager to load into"/>
+       true), or, with no manager, each component standalone in its own process (sim.launch sets
+       /use_sim_time then): the simulated SCARA and camera, the feature extractor, the fuzzy
+       estimator and the servo controller. camera/image_raw -> features -> estimate ->
+       camera_motion -> ScaraSim. -->
+  <arg name="manager" default="" doc="name of the nodelet manager to load into; empty: one process per component"/>
   <arg name="bond" default="true" doc="false in rostests: Debian's nodelet aborts at teardown with bond"/>
   <arg name="rules_dir" default="$(find fuzzy_visual_servo)/config/rules" doc="folder of the estimator's tables"/>
   <arg name="learned_dir" default="$(arg rules_dir)" doc="folder of fmfnn.yaml and trajectories.yaml"/>

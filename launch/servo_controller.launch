@@ -1,7 +1,8 @@
 <launch>
-  <!-- Loads the ServoController nodelet into an existing manager.
+  <!-- Loads the ServoController nodelet into an existing manager, or runs it standalone when no
+       manager is given.
        features + estimate -> camera_motion, servo_state, trajectory_samples -->
-  <arg name="manager" doc="name of the nodelet manager to load into"/>
+  <arg name="manager" default="" doc="name of the nodelet manager to load into; empty: a standalone nodelet in its own process"/>
   <arg name="bond" default="true" doc="false in rostests: Debian's nodelet aborts at teardown with bond"/>
   <arg name="rules_dir" default="$(find fuzzy_visual_servo)/config/rules"
        doc="folder of fmfnn.yaml, trajectories.yaml and the estimator's range.yaml"/>
@@ -13,9 +14,10 @@
   <arg name="law" default="predictive"
        doc="control law, config/law_LAW.yaml: paper (Eq. 14-24 on the image as it is) or predictive (the motion under way predicted)"/>
   <arg name="bond_flag" value="$(eval '' if str(arg('bond')).lower() == 'true' else '--no-bond')"/>
+  <arg name="command" value="$(eval 'standalone' if arg('manager') == '' else 'load')"/>
 
   <node pkg="nodelet" type="nodelet" name="servo_controller"
-        args="load fuzzy_visual_servo/ServoController $(arg manager) $(arg bond_flag)">
+        args="$(arg command) fuzzy_visual_servo/ServoController $(arg manager) $(arg bond_flag)">
     <rosparam command="load" file="$(arg params)"/>
     <rosparam command="load" file="$(find fuzzy_visual_servo)/config/law_$(arg law).yaml"/>
     <param name="fmfnn_file" value="$(arg fmfnn_file)"/>

@@ -1,7 +1,8 @@
 <launch>
-  <!-- The simulated SCARA and camera in an existing nodelet manager, plus robot_state_publisher
-       for the link TF. The manager must run with /use_sim_time true: the simulator drives /clock. -->
-  <arg name="manager" doc="name of the nodelet manager to load into"/>
+  <!-- The simulated SCARA and camera in an existing nodelet manager (or standalone when no
+       manager is given), plus robot_state_publisher for the link TF. The simulator drives /clock:
+       a manager given must run with /use_sim_time true; standalone, this file sets it. -->
+  <arg name="manager" default="" doc="name of the nodelet manager to load into; empty: a standalone nodelet in its own process"/>
   <arg name="bond" default="true" doc="false in rostests: Debian's nodelet aborts at teardown with bond"/>
   <arg name="scenario" default="$(find fuzzy_visual_servo)/config/scenario_paper.yaml"/>
   <arg name="urdf" default="$(find fuzzy_visual_servo)/urdf/scara.urdf"/>
@@ -9,9 +10,11 @@
   <arg name="start_paused" default="false" doc="true: the simulation waits for the unpause_physics service before its first step"/>
   <arg name="params" default="$(find fuzzy_visual_servo)/config/scara_sim.yaml"/>
   <arg name="bond_flag" value="$(eval '' if str(arg('bond')).lower() == 'true' else '--no-bond')"/>
+  <arg name="command" value="$(eval 'standalone' if arg('manager') == '' else 'load')"/>
 
+  <param if="$(eval arg('manager') == '')" name="/use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(arg urdf)"/>
-  <node pkg="nodelet" type="nodelet" name="scara_sim" args="load fuzzy_visual_servo/ScaraSim $(arg manager) $(arg bond_flag)">
+  <node pkg="nodelet" type="nodelet" name="scara_sim" args="$(arg command) fuzzy_visual_servo/ScaraSim $(arg manager) $(arg bond_flag)">
     <rosparam command="load" file="$(arg params)"/>
     <param name="scenario_file" value="$(arg scenario)"/>
     <param name="urdf_file" value="$(arg urdf)"/>
