@@ -297,6 +297,11 @@ if(CATKIN_ENABLE_TESTING)
   fvs_rostest(test_servo_demo test/ros/demo_servo.test test/ros/test_servo_demo.cpp)
   # The same with one process per component (issue 15: the pipeline need not share a manager).
   add_rostest(test/ros/demo_servo_split.test DEPENDENCIES test_servo_demo)
+  # ... and across two hosts: two network namespaces joined by a veth pair, the simulator on one,
+  # extractor, estimator and controller on the other (test/ros/two_hosts.sh; needs root).
+  catkin_run_tests_target(twohosts demo_servo_two_hosts twohosts-demo_servo_two_hosts.xml
+    COMMAND "${PROJECT_SOURCE_DIR}/test/ros/two_hosts.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/twohosts-demo_servo_two_hosts.xml"
+    DEPENDENCIES test_servo_demo ${PROJECT_NAME}_nodelets)
 
   # Online learning through the pipeline against the headless training.
   fvs_rostest(test_servo_learning test/ros/servo_learning.test test/ros/test_servo_learning.cpp)

@@ -22,21 +22,11 @@
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="start_paused" value="$(arg start_paused)"/>
   </include>
-  <include file="$(find fuzzy_visual_servo)/launch/feature_extractor.launch">
-    <arg name="manager" value="$(arg manager)"/>
-    <arg name="bond" value="$(arg bond)"/>
-  </include>
-  <include file="$(find fuzzy_visual_servo)/launch/fuzzy_estimator.launch">
+  <include file="$(find fuzzy_visual_servo)/launch/workstation.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="bond" value="$(arg bond)"/>
     <arg name="rules_dir" value="$(arg rules_dir)"/>
-  </include>
-  <include file="$(find fuzzy_visual_servo)/launch/servo_controller.launch">
-    <arg name="manager" value="$(arg manager)"/>
-    <arg name="bond" value="$(arg bond)"/>
-    <arg name="fmfnn_file" value="$(arg learned_dir)/fmfnn.yaml"/>
-    <arg name="trajectory_library_file" value="$(arg learned_dir)/trajectories.yaml"/>
-    <arg name="range_table" value="$(arg rules_dir)/range.yaml"/>
+    <arg name="learned_dir" value="$(arg learned_dir)"/>
     <arg name="law" value="$(arg law)"/>
   </include>
 </launch>
