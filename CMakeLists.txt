@@ -153,7 +153,7 @@ fvs_use_ros(${PROJECT_NAME}_nodelets)
 target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${FVS_WARNINGS})
 
 # --- command-line tools: on the ROS library (package paths, bags), never on the plugins -------
-foreach(tool calibrate demo_supervisor estimator_accuracy experiment extract_features feature_demo retrain)
+foreach(tool calibrate demo_supervisor estimator_accuracy experiment extract_features feature_demo pipeline_latency retrain)
   add_executable(${tool} src/tools/${tool}.cpp)
   fvs_use_ros(${tool})
   target_compile_options(${tool} PRIVATE ${FVS_WARNINGS})
@@ -164,7 +164,7 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ro
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS calibrate demo_supervisor estimator_accuracy experiment extract_features feature_demo retrain
+install(TARGETS calibrate demo_supervisor estimator_accuracy experiment extract_features feature_demo pipeline_latency retrain
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})

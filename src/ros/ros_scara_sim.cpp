@@ -1,6 +1,7 @@
 #include "fuzzy_visual_servo/ros/ros_scara_sim.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <utility>
 
@@ -8,6 +9,7 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
+#include <std_msgs/Float64.h>
 #include <std_srvs/Empty.h>
 #include <tf2_eigen/tf2_eigen.h>
 
@@ -52,6 +54,7 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
   // Deep queues: a recorder or a slow subscriber must not miss the truth of an image.
   camera_truth_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("ground_truth/camera_pose", 100);
   object_truth_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("ground_truth/object_pose", 100);
+  latency_pub_ = pnh_.advertise<std_msgs::Float64>("image_to_motion_latency", 1000);
   motion_sub_ =
       nh_.subscribe<CameraMotion>("camera_motion", 10, [this](const CameraMotion::ConstPtr& m) { motionCb(*m); });
   reset_srv_ = nh_.advertiseService<ResetCamera::Request, ResetCamera::Response>(
@@ -163,8 +166,14 @@ void RosScaraSim::run()
     }
     if (!image.empty())
     {
+      const auto published = std::chrono::steady_clock::now();
       publishImage(image, image_stamp);
-      awaitCommand(image_stamp);
+      if (awaitCommand(image_stamp) && latency_pub_.getNumSubscribers() > 0)
+      {
+        std_msgs::Float64 latency;
+        latency.data = std::chrono::duration<double>(std::chrono::steady_clock::now() - published).count();
+        latency_pub_.publish(latency);
+      }
     }
     pacer_.pace(t, real_time_factor_);
   }
@@ -212,17 +221,18 @@ void RosScaraSim::publishImage(const cv::Mat& image, const ros::Time& stamp)
   camera_pub_.publish(*cv_bridge::CvImage(header, "mono8", image).toImageMsg(), info);
 }
 
-void RosScaraSim::awaitCommand(const ros::Time& image_stamp)
+bool RosScaraSim::awaitCommand(const ros::Time& image_stamp)
 {
   // Lockstep only with a connected controller.
   if (motion_sub_.getNumPublishers() == 0 || command_timeout_ <= 0.0)
-    return;
+    return false;
   const bool answered_before = lockstep_.answeredOnce();
   const sim::CommandLockstep::Wait wait =
       lockstep_.await(static_cast<std::int64_t>(image_stamp.toNSec()), command_timeout_, kConnectTimeout);
   if (wait == sim::CommandLockstep::Wait::TimedOut && answered_before)
     ROS_WARN_THROTTLE_NAMED(5.0, name_, "no camera_motion answered the image of t = %.3f s within %.2f s",
                             image_stamp.toSec(), command_timeout_.load());
+  return wait == sim::CommandLockstep::Wait::Answered;
 }
 
 void RosScaraSim::motionCb(const CameraMotion& m)

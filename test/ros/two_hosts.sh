@@ -6,6 +6,7 @@
 # the headless runner image for image (1 nm, as demo_servo.test does in one process).
 #
 #   test/ros/two_hosts.sh RESULT.xml    (as root; catkin's run_tests target passes RESULT.xml)
+#   FVS_LATENCY_IMAGES=1000 test/ros/two_hosts.sh /tmp/r.xml   (also measures the latency)
 #
 # The namespaces and every process in them are removed on exit, whatever happens. Where network
 # namespaces cannot be made (no CAP_NET_ADMIN), the result says so as a skipped test.
@@ -114,4 +115,11 @@ in_ns "$workstation" "$workstation_ip" rosnode list --all > "$logs/nodes.txt" 2>
 echo "two_hosts: nodes: $(echo $uris)"
 echo "$uris" | grep -q "$robot_ip" && echo "$uris" | grep -q "$workstation_ip" || \
   failed "the simulator and the controller did not run on the two hosts ($uris)"
+# With FVS_LATENCY_IMAGES=N, also the image -> camera_motion latency across the hosts
+# (pipeline_latency; the README's two-host row), the simulator running on from where the servo ended.
+if [ $status -eq 0 ] && [ -n "${FVS_LATENCY_IMAGES:-}" ]; then
+  in_ns "$workstation" "$workstation_ip" rosservice call /unpause_physics > /dev/null
+  in_ns "$workstation" "$workstation_ip" "$(catkin_find --first-only fuzzy_visual_servo pipeline_latency)" \
+    --images "$FVS_LATENCY_IMAGES" --timeout 300 || status=1
+fi
 exit $status

@@ -53,7 +53,8 @@ private:
   void run();
   void publishState(const ros::Time& stamp);
   void publishImage(const cv::Mat& image, const ros::Time& stamp);
-  void awaitCommand(const ros::Time& image_stamp);
+  /// @return whether the image was answered
+  bool awaitCommand(const ros::Time& image_stamp);
   void motionCb(const CameraMotion& motion);
   bool resetCb(ResetCamera::Request& req, ResetCamera::Response& res);
   bool moveCb(LinearMove::Request& req, LinearMove::Response& res);
@@ -84,6 +85,7 @@ private:
   std::unique_ptr<image_transport::ImageTransport> it_;
   image_transport::CameraPublisher camera_pub_;
   ros::Publisher clock_pub_, joint_pub_, camera_truth_pub_, object_truth_pub_;
+  ros::Publisher latency_pub_;  ///< ~image_to_motion_latency: wall time from an image to its camera_motion [s]
   ros::Subscriber motion_sub_;
   ros::ServiceServer reset_srv_, move_srv_, object_srv_, pause_srv_, unpause_srv_;
   tf2_ros::TransformBroadcaster tf_;
