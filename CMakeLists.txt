@@ -293,6 +293,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/rviz_bag_view.test)
   # rostopic echo on every topic of the demo; rosbag info and play on a recording (issue 15).
   add_rostest(test/ros/topics_echo.test)
+  # dynparam set changes what one parameter of each cfg documents (issue 15).
+  add_rostest(test/ros/dynparam.test)
 
   fvs_rostest(test_servo_demo test/ros/demo_servo.test test/ros/test_servo_demo.cpp)
   # The same with one process per component (issue 15: the pipeline need not share a manager).

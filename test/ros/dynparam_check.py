@@ -1,0 +1,121 @@
+#!/usr/bin/python3
+"""rostest node: `rosrun dynamic_reconfigure dynparam set` changes, on each of the pipeline's
+tunable nodelets, what its parameter documents (issue 15), one parameter per cfg:
+ScaraSim noise_sigma (the background's grey-level spread), FeatureExtractor min_area (a square
+smaller than it is not found), FuzzyEstimator perspective_size_correction (F3_hat of an off-axis
+view), ServoController max_translation (no command beyond it)."""
+import os
+import subprocess
+import sys
+import time
+import unittest
+
+import numpy
+import rospy
+import rostest
+from fuzzy_visual_servo.msg import CameraMotion, ImageFeatures, PoseEstimate
+from fuzzy_visual_servo.srv import ResetCamera
+from sensor_msgs.msg import Image
+from std_srvs.srv import Empty, Trigger
+
+PKG = "fuzzy_visual_servo"
+
+
+def dynparam(node, name, value):
+    # Debian's python3 first on PATH, as on a Debian machine: dynparam runs `env python3`, and a
+    # pyenv or venv python3 earlier on PATH has none of ROS's Python modules.
+    env = dict(os.environ, PATH="/usr/bin:" + os.environ.get("PATH", ""))
+    out = subprocess.run(["rosrun", "dynamic_reconfigure", "dynparam", "set", node, name, str(value)],
+                         capture_output=True, text=True, timeout=60, env=env)
+    assert out.returncode == 0, "dynparam set %s %s %s: %s%s" % (node, name, value, out.stdout, out.stderr)
+
+
+class Latest:
+    """The messages of a topic from a moment on."""
+
+    def __init__(self, topic, kind):
+        self.messages = []
+        self.sub = rospy.Subscriber(topic, kind, self.messages.append, queue_size=100)
+
+    def after(self, count=3, timeout=30.0):
+        """`count` messages received after this call."""
+        start = len(self.messages)
+        deadline = time.time() + timeout
+        while len(self.messages) < start + count and time.time() < deadline:
+            time.sleep(0.01)
+        assert len(self.messages) >= start + count, "no message on %s" % self.sub.name
+        return self.messages[start:start + count]
+
+
+class Dynparam(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        for service in ("/reset", "/servo_controller/start", "/servo_controller/stop"):
+            rospy.wait_for_service(service, timeout=60)
+        cls.images = Latest("/camera/image_raw", Image)
+        cls.features = Latest("/features", ImageFeatures)
+        cls.estimates = Latest("/estimate", PoseEstimate)
+        cls.motions = Latest("/camera_motion", CameraMotion)
+        rospy.ServiceProxy("/servo_controller/stop", Trigger)()
+        reset = rospy.ServiceProxy("/reset", ResetCamera)
+        start = rospy.get_param("~start")
+        answer = reset(position=_point(start), yaw=0.0)
+        assert answer.success, answer.message
+
+    def test_scara_sim_noise_sigma(self):
+        spreads = {}
+        for sigma in (0.0, 20.0):
+            dynparam("/scara_sim", "noise_sigma", sigma)
+            image = self.images.after(2)[-1]
+            pixels = numpy.frombuffer(image.data, dtype=numpy.uint8).reshape(image.height, image.width)
+            spreads[sigma] = float(pixels[:40, :40].std())  # background, far from the square
+        dynparam("/scara_sim", "noise_sigma", 2.0)
+        self.assertEqual(spreads[0.0], 0.0, spreads)
+        self.assertGreater(spreads[20.0], 10.0, spreads)
+
+    def test_feature_extractor_min_area(self):
+        dynparam("/feature_extractor", "min_area", 300000.0)
+        refused = self.features.after(2)[-1]
+        dynparam("/feature_extractor", "min_area", 100.0)
+        found = self.features.after(2)[-1]
+        self.assertFalse(refused.valid, "a square of %.0f px^2 found with min_area 300000" % refused.f3)
+        self.assertTrue(found.valid, found.reason)
+
+    def test_fuzzy_estimator_perspective_size_correction(self):
+        ratios = {}
+        for correct in ("true", "false"):
+            dynparam("/fuzzy_estimator", "perspective_size_correction", correct)
+            time.sleep(0.5)
+            pairs = {}
+            for f in self.features.after(5):
+                pairs[f.header.stamp] = f.f3
+            estimates = [e for e in self.estimates.after(5) if e.valid]
+            self.assertTrue(estimates)
+            # F3_hat / F3 of an image: what the correction divides by.
+            e = estimates[-1]
+            f3 = [m.f3 for m in self.features.messages if m.header.stamp == e.header.stamp]
+            self.assertTrue(f3, "no features of the estimate's image")
+            ratios[correct] = e.f3_hat / f3[0]
+        dynparam("/fuzzy_estimator", "perspective_size_correction", "true")
+        self.assertGreater(abs(ratios["true"] - ratios["false"]), 1e-5, ratios)
+
+    def test_servo_controller_max_translation(self):
+        limit = 0.004
+        dynparam("/servo_controller", "max_translation", limit)
+        rospy.ServiceProxy("/servo_controller/start", Trigger)()
+        motions = self.motions.after(10)
+        rospy.ServiceProxy("/servo_controller/stop", Trigger)()
+        dynparam("/servo_controller", "max_translation", 0.011)
+        largest = max(max(abs(m.translation.x), abs(m.translation.y), abs(m.translation.z)) for m in motions)
+        self.assertGreater(largest, 0.5 * limit, "the servo did not move")
+        self.assertLessEqual(largest, limit + 1e-9)
+
+
+def _point(xyz):
+    from geometry_msgs.msg import Point
+    return Point(*xyz)
+
+
+if __name__ == "__main__":
+    rospy.init_node("dynparam_check")
+    rostest.rosrun(PKG, "dynparam", Dynparam, sys.argv)
