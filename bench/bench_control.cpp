@@ -2,6 +2,9 @@
 // ServoController::update alone (goal <= 20 us), and features + fuzzy estimate + control on the
 // 640x480 frame (goal <= 0.2 ms).
 #include <string>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
 
 #include <benchmark/benchmark.h>
 
@@ -81,6 +84,53 @@ void BM_FeaturesEstimateControl640x480(benchmark::State& state)
     state.SkipWithError("the benchmark view is not in D->T");
 }
 BENCHMARK(BM_FeaturesEstimateControl640x480)->Unit(benchmark::kMicrosecond);
+
+// The floor and a peer, in the same run, so that the per-frame cost travels between machines as
+// a ratio (README: features + estimate + control / frame copy, and / the naive pipeline).
+
+/// The floor: one copy of the 640x480 frame, the least any per-frame processing does.
+void BM_FrameCopy640x480(benchmark::State& state)
+{
+  const ControlSetup setup;
+  for (auto _ : state)
+  {
+    cv::Mat copy = setup.image.clone();
+    benchmark::DoNotOptimize(copy.data);
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_FrameCopy640x480)->Unit(benchmark::kMicrosecond);
+
+/// The peer: the textbook full-frame OpenCV pipeline for the same corners, Otsu threshold,
+/// findContours, approxPolyDP of the largest contour, cornerSubPix of its four corners.
+void BM_NaiveFullFrame640x480(benchmark::State& state)
+{
+  const ControlSetup setup;
+  cv::Mat binary;
+  std::vector<std::vector<cv::Point>> contours;
+  for (auto _ : state)
+  {
+    cv::threshold(setup.image, binary, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+    cv::findContours(binary, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    std::size_t largest = 0;
+    for (std::size_t i = 1; i < contours.size(); ++i)
+      if (cv::contourArea(contours[i]) > cv::contourArea(contours[largest]))
+        largest = i;
+    std::vector<cv::Point> quad;
+    if (!contours.empty())
+      cv::approxPolyDP(contours[largest], quad, 0.02 * cv::arcLength(contours[largest], true), true);
+    if (quad.size() != 4)
+    {
+      state.SkipWithError("the naive pipeline found no quadrangle");
+      return;
+    }
+    std::vector<cv::Point2f> corners(quad.begin(), quad.end());
+    cv::cornerSubPix(setup.image, corners, cv::Size(4, 4), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 0.01));
+    benchmark::DoNotOptimize(corners.data());
+  }
+}
+BENCHMARK(BM_NaiveFullFrame640x480)->Unit(benchmark::kMicrosecond);
 }  // namespace
 
 BENCHMARK_MAIN();
