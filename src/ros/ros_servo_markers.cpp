@@ -115,6 +115,24 @@ void RosServoMarkers::publish(const ServoState& state)
               std::to_string(int(std::lround(state.position_error * 1e4)) / 10.0).substr(0, 5) + " mm";
   array.markers.push_back(text);
 
+  // One readable name per thing, apart from each other (rviz's TF names of object and
+  // object_estimate, camera_link and camera_optical_frame draw on top of one another): the
+  // truth below the square, the estimate beside it, T and the camera above their own places.
+  const auto label = [&](const char* ns, const std::string& frame, double x, double y, double z, const char* what) {
+    auto l = marker(ns, visualization_msgs::Marker::TEXT_VIEW_FACING, frame, ros::Time());
+    l.pose.position.x = x;
+    l.pose.position.y = y;
+    l.pose.position.z = z;
+    l.scale.z = 0.012;
+    l.color.r = l.color.g = l.color.b = 0.9;
+    l.text = what;
+    array.markers.push_back(l);
+  };
+  label("label_object", object_frame_, 0.0, 0.035, 0.0, "square (truth)");
+  label("label_estimate", "object_estimate", 0.0, 0.052, 0.0, "fuzzy estimate");
+  label("label_target", object_frame_, 0.0, -0.015, -target_distance_, "T");
+  label("label_camera", camera_frame_, 0.0, -0.03, 0.0, "camera");
+
   auto path = marker("camera_path", visualization_msgs::Marker::LINE_STRIP, world_frame_, state.header.stamp);
   path.scale.x = 0.0015;
   path.color.r = 1.0;
