@@ -270,10 +270,58 @@ int YamlField::asInt() const
   return value;
 }
 
+namespace
+{
+/// Offset of the first byte that does not belong to a well-formed UTF-8 sequence (RFC 3629: no
+/// overlong forms, no surrogates, nothing above U+10FFFF), or npos. The writer would replace it,
+/// so a file read and written back would change.
+std::size_t invalidUtf8At(const std::string& text)
+{
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  for (std::size_t i = 0; i < text.size();)
+  {
+    const unsigned char c = byte(i);
+    std::size_t length = 0;
+    unsigned lowest = 0x80, highest = 0xBF;  // range of the second byte
+    if (c < 0x80)
+      length = 1;
+    else if (c >= 0xC2 && c <= 0xDF)
+      length = 2;
+    else if (c >= 0xE0 && c <= 0xEF)
+    {
+      length = 3;
+      lowest = c == 0xE0 ? 0xA0 : 0x80;
+      highest = c == 0xED ? 0x9F : 0xBF;
+    }
+    else if (c >= 0xF0 && c <= 0xF4)
+    {
+      length = 4;
+      lowest = c == 0xF0 ? 0x90 : 0x80;
+      highest = c == 0xF4 ? 0x8F : 0xBF;
+    }
+    else
+      return i;
+    if (i + length > text.size())
+      return i;
+    for (std::size_t k = 1; k < length; ++k)
+    {
+      const unsigned b = byte(i + k);
+      if (k == 1 ? (b < lowest || b > highest) : (b < 0x80 || b > 0xBF))
+        return i;
+    }
+    i += length;
+  }
+  return std::string::npos;
+}
+}  // namespace
+
 std::string YamlField::asString() const
 {
   if (!node_.IsScalar())
     fail("not a scalar");
+  const std::size_t bad = invalidUtf8At(node_.Scalar());
+  if (bad != std::string::npos)
+    fail("not valid UTF-8 (byte " + std::to_string(bad) + ")");
   return node_.Scalar();
 }
 
@@ -297,6 +345,8 @@ std::map<std::string, std::string> YamlField::asScalarMap() const
     if (!member.first.IsScalar())
       fail("has a key that is not a scalar");
     const std::string key = member.first.Scalar();
+    if (invalidUtf8At(key) != std::string::npos)
+      fail("has a key that is not valid UTF-8");
     const YamlField value(file_, memberPath(key), member.second);
     if (!values.emplace(key, value.asString()).second)
       value.fail("field given twice");

@@ -26,12 +26,12 @@ OnlineLearning::OnlineLearning(TrajectoryLibrary library, FmfnnSet networks, Opt
 
 void OnlineLearning::beginTrial()
 {
-  trial_.emplace();
+  trial_.emplace(Trial{});
 }
 
 void OnlineLearning::beginEvaluation(StepChange change)
 {
-  trial_.emplace();
+  trial_.emplace(Trial{});
   trial_->learns = false;
   trial_->change = change;
 }

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -96,7 +98,13 @@ std::vector<typename Message::ConstPtr> readTopic(const rosbag::Bag& bag, const 
       throw std::runtime_error(path + ": topic " + m.getTopic() + ": message at t = " +
                                std::to_string(m.getTime().toSec()) + " s does not decode as " +
                                ros::message_traits::DataType<Message>::value() + " (" + e.what() +
-                               "); it was written with another type on the same connection");
+                               "): it is damaged, or was written with another type on the same connection");
+    }
+    catch (const std::bad_alloc&)  // roscpp sizes an array by the length it claims before reading it
+    {
+      throw std::runtime_error(path + ": topic " + m.getTopic() + ": message at t = " +
+                               std::to_string(m.getTime().toSec()) + " s claims an array larger than memory: "
+                               "the bag is damaged");
     }
     if (!msg)
       throw std::runtime_error(path + ": topic " + m.getTopic() + ": message at t = " + std::to_string(m.getTime().toSec()) +
@@ -123,6 +131,94 @@ struct BagContents
   std::vector<ServoState::ConstPtr> states;
 };
 
+/// rosbag trusts the lengths a bag's records give: a header length of 4 GiB is allocated before
+/// the read fails, and a header field may claim bytes beyond its header, which rosbag then copies
+/// from the heap (fuzz_bag, docs/sanitizers_and_fuzzing.md). So the framing is checked first: each
+/// record <header length><header><data length><data>, at the top level and inside uncompressed
+/// chunks, must keep its fields within its header and its lengths plausible. A record cut off at
+/// the end of the file (a recorder that crashed) is left to rosbag, which says how to reindex.
+class RecordFraming
+{
+public:
+  explicit RecordFraming(const std::string& path) : path_(path) {}
+
+  void check(const std::string& bytes, std::size_t begin, const char* where) const
+  {
+    std::size_t at = begin;
+    while (at < bytes.size())
+    {
+      if (bytes.size() - at < 4)
+        return;  // a cut-off tail
+      const std::size_t header_length = word(bytes, at);
+      if (header_length > kMaxHeader)
+        fail(where, at, "a record header of " + std::to_string(header_length) + " bytes");
+      if (bytes.size() - at - 4 < header_length + 4)
+        return;
+      const std::string header = bytes.substr(at + 4, header_length);
+      const std::map<std::string, std::string> fields = headerFields(header, where, at);
+      const std::size_t data_at = at + 4 + header_length + 4;
+      const std::size_t data_length = word(bytes, data_at - 4);
+      if (data_length > kMaxData)
+        fail(where, at, "a record of " + std::to_string(data_length) + " data bytes");
+      if (bytes.size() - data_at < data_length)
+        return;
+      const auto op = fields.find("op");
+      const auto compression = fields.find("compression");
+      if (op != fields.end() && op->second == std::string(1, '\x05') && compression != fields.end() &&
+          compression->second == "none")
+        check(bytes.substr(data_at, data_length), 0, "chunk");
+      at = data_at + data_length;
+    }
+  }
+
+private:
+  static constexpr std::size_t kMaxHeader = std::size_t(1) << 20;  // rosbag's headers are a few kB
+  static constexpr std::size_t kMaxData = std::size_t(1) << 30;
+
+  static std::size_t word(const std::string& bytes, std::size_t at)
+  {
+    std::size_t v = 0;
+    for (int i = 3; i >= 0; --i)
+      v = (v << 8) | static_cast<unsigned char>(bytes[at + std::size_t(i)]);
+    return v;
+  }
+
+  std::map<std::string, std::string> headerFields(const std::string& header, const char* where, std::size_t at) const
+  {
+    std::map<std::string, std::string> fields;
+    for (std::size_t f = 0; f < header.size();)
+    {
+      if (header.size() - f < 4 || word(header, f) > header.size() - f - 4)
+        fail(where, at, "a header field that runs past its header");
+      const std::string field = header.substr(f + 4, word(header, f));
+      const std::size_t eq = field.find('=');
+      if (eq == std::string::npos)
+        fail(where, at, "a header field without '='");
+      fields[field.substr(0, eq)] = field.substr(eq + 1);
+      f += 4 + field.size();
+    }
+    return fields;
+  }
+
+  [[noreturn]] void fail(const char* where, std::size_t at, const std::string& what) const
+  {
+    throw std::runtime_error(path_ + ": not a readable bag (corrupt): " + what + " in the " + where +
+                             " record at byte " + std::to_string(at));
+  }
+
+  std::string path_;
+};
+
+void checkRecordFraming(const std::string& path)
+{
+  static const std::string kMagic = "#ROSBAG V2.0\n";
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.compare(0, kMagic.size(), kMagic) != 0)
+    return;  // rosbag says what it is not
+  RecordFraming(path).check(bytes, kMagic.size(), "top-level");
+}
+
 /// Runs body on the opened bag, turning rosbag's exceptions, which can also come from reading
 /// a message of a damaged chunk, into errors naming the bag.
 template <class Body>
@@ -131,6 +227,7 @@ auto withBag(const std::string& path, Body body)
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error))
     throw std::runtime_error(path + ": no such bag file");
+  checkRecordFraming(path);
   try
   {
     rosbag::Bag bag;

@@ -110,9 +110,20 @@ void RosFeatureExtractor::process(const sensor_msgs::ImageConstPtr& image, const
   const features::QuadFeatures result = features::FeatureExtractor(config, intrinsics).extract(cv_image->image);
   if (features_pub_.getNumSubscribers() > 0)
     features_pub_.publish(toMsg(result, image->header));
-  if (debug_pub_.getNumSubscribers() > 0)
-    debug_pub_.publish(
-        cv_bridge::CvImage(image->header, "bgr8", features::drawFeatureOverlay(cv_image->image, result)).toImageMsg());
+  // The image is answered; a debug image that cannot be drawn (e.g. of an empty image) is only
+  // logged, so that no second, contradicting features message follows.
+  if (debug_pub_.getNumSubscribers() > 0 && !cv_image->image.empty())
+  {
+    try
+    {
+      debug_pub_.publish(cv_bridge::CvImage(image->header, "bgr8", features::drawFeatureOverlay(cv_image->image, result))
+                             .toImageMsg());
+    }
+    catch (const std::exception& e)
+    {
+      ROS_WARN_THROTTLE_NAMED(5.0, name_, "features/debug_image not drawn: %s", e.what());
+    }
+  }
 }
 
 }  // namespace fuzzy_visual_servo

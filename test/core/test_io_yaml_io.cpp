@@ -149,6 +149,30 @@ TEST_F(YamlIoTest, ReadErrorsNameFileAndFieldPath)
   EXPECT_THROW(root.child("a").child("s").element(1), FileFormatError);
 }
 
+TEST_F(YamlIoTest, StringsMustBeValidUtf8SoThatTheyWriteBackUnchanged)
+{
+  // Well-formed UTF-8 of one to four bytes reads as it is.
+  const std::string text = "px\xC2\xB2 \xC2\xB5m \xE2\x86\x92 \xF0\x9F\x98\x80";  // px² µm → 😀
+  EXPECT_EQ(YamlField::parse("unit: \"" + text + "\"\n", "ok.yaml").child("unit").asString(), text);
+  // A stray continuation byte, a truncated sequence, an overlong form, a surrogate, beyond
+  // U+10FFFF: the writer would replace each, so reading refuses it, naming the field.
+  for (const std::string& bad : { std::string("a\x80" "b"), std::string("a\xC3"), std::string("\xC0\xAF"),
+                                  std::string("\xED\xA0\x80"), std::string("\xF4\x90\x80\x80") })
+  {
+    try
+    {
+      YamlField::parse("provenance:\n  tool: \"" + bad + "\"\n", "bad.yaml").child("provenance").asScalarMap();
+      ADD_FAILURE() << "accepted " << bad.size() << " bytes of invalid UTF-8";
+    }
+    catch (const FileFormatError& e)
+    {
+      EXPECT_EQ(e.field(), "provenance.tool");
+      EXPECT_NE(std::string(e.what()).find("not valid UTF-8"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(YamlField::parse("m:\n  \"k\xFF\": v\n", "key.yaml").child("m").asScalarMap(), FileFormatError);
+}
+
 TEST_F(YamlIoTest, UnknownAndRepeatedKeysAreRejected)
 {
   const YamlField typo = YamlField::parse("top:\n  centers: [1.0]\n", "t.yaml");

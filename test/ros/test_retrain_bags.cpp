@@ -431,6 +431,29 @@ TEST_F(RetrainBagTest, RetrainToolRefusesATruncatedBag)
   expectToolRefuses(openLoopArguments(cut), { "retrain: " + cut, "truncated or corrupt" });
 }
 
+/// Little-endian 32-bit length, as a bag's records give them.
+std::string word(std::uint32_t v)
+{
+  return std::string{ char(v & 0xFF), char((v >> 8) & 0xFF), char((v >> 16) & 0xFF), char((v >> 24) & 0xFF) };
+}
+
+TEST_F(RetrainBagTest, RetrainToolRefusesRecordsWhoseLengthsRosbagWouldTrust)
+{
+  // What fuzz_bag found: rosbag allocates a 4 GiB header before its read fails, and copies a
+  // header field's claimed bytes from beyond its header (docs/sanitizers_and_fuzzing.md).
+  const std::string magic = "#ROSBAG V2.0\n";
+  const std::string huge = (dir / "huge_header.bag").string();
+  std::ofstream(huge, std::ios::binary) << magic + word(0xFFFFFFF0u) + std::string(16, '\0');
+  expectToolRefuses(openLoopArguments(huge), { "retrain: " + huge, "not a readable bag (corrupt)",
+                                               "a record header of 4294967280 bytes", "at byte 13" });
+  const std::string overrun = (dir / "field_overrun.bag").string();
+  const std::string field = "op=\x03";
+  std::ofstream(overrun, std::ios::binary) << magic + word(4 + std::uint32_t(field.size())) + word(1000000) + field +
+                                                  word(0) + std::string(64, 'x');
+  expectToolRefuses(openLoopArguments(overrun),
+                    { "retrain: " + overrun, "a header field that runs past its header", "at byte 13" });
+}
+
 TEST_F(RetrainBagTest, RetrainToolRefusesAnUnindexedBag)
 {
   const std::string active = (dir / "crashed.bag.active").string();
