@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <system_error>
 #include <utility>
+#include <vector>
 
 #include <ros/exception.h>
 #include <rosbag/exceptions.h>
@@ -142,18 +143,44 @@ class RecordFraming
 public:
   explicit RecordFraming(const std::string& path) : path_(path) {}
 
+  /// Walks the records from begin; at the top level also checks that the positions rosbag jumps
+  /// to (the bag header's index_pos, each chunk info's chunk_pos) are records of the walk.
   void check(const std::string& bytes, std::size_t begin, const char* where) const
+  {
+    std::set<std::size_t> starts;
+    std::vector<std::pair<std::size_t, std::size_t>> jumps;  // (record, position it names)
+    walk(bytes, begin, where, &starts, &jumps);
+    for (const auto& [record, position] : jumps)
+    {
+      if (position == 0)
+        continue;  // a bag header without index: rosbag says how to reindex
+      if (position >= bytes.size())
+        fail(where, record, "a position (" + std::to_string(position) + ") beyond the end of the file");
+      if (!starts.count(position))
+        fail(where, record, "a position (" + std::to_string(position) + ") that is not the start of a record");
+    }
+  }
+
+private:
+  static constexpr std::size_t kMaxHeader = std::size_t(1) << 20;  // rosbag's headers are a few kB
+  static constexpr std::size_t kMaxData = std::size_t(1) << 30;
+
+  /// @return whether the walk reached the end (no cut-off tail, which is left to rosbag)
+  bool walk(const std::string& bytes, std::size_t begin, const char* where, std::set<std::size_t>* starts,
+            std::vector<std::pair<std::size_t, std::size_t>>* jumps) const
   {
     std::size_t at = begin;
     while (at < bytes.size())
     {
+      if (starts)
+        starts->insert(at);
       if (bytes.size() - at < 4)
-        return;  // a cut-off tail
+        return false;  // a cut-off tail
       const std::size_t header_length = word(bytes, at);
       if (header_length > kMaxHeader)
         fail(where, at, "a record header of " + std::to_string(header_length) + " bytes");
       if (bytes.size() - at - 4 < header_length + 4)
-        return;
+        return false;
       const std::string header = bytes.substr(at + 4, header_length);
       const std::map<std::string, std::string> fields = headerFields(header, where, at);
       const std::size_t data_at = at + 4 + header_length + 4;
@@ -161,19 +188,29 @@ public:
       if (data_length > kMaxData)
         fail(where, at, "a record of " + std::to_string(data_length) + " data bytes");
       if (bytes.size() - data_at < data_length)
-        return;
+        return false;
       const auto op = fields.find("op");
+      const std::string code = op == fields.end() ? std::string() : op->second;
       const auto compression = fields.find("compression");
-      if (op != fields.end() && op->second == std::string(1, '\x05') && compression != fields.end() &&
-          compression->second == "none")
-        check(bytes.substr(data_at, data_length), 0, "chunk");
+      if (code == "\x05" && compression != fields.end() && compression->second == "none")
+        walk(bytes.substr(data_at, data_length), 0, "chunk", nullptr, nullptr);
+      for (const char* name : { "index_pos", "chunk_pos" })
+      {
+        const auto position = fields.find(name);
+        if (jumps && position != fields.end())
+        {
+          if (position->second.size() != 8)
+            fail(where, at, std::string("a field ") + name + " that is not 8 bytes");
+          std::size_t v = 0;
+          for (int i = 7; i >= 0; --i)
+            v = (v << 8) | static_cast<unsigned char>(position->second[std::size_t(i)]);
+          jumps->emplace_back(at, v);
+        }
+      }
       at = data_at + data_length;
     }
+    return true;
   }
-
-private:
-  static constexpr std::size_t kMaxHeader = std::size_t(1) << 20;  // rosbag's headers are a few kB
-  static constexpr std::size_t kMaxData = std::size_t(1) << 30;
 
   static std::size_t word(const std::string& bytes, std::size_t at)
   {
@@ -202,7 +239,7 @@ private:
 
   [[noreturn]] void fail(const char* where, std::size_t at, const std::string& what) const
   {
-    throw std::runtime_error(path_ + ": not a readable bag (corrupt): " + what + " in the " + where +
+    throw std::runtime_error(path_ + ": not a readable bag (truncated or corrupt): " + what + " in the " + where +
                              " record at byte " + std::to_string(at));
   }
 

@@ -444,7 +444,7 @@ TEST_F(RetrainBagTest, RetrainToolRefusesRecordsWhoseLengthsRosbagWouldTrust)
   const std::string magic = "#ROSBAG V2.0\n";
   const std::string huge = (dir / "huge_header.bag").string();
   std::ofstream(huge, std::ios::binary) << magic + word(0xFFFFFFF0u) + std::string(16, '\0');
-  expectToolRefuses(openLoopArguments(huge), { "retrain: " + huge, "not a readable bag (corrupt)",
+  expectToolRefuses(openLoopArguments(huge), { "retrain: " + huge, "not a readable bag (truncated or corrupt)",
                                                "a record header of 4294967280 bytes", "at byte 13" });
   const std::string overrun = (dir / "field_overrun.bag").string();
   const std::string field = "op=\x03";
