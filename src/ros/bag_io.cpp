@@ -149,11 +149,14 @@ public:
   {
     std::set<std::size_t> starts;
     std::vector<std::pair<std::size_t, std::size_t>> jumps;  // (record, position it names)
-    walk(bytes, begin, where, &starts, &jumps);
+    const bool complete = walk(bytes, begin, where, &starts, &jumps);
     for (const auto& [record, position] : jumps)
     {
       if (position == 0)
         continue;  // a bag header without index: rosbag says how to reindex
+      // rosbag reads the index from there on, into the tail that was not checked.
+      if (!complete)
+        fail(where, record, "an index (at byte " + std::to_string(position) + "), but the file ends inside a record");
       if (position >= bytes.size())
         fail(where, record, "a position (" + std::to_string(position) + ") beyond the end of the file");
       if (!starts.count(position))
@@ -172,8 +175,6 @@ private:
     std::size_t at = begin;
     while (at < bytes.size())
     {
-      if (starts)
-        starts->insert(at);
       if (bytes.size() - at < 4)
         return false;  // a cut-off tail
       const std::size_t header_length = word(bytes, at);
@@ -189,6 +190,8 @@ private:
         fail(where, at, "a record of " + std::to_string(data_length) + " data bytes");
       if (bytes.size() - data_at < data_length)
         return false;
+      if (starts)
+        starts->insert(at);  // a whole record, fields within its header: rosbag may jump here
       const auto op = fields.find("op");
       const std::string code = op == fields.end() ? std::string() : op->second;
       const auto compression = fields.find("compression");
@@ -248,12 +251,16 @@ private:
 
 void checkRecordFraming(const std::string& path)
 {
-  static const std::string kMagic = "#ROSBAG V2.0\n";
+  // rosbag takes any first line that begins "#ROSBAG V" and scans the version from it; the
+  // records follow the line.
   std::ifstream in(path, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.compare(0, kMagic.size(), kMagic) != 0)
+  if (bytes.compare(0, 9, "#ROSBAG V") != 0)
     return;  // rosbag says what it is not
-  RecordFraming(path).check(bytes, kMagic.size(), "top-level");
+  const std::size_t line_end = bytes.find('\n');
+  if (line_end == std::string::npos)
+    return;
+  RecordFraming(path).check(bytes, line_end + 1, "top-level");
 }
 
 /// Runs body on the opened bag, turning rosbag's exceptions, which can also come from reading
