@@ -374,3 +374,8 @@ if(CATKIN_ENABLE_TESTING)
   install(TARGETS bench_control bench_features bench_fuzzy bench_learning bench_retrain bench_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
+# --- libFuzzer targets (fuzz/), only in the clang workspace of make test-sanitize / make fuzz -
+# -DFVS_FUZZ=ON (clang only) builds them; the Makefile sets it there.
+if(FVS_FUZZ)
+  add_subdirectory(fuzz)
+endif()
