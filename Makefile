@@ -30,6 +30,10 @@ $(WS)/src/fuzzy_visual_servo:
 build: deps $(WS)/src/fuzzy_visual_servo
 	@echo "building in $(WS) (log: $(WS)/build.log)"
 	@$(CATKIN) > $(WS)/build.log 2>&1 || { grep -E -A5 'error|Error' $(WS)/build.log | head -60; exit 1; }
+	@# catkin caches the test environment at the first configure, before devel/lib/python3 exists:
+	@# without a second configure, tests that import this package's messages in Python fail.
+	@grep -q 'PYTHONPATH=.*$(WS)/devel/lib/python3/dist-packages' $(WS)/build/catkin_generated/setup_cached.sh || \
+	  $(CATKIN) --force-cmake >> $(WS)/build.log 2>&1
 
 # roslaunch exits 0 whatever its required supervisor did, so the verdict comes from the summary.
 demo: build
