@@ -81,6 +81,20 @@ protected:
         });
     for (const char* s : { "reset", "pause_physics", "unpause_physics", "set_object_motion" })
       ASSERT_TRUE(ros::service::waitForService(s, ros::Duration(30.0))) << s;
+    // The pipeline's lazy subscriptions connect as this test's do: wait until an estimate with
+    // its features has come through at all (on a loaded machine the first view once found none
+    // within 30 s).
+    std_srvs::Empty empty;
+    ros::service::call("unpause_physics", empty);
+    ASSERT_TRUE(fvs::spinUntil(
+        [&] {
+          for (const auto& e : estimates_)
+            if (features_.count(e.first))
+              return true;
+          return false;
+        },
+        120.0))
+        << "no estimate came through the pipeline";
   }
 
   /// Shows the view and returns the first image's features and estimate after it, with the
