@@ -11,14 +11,16 @@
 //   byte 7     fixed threshold; byte 8 decimation 1..8; byte 9 subpixel window 1..8;
 //   byte 10    edge window 0..7; byte 11 min_area 0..255 * 4 px^2
 //   [bit 6]    fx, fy, cx, cy as four float32 (any bits, NaN included)
+//   [bit 3]    1 byte: 1..16 columns of padding, half of them before the image
 //   raw:       pixel bytes, row by row over the whole matrix (padding included); missing ones 0
 //   drawn:     background grey, noise sigma, noise seed, then polygons of: grey, vertex count
 //              (3..8, bit 7 anti-aliased), vertices as int16 x, y in 1/16 px
 //
 // Refused input: a std::exception from QuadDetector::detect(), from the FeatureExtractor
-// constructor (intrinsics that are not finite with fx, fy > 0) or from drawFeatureOverlay(). FeatureExtractor::extract() is
-// documented never to throw for any image, so anything it throws is a finding; and its result
-// must be invalid with a reason, or valid with finite features (the README: never NaN).
+// constructor (intrinsics that are not finite with fx, fy > 0) or from drawFeatureOverlay().
+// FeatureExtractor::extract() is documented never to throw for any image, so anything it throws
+// is a finding; and its result must be invalid with a reason, or valid with finite features and
+// a positive area (the README: never NaN).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>

@@ -251,16 +251,16 @@ private:
 
 void checkRecordFraming(const std::string& path)
 {
-  // rosbag takes any first line that begins "#ROSBAG V" and scans the version from it; the
-  // records follow the line.
   std::ifstream in(path, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.compare(0, 9, "#ROSBAG V") != 0)
+  // rosbag scans the first line as "#ROS%s V%d.%d", so any word after "#ROS" passes it: only
+  // the line rosbag writes is accepted here.
+  if (bytes.compare(0, 4, "#ROS") != 0)
     return;  // rosbag says what it is not
-  const std::size_t line_end = bytes.find('\n');
-  if (line_end == std::string::npos)
-    return;
-  RecordFraming(path).check(bytes, line_end + 1, "top-level");
+  static const std::string kMagic = "#ROSBAG V2.0\n";
+  if (bytes.compare(0, kMagic.size(), kMagic) != 0)
+    throw std::runtime_error(path + ": not a readable bag (truncated or corrupt): its first line is not \"#ROSBAG V2.0\"");
+  RecordFraming(path).check(bytes, kMagic.size(), "top-level");
 }
 
 /// Runs body on the opened bag, turning rosbag's exceptions, which can also come from reading
