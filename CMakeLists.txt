@@ -143,7 +143,11 @@ add_library(${PROJECT_NAME}_ros
   src/ros/ros_servo_runner.cpp
 )
 target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+# bag_io decompresses a bag's bz2 and lz4 chunks to check their records before rosbag reads them.
+find_package(BZip2 REQUIRED)
+find_library(ROSLZ4_LIBRARY roslz4 REQUIRED)
+target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES}
+  PRIVATE BZip2::BZip2 ${ROSLZ4_LIBRARY})
 target_compile_options(${PROJECT_NAME}_ros PRIVATE ${FVS_WARNINGS})
 add_dependencies(${PROJECT_NAME}_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 

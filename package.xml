@@ -18,6 +18,9 @@
   <depend>roscpp</depend>
   <depend>nodelet</depend>
   <depend>rosbag</depend>
+  <!-- bag_io decompresses bz2 / lz4 chunks to check them before rosbag reads them -->
+  <depend>bzip2</depend>
+  <depend>roslz4</depend>
   <depend>pluginlib</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>

@@ -1,6 +1,7 @@
 #include "fuzzy_visual_servo/ros/bag_io.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,7 +13,10 @@
 #include <utility>
 #include <vector>
 
+#include <boost/make_shared.hpp>
+#include <bzlib.h>
 #include <ros/exception.h>
+#include <roslz4/lz4s.h>
 #include <rosbag/exceptions.h>
 #include <rosbag/query.h>
 #include <rosbag/view.h>
@@ -79,6 +83,79 @@ void requireType(rosbag::View& view, const std::string& bag)
   }
 }
 
+/// roscpp sizes an array by the length the bytes claim before it reads the elements, so one
+/// damaged length asks for gigabytes, which are allocated and zero-filled before the read runs
+/// out of bytes (F-BAG-3). A message is therefore decoded first into the same type with this
+/// allocator, which refuses to allocate, in all, more than its budget: a bound that no honest
+/// message of that many bytes reaches, since every serialized element takes at least one byte
+/// and no element type is 16 times larger in memory than its smallest encoding.
+struct AllocationBudget
+{
+  std::size_t left = 0;
+};
+thread_local AllocationBudget* budget = nullptr;
+
+/// The budget of this thread's BudgetAllocators while it lives.
+class BudgetScope
+{
+public:
+  explicit BudgetScope(std::size_t bytes) : allowed_{ bytes } { budget = &allowed_; }
+  ~BudgetScope() { budget = nullptr; }
+  BudgetScope(const BudgetScope&) = delete;
+  BudgetScope& operator=(const BudgetScope&) = delete;
+
+private:
+  AllocationBudget allowed_;
+};
+
+struct BudgetExceeded : std::bad_alloc
+{
+  const char* what() const noexcept override { return "array larger than its message"; }
+};
+
+template <class T>
+struct BudgetAllocator
+{
+  using value_type = T;
+  template <class U>
+  struct rebind  // roscpp and std_msgs still rebind the C++03 way
+  {
+    using other = BudgetAllocator<U>;
+  };
+  BudgetAllocator() = default;
+  template <class U>
+  BudgetAllocator(const BudgetAllocator<U>&) noexcept
+  {
+  }
+  T* allocate(std::size_t n)
+  {
+    if (!budget || n > budget->left / sizeof(T))
+      throw BudgetExceeded();
+    budget->left -= n * sizeof(T);
+    return std::allocator<T>().allocate(n);
+  }
+  void deallocate(T* p, std::size_t n) noexcept { std::allocator<T>().deallocate(p, n); }
+  template <class U>
+  bool operator==(const BudgetAllocator<U>&) const noexcept
+  {
+    return true;
+  }
+  template <class U>
+  bool operator!=(const BudgetAllocator<U>&) const noexcept
+  {
+    return false;
+  }
+};
+
+/// The message type with its containers on BudgetAllocator (FeatureTrajectorySample_<...> etc.).
+template <class Message>
+struct Budgeted;
+template <template <class> class Generated, class Allocator>
+struct Budgeted<Generated<Allocator>>
+{
+  using type = Generated<BudgetAllocator<void>>;
+};
+
 template <class Message>
 std::vector<typename Message::ConstPtr> readTopic(const rosbag::Bag& bag, const std::string& path,
                                                   const std::string& topic)
@@ -87,29 +164,38 @@ std::vector<typename Message::ConstPtr> readTopic(const rosbag::Bag& bag, const 
   requireType<Message>(view, path);
   std::vector<typename Message::ConstPtr> messages;
   messages.reserve(view.size());
+  std::vector<std::uint8_t> bytes;
   for (const rosbag::MessageInstance& m : view)
   {
-    typename Message::ConstPtr msg;
+    const auto where = [&] {
+      return path + ": topic " + m.getTopic() + ": message at t = " + std::to_string(m.getTime().toSec()) + " s";
+    };
+    auto msg = boost::make_shared<Message>();
     try
     {
-      msg = m.instantiate<Message>();
+      bytes.resize(m.size());
+      ros::serialization::OStream out(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+      m.write(out);
+      {
+        const BudgetScope scope(16 * bytes.size() + (std::size_t(1) << 16));
+        typename Budgeted<Message>::type trial;
+        ros::serialization::IStream in(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+        ros::serialization::deserialize(in, trial);
+      }
+      ros::serialization::IStream in(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+      ros::serialization::deserialize(in, *msg);
     }
     catch (const ros::Exception& e)  // the bytes do not decode as the connection's declared type
     {
-      throw std::runtime_error(path + ": topic " + m.getTopic() + ": message at t = " +
-                               std::to_string(m.getTime().toSec()) + " s does not decode as " +
-                               ros::message_traits::DataType<Message>::value() + " (" + e.what() +
+      throw std::runtime_error(where() + " does not decode as " + ros::message_traits::DataType<Message>::value() +
+                               " (" + e.what() +
                                "): it is damaged, or was written with another type on the same connection");
     }
-    catch (const std::bad_alloc&)  // roscpp sizes an array by the length it claims before reading it
+    catch (const std::bad_alloc&)  // a claimed array length beyond the message's bytes (or memory)
     {
-      throw std::runtime_error(path + ": topic " + m.getTopic() + ": message at t = " +
-                               std::to_string(m.getTime().toSec()) + " s claims an array larger than memory: "
-                               "the bag is damaged");
+      throw std::runtime_error(where() + " claims an array larger than the message (" + std::to_string(bytes.size()) +
+                               " bytes): the bag is damaged");
     }
-    if (!msg)
-      throw std::runtime_error(path + ": topic " + m.getTopic() + ": message at t = " + std::to_string(m.getTime().toSec()) +
-                               " s is no " + ros::message_traits::DataType<Message>::value());
     messages.push_back(std::move(msg));
   }
   return messages;
@@ -133,86 +219,176 @@ struct BagContents
 };
 
 /// rosbag trusts the lengths a bag's records give: a header length of 4 GiB is allocated before
-/// the read fails, and a header field may claim bytes beyond its header, which rosbag then copies
-/// from the heap (fuzz_bag, docs/sanitizers_and_fuzzing.md). So the framing is checked first: each
-/// record <header length><header><data length><data>, at the top level and inside uncompressed
-/// chunks, must keep its fields within its header and its lengths plausible. A record cut off at
-/// the end of the file (a recorder that crashed) is left to rosbag, which says how to reindex.
+/// the read fails, a header field may claim bytes beyond its header, which rosbag then copies
+/// from the heap, and a message index may point anywhere into its chunk, where rosbag parses
+/// a header without checking it fits (fuzz_bag, docs/sanitizers_and_fuzzing.md). So the framing
+/// is checked first: each record <header length><header><data length><data>, at the top level and
+/// inside every chunk (bz2 and lz4 chunks decompressed), must keep its fields within its header
+/// (and a connection record's within the connection header that is its data) and its lengths
+/// plausible, and every offset an index-data record gives must be the start of a
+/// message record of the chunk before it. A record cut off at the end of the file (a recorder that
+/// crashed) is left to rosbag, which says how to reindex.
 class RecordFraming
 {
 public:
   explicit RecordFraming(const std::string& path) : path_(path) {}
 
-  /// Walks the records from begin; at the top level also checks that the positions rosbag jumps
-  /// to (the bag header's index_pos, each chunk info's chunk_pos) are records of the walk.
-  void check(const std::string& bytes, std::size_t begin, const char* where) const
+  /// Walks the top-level records from begin, and checks that the positions rosbag jumps to (the
+  /// bag header's index_pos, each chunk info's chunk_pos) are records of the walk.
+  void check(const std::string& bytes, std::size_t begin) const
   {
-    std::set<std::size_t> starts;
-    std::vector<std::pair<std::size_t, std::size_t>> jumps;  // (record, position it names)
-    const bool complete = walk(bytes, begin, where, &starts, &jumps);
-    for (const auto& [record, position] : jumps)
+    Walk top;
+    walk(bytes, begin, "top-level", &top);
+    for (const auto& [record, position] : top.jumps)
     {
       if (position == 0)
         continue;  // a bag header without index: rosbag says how to reindex
       // rosbag reads the index from there on, into the tail that was not checked.
-      if (!complete)
-        fail(where, record, "an index (at byte " + std::to_string(position) + "), but the file ends inside a record");
+      if (!top.complete)
+        fail("top-level", record,
+             "an index (at byte " + std::to_string(position) + "), but the file ends inside a record");
       if (position >= bytes.size())
-        fail(where, record, "a position (" + std::to_string(position) + ") beyond the end of the file");
-      if (!starts.count(position))
-        fail(where, record, "a position (" + std::to_string(position) + ") that is not the start of a record");
+        fail("top-level", record, "a position (" + std::to_string(position) + ") beyond the end of the file");
+      if (!top.ops.count(position))
+        fail("top-level", record, "a position (" + std::to_string(position) + ") that is not the start of a record");
     }
   }
 
 private:
   static constexpr std::size_t kMaxHeader = std::size_t(1) << 20;  // rosbag's headers are a few kB
   static constexpr std::size_t kMaxData = std::size_t(1) << 30;
+  static constexpr char kOpMessage = '\x02', kOpIndex = '\x04', kOpChunk = '\x05', kOpConnection = '\x07';
 
-  /// @return whether the walk reached the end (no cut-off tail, which is left to rosbag)
-  bool walk(const std::string& bytes, std::size_t begin, const char* where, std::set<std::size_t>* starts,
-            std::vector<std::pair<std::size_t, std::size_t>>* jumps) const
+  struct Walk
+  {
+    std::map<std::size_t, char> ops;                          ///< each whole record's start and op
+    std::vector<std::pair<std::size_t, std::size_t>> jumps;   ///< (record, position it names)
+    bool complete = true;                                     ///< no cut-off tail
+  };
+
+  /// Walks the records of bytes from begin into out; chunks are walked in turn, and each
+  /// index-data record checked against the chunk before it.
+  void walk(const std::string& bytes, std::size_t begin, const char* where, Walk* out) const
   {
     std::size_t at = begin;
+    std::size_t chunk_at = 0;
+    std::map<std::size_t, char> chunk_ops;  // the records of the last chunk, by offset
+    bool chunk_seen = false;
     while (at < bytes.size())
     {
       if (bytes.size() - at < 4)
-        return false;  // a cut-off tail
+        return void(out->complete = false);  // a cut-off tail
       const std::size_t header_length = word(bytes, at);
       if (header_length > kMaxHeader)
         fail(where, at, "a record header of " + std::to_string(header_length) + " bytes");
       if (bytes.size() - at - 4 < header_length + 4)
-        return false;
-      const std::string header = bytes.substr(at + 4, header_length);
-      const std::map<std::string, std::string> fields = headerFields(header, where, at);
+        return void(out->complete = false);
+      const std::map<std::string, std::string> fields = headerFields(bytes.substr(at + 4, header_length), where, at);
+      // rosbag jumps to these whatever the record's data, even one that runs past the file.
+      for (const char* name : { "index_pos", "chunk_pos" })
+        if (fields.count(name))
+          out->jumps.emplace_back(at, field(fields, name, 8, where, at));
       const std::size_t data_at = at + 4 + header_length + 4;
       const std::size_t data_length = word(bytes, data_at - 4);
       if (data_length > kMaxData)
         fail(where, at, "a record of " + std::to_string(data_length) + " data bytes");
       if (bytes.size() - data_at < data_length)
-        return false;
-      if (starts)
-        starts->insert(at);  // a whole record, fields within its header: rosbag may jump here
+        return void(out->complete = false);
       const auto op = fields.find("op");
-      const std::string code = op == fields.end() ? std::string() : op->second;
-      const auto compression = fields.find("compression");
-      if (code == "\x05" && compression != fields.end() && compression->second == "none")
-        walk(bytes.substr(data_at, data_length), 0, "chunk", nullptr, nullptr);
-      for (const char* name : { "index_pos", "chunk_pos" })
+      const char code = op == fields.end() || op->second.size() != 1 ? '\0' : op->second[0];
+      out->ops[at] = code;  // a whole record, fields within its header: rosbag may jump here
+      if (code == kOpChunk)
       {
-        const auto position = fields.find(name);
-        if (jumps && position != fields.end())
-        {
-          if (position->second.size() != 8)
-            fail(where, at, std::string("a field ") + name + " that is not 8 bytes");
-          std::size_t v = 0;
-          for (int i = 7; i >= 0; --i)
-            v = (v << 8) | static_cast<unsigned char>(position->second[std::size_t(i)]);
-          jumps->emplace_back(at, v);
-        }
+        Walk chunk;
+        walk(chunkBytes(bytes.substr(data_at, data_length), fields, at), 0, "chunk", &chunk);
+        if (!chunk.complete)
+          fail(where, at, "a chunk whose last record runs past the chunk");
+        chunk_at = at;
+        chunk_ops = std::move(chunk.ops);
+        chunk_seen = true;
+      }
+      else if (code == kOpConnection)  // its data is the connection's header, which rosbag parses as trusted
+        headerFields(bytes.substr(data_at, data_length), where, at, "connection header");
+      else if (code == kOpIndex)
+      {
+        if (!chunk_seen)
+          fail(where, at, "an index-data record before any chunk");
+        checkIndex(fields, bytes.substr(data_at, data_length), chunk_ops, chunk_at, where, at);
       }
       at = data_at + data_length;
     }
-    return true;
+  }
+
+  /// A chunk's records as rosbag will see them: uncompressed, or decompressed to the size the
+  /// chunk gives (rosbag reads into a buffer of that size whatever the decompressor produced).
+  std::string chunkBytes(const std::string& data, const std::map<std::string, std::string>& fields,
+                         std::size_t at) const
+  {
+    const auto compression = fields.find("compression");
+    if (compression == fields.end())
+      fail("top-level", at, "a chunk without a compression field");
+    if (compression->second == "none")
+      return data;
+    const std::size_t size = field(fields, "size", 4, "top-level", at);
+    if (size > kMaxData)
+      fail("top-level", at, "a chunk of " + std::to_string(size) + " uncompressed bytes");
+    std::string out(size, '\0');
+    unsigned int produced = static_cast<unsigned int>(size);
+    std::string in = data;  // both decompressors take a non-const input
+    bool ok = false;
+    if (compression->second == "bz2")
+      ok = BZ2_bzBuffToBuffDecompress(out.data(), &produced, in.data(), static_cast<unsigned int>(in.size()), 0, 0) ==
+           BZ_OK;
+    else if (compression->second == "lz4")
+      ok = roslz4_buffToBuffDecompress(in.data(), static_cast<unsigned int>(in.size()), out.data(), &produced) ==
+           ROSLZ4_OK;
+    else
+      fail("top-level", at, "a chunk compressed as \"" + compression->second + "\" (rosbag knows none, bz2, lz4)");
+    if (!ok || produced != size)
+      fail("top-level", at,
+           "a " + compression->second + " chunk that does not decompress to the " + std::to_string(size) +
+               " bytes it gives");
+    return out;
+  }
+
+  /// An index-data record (version 1): count entries of (time, offset) for one connection, each
+  /// offset that of a message record in the chunk before (connection records may precede it).
+  void checkIndex(const std::map<std::string, std::string>& fields, const std::string& data,
+                  const std::map<std::size_t, char>& chunk_ops, std::size_t chunk_at, const char* where,
+                  std::size_t at) const
+  {
+    if (field(fields, "ver", 4, where, at) != 1)
+      fail(where, at, "an index-data record of a version other than 1");
+    field(fields, "conn", 4, where, at);
+    const std::size_t count = field(fields, "count", 4, where, at);
+    if (data.size() / 12 != count || data.size() % 12 != 0)
+      fail(where, at,
+           "an index-data record of " + std::to_string(count) + " entries in " + std::to_string(data.size()) +
+               " bytes (12 per entry)");
+    for (std::size_t e = 0; e < count; ++e)
+    {
+      std::size_t offset = word(data, e * 12 + 8);
+      auto record = chunk_ops.find(offset);
+      while (record != chunk_ops.end() && record->second == kOpConnection)
+        ++record;
+      if (chunk_ops.find(offset) == chunk_ops.end() || record == chunk_ops.end() || record->second != kOpMessage)
+        fail(where, at,
+             "an index entry (" + std::to_string(e) + ") at offset " + std::to_string(offset) +
+                 " that is not a message record of the chunk at byte " + std::to_string(chunk_at));
+    }
+  }
+
+  /// A little-endian unsigned field of the given width; refused when it has another.
+  std::size_t field(const std::map<std::string, std::string>& fields, const char* name, std::size_t width,
+                    const char* where, std::size_t at) const
+  {
+    const auto value = fields.find(name);
+    if (value == fields.end() || value->second.size() != width)
+      fail(where, at, std::string("a field ") + name + " that is not " + std::to_string(width) + " bytes");
+    std::size_t v = 0;
+    for (std::size_t i = width; i-- > 0;)
+      v = (v << 8) | static_cast<unsigned char>(value->second[i]);
+    return v;
   }
 
   static std::size_t word(const std::string& bytes, std::size_t at)
@@ -223,17 +399,18 @@ private:
     return v;
   }
 
-  std::map<std::string, std::string> headerFields(const std::string& header, const char* where, std::size_t at) const
+  std::map<std::string, std::string> headerFields(const std::string& header, const char* where, std::size_t at,
+                                                  const std::string& what = "header") const
   {
     std::map<std::string, std::string> fields;
     for (std::size_t f = 0; f < header.size();)
     {
       if (header.size() - f < 4 || word(header, f) > header.size() - f - 4)
-        fail(where, at, "a header field that runs past its header");
+        fail(where, at, "a " + what + " field that runs past its " + what);
       const std::string field = header.substr(f + 4, word(header, f));
       const std::size_t eq = field.find('=');
       if (eq == std::string::npos)
-        fail(where, at, "a header field without '='");
+        fail(where, at, "a " + what + " field without '='");
       fields[field.substr(0, eq)] = field.substr(eq + 1);
       f += 4 + field.size();
     }
@@ -260,7 +437,7 @@ void checkRecordFraming(const std::string& path)
   static const std::string kMagic = "#ROSBAG V2.0\n";
   if (bytes.compare(0, kMagic.size(), kMagic) != 0)
     throw std::runtime_error(path + ": not a readable bag (truncated or corrupt): its first line is not \"#ROSBAG V2.0\"");
-  RecordFraming(path).check(bytes, kMagic.size(), "top-level");
+  RecordFraming(path).check(bytes, kMagic.size());
 }
 
 /// Runs body on the opened bag, turning rosbag's exceptions, which can also come from reading

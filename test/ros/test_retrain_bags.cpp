@@ -1,22 +1,27 @@
 // Recording D->T feature trajectories to bags and retraining from them: bag_io and the retrain
 // tool on bags written in the fixture (no ROS master needed).
+#include <sys/resource.h>
 #include <sys/stat.h>
 
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <rosbag/view.h>
 #include <std_msgs/String.h>
+#include <topic_tools/shape_shifter.h>
 
 #include "fuzzy_visual_servo/io/yaml_io.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
@@ -452,6 +457,189 @@ TEST_F(RetrainBagTest, RetrainToolRefusesRecordsWhoseLengthsRosbagWouldTrust)
                                                   word(0) + std::string(64, 'x');
   expectToolRefuses(openLoopArguments(overrun),
                     { "retrain: " + overrun, "a header field that runs past its header", "at byte 13" });
+}
+
+/// One record of a bag: where it starts, its header fields, where its data lies.
+struct BagRecord
+{
+  std::size_t at, data_at, data_length;
+  std::map<std::string, std::string> fields;
+  char op() const { return fields.count("op") ? fields.at("op")[0] : '\0'; }
+};
+
+std::uint32_t readWord(const std::string& bytes, std::size_t at)
+{
+  std::uint32_t v = 0;
+  for (int i = 3; i >= 0; --i)
+    v = (v << 8) | static_cast<unsigned char>(bytes[at + std::size_t(i)]);
+  return v;
+}
+
+/// The records of bytes[begin, end) of a well-formed bag.
+std::vector<BagRecord> bagRecords(const std::string& bytes, std::size_t begin, std::size_t end)
+{
+  std::vector<BagRecord> records;
+  for (std::size_t at = begin; at < end;)
+  {
+    BagRecord r;
+    r.at = at;
+    const std::size_t header_length = readWord(bytes, at);
+    for (std::size_t f = at + 4; f < at + 4 + header_length; f += 4 + readWord(bytes, f))
+    {
+      const std::string field = bytes.substr(f + 4, readWord(bytes, f));
+      r.fields[field.substr(0, field.find('='))] = field.substr(field.find('=') + 1);
+    }
+    r.data_at = at + 4 + header_length + 4;
+    r.data_length = readWord(bytes, r.data_at - 4);
+    records.push_back(r);
+    at = r.data_at + r.data_length;
+  }
+  return records;
+}
+
+/// The same messages, written by rosbag with the given chunk compression (`rosbag compress`).
+void recompress(const std::string& in, const std::string& out, rosbag::compression::CompressionType compression)
+{
+  rosbag::Bag source(in, rosbag::bagmode::Read);
+  rosbag::Bag target(out, rosbag::bagmode::Write);
+  target.setCompression(compression);
+  for (const rosbag::MessageInstance& m : rosbag::View(source))
+    target.write(m.getTopic(), m.getTime(), m, m.getConnectionHeader());
+}
+
+TEST_F(RetrainBagTest, RetrainToolReadsCompressedBagsAsUncompressedOnes)
+{
+  // bz2 and lz4 chunks are decompressed and checked like uncompressed ones, and accepted.
+  for (const auto& [name, compression] : { std::pair{ "bz2", rosbag::compression::BZ2 },
+                                           std::pair{ "lz4", rosbag::compression::LZ4 } })
+  {
+    const std::string packed = (dir / (std::string(name) + ".bag")).string();
+    recompress(bag, packed, compression);
+    ASSERT_NE(readBytes(packed).find(std::string("compression=") + name), std::string::npos);
+    fs::remove(out);
+    const CommandResult r = retrain(openLoopArguments(packed));
+    ASSERT_EQ(r.status, 0) << name << ": " << r.output;
+    EXPECT_EQ(learning::loadFmfnnSet(out).set, *online) << name;
+  }
+}
+
+TEST_F(RetrainBagTest, RetrainToolRefusesAnIndexThatPointsInsideAChunksRecord)
+{
+  // F-BAG-5: rosbag jumps to each index entry's offset in its chunk and parses a header there
+  // without checking that it fits; Release retrain died of a segfault inside rosbag.
+  for (const auto& [name, compression] : { std::pair{ "none", rosbag::compression::Uncompressed },
+                                           std::pair{ "bz2", rosbag::compression::BZ2 } })
+  {
+    const std::string source = (dir / (std::string(name) + "_source.bag")).string();
+    recompress(bag, source, compression);
+    std::string bytes = readBytes(source);
+    const std::vector<BagRecord> top = bagRecords(bytes, 13, bytes.size());
+    const auto index = std::find_if(top.begin(), top.end(), [](const BagRecord& r) { return r.op() == '\x04'; });
+    ASSERT_NE(index, top.end());
+    const std::size_t entry = index->data_at + 8;  // the first entry's offset
+    const std::string moved = word(readWord(bytes, entry) + 4);
+    bytes.replace(entry, 4, moved);
+    const std::string damaged = (dir / (std::string(name) + "_index_inside_record.bag")).string();
+    std::ofstream(damaged, std::ios::binary) << bytes;
+    expectToolRefuses(openLoopArguments(damaged),
+                      { "retrain: " + damaged, "not a readable bag (truncated or corrupt)", "an index entry (0)",
+                        "that is not a message record of the chunk at byte",
+                        "record at byte " + std::to_string(index->at) });
+  }
+}
+
+TEST_F(RetrainBagTest, RetrainToolRefusesAChunkWhoseRecordsDoNotFitIt)
+{
+  std::string bytes = readBytes(bag);
+  const std::vector<BagRecord> top = bagRecords(bytes, 13, bytes.size());
+  const auto chunk = std::find_if(top.begin(), top.end(), [](const BagRecord& r) { return r.op() == '\x05'; });
+  ASSERT_NE(chunk, top.end());
+  // The chunk's last message claims 100 bytes more than the chunk holds.
+  const BagRecord last = bagRecords(bytes, chunk->data_at, chunk->data_at + chunk->data_length).back();
+  bytes.replace(last.data_at - 4, 4, word(std::uint32_t(last.data_length + 100)));
+  const std::string overlong = (dir / "overlong_message.bag").string();
+  std::ofstream(overlong, std::ios::binary) << bytes;
+  expectToolRefuses(openLoopArguments(overlong),
+                    { overlong, "a chunk whose last record runs past the chunk",
+                      "top-level record at byte " + std::to_string(chunk->at) });
+
+  // A bz2 chunk whose compressed bytes were damaged.
+  const std::string packed = (dir / "packed.bag").string();
+  recompress(bag, packed, rosbag::compression::BZ2);
+  bytes = readBytes(packed);
+  const std::vector<BagRecord> packed_top = bagRecords(bytes, 13, bytes.size());
+  const auto bz2 = std::find_if(packed_top.begin(), packed_top.end(),
+                                [](const BagRecord& r) { return r.op() == '\x05'; });
+  ASSERT_NE(bz2, packed_top.end());
+  bytes[bz2->data_at + bz2->data_length / 2] ^= 0x5A;
+  const std::string broken = (dir / "broken_bz2.bag").string();
+  std::ofstream(broken, std::ios::binary) << bytes;
+  expectToolRefuses(openLoopArguments(broken), { broken, "a bz2 chunk that does not decompress to the" });
+}
+
+TEST_F(RetrainBagTest, RetrainToolRefusesAConnectionHeaderFieldThatRunsPastIt)
+{
+  // F-BAG-2b: a connection record's data is a header too, which rosbag parses as trusted.
+  std::string bytes = readBytes(bag);
+  const std::vector<BagRecord> top = bagRecords(bytes, 13, bytes.size());
+  const auto connection = std::find_if(top.begin(), top.end(), [](const BagRecord& r) { return r.op() == '\x07'; });
+  ASSERT_NE(connection, top.end());
+  bytes.replace(connection->data_at, 4, word(std::uint32_t(connection->data_length + 1000)));
+  const std::string damaged = (dir / "connection_header.bag").string();
+  std::ofstream(damaged, std::ios::binary) << bytes;
+  expectToolRefuses(openLoopArguments(damaged),
+                    { damaged, "a connection header field that runs past its connection header",
+                      "top-level record at byte " + std::to_string(connection->at) });
+}
+
+TEST_F(RetrainBagTest, RetrainToolRefusesAnArrayLengthBeyondItsMessageWithoutAllocatingIt)
+{
+  // F-BAG-3: roscpp resizes an array to the length the bytes claim before reading its elements;
+  // 1 GiB of trajectories was allocated and zero-filled before the read ran out of bytes.
+  std_msgs::Header header;
+  fuzzy_visual_servo::ReferenceTrajectories message = toMsg(*library, {}, "a", "", header);
+  message.trajectories.clear();
+  std::vector<std::uint8_t> bytes(ros::serialization::serializationLength(message));
+  ros::serialization::OStream serialized(bytes.data(), std::uint32_t(bytes.size()));
+  ros::serialization::serialize(serialized, message);
+  // The array is the last field: its length is the last four bytes.
+  const std::string length = word(std::uint32_t((std::size_t(1) << 30) / sizeof(fuzzy_visual_servo::ReferenceTrajectory)));
+  std::copy(length.begin(), length.end(), bytes.end() - 4);
+  topic_tools::ShapeShifter raw;
+  raw.morph(ros::message_traits::MD5Sum<fuzzy_visual_servo::ReferenceTrajectories>::value(),
+            ros::message_traits::DataType<fuzzy_visual_servo::ReferenceTrajectories>::value(),
+            ros::message_traits::Definition<fuzzy_visual_servo::ReferenceTrajectories>::value(), "");
+  ros::serialization::IStream in(bytes.data(), std::uint32_t(bytes.size()));
+  raw.read(in);
+  const std::string claimed = (dir / "claimed_array.bag").string();
+  {
+    bag_io::BagWriter writer(claimed);
+    writer.write("/reference_trajectories", ros::Time(1.0), raw);
+    writer.write("/trajectory_samples", ros::Time(1.0), toMsg(records.front(), header));
+    writer.close();
+  }
+  const CommandResult r = retrain(openLoopArguments(claimed));
+  EXPECT_EQ(r.status, 1) << r.output;
+  // No child of this test (each retrain a few tens of MB, under ASan some more) came near 1 GiB.
+  rusage children{};
+  ASSERT_EQ(::getrusage(RUSAGE_CHILDREN, &children), 0);
+  EXPECT_LT(children.ru_maxrss, 512 * 1024) << "kB: the claimed array was allocated";
+  expectContains(r.output, { claimed, "topic /reference_trajectories", "t = 1.000000 s",
+                             "claims an array larger than the message (" + std::to_string(bytes.size()) + " bytes)" });
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(RetrainBagTest, RetrainToolRefusesAnIndexBehindABagHeaderThatRunsPastTheFile)
+{
+  // fuzz_bag: rosbag jumps to the bag header's index_pos whatever that record's data length
+  // says; one of 0x20202020 bytes hid the index from the walk, and rosbag read a 1.8 GB header there.
+  std::string bytes = readBytes(bag);
+  const BagRecord header = bagRecords(bytes, 13, bytes.size()).front();
+  ASSERT_EQ(header.op(), '\x03');
+  bytes.replace(header.data_at - 4, 4, word(0x20202020u));
+  const std::string damaged = (dir / "bag_header_past_the_file.bag").string();
+  std::ofstream(damaged, std::ios::binary) << bytes;
+  expectToolRefuses(openLoopArguments(damaged), { damaged, "but the file ends inside a record", "at byte 13" });
 }
 
 TEST_F(RetrainBagTest, RetrainToolRefusesAnUnindexedBag)
