@@ -168,9 +168,9 @@ double DesiredTrajectory::referenceSinceCrossing(double tau) const
   if (tau < offset)
     return f3_at_d + tau / offset * (f3.front() - f3_at_d);
   const double t = tau - offset;
-  const std::size_t i = static_cast<std::size_t>(std::floor(t));
-  if (i + 1 >= f3.size())
+  if (!(t < static_cast<double>(f3.size() - 1)))  // also before a cast that would overflow
     return f3.back();
+  const std::size_t i = static_cast<std::size_t>(std::floor(t));
   const double fraction = t - static_cast<double>(i);
   return f3[i] + fraction * (f3[i + 1] - f3[i]);
 }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -293,6 +295,9 @@ TEST_F(DesiredTrajectoryTest, TheReferenceSinceTheCrossingRunsThroughFThreeDAndT
   EXPECT_NEAR(t.referenceSinceCrossing(t.crossing_offset + 1.0), t.f3[1], 1e-9);
   EXPECT_NEAR(t.referenceSinceCrossing(t.crossing_offset + 1.5), 0.5 * (t.f3[1] + t.f3[2]), 1e-9);
   EXPECT_EQ(t.referenceSinceCrossing(100.0), t.f3.back());
+  // Far beyond any size_t (fuzz_bag: a damaged bag's sample time; the cast was undefined).
+  EXPECT_EQ(t.referenceSinceCrossing(2.3e229), t.f3.back());
+  EXPECT_EQ(t.referenceSinceCrossing(std::numeric_limits<double>::infinity()), t.f3.back());
   for (double tau = 0.0; tau < 12.0; tau += 0.25)
     EXPECT_LE(t.referenceSinceCrossing(tau), t.referenceSinceCrossing(tau + 0.25));
 }
