@@ -281,13 +281,16 @@ private:
       const std::size_t header_length = word(bytes, at);
       if (header_length > kMaxHeader)
         fail(where, at, "a record header of " + std::to_string(header_length) + " bytes");
-      if (bytes.size() - at - 4 < header_length + 4)
-        return void(out->complete = false);
+      if (bytes.size() - at - 4 < header_length)
+        return void(out->complete = false);  // rosbag's read of the header fails before it parses it
+      // rosbag parses a whole header even when the file ends right after it.
       const std::map<std::string, std::string> fields = headerFields(bytes.substr(at + 4, header_length), where, at);
       // rosbag jumps to these whatever the record's data, even one that runs past the file.
       for (const char* name : { "index_pos", "chunk_pos" })
         if (fields.count(name))
           out->jumps.emplace_back(at, field(fields, name, 8, where, at));
+      if (bytes.size() - at - 4 - header_length < 4)
+        return void(out->complete = false);
       const std::size_t data_at = at + 4 + header_length + 4;
       const std::size_t data_length = word(bytes, data_at - 4);
       if (data_length > kMaxData)

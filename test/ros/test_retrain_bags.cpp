@@ -457,6 +457,11 @@ TEST_F(RetrainBagTest, RetrainToolRefusesRecordsWhoseLengthsRosbagWouldTrust)
                                                   word(0) + std::string(64, 'x');
   expectToolRefuses(openLoopArguments(overrun),
                     { "retrain: " + overrun, "a header field that runs past its header", "at byte 13" });
+  // The same header with the file ending right after it: rosbag still parses the header.
+  const std::string cut_after_header = (dir / "cut_after_header.bag").string();
+  std::ofstream(cut_after_header, std::ios::binary) << magic + word(4 + std::uint32_t(field.size())) + word(65552) + field;
+  expectToolRefuses(openLoopArguments(cut_after_header),
+                    { "retrain: " + cut_after_header, "a header field that runs past its header", "at byte 13" });
 }
 
 /// One record of a bag: where it starts, its header fields, where its data lies.
