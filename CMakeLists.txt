@@ -15,6 +15,14 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
 find_package(Bullet REQUIRED)
 find_package(urdfdom REQUIRED)
+# ViSP's vpServo: the classic IBVS / PBVS baselines of `experiment compare` (issue 12). Its config
+# appends -fopenmp, a -std flag and (Debug) coverage flags to the global CMAKE_CXX_FLAGS; they
+# are put back, so that nothing but the baselines library sees ViSP.
+set(FVS_CXX_FLAGS_BEFORE_VISP "${CMAKE_CXX_FLAGS}")
+set(FVS_CXX_FLAGS_DEBUG_BEFORE_VISP "${CMAKE_CXX_FLAGS_DEBUG}")
+find_package(VISP REQUIRED COMPONENTS visp_core visp_vs visp_visual_features)
+set(CMAKE_CXX_FLAGS "${FVS_CXX_FLAGS_BEFORE_VISP}")
+set(CMAKE_CXX_FLAGS_DEBUG "${FVS_CXX_FLAGS_DEBUG_BEFORE_VISP}")
 # yaml-cpp's CMake config names its variables differently across versions; catkin_package's
 # DEPENDS wants <NAME>_INCLUDE_DIRS / _LIBRARIES.
 set(YAML_CPP_INCLUDE_DIRS ${YAML_CPP_INCLUDE_DIR})
@@ -45,7 +53,7 @@ generate_dynamic_reconfigure_options(
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_baselines ${PROJECT_NAME}_ros
   CATKIN_DEPENDS cv_bridge dynamic_reconfigure geometry_msgs image_transport message_runtime nodelet rosbag roscpp
                  rosgraph_msgs roslib sensor_msgs std_msgs std_srvs tf2_eigen tf2_ros visualization_msgs
   DEPENDS BULLET EIGEN3 OpenCV YAML_CPP urdfdom
@@ -130,6 +138,15 @@ add_custom_command(TARGET ${PROJECT_NAME}_core POST_BUILD
     -P ${PROJECT_SOURCE_DIR}/cmake/check_core_layer.cmake
   VERBATIM)
 
+# --- ROS-free baselines: ViSP's servos fed from the same pipeline, and `experiment compare` ---
+add_library(${PROJECT_NAME}_baselines
+  src/baselines/visp_baseline.cpp
+  src/experiments/comparison.cpp
+)
+target_include_directories(${PROJECT_NAME}_baselines SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_baselines PUBLIC ${PROJECT_NAME}_core PRIVATE ${VISP_LIBRARIES})
+target_compile_options(${PROJECT_NAME}_baselines PRIVATE ${FVS_WARNINGS})
+
 # --- ROS glue: message conversions, bags, the ROS objects the nodelets are --------------------
 add_library(${PROJECT_NAME}_ros
   src/ros/bag_io.cpp
@@ -162,9 +179,10 @@ foreach(tool calibrate demo_supervisor estimator_accuracy experiment extract_fea
   fvs_use_ros(${tool})
   target_compile_options(${tool} PRIVATE ${FVS_WARNINGS})
 endforeach()
+target_link_libraries(experiment ${PROJECT_NAME}_baselines)
 
 # --- install --------------------------------------------------------------------------------
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_baselines ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -236,6 +254,13 @@ if(CATKIN_ENABLE_TESTING)
     EXPERIMENT_TOOL="$<TARGET_FILE:experiment>")
   target_compile_options(test_experiments PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_experiments experiment)
+
+  catkin_add_gtest(test_baselines test/core/test_baselines.cpp)
+  target_link_libraries(test_baselines ${PROJECT_NAME}_baselines gtest_main)
+  target_compile_definitions(test_baselines PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    EXPERIMENT_TOOL="$<TARGET_FILE:experiment>")
+  target_compile_options(test_baselines PRIVATE ${FVS_WARNINGS})
+  add_dependencies(test_baselines experiment)
 
   foreach(t fuzzy_takagi_sugeno_table fuzzy_triangular_partition io_rule_table_file io_yaml_io
             learning_approach learning_desired_trajectory learning_files learning_fmfnn learning_online

@@ -34,6 +34,8 @@
   <depend>yaml-cpp</depend>
   <depend>bullet</depend>
   <depend>urdfdom</depend>
+  <!-- ViSP (vpServo): the classic IBVS / PBVS baselines of experiment compare -->
+  <depend>libvisp-dev</depend>
   <depend>rosgraph_msgs</depend>
   <depend>roslib</depend>
   <depend>tf2_ros</depend>

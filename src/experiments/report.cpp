@@ -7,94 +7,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include "fuzzy_visual_servo/io/yaml_io.h"
+#include "report_support.h"
 
 namespace fuzzy_visual_servo
 {
 namespace experiments
 {
-namespace
-{
-constexpr double kMillimetre = 1000.0;  // [mm/m]
-
-/// An emitter whose output is JSON: flow collections, lower-case true/false/null; keys and
-/// texts are double-quoted one by one (key(), text()) so that numbers stay plain scalars in
-/// io::formatDouble(), which JSON accepts ("1.0e-07", "2.0").
-void configureForJson(YAML::Emitter& out)
-{
-  out.SetMapFormat(YAML::Flow);
-  out.SetSeqFormat(YAML::Flow);
-  out.SetBoolFormat(YAML::TrueFalseBool);
-  out.SetBoolFormat(YAML::LowerCase);
-  out.SetNullFormat(YAML::LowerNull);
-}
-
-YAML::Emitter& key(YAML::Emitter& out, const std::string& name)
-{
-  return out << YAML::Key << YAML::DoubleQuoted << name << YAML::Value;
-}
-
-void text(YAML::Emitter& out, const std::string& value)
-{
-  out << YAML::DoubleQuoted << value;
-}
-
-void number(YAML::Emitter& out, const char* name, double value)
-{
-  key(out, name);
-  if (std::isfinite(value))
-    io::emitDouble(out, value);
-  else
-    out << YAML::Null;
-}
-
-void count(YAML::Emitter& out, const char* name, std::size_t value)
-{
-  key(out, name) << static_cast<unsigned long long>(value);
-}
-
-/// A count, or null when there is none (0).
-void optionalCount(YAML::Emitter& out, const char* name, std::size_t value)
-{
-  key(out, name);
-  if (value > 0)
-    out << static_cast<unsigned long long>(value);
-  else
-    out << YAML::Null;
-}
-
-void vector3(YAML::Emitter& out, const char* name, const Eigen::Vector3d& v)
-{
-  key(out, name);
-  io::emitDoubles(out, { v.x(), v.y(), v.z() });
-}
-
-void settingsBlock(YAML::Emitter& out, const char* experiment, const RunSettings& settings)
-{
-  key(out, "experiment");
-  text(out, experiment);
-  key(out, "settings") << YAML::BeginMap;
-  for (const auto& [name, value] : settings)
-  {
-    key(out, name);
-    text(out, value);
-  }
-  out << YAML::EndMap;
-}
-
-/// Full precision for the time series (shortest text that reads back exactly).
-std::string cell(double value)
-{
-  return std::isfinite(value) ? io::formatDouble(value) : std::string();
-}
-
-std::string labelColumns(const std::vector<std::pair<std::string, std::string>>& labels, bool names)
-{
-  std::string s;
-  for (const auto& [name, value] : labels)
-    s += (names ? name : value) + ",";
-  return s;
-}
-}  // namespace
+using namespace report_support;
 
 std::string formatSeriesCsvRows(const std::vector<ServoSample>& samples,
                                 const std::vector<std::pair<std::string, std::string>>& labels)
@@ -345,16 +264,6 @@ std::string ablationSummaryJson(const std::vector<AblationRun>& rows, double f3_
 
 namespace
 {
-std::string fixed(double value, int digits)
-{
-  if (!std::isfinite(value))
-    return "–";
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << value;
-  return s.str();
-}
 }  // namespace
 
 std::string ablationMarkdown(const std::vector<AblationRun>& rows)

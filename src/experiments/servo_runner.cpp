@@ -1,6 +1,7 @@
 #include "fuzzy_visual_servo/experiments/servo_runner.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iterator>
 #include <stdexcept>
@@ -55,7 +56,9 @@ ServoSample ServoRunner::step()
   control::SessionSample out;
   if (o.delivered)
   {
+    const auto start = std::chrono::steady_clock::now();
     out = session_.update(o.features, o.estimate, o.sample.time);
+    s.compute_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   }
   else
   {

@@ -13,6 +13,7 @@
 
 #include "fuzzy_visual_servo/control/law_file.h"
 #include "fuzzy_visual_servo/control/servo_session.h"
+#include "fuzzy_visual_servo/experiments/comparison.h"
 #include "fuzzy_visual_servo/experiments/ablation.h"
 #include "fuzzy_visual_servo/experiments/report.h"
 #include "fuzzy_visual_servo/experiments/tracking.h"
@@ -39,6 +40,8 @@ const char* const kUsage =
     "       experiment track [--from x,y,z] [--to x,y,z] [--speed V] [--object-yaw RAD] [--camera x,y,z]\n"
     "                        [--law L] [--network N] [LEARNT] [COMMON]\n"
     "       experiment ablation [--start x,y,z[,yaw]]... [--networks N,N,...] [LEARNT] [COMMON]\n"
+    "       experiment compare [--start x,y,z[,yaw]]... [--controllers LIST] [--ibvs-gain L] [--pbvs-gain L]\n"
+    "                          [--adaptive-gain L0,LINF,SLOPE] [--max-samples N] [LEARNT] [COMMON]\n"
     "COMMON: [--out DIR] [--scenario FILE] [--urdf FILE] [--rules-dir DIR] [--bag OUT.bag [--force]]\n"
     "LEARNT: [--fmfnn FILE] [--trajectories FILE] [--laws-dir DIR]\n"
     "train records the linear moves L1..L4 -> T (one D, that of L1), trains one FMFNN per class for N trials\n"
@@ -56,6 +59,12 @@ const char* const kUsage =
     "track moves the square from --from to --to at --speed [m/s] with the camera starting at rest at --camera,\n"
     "  looking at it (default the scenario's tracking block, Fig. 11).\n"
     "ablation servos from each start with both laws and each of --networks (default learned,initial,constant:11).\n"
+    "compare servos from each start with each of --controllers (default fuzzy-predictive,fuzzy-paper,ibvs,\n"
+    "  ibvs-adaptive,pbvs; also ibvs-desired, pbvs-cdmc, ibvs-true-depth, ibvs-adaptive-true-depth), ViSP's vpServo\n"
+    "  for the classic ones, masked to the SCARA's axes; --ibvs-gain, --pbvs-gain L [1/s] their constant gains\n"
+    "  (default 1 and 0.75), --adaptive-gain vpAdaptiveGain's lambda(0), lambda(inf) [1/s] and slope (default\n"
+    "  2,0.5,30); --max-samples N per run (default 300); writes summary.json, compare.md and one CSV per run\n"
+    "  (compare_<start>_<controller>.csv). Exits 1 unless every run arrived within 0.5 mm.\n"
     "--law paper|predictive: the control law, law_<L>.yaml in --laws-dir (default the package's config/;\n"
     "  default law predictive).\n"
     "--network learned|initial|constant:MM: the learnt tables, Eq. (3)'s rules before learning, or every weight\n"
@@ -642,6 +651,84 @@ int ablation(const fvs::tools::Options& o)
   return 0;
 }
 
+std::vector<std::string> splitList(const std::string& text)
+{
+  std::vector<std::string> items;
+  std::stringstream stream(text);
+  for (std::string item; std::getline(stream, item, ',');)
+    items.push_back(item);
+  return items;
+}
+
+int compare(const fvs::tools::Options& o)
+{
+  const Outputs out(o, "compare", { "--scenario", "--urdf", "--fmfnn", "--trajectories" }, true);
+  if (out.hasBag())
+    throw fvs::tools::UsageError("--bag: compare writes no bag");
+  Setup setup = makeRig(o);
+  ex::ExperimentRig& rig = *setup.rig;
+  const LearntTables learnt = loadLearntTables(o);
+  const fvs::control::ServoParameters paper = lawParameters(o, rig, learnt.f3_at_d, "paper");
+  const fvs::control::ServoParameters predictive = lawParameters(o, rig, learnt.f3_at_d, "predictive");
+  std::vector<ex::ComparedController> controllers;
+  for (const std::string& name : splitList(o.get("--controllers", "fuzzy-predictive,fuzzy-paper,ibvs,ibvs-adaptive,pbvs")))
+  {
+    try
+    {
+      controllers.push_back(ex::comparedController(name, paper, predictive));
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw fvs::tools::UsageError(std::string("--controllers: ") + e.what());
+    }
+  }
+  if (controllers.empty())
+    throw fvs::tools::UsageError("--controllers: no controller given");
+  ex::ComparisonOptions options;
+  options.gains.ibvs = o.number("--ibvs-gain", options.gains.ibvs, 1e-3, 100.0);
+  options.gains.pbvs = o.number("--pbvs-gain", options.gains.pbvs, 1e-3, 100.0);
+  if (o.has("--adaptive-gain"))
+  {
+    const std::vector<double> g = fvs::tools::parseNumbers("--adaptive-gain", o.get("--adaptive-gain", ""));
+    if (g.size() != 3 || !(g[0] >= g[1]) || !(g[1] > 0.0) || !(g[2] > 0.0) || g[0] > 100.0)
+      throw fvs::tools::UsageError("--adaptive-gain: expected L0,LINF,SLOPE with 100 >= L0 >= LINF > 0 [1/s] and SLOPE > 0");
+    options.gains.adaptive_at_zero = g[0];
+    options.gains.adaptive_at_infinity = g[1];
+    options.gains.adaptive_slope = g[2];
+  }
+  options.max_samples = static_cast<std::size_t>(o.number("--max-samples", 300, 1, 100000));
+  const std::vector<std::pair<Eigen::Vector3d, double>> starts = parseStarts(o, rig);
+  for (const auto& [position, yaw] : starts)
+    rig.placeCamera(position, yaw);
+  std::vector<std::string> files;
+  for (std::size_t s = 0; s < starts.size(); ++s)
+    for (const ex::ComparedController& c : controllers)
+      files.push_back("compare_" + std::to_string(s + 1) + "_" + c.name + ".csv");
+  std::vector<std::string> claimed = files;
+  claimed.push_back("summary.json");
+  claimed.push_back("compare.md");
+  out.claimInFolder(claimed);
+  const std::vector<ex::ComparisonRun> runs =
+      ex::runComparison(rig, controllers, starts, ex::chooseNetworks(ex::NetworkChoice(), learnt.file,
+                                                                     learnt.library.library),
+                        learnt.library.library, options);
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    out.write(files[i], ex::formatComparisonCsv(runs[i]));
+  ex::RunSettings settings = { { "scenario", setup.scenario_file },
+                               { "fmfnn", learnt.fmfnn_path },
+                               { "trajectories", learnt.library_path } };
+  std::string names;
+  for (const ex::ComparedController& c : controllers)
+    names += (names.empty() ? "" : ",") + c.name;
+  settings["controllers"] = names;
+  writeSummaryAndTable(out, ex::comparisonSummaryJson(runs, files, options, settings),
+                       ex::comparisonMarkdown(runs, options), "compare.md");
+  bool all = true;
+  for (const ex::ComparisonRun& r : runs)
+    all = all && r.arrived;
+  return all ? 0 : 1;
+}
+
 int track(const fvs::tools::Options& o)
 {
   const Outputs out(o, "track", { "--scenario", "--urdf", "--fmfnn", "--trajectories" }, true);
@@ -698,7 +785,7 @@ int main(int argc, char** argv)
       return 0;
     }
     if (argc < 2)
-      throw fvs::tools::UsageError("missing subcommand (train, learning-rules, servo, track or ablation)");
+      throw fvs::tools::UsageError("missing subcommand (train, learning-rules, servo, track, ablation or compare)");
     const std::string command = argv[1];
     const std::set<std::string> learnt = { "--fmfnn", "--trajectories" };
     const auto options = [&](const std::set<std::string>& valued) {
@@ -716,10 +803,13 @@ int main(int argc, char** argv)
       return servo(options(with(with(with(kCommon, learnt), kLaw), { "--start", "--law", "--network", "--fault" })));
     if (command == "ablation")
       return ablation(options(with(with(with(kCommon, learnt), kLaw), { "--start", "--networks" })));
+    if (command == "compare")
+      return compare(options(with(with(with(kCommon, learnt), kLaw),
+                                   { "--start", "--controllers", "--ibvs-gain", "--pbvs-gain", "--adaptive-gain", "--max-samples" })));
     if (command == "track")
       return track(options(with(with(with(kCommon, learnt), kLaw),
                                  { "--from", "--to", "--speed", "--object-yaw", "--camera", "--law", "--network" })));
     throw fvs::tools::UsageError("unknown subcommand '" + command +
-                                 "' (train, learning-rules, servo, track or ablation)");
+                                 "' (train, learning-rules, servo, track, ablation or compare)");
   });
 }

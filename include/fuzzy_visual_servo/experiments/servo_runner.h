@@ -45,6 +45,9 @@ struct ServoSample
   Eigen::Isometry3d camera_optical = Eigen::Isometry3d::Identity();  ///< ground truth, robot frame
   Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();     ///< ground truth, robot frame
   CameraIncrement command;               ///< sent to the robot
+  /// Wall time of the session's update for this image [us] (0 without an image); not in the CSV,
+  /// which stays deterministic.
+  double compute_us = 0.0;
 
   /// Ground-truth distance between the camera and where it should be [m].
   double positionError() const { return (camera.position - desired.position).norm(); }
