@@ -24,6 +24,14 @@ double relativeYaw(const Eigen::Matrix3d& camera_to_object)
 {
   return std::atan2(-camera_to_object(0, 2), camera_to_object(2, 2));
 }
+
+/// Relative pitch about the camera's x axis, in the order estimation::objectPoseInCamera() turns
+/// (yaw about -y, then pitch about x): R = Ry(-beta) Rx(alpha) Rz(gamma) has R(1, 2) = -sin alpha
+/// whatever beta and gamma.
+double relativePitch(const Eigen::Matrix3d& camera_to_object)
+{
+  return std::asin(std::clamp(-camera_to_object(1, 2), -1.0, 1.0));
+}
 }  // namespace
 
 EstimatorTables calibrateInSimulator(sim::ScaraSimulator& simulator, const CalibrationSettings& settings,
@@ -77,7 +85,7 @@ ErrorStatistics errorStatistics(std::vector<double> errors)
   return s;
 }
 
-std::vector<ViewPose> accuracyGrid(double max_yaw, double near, double far, int steps)
+std::vector<ViewPose> accuracyGrid(double max_yaw, double near, double far, int steps, double max_pitch)
 {
   steps = std::max(2, steps);
   const auto at = [steps](double lo, double hi, int i) { return lo + (hi - lo) * i / (steps - 1); };
@@ -90,6 +98,13 @@ std::vector<ViewPose> accuracyGrid(double max_yaw, double near, double far, int 
       for (int b = 0; b < steps; ++b)
         for (double height : { -0.015, 0.0, 0.015 })
           grid.push_back(ViewPose{ at(near, far, d), at(-max_yaw, max_yaw, y), at(-max_bearing, max_bearing, b), height });
+  if (max_pitch > 0.0)
+    for (int p = 0; p < steps; ++p)
+      for (int d = 0; d < steps; ++d)
+        for (int b = 0; b < steps; ++b)
+          for (double height : { -0.015, 0.0, 0.015 })
+            grid.push_back(ViewPose{ at(near, far, d), 0.0, at(-max_bearing, max_bearing, b), height,
+                                     at(-max_pitch, max_pitch, p) });
   return grid;
 }
 
@@ -110,7 +125,7 @@ AccuracyReport measureAccuracy(sim::ScaraSimulator& simulator, const std::shared
   const std::array<int, 4> pnp_order{ 2, 3, 1, 0 };
   const cv::Mat camera_matrix = (cv::Mat_<double>(3, 3) << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
 
-  std::vector<double> fuzzy_yaw, fuzzy_range, paper_range, pnp_yaw, pnp_range;
+  std::vector<double> fuzzy_yaw, fuzzy_range, paper_range, pnp_yaw, pnp_range, fuzzy_pitch, pnp_pitch;
   for (const ViewPose& v : views)
   {
     // Camera heading 0 (robot +X); the square at `bearing` to the right, turned by `yaw`.
@@ -126,18 +141,20 @@ AccuracyReport measureAccuracy(sim::ScaraSimulator& simulator, const std::shared
     {
       continue;  // outside the arm's reach: not a view this robot can have
     }
-    simulator.setObjectOrientation(v.yaw, scenario.object.pitch);
+    simulator.setObjectOrientation(v.yaw, scenario.object.pitch + v.pitch);
     const features::QuadFeatures f = extractor.extract(simulator.renderImage());
     if (!f.valid)
       continue;
     const Eigen::Isometry3d camera_to_object = simulator.cameraOpticalPose().inverse() * simulator.objectPose();
     const double true_yaw = relativeYaw(camera_to_object.linear());
+    const double true_pitch = relativePitch(camera_to_object.linear());
     const double true_depth = camera_to_object.translation().z();
 
     const FuzzyEstimate e = estimator.estimate(f);
     if (!e.valid)
       continue;
     fuzzy_yaw.push_back(std::abs(e.beta - true_yaw) * 180.0 / M_PI);
+    fuzzy_pitch.push_back(std::abs(e.alpha - true_pitch) * 180.0 / M_PI);
     fuzzy_range.push_back(100.0 * std::abs(e.z / true_depth - 1.0));
     paper_range.push_back(100.0 * std::abs(paper_estimator.estimate(f).z / true_depth - 1.0));
 
@@ -150,6 +167,7 @@ AccuracyReport measureAccuracy(sim::ScaraSimulator& simulator, const std::shared
     Eigen::Matrix3d rotation;
     cv::cv2eigen(r, rotation);
     pnp_yaw.push_back(std::abs(relativeYaw(rotation) - true_yaw) * 180.0 / M_PI);
+    pnp_pitch.push_back(std::abs(relativePitch(rotation) - true_pitch) * 180.0 / M_PI);
     pnp_range.push_back(100.0 * std::abs(tvec.at<double>(2) / true_depth - 1.0));
   }
   simulator.reset(scenario.start.position, scenario.start.yaw);
@@ -160,6 +178,8 @@ AccuracyReport measureAccuracy(sim::ScaraSimulator& simulator, const std::shared
   report.paper_range_percent = errorStatistics(paper_range);
   report.pnp_yaw_deg = errorStatistics(pnp_yaw);
   report.pnp_range_percent = errorStatistics(pnp_range);
+  report.fuzzy_pitch_deg = errorStatistics(fuzzy_pitch);
+  report.pnp_pitch_deg = errorStatistics(pnp_pitch);
   return report;
 }
 

@@ -13,17 +13,18 @@ namespace
 {
 const char* const kUsage =
     "usage: estimator_accuracy [--rules-dir DIR] [--scenario FILE] [--urdf FILE] [--max-yaw RAD]\n"
-    "                          [--near M] [--far M] [--steps N]\n"
+    "                          [--max-pitch RAD] [--near M] [--far M] [--steps N]\n"
     "Rule tables DIR/yaw.yaml, pitch.yaml, range.yaml (default: the package's config/rules).\n"
     "Grid: yaw within +-max-yaw (0.349 rad = 20 deg), depth near..far (0.15..0.35 m), bearings\n"
-    "within +-15 deg, heights -1.5/0/+1.5 cm; N values of each (default 7).\n";
+    "within +-15 deg, heights -1.5/0/+1.5 cm; N values of each (default 7). --max-pitch RAD > 0 adds as many\n"
+    "views with the square pitched within +-max-pitch instead (default 0: none).\n";
 }
 
 int main(int argc, char** argv)
 {
   return fvs::tools::runTool("estimator_accuracy", kUsage, [&] {
   const fvs::tools::Options o(argc, argv,
-                              { "--rules-dir", "--scenario", "--urdf", "--max-yaw", "--near", "--far", "--steps" },
+                              { "--rules-dir", "--scenario", "--urdf", "--max-yaw", "--max-pitch", "--near", "--far", "--steps" },
                               { "--help" });
   if (o.has("--help"))
   {
@@ -40,7 +41,8 @@ int main(int argc, char** argv)
     throw fvs::tools::UsageError("--near " + std::to_string(near) + " m must be less than --far " + std::to_string(far) +
                                  " m");
   const auto grid = fvs::estimation::accuracyGrid(o.number("--max-yaw", 20.0 * M_PI / 180.0, 0.0, 1.4), near, far,
-                                                  int(o.count("--steps", 7, 2)));
+                                                  int(o.count("--steps", 7, 2)),
+                                                  o.number("--max-pitch", 0.0, 0.0, 1.4));
   const fvs::estimation::AccuracyReport r =
       fvs::estimation::measureAccuracy(simulator, tables, grid, fvs::features::QuadDetectorConfig());
   std::printf("estimator_accuracy: %zu of %zu views (noise sigma %.1f grey levels)\n", r.views, grid.size(),
@@ -51,6 +53,8 @@ int main(int argc, char** argv)
   };
   row("yaw [deg], fuzzy rules", r.fuzzy_yaw_deg);
   row("yaw [deg], solvePnP IPPE_SQ", r.pnp_yaw_deg);
+  row("pitch [deg], fuzzy rules", r.fuzzy_pitch_deg);
+  row("pitch [deg], solvePnP IPPE_SQ", r.pnp_pitch_deg);
   row("distance [%], fuzzy rules", r.fuzzy_range_percent);
   row("distance [%], Eq. (17) as printed", r.paper_range_percent);
   row("distance [%], solvePnP", r.pnp_range_percent);

@@ -53,4 +53,26 @@ TEST(EstimationInSimulator, ShippedTablesMeetAccuracyGoalsOnNoisyImages)
   EXPECT_LT(report.fuzzy_range_percent.p95, report.paper_range_percent.p95);
 }
 
+TEST(EstimationInSimulator, ThePitchTableMeetsThePitchGoalOnPitchedViews)
+{
+  // Issue 12: the pitch table measured the way the yaw table is, on views with the square
+  // pitched within +-20 deg; median <= 0.5 deg.
+  fvs::sim::ScaraSimulator simulator(fvs::sim::loadScenario(kSource + "/config/scenario_paper.yaml"),
+                                     kSource + "/urdf/scara.urdf");
+  const std::string rules = kSource + "/config/rules/";
+  const auto grid = fvs::estimation::accuracyGrid(20.0 * M_PI / 180.0, 0.15, 0.35, 4, 20.0 * M_PI / 180.0);
+  ASSERT_EQ(grid.size(), 2u * 4 * 4 * 4 * 3);
+  const auto tables = fvs::estimation::loadEstimatorTables({ rules + "yaw.yaml", rules + "pitch.yaml", rules + "range.yaml" });
+  const auto report = fvs::estimation::measureAccuracy(simulator, tables, grid, fvs::features::QuadDetectorConfig());
+  EXPECT_EQ(report.views, grid.size());
+  EXPECT_LE(report.fuzzy_pitch_deg.median, 0.5);
+  EXPECT_LE(report.fuzzy_pitch_deg.max, 1.0);
+  // The metric can fail: pitched beyond the table's calibrated range (+-25 deg), its outermost
+  // rule is all it can say.
+  const auto beyond = fvs::estimation::accuracyGrid(0.0, 0.20, 0.30, 3, 35.0 * M_PI / 180.0);
+  const auto bad = fvs::estimation::measureAccuracy(simulator, tables, beyond, fvs::features::QuadDetectorConfig());
+  ASSERT_GT(bad.views, 0u);
+  EXPECT_GT(bad.fuzzy_pitch_deg.max, 5.0);
+}
+
 }  // namespace

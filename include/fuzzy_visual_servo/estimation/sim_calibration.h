@@ -33,6 +33,7 @@ struct ViewPose
   double yaw = 0.0;         ///< relative yaw of the square about the vertical [rad]
   double bearing = 0.0;     ///< horizontal angle of the square's centre off the optical axis [rad], + right
   double height = 0.0;      ///< camera height above the square's centre [m]
+  double pitch = 0.0;       ///< the square pitched about its horizontal axis, on top of the scenario's [rad]
 };
 
 /// Errors of one estimator over a sweep, in the units a user reads.
@@ -48,15 +49,20 @@ struct AccuracyReport
   ErrorStatistics fuzzy_yaw_deg, fuzzy_range_percent;  ///< this package's fuzzy rules
   ErrorStatistics paper_range_percent;                 ///< the same with the paper's Eq. (17) size correction
   ErrorStatistics pnp_yaw_deg, pnp_range_percent;      ///< cv::solvePnP SOLVEPNP_IPPE_SQUARE on the same corners
+  /// Relative pitch (Eq. 2 with F5, the pitch table) over the same views, of which the pitched
+  /// ones (accuracyGrid's max_pitch) turn the square about its horizontal axis.
+  ErrorStatistics fuzzy_pitch_deg, pnp_pitch_deg;
 };
 
 /// A grid of views: yaw within +-max_yaw, distance in [near, far], bearings across the field of
-/// view and a few heights; `steps` values of each.
-std::vector<ViewPose> accuracyGrid(double max_yaw, double near, double far, int steps);
+/// view and a few heights; `steps` values of each. With max_pitch > 0, as many views again with
+/// the square pitched within +-max_pitch instead of yawed.
+std::vector<ViewPose> accuracyGrid(double max_yaw, double near, double far, int steps, double max_pitch = 0.0);
 
 /// Places the camera for each view (object at its scenario pose), takes one image with the
 /// simulator's noise, and compares both estimators with the ground truth: relative yaw about the
-/// vertical, and the depth of the square's centre. Views without valid features are skipped.
+/// vertical, relative pitch about the camera's horizontal axis, and the depth of the square's
+/// centre. Views without valid features are skipped.
 AccuracyReport measureAccuracy(sim::ScaraSimulator& simulator, const std::shared_ptr<const EstimatorTables>& tables,
                                const std::vector<ViewPose>& views, const features::QuadDetectorConfig& detector);
 
