@@ -238,15 +238,13 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_estimation_sim PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_estimation_sim calibrate)
 
-  catkin_add_gtest(test_control test/core/test_control.cpp)
-  target_link_libraries(test_control ${PROJECT_NAME}_core gtest_main)
-  target_compile_definitions(test_control PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_compile_options(test_control PRIVATE ${FVS_WARNINGS})
-
-  catkin_add_gtest(test_camera_faults test/core/test_camera_faults.cpp)
-  target_link_libraries(test_camera_faults ${PROJECT_NAME}_core gtest_main)
-  target_compile_definitions(test_camera_faults PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_compile_options(test_camera_faults PRIVATE ${FVS_WARNINGS})
+  # Core tests on the shipped tables and scenario (FVS_SOURCE_DIR, test/support/paper_rig.h).
+  foreach(t control camera_faults feature_tracker)
+    catkin_add_gtest(test_${t} test/core/test_${t}.cpp)
+    target_link_libraries(test_${t} ${PROJECT_NAME}_core gtest_main)
+    target_compile_definitions(test_${t} PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_compile_options(test_${t} PRIVATE ${FVS_WARNINGS})
+  endforeach()
 
   catkin_add_gtest(test_experiments test/core/test_experiments.cpp)
   target_link_libraries(test_experiments ${PROJECT_NAME}_core gtest_main)

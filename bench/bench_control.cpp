@@ -85,6 +85,29 @@ void BM_FeaturesEstimateControl640x480(benchmark::State& state)
 }
 BENCHMARK(BM_FeaturesEstimateControl640x480)->Unit(benchmark::kMicrosecond);
 
+/// The same with the square's region tracked from frame to frame (features::FeatureTracker, the
+/// default of the FeatureExtractor nodelet and of the headless rig): after the first image only a
+/// window around the last corners is searched. Every iteration sees the same frame, so every
+/// one after the first is a tracked one.
+void BM_TrackedFeaturesEstimateControl640x480(benchmark::State& state)
+{
+  const ControlSetup setup;
+  fvs::features::FeatureTracker tracker(fvs::features::QuadDetectorConfig(), setup.rig.extractor().intrinsics());
+  fvs::control::ServoController controller = setup.controller();
+  for (auto _ : state)
+  {
+    const fvs::features::QuadFeatures f = tracker.extract(setup.image);
+    const fvs::estimation::FuzzyEstimate e = setup.rig.estimator().estimate(f);
+    const fvs::control::ServoCommand c = controller.update(f, e);
+    benchmark::DoNotOptimize(c.increment.translation.data());
+  }
+  if (controller.phase() != fvs::control::ServoPhase::DToT)
+    state.SkipWithError("the benchmark view is not in D->T");
+  if (tracker.counts().full_frame != 1)
+    state.SkipWithError("the tracker lost the square in the benchmark view");
+}
+BENCHMARK(BM_TrackedFeaturesEstimateControl640x480)->Unit(benchmark::kMicrosecond);
+
 // The floor and a peer, in the same run, so that the per-frame cost travels between machines as
 // a ratio (README: features + estimate + control / frame copy, and / the naive pipeline).
 

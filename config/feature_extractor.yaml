@@ -15,3 +15,7 @@ ambiguity_ratio: 0.5
 # The blob search runs first on an image this many times smaller, then at full size around the
 # winner [1]; 1 searches the full image.
 decimation: 4
+# Search each image first near where the square was in the previous one (a window 25 % of its
+# size larger on each side, the previous image's threshold); the whole image only when that
+# fails, after a reset, or with false [bool].
+track_roi: true

@@ -19,7 +19,7 @@ ExperimentRig::ExperimentRig(const sim::Scenario& scenario, const std::string& u
                              std::shared_ptr<const estimation::EstimatorTables> tables,
                              const features::QuadDetectorConfig& detector)
   : simulator_(scenario, urdf_path)
-  , extractor_(detector, simulator_.intrinsics())
+  , tracker_(detector, simulator_.intrinsics())
   , estimator_(std::move(tables), estimation::EstimatorParameters())
 {
 }
@@ -55,6 +55,7 @@ void ExperimentRig::placeCamera(const Eigen::Vector3d& position, double yaw,
     throw std::invalid_argument(start + ": outside the workspace (out of reach of the robot)");
   }
   faults_.reset();
+  tracker_.reset();  // a new view: the first image is searched whole
   if (arrange_scene)
     arrange_scene(simulator_);
   const CameraIntrinsics& k = simulator_.intrinsics();
@@ -83,7 +84,7 @@ Observation ExperimentRig::observe()
     return o;
   }
   o.sample = std::move(*delivered);
-  o.features = extractor_.extract(o.sample.image);
+  o.features = tracker_.extract(o.sample.image, o.sample.time);
   o.estimate = estimator_.estimate(o.features);
   return o;
 }

@@ -247,13 +247,62 @@ QuadDetection QuadDetector::detect(const cv::Mat& image) const
   roi = cv::Rect(roi.x * dec - margin, roi.y * dec - margin, roi.width * dec + 2 * margin,
                  roi.height * dec + 2 * margin) &
         cv::Rect(0, 0, grey.cols, grey.rows);
+  return detectInWindow(grey, roi, threshold, nullptr);
+}
+
+QuadDetection QuadDetector::detectNear(const cv::Mat& image, const QuadCorners& previous, double threshold,
+                                       double margin) const
+{
+  if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3) || image.cols < 3 ||
+      image.rows < 3 || !std::isfinite(threshold))
+    return failure(DetectionStatus::EmptyImage, "no image to track the square in");
+  cv::Mat grey = image;
+  if (image.channels() == 3)
+    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  double x0 = previous[0].x(), x1 = x0, y0 = previous[0].y(), y1 = y0;
+  for (const Eigen::Vector2d& c : previous)
+  {
+    if (!c.allFinite())
+      return failure(DetectionStatus::EmptyImage, "no previous corners to track from");
+    x0 = std::min(x0, c.x()), x1 = std::max(x1, c.x()), y0 = std::min(y0, c.y()), y1 = std::max(y1, c.y());
+  }
+  const double grow = margin * std::max(x1 - x0, y1 - y0) + config_.subpixel_window + 2;
+  const cv::Rect window = cv::Rect(cv::Point(int(std::floor(x0 - grow)), int(std::floor(y0 - grow))),
+                                   cv::Point(int(std::ceil(x1 + grow)) + 1, int(std::ceil(y1 + grow)) + 1)) &
+                          cv::Rect(0, 0, grey.cols, grey.rows);
+  if (window.width < 3 || window.height < 3)
+    return failure(DetectionStatus::NoBlob, "the tracked window left the image");
+  bool touches_window = false;
+  QuadDetection d = detectInWindow(grey, window, threshold, &touches_window);
+  if (d.ok() && touches_window)
+    return failure(DetectionStatus::CutByBorder, "the bright region reaches the tracked window's edge", threshold);
+  return d;
+}
+
+QuadDetection QuadDetector::detectInWindow(const cv::Mat& grey, const cv::Rect& roi, double threshold,
+                                           bool* touches_window) const
+{
   std::vector<Blob> fine = brightBlobs(grey(roi), threshold);
   if (fine.empty() || fine.front().pixels < config_.min_area)
     return failure(DetectionStatus::NoBlob, "bright region smaller than " + std::to_string(config_.min_area) + " px^2",
                    threshold);
+  if (touches_window && fine.size() > 1 && fine[1].pixels >= config_.ambiguity_ratio * fine[0].pixels)
+    return failure(DetectionStatus::Ambiguous,
+                   "second bright region has " + std::to_string(fine[1].pixels / fine[0].pixels) +
+                       " of the largest one's area",
+                   threshold);
+  // Another region cut by the window may be larger outside it: only the whole image can tell.
+  for (std::size_t i = 1; touches_window && i < fine.size(); ++i)
+  {
+    const cv::Rect r = cv::boundingRect(fine[i].contour);
+    if (r.x <= 0 || r.y <= 0 || r.br().x >= roi.width || r.br().y >= roi.height)
+      return failure(DetectionStatus::Ambiguous, "another bright region reaches the tracked window's edge", threshold);
+  }
   std::vector<cv::Point> contour = std::move(fine.front().contour);
   for (auto& p : contour)
   {
+    if (touches_window && (p.x <= 0 || p.y <= 0 || p.x >= roi.width - 1 || p.y >= roi.height - 1))
+      *touches_window = true;
     p += roi.tl();
     if (p.x <= 0 || p.y <= 0 || p.x >= grey.cols - 1 || p.y >= grey.rows - 1)
       return failure(DetectionStatus::CutByBorder, "the bright region reaches the image border", threshold);

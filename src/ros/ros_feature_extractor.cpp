@@ -42,6 +42,7 @@ void RosFeatureExtractor::configure(const FeatureExtractorConfig& c)
   d.decimation = c.decimation;
   std::lock_guard<std::mutex> lock(config_mutex_);
   detector_config_ = d;
+  track_roi_ = c.track_roi;
 }
 
 void RosFeatureExtractor::connectCb()
@@ -103,11 +104,32 @@ void RosFeatureExtractor::process(const sensor_msgs::ImageConstPtr& image, const
   const cv_bridge::CvImageConstPtr cv_image =
       cv_bridge::toCvShare(image, image->encoding == "bgr8" ? "bgr8" : "mono8");
   features::QuadDetectorConfig config;
+  bool track = true;
   {
     std::lock_guard<std::mutex> lock(config_mutex_);
     config = detector_config_;
+    track = track_roi_;
   }
-  const features::QuadFeatures result = features::FeatureExtractor(config, intrinsics).extract(cv_image->image);
+  features::QuadFeatures result;
+  {
+    std::lock_guard<std::mutex> lock(tracker_mutex_);
+    const auto same = [](const features::QuadDetectorConfig& a, const features::QuadDetectorConfig& b) {
+      return a.threshold_mode == b.threshold_mode && a.fixed_threshold == b.fixed_threshold &&
+             a.min_area == b.min_area && a.subpixel_window == b.subpixel_window &&
+             a.ambiguity_ratio == b.ambiguity_ratio && a.decimation == b.decimation;
+    };
+    const auto same_camera = [](const CameraIntrinsics& a, const CameraIntrinsics& b) {
+      return a.fx == b.fx && a.fy == b.fy && a.cx == b.cx && a.cy == b.cy && a.width == b.width && a.height == b.height;
+    };
+    if (!tracker_ || !same(config, tracker_config_) || !same_camera(intrinsics, tracker_intrinsics_))
+    {
+      tracker_ = std::make_unique<features::FeatureTracker>(config, intrinsics, track);
+      tracker_config_ = config;
+      tracker_intrinsics_ = intrinsics;
+    }
+    tracker_->setEnabled(track);
+    result = tracker_->extract(cv_image->image, image->header.stamp.toSec());
+  }
   if (features_pub_.getNumSubscribers() > 0)
     features_pub_.publish(toMsg(result, image->header));
   // The image is answered; a debug image that cannot be drawn (e.g. of an empty image) is only

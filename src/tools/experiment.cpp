@@ -42,7 +42,7 @@ const char* const kUsage =
     "       experiment ablation [--start x,y,z[,yaw]]... [--networks N,N,...] [LEARNT] [COMMON]\n"
     "       experiment compare [--start x,y,z[,yaw]]... [--controllers LIST] [--ibvs-gain L] [--pbvs-gain L]\n"
     "                          [--adaptive-gain L0,LINF,SLOPE] [--max-samples N] [LEARNT] [COMMON]\n"
-    "COMMON: [--out DIR] [--scenario FILE] [--urdf FILE] [--rules-dir DIR] [--bag OUT.bag [--force]]\n"
+    "COMMON: [--out DIR] [--scenario FILE] [--urdf FILE] [--rules-dir DIR] [--bag OUT.bag [--force]] [--full-frame]\n"
     "LEARNT: [--fmfnn FILE] [--trajectories FILE] [--laws-dir DIR]\n"
     "train records the linear moves L1..L4 -> T (one D, that of L1), trains one FMFNN per class for N trials\n"
     "  (default 10; Eq. 11 on the firing rules, d = 1 by default), each followed by a run with learning frozen,\n"
@@ -75,6 +75,8 @@ const char* const kUsage =
     "  camera_motion, servo_state, trajectory_samples, ground_truth/*, reference_trajectories); an existing\n"
     "  OUT.bag is replaced only with --force. Nothing is written over an input or anything but a regular file,\n"
     "  and a subcommand that fails writes nothing: the outputs are written once everything ran.\n"
+    "--full-frame: search every image whole for the square (default: track its region from image to image,\n"
+    "  the whole image only when the track is lost; features::FeatureTracker).\n"
     "Tables: --rules-dir DIR holds the estimator's yaw.yaml, pitch.yaml, range.yaml (default the package's\n"
     "  config/rules); --fmfnn and --trajectories default to config/rules/fmfnn.yaml, trajectories.yaml.\n";
 
@@ -203,6 +205,7 @@ Setup makeRig(const fvs::tools::Options& o)
       fvs::estimation::loadEstimatorTables(fvs::estimation::EstimatorTablePaths::inDirectory(dir));
   s.rig = std::make_unique<ex::ExperimentRig>(fvs::sim::loadScenario(s.scenario_file),
                                               o.path("--urdf", "urdf/scara.urdf"), tables);
+  s.rig->setFeatureTracking(!o.has("--full-frame"));
   return s;
 }
 
@@ -599,6 +602,8 @@ int servo(const fvs::tools::Options& o)
                 m.overshoot * 1000.0, m.f3_rms_error_pct, m.eq12.lower, m.eq12.upper, m.eq12.upper_weight,
                 m.ad_path_ratio);
   }
+  std::printf("servo: images searched near the last square %zu, whole %zu (--full-frame: always whole)\n",
+              rig.tracker().counts().tracked, rig.tracker().counts().full_frame);
   std::vector<const std::vector<ex::ServoSample>*> series;
   for (const ex::ServoRun& r : runs)
     series.push_back(&r.samples);
@@ -789,7 +794,7 @@ int main(int argc, char** argv)
     const std::string command = argv[1];
     const std::set<std::string> learnt = { "--fmfnn", "--trajectories" };
     const auto options = [&](const std::set<std::string>& valued) {
-      fvs::tools::Options o(argc - 1, argv + 1, valued, { "--force" });
+      fvs::tools::Options o(argc - 1, argv + 1, valued, { "--force", "--full-frame" });
       if (!o.positional().empty())
         throw fvs::tools::UsageError("unexpected argument " + o.positional().front());
       return o;

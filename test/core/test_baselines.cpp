@@ -23,6 +23,7 @@
 #include "fuzzy_visual_servo/sim/scenario.h"
 #include "../support/run_command.h"
 #include "../support/temp_dir_test.h"
+#include "../support/paper_rig.h"
 
 namespace fuzzy_visual_servo
 {
@@ -37,9 +38,7 @@ class BaselinesTest : public ::testing::Test
 protected:
   void SetUp() override
   {
-    rig = std::make_unique<ExperimentRig>(
-        sim::loadScenario(kSource + "/config/scenario_paper.yaml"), kSource + "/urdf/scara.urdf",
-        estimation::loadEstimatorTables({ kRules + "yaw.yaml", kRules + "pitch.yaml", kRules + "range.yaml" }));
+    rig = test_support::makePaperRig();
     learned = learning::loadFmfnnSet(kRules + "fmfnn.yaml");
     library = learning::loadTrajectoryLibrary(kRules + "trajectories.yaml").library;
   }

@@ -18,6 +18,7 @@
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/sim/camera_faults.h"
+#include "../support/paper_rig.h"
 
 namespace fuzzy_visual_servo
 {
@@ -216,9 +217,7 @@ class FaultedServoTest : public ::testing::Test
 protected:
   void SetUp() override
   {
-    rig = std::make_unique<experiments::ExperimentRig>(
-        sim::loadScenario(kSource + "/config/scenario_paper.yaml"), kSource + "/urdf/scara.urdf",
-        estimation::loadEstimatorTables({ kRules + "yaw.yaml", kRules + "pitch.yaml", kRules + "range.yaml" }));
+    rig = test_support::makePaperRig();
     networks = learning::loadFmfnnSet(kRules + "fmfnn.yaml").set;
     library = learning::loadTrajectoryLibrary(kRules + "trajectories.yaml").library;
   }

@@ -26,6 +26,7 @@
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "../support/run_command.h"
+#include "../support/paper_rig.h"
 
 namespace fuzzy_visual_servo
 {
@@ -73,9 +74,7 @@ class ExperimentsTest : public ::testing::Test
 protected:
   void SetUp() override
   {
-    rig = std::make_unique<ExperimentRig>(
-        sim::loadScenario(kSource + "/config/scenario_paper.yaml"), kSource + "/urdf/scara.urdf",
-        estimation::loadEstimatorTables({ kRules + "yaw.yaml", kRules + "pitch.yaml", kRules + "range.yaml" }));
+    rig = test_support::makePaperRig();
     learned = learning::loadFmfnnSet(kRules + "fmfnn.yaml");
     library = learning::loadTrajectoryLibrary(kRules + "trajectories.yaml").library;
     f3_at_d = library->fullSpeedF3AtD();
@@ -475,7 +474,8 @@ TEST(ExperimentTool, TrainReproducesTheShippedTablesByteForByte)
   const std::string date = learning::loadFmfnnSet(kRules + "fmfnn.yaml").provenance.date;
   const std::string common = " --scenario " + kSource + "/config/scenario_paper.yaml --urdf " + kSource +
                              "/urdf/scara.urdf --rules-dir " + kRules;
-  const std::string command = std::string(EXPERIMENT_TOOL) + " train --credit-delay 3 --eta 1e-6 --date " + date +
+  // --full-frame: the shipped tables were learnt with every image searched whole (README, Tools).
+  const std::string command = std::string(EXPERIMENT_TOOL) + " train --credit-delay 3 --eta 1e-6 --full-frame --date " + date +
                               " --tables-out " + out.string() + " --out " + (out / "run").string() + common +
                               " > /dev/null";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;

@@ -46,7 +46,11 @@ public:
   const sim::ScaraSimulator& simulator() const { return simulator_; }
   const sim::Scenario& scenario() const { return simulator_.scenario(); }
   const estimation::EstimatorTables& tables() const { return *estimator_.tables(); }
-  const features::FeatureExtractor& extractor() const { return extractor_; }
+  const features::FeatureExtractor& extractor() const { return tracker_.extractor(); }
+  /// How observe() finds the square: tracked from image to image (features::FeatureTracker), or
+  /// each image searched whole; the tracker's counts. Tracking is on unless switched off here.
+  void setFeatureTracking(bool enabled) { tracker_.setEnabled(enabled); }
+  const features::FeatureTracker& tracker() const { return tracker_; }
   const estimation::FuzzyPoseEstimator& estimator() const { return estimator_; }
 
   /// Z_T: how far T of the scenario lies in front of the square [m].
@@ -80,7 +84,7 @@ public:
 
 private:
   sim::ScaraSimulator simulator_;
-  features::FeatureExtractor extractor_;
+  features::FeatureTracker tracker_;
   estimation::FuzzyPoseEstimator estimator_;
   sim::CameraFaults faults_;
 };

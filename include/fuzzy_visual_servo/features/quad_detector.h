@@ -75,9 +75,22 @@ public:
   /// @param image CV_8UC1 (mono8) or CV_8UC3 (bgr8)
   QuadDetection detect(const cv::Mat& image) const;
 
+  /// The same square found again near where it was: only a window around the previous corners,
+  /// grown by `margin` times their extent on each side, is searched, at full resolution, with
+  /// the grey level `threshold` of the previous detection (no coarse pass over the frame). Any
+  /// doubt — the region reaching the window's edge, a second bright region in the window, no
+  /// quadrangle — is a failure, after which a caller searches the whole frame (FeatureTracker).
+  QuadDetection detectNear(const cv::Mat& image, const QuadCorners& previous, double threshold,
+                           double margin = 0.25) const;
+
   const QuadDetectorConfig& config() const { return config_; }
 
 private:
+  /// The full-resolution stage: the largest bright region in `roi` of `grey`, its quadrangle and
+  /// sub-pixel corners. With touches_window, also says whether the region reaches roi's edge and
+  /// refuses a second large region in it.
+  QuadDetection detectInWindow(const cv::Mat& grey, const cv::Rect& roi, double threshold, bool* touches_window) const;
+
   QuadDetectorConfig config_;
 };
 

@@ -9,6 +9,7 @@
 #include <ros/ros.h>
 
 #include "fuzzy_visual_servo/FeatureExtractorConfig.h"
+#include "fuzzy_visual_servo/features/feature_extractor.h"
 #include "fuzzy_visual_servo/features/quad_detector.h"
 
 namespace fuzzy_visual_servo
@@ -17,7 +18,11 @@ namespace fuzzy_visual_servo
 /// camera_info) and features/debug_image. Subscribes only while somebody listens, as
 /// image_proc's nodelets do. dynamic_reconfigure on pnh (cfg/FeatureExtractor.cfg). An image it
 /// cannot read (wrong encoding, step or length, a camera_info without a usable K) is answered
-/// with features that are not valid, the reason naming the topic, and logged (throttled).
+/// with features that are not valid, the reason naming the topic, and logged (throttled). With
+/// `track_roi` (default) the square is searched near where it was in the previous image
+/// (features::FeatureTracker); the track is dropped when the detector settings or the intrinsics
+/// change, and when the images are not consecutive by their stamps (ScaraSim's reset jumps its
+/// clock by a second or more).
 class RosFeatureExtractor
 {
 public:
@@ -36,6 +41,12 @@ private:
   std::unique_ptr<dynamic_reconfigure::Server<FeatureExtractorConfig>> reconfigure_;
   std::mutex connect_mutex_, config_mutex_;
   features::QuadDetectorConfig detector_config_;
+  bool track_roi_ = true;
+  /// The tracker and what it was made for; process() holds tracker_mutex_ while it uses it.
+  std::mutex tracker_mutex_;
+  std::unique_ptr<features::FeatureTracker> tracker_;
+  features::QuadDetectorConfig tracker_config_;
+  CameraIntrinsics tracker_intrinsics_;
   image_transport::CameraSubscriber camera_sub_;
   ros::Publisher features_pub_;
   image_transport::Publisher debug_pub_;
