@@ -9,20 +9,22 @@ endif()
 
 find_package(catkin REQUIRED COMPONENTS
   cv_bridge dynamic_reconfigure geometry_msgs image_transport message_generation nodelet pluginlib rosbag roscpp
-  rosgraph_msgs roslib sensor_msgs std_msgs std_srvs tf2_eigen tf2_ros visualization_msgs)
+  rosgraph_msgs roslib roslz4 sensor_msgs std_msgs std_srvs tf2_eigen tf2_ros visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
 find_package(Bullet REQUIRED)
 find_package(urdfdom REQUIRED)
 # ViSP's vpServo: the classic IBVS / PBVS baselines of `experiment compare` (issue 12). Its config
-# appends -fopenmp, a -std flag and (Debug) coverage flags to the global CMAKE_CXX_FLAGS; they
-# are put back, so that nothing but the baselines library sees ViSP.
-set(FVS_CXX_FLAGS_BEFORE_VISP "${CMAKE_CXX_FLAGS}")
-set(FVS_CXX_FLAGS_DEBUG_BEFORE_VISP "${CMAKE_CXX_FLAGS_DEBUG}")
-find_package(VISP REQUIRED COMPONENTS visp_core visp_vs visp_visual_features)
-set(CMAKE_CXX_FLAGS "${FVS_CXX_FLAGS_BEFORE_VISP}")
-set(CMAKE_CXX_FLAGS_DEBUG "${FVS_CXX_FLAGS_DEBUG_BEFORE_VISP}")
+# appends -fopenmp, a -std flag and (Debug) coverage flags to CMAKE_CXX_FLAGS; found inside a
+# function, those stay in the function's scope, so that nothing but the baselines library sees
+# ViSP (clang, for the sanitizers, has no OpenMP here).
+function(fvs_find_visp)
+  find_package(VISP REQUIRED COMPONENTS visp_core visp_vs visp_visual_features)
+  set(VISP_INCLUDE_DIRS "${VISP_INCLUDE_DIRS}" PARENT_SCOPE)
+  set(VISP_LIBRARIES "${VISP_LIBRARIES}" PARENT_SCOPE)
+endfunction()
+fvs_find_visp()
 # yaml-cpp's CMake config names its variables differently across versions; catkin_package's
 # DEPENDS wants <NAME>_INCLUDE_DIRS / _LIBRARIES.
 set(YAML_CPP_INCLUDE_DIRS ${YAML_CPP_INCLUDE_DIR})
@@ -160,11 +162,10 @@ add_library(${PROJECT_NAME}_ros
   src/ros/ros_servo_runner.cpp
 )
 target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-# bag_io decompresses a bag's bz2 and lz4 chunks to check their records before rosbag reads them.
+# bag_io decompresses a bag's bz2 and lz4 chunks (roslz4 is in catkin_LIBRARIES) to check their
+# records before rosbag reads them.
 find_package(BZip2 REQUIRED)
-find_library(ROSLZ4_LIBRARY roslz4 REQUIRED)
-target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES}
-  PRIVATE BZip2::BZip2 ${ROSLZ4_LIBRARY})
+target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES} PRIVATE BZip2::BZip2)
 target_compile_options(${PROJECT_NAME}_ros PRIVATE ${FVS_WARNINGS})
 add_dependencies(${PROJECT_NAME}_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
@@ -182,7 +183,7 @@ endforeach()
 target_link_libraries(experiment ${PROJECT_NAME}_baselines)
 
 # --- install --------------------------------------------------------------------------------
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_baselines ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
+install(TARGETS ${PROJECT_NAME}_baselines ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
