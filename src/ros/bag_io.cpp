@@ -257,7 +257,8 @@ public:
 private:
   static constexpr std::size_t kMaxHeader = std::size_t(1) << 20;  // rosbag's headers are a few kB
   static constexpr std::size_t kMaxData = std::size_t(1) << 30;
-  static constexpr char kOpMessage = '\x02', kOpIndex = '\x04', kOpChunk = '\x05', kOpConnection = '\x07';
+  static constexpr char kOpMessage = '\x02', kOpIndex = '\x04', kOpChunk = '\x05', kOpChunkInfo = '\x06',
+                        kOpConnection = '\x07';
 
   struct Walk
   {
@@ -312,6 +313,8 @@ private:
       }
       else if (code == kOpConnection)  // its data is the connection's header, which rosbag parses as trusted
         headerFields(bytes.substr(data_at, data_length), where, at, "connection header");
+      else if (code == kOpChunkInfo)
+        checkChunkInfo(fields, data_length, where, at);
       else if (code == kOpIndex)
       {
         if (!chunk_seen)
@@ -352,6 +355,20 @@ private:
            "a " + compression->second + " chunk that does not decompress to the " + std::to_string(size) +
                " bytes it gives");
     return out;
+  }
+
+  /// A chunk-info record (version 1): `count` entries of (connection, message count), 8 bytes
+  /// each. rosbag reads as many as `count` says and the next record from where that leaves it.
+  void checkChunkInfo(const std::map<std::string, std::string>& fields, std::size_t data_length, const char* where,
+                      std::size_t at) const
+  {
+    if (field(fields, "ver", 4, where, at) != 1)
+      fail(where, at, "a chunk-info record of a version other than 1");
+    const std::size_t count = field(fields, "count", 4, where, at);
+    if (data_length / 8 != count || data_length % 8 != 0)
+      fail(where, at,
+           "a chunk-info record of " + std::to_string(count) + " connections in " + std::to_string(data_length) +
+               " bytes (8 per connection)");
   }
 
   /// An index-data record (version 1): count entries of (time, offset) for one connection, each

@@ -647,6 +647,24 @@ TEST_F(RetrainBagTest, RetrainToolRefusesAnIndexBehindABagHeaderThatRunsPastTheF
   expectToolRefuses(openLoopArguments(damaged), { damaged, "but the file ends inside a record", "at byte 13" });
 }
 
+TEST_F(RetrainBagTest, RetrainToolRefusesAChunkInfoWhoseCountOverrunsItsData)
+{
+  // fuzz_bag: a chunk info claiming more connections than its data holds made rosbag read the
+  // next record from its middle (a 1.85 GB "header").
+  std::string bytes = readBytes(bag);
+  const std::vector<BagRecord> top = bagRecords(bytes, 13, bytes.size());
+  const auto info = std::find_if(top.begin(), top.end(), [](const BagRecord& r) { return r.op() == '\x06'; });
+  ASSERT_NE(info, top.end());
+  const std::size_t count_at = bytes.find("count=", info->at) + 6;
+  ASSERT_LT(count_at, info->data_at);
+  bytes.replace(count_at, 4, word(readWord(bytes, count_at) + 1));
+  const std::string damaged = (dir / "chunk_info_count.bag").string();
+  std::ofstream(damaged, std::ios::binary) << bytes;
+  expectToolRefuses(openLoopArguments(damaged),
+                    { damaged, "a chunk-info record of", "(8 per connection)",
+                      "top-level record at byte " + std::to_string(info->at) });
+}
+
 TEST_F(RetrainBagTest, RetrainToolRefusesAnUnindexedBag)
 {
   const std::string active = (dir / "crashed.bag.active").string();
