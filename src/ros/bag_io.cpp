@@ -10,6 +10,7 @@
 #include <set>
 #include <stdexcept>
 #include <system_error>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -239,10 +240,10 @@ public:
   {
     Walk top;
     walk(bytes, begin, "top-level", &top);
-    for (const auto& [record, position] : top.jumps)
+    for (const auto& [record, position, is_index] : top.jumps)
     {
-      if (position == 0)
-        continue;  // a bag header without index: rosbag says how to reindex
+      if (position == 0 && is_index)
+        continue;  // a bag header without index: rosbag says how to reindex (a chunk at 0 is none)
       // rosbag reads the index from there on, into the tail that was not checked.
       if (!top.complete)
         fail("top-level", record,
@@ -263,7 +264,7 @@ private:
   struct Walk
   {
     std::map<std::size_t, char> ops;                          ///< each whole record's start and op
-    std::vector<std::pair<std::size_t, std::size_t>> jumps;   ///< (record, position it names)
+    std::vector<std::tuple<std::size_t, std::size_t, bool>> jumps;  ///< (record, position it names, index_pos)
     bool complete = true;                                     ///< no cut-off tail
   };
 
@@ -289,7 +290,7 @@ private:
       // rosbag jumps to these whatever the record's data, even one that runs past the file.
       for (const char* name : { "index_pos", "chunk_pos" })
         if (fields.count(name))
-          out->jumps.emplace_back(at, field(fields, name, 8, where, at));
+          out->jumps.emplace_back(at, field(fields, name, 8, where, at), std::string(name) == "index_pos");
       if (bytes.size() - at - 4 - header_length < 4)
         return void(out->complete = false);
       const std::size_t data_at = at + 4 + header_length + 4;

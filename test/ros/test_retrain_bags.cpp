@@ -665,6 +665,24 @@ TEST_F(RetrainBagTest, RetrainToolRefusesAChunkInfoWhoseCountOverrunsItsData)
                       "top-level record at byte " + std::to_string(info->at) });
 }
 
+TEST_F(RetrainBagTest, RetrainToolRefusesAChunkInfoPointingAtTheFirstLine)
+{
+  // fuzz_bag: chunk_pos 0 was let through like an unindexed bag's index_pos 0, and rosbag read
+  // "#ROS" there as a header length of 1.4 GB.
+  std::string bytes = readBytes(bag);
+  const std::vector<BagRecord> top = bagRecords(bytes, 13, bytes.size());
+  const auto info = std::find_if(top.begin(), top.end(), [](const BagRecord& r) { return r.op() == '\x06'; });
+  ASSERT_NE(info, top.end());
+  const std::size_t pos_at = bytes.find("chunk_pos=", info->at) + 10;
+  ASSERT_LT(pos_at, info->data_at);
+  bytes.replace(pos_at, 8, std::string(8, '\0'));
+  const std::string damaged = (dir / "chunk_pos_zero.bag").string();
+  std::ofstream(damaged, std::ios::binary) << bytes;
+  expectToolRefuses(openLoopArguments(damaged),
+                    { damaged, "a position (0) that is not the start of a record",
+                      "top-level record at byte " + std::to_string(info->at) });
+}
+
 TEST_F(RetrainBagTest, RetrainToolRefusesAnUnindexedBag)
 {
   const std::string active = (dir / "crashed.bag.active").string();
