@@ -160,7 +160,7 @@ bool VispBaseline::taught() const
   return task_ != nullptr;
 }
 
-std::array<double, 4> VispBaseline::depths(const features::QuadFeatures& f, const estimation::FuzzyEstimate& e,
+std::array<double, 4> VispBaseline::depths(const estimation::FuzzyEstimate& e,
                                            const std::optional<std::array<Eigen::Vector3d, 4>>& true_corners) const
 {
   std::array<double, 4> z{};
@@ -172,7 +172,6 @@ std::array<double, 4> VispBaseline::depths(const features::QuadFeatures& f, cons
       z[i] = (*true_corners)[i].z();
     return z;
   }
-  (void)f;
   const Eigen::Isometry3d pose = estimation::objectPoseInCamera(e);
   const std::array<Eigen::Vector3d, 4> corners = squareCorners(side_);
   for (std::size_t i = 0; i < 4; ++i)
@@ -236,7 +235,7 @@ void VispBaseline::teach(const features::QuadFeatures& at_target, const estimati
   }
   else
   {
-    const std::array<double, 4> z = depths(at_target, estimate_at_target, true_corners);
+    const std::array<double, 4> z = depths(estimate_at_target, true_corners);
     for (std::size_t i = 0; i < 4; ++i)
     {
       const Eigen::Vector2d& c = at_target.corners[i];
@@ -271,7 +270,7 @@ CameraIncrement VispBaseline::update(const features::QuadFeatures& features, con
   }
   else
   {
-    const std::array<double, 4> z = depths(features, estimate, true_corners);
+    const std::array<double, 4> z = depths(estimate, true_corners);
     for (std::size_t i = 0; i < 4; ++i)
     {
       const Eigen::Vector2d& c = features.corners[i];

@@ -123,7 +123,7 @@ public:
 private:
   struct Task;
 
-  std::array<double, 4> depths(const features::QuadFeatures& f, const estimation::FuzzyEstimate& e,
+  std::array<double, 4> depths(const estimation::FuzzyEstimate& e,
                                const std::optional<std::array<Eigen::Vector3d, 4>>& true_corners) const;
 
   BaselineSpec spec_;
