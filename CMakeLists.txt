@@ -111,6 +111,7 @@ add_library(${PROJECT_NAME}_core
   src/learning/online_learning.cpp
   src/learning/retraining.cpp
   src/learning/trajectory_library_file.cpp
+  src/sim/bullet_free_camera.cpp
   src/sim/bullet_scara.cpp
   src/sim/camera_faults.cpp
   src/sim/camera_renderer.cpp
@@ -240,7 +241,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_estimation_sim calibrate)
 
   # Core tests on the shipped tables and scenario (FVS_SOURCE_DIR, test/support/paper_rig.h).
-  foreach(t control camera_faults feature_tracker)
+  foreach(t control camera_faults feature_tracker free_camera)
     catkin_add_gtest(test_${t} test/core/test_${t}.cpp)
     target_link_libraries(test_${t} ${PROJECT_NAME}_core gtest_main)
     target_compile_definitions(test_${t} PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -56,7 +56,7 @@ approach_step: 0.011
 max_translation: 0.011
 # g_beta_m, largest commanded rotation per visual sample [rad] (5 deg).
 max_rotation: 0.0872664625997165
-# deltaX6 = roll_gain (0 - gamma), only where roll is actuated [1].
+# deltaX6 = roll_gain gamma, gamma the square's roll seen from the camera; only where roll is actuated [1].
 roll_gain: 0.5
 # true: keep servoing at T to follow a moving square (Fig. 11) instead of stopping.
 track: false

@@ -20,6 +20,13 @@ Eigen::Vector3d turned(const Eigen::Vector3d& v, double angle)
   return Eigen::AngleAxisd(-angle, Eigen::Vector3d::UnitY()) * v;
 }
 
+/// The same for a frame turned by `angle` about its own x axis (right; positive turns the view
+/// up). Exactly v for no turn (the SCARA's, which has no pitch).
+Eigen::Vector3d pitched(const Eigen::Vector3d& v, double angle)
+{
+  return angle == 0.0 ? v : Eigen::Vector3d(Eigen::AngleAxisd(-angle, Eigen::Vector3d::UnitX()) * v);
+}
+
 /// Horizontal angle of a point off the optical axis, positive to the right [rad].
 double bearing(const Eigen::Vector3d& p)
 {
@@ -225,7 +232,7 @@ void ServoController::begin(bool trial)
   status_ = ServoStatus();  // nothing of an earlier servo
   // The robot is at rest when a servo begins (after a reset or an arrival): nothing pending.
   pending_translation_.setZero();
-  pending_yaw_ = 0.0;
+  pending_yaw_ = pending_pitch_ = pending_roll_ = 0.0;
   queued_ = CameraIncrement();
   previous_distance_.reset();
   samples_since_previous_ = 1;
@@ -260,7 +267,7 @@ void ServoController::advanceModel()
   if (!predicts())
   {
     pending_translation_.setZero();
-    pending_yaw_ = 0.0;
+    pending_yaw_ = pending_pitch_ = pending_roll_ = 0.0;
     return;
   }
   // The robot model: a command is applied one visual sample after its image and each axis then
@@ -270,6 +277,10 @@ void ServoController::advanceModel()
   const double turn = pending_yaw_ * (1.0 - keep);
   pending_translation_ = turned(pending_translation_ * keep, turn) + queued_.translation;
   pending_yaw_ = pending_yaw_ * keep + queued_.rotation.y();
+  // Pitch and roll (0 where not actuated: limit() commands none) run out the same way; the
+  // frames of the model turn with the heading only, the larger and the only one on the SCARA.
+  pending_pitch_ = pending_pitch_ * keep + queued_.rotation.x();
+  pending_roll_ = pending_roll_ * keep + queued_.rotation.z();
 }
 
 ServoController::Geometry ServoController::predictedGeometry(const estimation::FuzzyEstimate& e) const
@@ -299,6 +310,8 @@ ServoController::Geometry ServoController::predictedGeometry(const estimation::F
   g.target = turned(target - move, turn);
   g.pending = turned(pending_translation_ * keep, turn);
   g.pending_yaw = pending_yaw_ * keep;
+  g.pending_pitch = pending_pitch_ * keep;
+  g.pending_roll = pending_roll_ * keep;
   return g;
 }
 
@@ -338,8 +351,9 @@ double ServoController::pitchRotation(const Geometry& g, const Eigen::Vector3d& 
   // the optical axis after the translation, kp g_alpha corrects what is left. A positive
   // rotation about camera +x (right) turns the line of sight up, so a square below the axis
   // (positive elevation, image y down) needs a negative one.
-  const double left = elevation(g.object - g.pending);
-  const double after_translation = elevation(g.object - g.pending - translation);
+  // The pitch still under way (the predictive law's model) is counted as done.
+  const double left = elevation(pitched(g.object - g.pending, g.pending_pitch));
+  const double after_translation = elevation(pitched(g.object - g.pending - translation, g.pending_pitch));
   return -((after_translation - left) + gain * left);
 }
 
@@ -528,10 +542,16 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
     // included, has run out; the paper's law only sees that the last image was within the
     // tolerance too.
     const bool settled = predicts() ? pending_translation_.norm() < 0.5 * parameters_.position_tolerance &&
-                                          std::abs(pending_yaw_) < 0.5 * parameters_.angle_tolerance
+                                          std::abs(pending_yaw_) < 0.5 * parameters_.angle_tolerance &&
+                                          std::abs(pending_pitch_) < 0.5 * parameters_.angle_tolerance &&
+                                          std::abs(pending_roll_) < 0.5 * parameters_.angle_tolerance
                                     : was_within;
-    if (settled && distance < parameters_.position_tolerance && std::abs(e.beta) < parameters_.angle_tolerance &&
-        std::abs(e.g_beta) < parameters_.angle_tolerance)
+    // Where pitch and roll are actuated, they must have arrived too.
+    const bool level = !parameters_.pitch_and_roll_actuated ||
+                       (std::abs(e.alpha) < parameters_.angle_tolerance &&
+                        std::abs(e.g_alpha) < parameters_.angle_tolerance && std::abs(e.gamma) < parameters_.angle_tolerance);
+    if (settled && level && distance < parameters_.position_tolerance &&
+        std::abs(e.beta) < parameters_.angle_tolerance && std::abs(e.g_beta) < parameters_.angle_tolerance)
     {
       enter(ServoPhase::Arrived);
       observed_ = Observed::Arrived;
@@ -569,6 +589,8 @@ CameraIncrement ServoController::stopIncrement() const
   const double keep = std::exp(-parameters_.lag_pole * parameters_.sample_period);
   c.translation = -turned(pending_translation_ * keep, pending_yaw_ * (1.0 - keep));
   c.rotation.y() = -pending_yaw_ * keep;
+  c.rotation.x() = -pending_pitch_ * keep;
+  c.rotation.z() = -pending_roll_ * keep;
   return c;
 }
 
@@ -642,8 +664,9 @@ ServoCommand ServoController::finish(std::optional<double> trial_step)
                           : approachAlongLine(g, towardSquareThroughTarget(g), status_.approach_step);
   }
   status_.pitch_increment = c.rotation.x();
+  // gamma: the square's roll seen from the camera, less the roll still under way.
   if (parameters_.pitch_and_roll_actuated)
-    c.rotation.z() = parameters_.roll_gain * (0.0 - e.gamma);
+    c.rotation.z() = parameters_.roll_gain * (e.gamma - g.pending_roll);
   bool limited = false;
   c = limit(c, &limited);
   status_.limited = status_.limited || limited;

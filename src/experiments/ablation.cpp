@@ -79,7 +79,7 @@ learning::FmfnnSet chooseNetworks(const NetworkChoice& choice, const learning::F
 
 std::vector<AblationRun> runAblation(ExperimentRig& rig, const std::vector<control::ServoParameters>& laws,
                                      const std::vector<NetworkChoice>& networks,
-                                     const std::vector<std::pair<Eigen::Vector3d, double>>& starts,
+                                     const std::vector<sim::CameraPose>& starts,
                                      const learning::FmfnnSetFile& learned, const learning::TrajectoryLibrary& library,
                                      const ServoRunOptions& options)
 {
@@ -90,8 +90,8 @@ std::vector<AblationRun> runAblation(ExperimentRig& rig, const std::vector<contr
     for (const NetworkChoice& choice : networks)
     {
       ServoRunner runner(rig, chooseNetworks(choice, learned, library), library, law);
-      for (const auto& [position, yaw] : starts)
-        rows.push_back({ law.law, choice, runServo(runner, position, yaw, run_options) });
+      for (const sim::CameraPose& start : starts)
+        rows.push_back({ law.law, choice, runServo(runner, start, run_options) });
     }
   return rows;
 }

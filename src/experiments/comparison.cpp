@@ -48,14 +48,14 @@ std::array<Eigen::Vector3d, 4> trueCorners(const ExperimentRig& rig)
 std::pair<features::QuadFeatures, estimation::FuzzyEstimate> viewFromTarget(ExperimentRig& rig, std::size_t images)
 {
   const sim::CameraPose t = rig.desiredCameraPose();
-  rig.placeCamera(t.position, t.yaw);
+  rig.placeCamera(t);
   features::QuadCorners mean = { Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
                                  Eigen::Vector2d::Zero() };
   for (std::size_t i = 0; i < std::max<std::size_t>(images, 1); ++i)
   {
     const Observation o = rig.observe();
     if (!o.features.valid)
-      throw std::invalid_argument("the view from T " + describePose(t.position, t.yaw) +
+      throw std::invalid_argument("the view from T " + describePose(t) +
                                   " shows no square to teach the baselines: " + o.features.reason);
     for (std::size_t k = 0; k < 4; ++k)
       mean[k] += o.features.corners[k] / static_cast<double>(std::max<std::size_t>(images, 1));
@@ -77,28 +77,36 @@ ComparedSample fromServoSample(const ServoSample& s)
   return c;
 }
 
-ComparisonRun runFuzzy(ExperimentRig& rig, const ComparedController& controller, const Eigen::Vector3d& start,
-                       double yaw, const learning::FmfnnSet& networks, const learning::TrajectoryLibrary& library,
+/// The largest of the yaw, pitch and roll errors of the camera [rad].
+double angleError(const sim::CameraPose& camera, const sim::CameraPose& desired)
+{
+  return std::max({ std::abs(wrapAngle(camera.yaw - desired.yaw)), std::abs(camera.pitch - desired.pitch),
+                    std::abs(wrapAngle(camera.roll - desired.roll)) });
+}
+
+ComparisonRun runFuzzy(ExperimentRig& rig, const ComparedController& controller, const sim::CameraPose& start,
+                       const learning::FmfnnSet& networks, const learning::TrajectoryLibrary& library,
                        const ComparisonOptions& options)
 {
   ServoRunner runner(rig, networks, library, *controller.fuzzy);
   ServoRunOptions run_options;
   run_options.max_samples = options.max_samples;
   run_options.library = &library;
-  const ServoRun servo = runServo(runner, start, yaw, run_options);
+  const ServoRun servo = runServo(runner, start, run_options);
   ComparisonRun run;
   for (const ServoSample& s : servo.samples)
     run.samples.push_back(fromServoSample(s));
   run.target = servo.samples.back().desired.position;
   run.final_yaw_error = wrapAngle(servo.samples.back().camera.yaw - servo.samples.back().desired.yaw);
+  run.final_angle_error = angleError(servo.samples.back().camera, servo.samples.back().desired);
   run.saturated_commands = servo.saturated_commands;
   return run;
 }
 
-ComparisonRun runBaseline(ExperimentRig& rig, baselines::VispBaseline& controller, const Eigen::Vector3d& start,
-                          double yaw, const ComparisonOptions& options)
+ComparisonRun runBaseline(ExperimentRig& rig, baselines::VispBaseline& controller, const sim::CameraPose& start,
+                          const ComparisonOptions& options)
 {
-  rig.placeCamera(start, yaw);
+  rig.placeCamera(start);
   ComparisonRun run;
   const sim::CameraPose desired = rig.desiredCameraPose();
   run.target = desired.position;
@@ -113,7 +121,7 @@ ComparisonRun runBaseline(ExperimentRig& rig, baselines::VispBaseline& controlle
     s.error = (s.camera.position - desired.position).norm();
     s.features_valid = o.delivered && o.features.valid;
     if (i == 1 && !s.features_valid && !rig.faults().settings().any())
-      throw std::invalid_argument("start " + describePose(start, yaw) + ": the target is not detected in the first image");
+      throw std::invalid_argument("start " + describePose(start) + ": the target is not detected in the first image");
     if (o.delivered)
     {
       s.command = controller.update(o.features, o.estimate, trueCorners(rig));
@@ -125,6 +133,7 @@ ComparisonRun runBaseline(ExperimentRig& rig, baselines::VispBaseline& controlle
     run.samples.push_back(s);
   }
   run.final_yaw_error = wrapAngle(run.samples.back().camera.yaw - desired.yaw);
+  run.final_angle_error = angleError(run.samples.back().camera, desired);
   run.saturated_commands = rig.simulator().commandStatistics().saturated;
   return run;
 }
@@ -174,8 +183,9 @@ void judgeRun(ComparisonRun& run, const ComparisonOptions& options)
     length += (s.camera.position - previous).norm();
     previous = s.camera.position;
     run.max_deviation = std::max(run.max_deviation, distanceToSegment(s.camera.position, run.start, run.target));
-    run.largest_unactuated_rotation = std::max(
-        { run.largest_unactuated_rotation, std::abs(s.command.rotation.x()), std::abs(s.command.rotation.z()) });
+    if (run.robot == sim::RobotKind::Scara)
+      run.largest_unactuated_rotation = std::max(
+          { run.largest_unactuated_rotation, std::abs(s.command.rotation.x()), std::abs(s.command.rotation.z()) });
     if (s.compute_us > 0.0)
     {
       compute.push_back(s.compute_us);
@@ -189,7 +199,7 @@ void judgeRun(ComparisonRun& run, const ComparisonOptions& options)
 }
 
 std::vector<ComparisonRun> runComparison(ExperimentRig& rig, const std::vector<ComparedController>& controllers,
-                                         const std::vector<std::pair<Eigen::Vector3d, double>>& starts,
+                                         const std::vector<sim::CameraPose>& starts,
                                          const learning::FmfnnSet& networks, const learning::TrajectoryLibrary& library,
                                          const ComparisonOptions& options)
 {
@@ -200,20 +210,26 @@ std::vector<ComparisonRun> runComparison(ExperimentRig& rig, const std::vector<C
     if (!controllers[c].baseline)
       continue;
     taught[c] = std::make_unique<baselines::VispBaseline>(*controllers[c].baseline, options.gains,
-                                                          baselines::RobotAxes::scara(), rig.scenario().object.side,
+                                                          rig.scenario().robot.kind == sim::RobotKind::Scara
+                                                              ? baselines::RobotAxes::scara()
+                                                              : baselines::RobotAxes::all(),
+                                                          rig.scenario().object.side,
                                                           rig.scenario().timing.visual_period);
     const auto [features, estimate] = viewFromTarget(rig, options.teaching_images);
     taught[c]->teach(features, estimate, trueCorners(rig));
   }
   std::vector<ComparisonRun> runs;
-  for (const auto& [start, yaw] : starts)
+  for (const sim::CameraPose& start : starts)
     for (std::size_t c = 0; c < controllers.size(); ++c)
     {
-      ComparisonRun run = controllers[c].fuzzy ? runFuzzy(rig, controllers[c], start, yaw, networks, library, options)
-                                               : runBaseline(rig, *taught[c], start, yaw, options);
+      ComparisonRun run = controllers[c].fuzzy ? runFuzzy(rig, controllers[c], start, networks, library, options)
+                                               : runBaseline(rig, *taught[c], start, options);
       run.controller = controllers[c].name;
-      run.start = start;
-      run.start_yaw = yaw;
+      run.start = start.position;
+      run.start_yaw = start.yaw;
+      run.start_pitch = start.pitch;
+      run.start_roll = start.roll;
+      run.robot = rig.scenario().robot.kind;
       judgeRun(run, options);
       runs.push_back(std::move(run));
     }
@@ -243,12 +259,16 @@ std::string comparisonSummaryJson(const std::vector<ComparisonRun>& runs, const 
     key(out, "controller");
     text(out, r.controller);
     key(out, "start");
-    io::emitDoubles(out, { r.start.x(), r.start.y(), r.start.z(), r.start_yaw });
+    if (r.start_pitch != 0.0 || r.start_roll != 0.0)
+      io::emitDoubles(out, { r.start.x(), r.start.y(), r.start.z(), r.start_yaw, r.start_pitch, r.start_roll });
+    else
+      io::emitDoubles(out, { r.start.x(), r.start.y(), r.start.z(), r.start_yaw });
     vector3(out, "target", r.target);
     key(out, "arrived") << r.arrived;
     optionalCount(out, "samples_to_arrive", r.samples_to_arrive);
     number(out, "final_error_mm", r.final_error * kMillimetre);
     number(out, "final_yaw_error_deg", r.final_yaw_error * kDegree);
+    number(out, "final_angle_error_deg", r.final_angle_error * kDegree);
     number(out, "max_deviation_mm", r.max_deviation * kMillimetre);
     number(out, "path_ratio", r.path_ratio);
     number(out, "compute_us_per_iteration", r.compute_us_median);

@@ -8,10 +8,39 @@ namespace fuzzy_visual_servo
 {
 namespace experiments
 {
+std::vector<sim::CameraPose> testStarts(const sim::Scenario& scenario)
+{
+  std::vector<sim::CameraPose> starts;
+  for (std::size_t i = 0; i < scenario.points.test_starts.size(); ++i)
+  {
+    sim::CameraPose start;
+    start.position = scenario.points.test_starts[i];
+    if (i < scenario.points.test_start_angles.size())
+    {
+      start.yaw = scenario.points.test_start_angles[i].x();
+      start.pitch = scenario.points.test_start_angles[i].y();
+      start.roll = scenario.points.test_start_angles[i].z();
+    }
+    starts.push_back(start);
+  }
+  return starts;
+}
+
 std::string describePose(const Eigen::Vector3d& position, double yaw)
 {
+  sim::CameraPose pose;
+  pose.position = position;
+  pose.yaw = yaw;
+  return describePose(pose);
+}
+
+std::string describePose(const sim::CameraPose& pose)
+{
   std::ostringstream s;
-  s << "(" << position.x() << ", " << position.y() << ", " << position.z() << ") m, yaw " << yaw << " rad";
+  s << "(" << pose.position.x() << ", " << pose.position.y() << ", " << pose.position.z() << ") m, yaw " << pose.yaw
+    << " rad";
+  if (pose.pitch != 0.0 || pose.roll != 0.0)
+    s << ", pitch " << pose.pitch << " rad, roll " << pose.roll << " rad";
   return s.str();
 }
 
@@ -34,6 +63,12 @@ sim::CameraPose ExperimentRig::desiredCameraPose() const
   const Eigen::Isometry3d object = simulator_.objectPose();
   // The object's z axis points into the face; the viewer stands on the other side.
   const Eigen::Vector3d into_face = object.linear().col(2);
+  if (simulator_.robotKind() == sim::RobotKind::FreeCamera)
+  {
+    Eigen::Isometry3d optical = object;
+    optical.translation() = object.translation() - targetDistance() * into_face;
+    return sim::CameraPose::fromOptical(optical, simulator_.cameraPose().yaw);
+  }
   sim::CameraPose pose;
   pose.position = object.translation() - targetDistance() * into_face;
   pose.yaw = std::atan2(into_face.y(), into_face.x());
@@ -43,12 +78,24 @@ sim::CameraPose ExperimentRig::desiredCameraPose() const
 void ExperimentRig::placeCamera(const Eigen::Vector3d& position, double yaw,
                                 const std::function<void(sim::ScaraSimulator&)>& arrange_scene)
 {
-  const std::string start = "start " + describePose(position, yaw);
-  if (!position.allFinite() || !std::isfinite(yaw))
+  sim::CameraPose pose;
+  pose.position = position;
+  pose.yaw = yaw;
+  placeCamera(pose, arrange_scene);
+}
+
+void ExperimentRig::placeCamera(const sim::CameraPose& pose,
+                                const std::function<void(sim::ScaraSimulator&)>& arrange_scene)
+{
+  const std::string start = "start " + describePose(pose);
+  if (!pose.position.allFinite() || !std::isfinite(pose.yaw) || !std::isfinite(pose.pitch) || !std::isfinite(pose.roll))
     throw std::invalid_argument(start + ": not a finite pose");
+  if (simulator_.robotKind() == sim::RobotKind::Scara && (pose.pitch != 0.0 || pose.roll != 0.0))
+    throw std::invalid_argument(start + ": the SCARA's line of sight stays horizontal (pitch and roll must be 0; "
+                                        "robot.kind free_camera has all six)");
   try
   {
-    simulator_.reset(position, yaw);
+    simulator_.reset(pose);
   }
   catch (const std::invalid_argument&)
   {
@@ -99,6 +146,7 @@ control::ServoParameters ExperimentRig::servoParameters(double f3_at_d) const
   p.f3_at_d = f3_at_d;
   p.target_distance = targetDistance();
   p.lag_pole = s.motion.lag_pole;
+  p.pitch_and_roll_actuated = s.robot.kind == sim::RobotKind::FreeCamera;
   p.sample_period = s.timing.visual_period;
   return p;
 }

@@ -33,7 +33,10 @@ std::string formatSeriesCsvRows(const std::vector<ServoSample>& samples,
         << cell(st.delta_f3) << "," << cell(st.approach_step) << "," << cell(st.position_error) << ","
         << cell(st.yaw_error) << "," << cell(st.gaze_error) << "," << cell(s.command.translation.x()) << ","
         << cell(s.command.translation.y()) << "," << cell(s.command.translation.z()) << ","
-        << cell(s.command.rotation.y()) << "\n";
+        << cell(s.command.rotation.y()) << "," << cell(s.camera.pitch) << "," << cell(s.camera.roll) << ","
+        << cell(s.desired.pitch) << "," << cell(s.desired.roll) << "," << cell(s.estimate.alpha) << ","
+        << cell(s.estimate.gamma) << "," << cell(s.command.rotation.x()) << "," << cell(s.command.rotation.z())
+        << "\n";
   }
   return out.str();
 }
@@ -44,7 +47,8 @@ std::string formatSeriesCsv(const std::vector<ServoSample>& samples,
   return labelColumns(labels, true) +
          "sample,time,phase,features_valid,camera_x,camera_y,camera_z,camera_yaw,object_x,object_y,object_z,"
          "desired_x,desired_y,desired_z,desired_yaw,position_error,f3,f3_equivalent,f3_reference,delta_f3,"
-         "approach_step,estimated_distance_to_t,yaw_error,gaze_error,dx1,dx2,dx3,dx5\n" +
+         "approach_step,estimated_distance_to_t,yaw_error,gaze_error,dx1,dx2,dx3,dx5,camera_pitch,camera_roll,"
+         "desired_pitch,desired_roll,pitch_error,roll_error,dx4,dx6\n" +
          formatSeriesCsvRows(samples, labels);
 }
 
@@ -72,11 +76,14 @@ void runMetrics(YAML::Emitter& out, const ServoRun& run)
   const ServoMetrics& m = run.metrics;
   vector3(out, "start", run.start);
   number(out, "start_yaw", run.start_yaw);
+  number(out, "start_pitch", run.start_pitch);
+  number(out, "start_roll", run.start_roll);
   key(out, "arrived") << m.arrived;
   optionalCount(out, "samples_to_arrive", m.arrived ? m.samples_to_arrive : 0);
   count(out, "samples_a_to_d", m.samples_a_to_d);
   number(out, "final_error_mm", m.final_error * kMillimetre);
   number(out, "final_yaw_error_deg", m.final_yaw_error * 180.0 / M_PI);
+  number(out, "final_angle_error_deg", m.finalAngleError() * 180.0 / M_PI);
   number(out, "dt_path_error_mean_mm", m.dt_path_error_mean * kMillimetre);
   number(out, "dt_path_error_max_mm", m.dt_path_error_max * kMillimetre);
   number(out, "ad_path_ratio", m.ad_path_ratio);

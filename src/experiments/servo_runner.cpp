@@ -28,7 +28,15 @@ ServoRunner::ServoRunner(ExperimentRig& rig, learning::FmfnnSet networks, learni
 void ServoRunner::begin(const Eigen::Vector3d& position, double yaw,
                         const std::function<void(sim::ScaraSimulator&)>& arrange_scene)
 {
-  rig_.placeCamera(position, yaw, arrange_scene);
+  sim::CameraPose pose;
+  pose.position = position;
+  pose.yaw = yaw;
+  begin(pose, arrange_scene);
+}
+
+void ServoRunner::begin(const sim::CameraPose& start, const std::function<void(sim::ScaraSimulator&)>& arrange_scene)
+{
+  rig_.placeCamera(start, arrange_scene);
   session_.start();
   begun_ = true;
   index_ = 0;
@@ -213,6 +221,8 @@ ServoMetrics servoMetrics(const std::vector<ServoSample>& samples, const Eigen::
   m.samples_to_arrive = m.arrived ? arrival->index : 0;
   m.final_error = samples.back().positionError();
   m.final_yaw_error = std::abs(std::remainder(samples.back().camera.yaw - samples.back().desired.yaw, 2.0 * M_PI));
+  m.final_pitch_error = std::abs(samples.back().camera.pitch - samples.back().desired.pitch);
+  m.final_roll_error = std::abs(std::remainder(samples.back().camera.roll - samples.back().desired.roll, 2.0 * M_PI));
 
   double length = 0.0;
   Eigen::Vector3d previous = a;
@@ -272,17 +282,28 @@ bool referenceEnded(const std::vector<ServoSample>& samples, const learning::Tra
 
 ServoRun runServo(ServoRunner& runner, const Eigen::Vector3d& start, double yaw, const ServoRunOptions& options)
 {
+  sim::CameraPose pose;
+  pose.position = start;
+  pose.yaw = yaw;
+  return runServo(runner, pose, options);
+}
+
+ServoRun runServo(ServoRunner& runner, const sim::CameraPose& start_pose, const ServoRunOptions& options)
+{
+  const Eigen::Vector3d& start = start_pose.position;
   ServoRun run;
   run.start = start;
-  run.start_yaw = yaw;
-  runner.begin(start, yaw);
+  run.start_yaw = start_pose.yaw;
+  run.start_pitch = start_pose.pitch;
+  run.start_roll = start_pose.roll;
+  runner.begin(start_pose);
   std::size_t settling = 0;
   while (run.samples.size() < options.max_samples)
   {
     run.samples.push_back(runner.step());
     const ServoSample& s = run.samples.back();
     if (s.index == 1 && !s.features_valid && !runner.rig().faults().settings().any())
-      throw std::invalid_argument("start " + describePose(start, yaw) + ": the target is not detected in the first image");
+      throw std::invalid_argument("start " + describePose(start_pose) + ": the target is not detected in the first image");
     if (s.status.phase == control::ServoPhase::Arrived && settling++ >= options.settle_samples &&
         (!options.library || referenceEnded(run.samples, *options.library)))
       break;

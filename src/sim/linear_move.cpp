@@ -85,7 +85,7 @@ LinearMoveProfile::LinearMoveProfile(const CameraPose& start, const CameraPose& 
 CameraPose LinearMoveProfile::reference(double t) const
 {
   const double s = profile_.position(t - start_time_);
-  CameraPose pose;
+  CameraPose pose = start_;  // pitch and roll held
   pose.position = start_.position + s * (target_.position - start_.position);
   pose.yaw = start_.yaw + s * yaw_change_;
   return pose;

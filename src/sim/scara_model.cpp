@@ -420,6 +420,25 @@ JointVector ScaraModel::gravityCompensation(const JointVector& q, const Eigen::V
   return tau;
 }
 
+Eigen::Matrix3d CameraPose::rotation() const
+{
+  return ScaraModel::opticalRotation(yaw) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+         Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+CameraPose CameraPose::fromOptical(const Eigen::Isometry3d& optical, double yaw_near)
+{
+  // rotation() = Rz(yaw) Ry(-pitch) Rx(roll) opticalRotation(0): Z-Y-X angles of M below.
+  const Eigen::Matrix3d m = optical.linear() * ScaraModel::opticalRotation(0.0).transpose();
+  CameraPose pose;
+  pose.position = optical.translation();
+  pose.pitch = std::asin(std::max(-1.0, std::min(1.0, m(2, 0))));
+  pose.roll = std::atan2(m(2, 1), m(2, 2));
+  const double yaw = std::atan2(m(1, 0), m(0, 0));
+  pose.yaw = yaw_near + std::remainder(yaw - yaw_near, 2.0 * M_PI);
+  return pose;
+}
+
 Eigen::Matrix3d ScaraModel::opticalRotation(double yaw)
 {
   const double c = std::cos(yaw), s = std::sin(yaw);

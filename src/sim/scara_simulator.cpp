@@ -37,7 +37,39 @@ std::string describe(const CameraPose& pose)
   std::ostringstream s;
   s << "(" << pose.position.x() << ", " << pose.position.y() << ", " << pose.position.z() << ") m, yaw "
     << pose.yaw << " rad";
+  if (pose.pitch != 0.0 || pose.roll != 0.0)
+    s << ", pitch " << pose.pitch << " rad, roll " << pose.roll << " rad";
   return s.str();
+}
+
+bool finite(const CameraPose& pose)
+{
+  return pose.position.allFinite() && std::isfinite(pose.yaw) && std::isfinite(pose.pitch) && std::isfinite(pose.roll);
+}
+
+Eigen::Isometry3d opticalFrame(const CameraPose& pose)
+{
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = pose.rotation();
+  t.translation() = pose.position;
+  return t;
+}
+
+/// The rotation vector of r [rad].
+Eigen::Vector3d rotationVector(const Eigen::Matrix3d& r)
+{
+  const Eigen::AngleAxisd a(r);
+  return a.angle() * a.axis();
+}
+
+/// camera_link (x forward, z up) in the optical frame (z forward, x right, y down).
+Eigen::Matrix3d linkInOptical()
+{
+  Eigen::Matrix3d r;
+  r.col(0) = Eigen::Vector3d(0.0, 0.0, 1.0);
+  r.col(1) = Eigen::Vector3d(-1.0, 0.0, 0.0);
+  r.col(2) = Eigen::Vector3d(0.0, -1.0, 0.0);
+  return r;
 }
 
 }  // namespace
@@ -45,7 +77,10 @@ std::string describe(const CameraPose& pose)
 ScaraSimulator::ScaraSimulator(const Scenario& scenario, const std::string& urdf_path)
   : scenario_(validated(scenario))
   , model_(ScaraModel::fromUrdfFile(urdf_path))
-  , bullet_(new BulletScara(model_, scenario.servo.gravity))
+  , bullet_(scenario.robot.kind == RobotKind::Scara ? new BulletScara(model_, scenario.servo.gravity) : nullptr)
+  , free_(scenario.robot.kind == RobotKind::FreeCamera
+              ? new BulletFreeCamera(scenario.robot.mass, scenario.robot.size, scenario.servo.gravity)
+              : nullptr)
   , renderer_(scenario.camera.intrinsics(), scenario.render, scenario.seed)
   , object_(scenario.object.side, scenario.object.centre, scenario.object.yaw, scenario.object.pitch)
   , dt_(scenario.timing.physics_step)
@@ -56,7 +91,7 @@ ScaraSimulator::ScaraSimulator(const Scenario& scenario, const std::string& urdf
   , kd_(2.0 * scenario.servo.damping_ratio * scenario.servo.bandwidth)
 {
   q_to_ = scenario.servo.home_joints;
-  reset(scenario.start.position, scenario.start.yaw);
+  reset(scenario.start);
 }
 
 void ScaraSimulator::reset(const Eigen::Vector3d& camera_position, double yaw)
@@ -64,15 +99,31 @@ void ScaraSimulator::reset(const Eigen::Vector3d& camera_position, double yaw)
   CameraPose pose;
   pose.position = camera_position;
   pose.yaw = yaw;
-  JointVector q;
-  if (!model_.inverse(pose, q_to_, &q))
-    throw std::invalid_argument("ScaraSimulator::reset: camera pose " + describe(pose) + " is out of reach");
+  reset(pose);
+}
+
+void ScaraSimulator::reset(const CameraPose& pose)
+{
+  if (free_)
+  {
+    if (!finite(pose) || !(std::fabs(pose.pitch) < 0.5 * M_PI))
+      throw std::invalid_argument("ScaraSimulator::reset: camera pose " + describe(pose) +
+                                  " is not a finite pose with |pitch| < pi/2");
+    free_->setPose(opticalFrame(pose));
+    segment_from_ = segment_to_ = pose;
+  }
+  else
+  {
+    JointVector q;
+    if (pose.pitch != 0.0 || pose.roll != 0.0 || !model_.inverse(pose, q_to_, &q))
+      throw std::invalid_argument("ScaraSimulator::reset: camera pose " + describe(pose) + " is out of reach");
+    bullet_->setJointState(q, JointVector::Zero());
+    q_from_ = q_to_ = q;
+    inertia_ = model_.massMatrix(q);
+    gravity_effort_ = model_.gravityCompensation(q, scenario_.servo.gravity);
+  }
   step_ = 0;
-  bullet_->setJointState(q, JointVector::Zero());
-  q_from_ = q_to_ = q;
   segment_start_ = 0;
-  inertia_ = model_.massMatrix(q);
-  gravity_effort_ = model_.gravityCompensation(q, scenario_.servo.gravity);
   // The lag state is the exact pose asked for, not the float joint state read back.
   goal_ = tick_pose_ = pose;
   pending_.clear();
@@ -99,15 +150,14 @@ bool ScaraSimulator::command(const CameraIncrement& increment)
 
 const LinearMoveInfo& ScaraSimulator::startLinearMove(const Eigen::Vector3d& target)
 {
-  CameraPose pose;
+  CameraPose pose = tick_pose_;  // the free camera keeps its pitch and roll too
   pose.position = target;
-  pose.yaw = tick_pose_.yaw;
   return beginMove(pose);
 }
 
 const LinearMoveInfo& ScaraSimulator::startLinearMove(const Eigen::Vector3d& target, double yaw)
 {
-  CameraPose pose;
+  CameraPose pose = tick_pose_;
   pose.position = target;
   pose.yaw = yaw;
   return beginMove(pose);
@@ -122,7 +172,7 @@ double ScaraSimulator::nextTickTime() const
 const LinearMoveInfo& ScaraSimulator::beginMove(const CameraPose& target)
 {
   JointVector q;
-  if (!target.position.allFinite() || !std::isfinite(target.yaw) || !model_.inverse(target, q_to_, &q))
+  if (!finite(target) || (!free_ && !model_.inverse(target, q_to_, &q)))
     throw std::invalid_argument("ScaraSimulator::startLinearMove: target " + describe(target) + " is out of reach");
   pending_.clear();
   const MotionConfig& m = scenario_.motion;
@@ -198,6 +248,12 @@ void ScaraSimulator::advance()
     onVisualSample(step_ / steps_per_visual_);
   if (step_ % steps_per_control_ == 0)
     onControlTick();
+  if (free_)
+  {
+    advanceFreeCamera();
+    ++step_;
+    return;
+  }
 
   // Computed torque: the joint error obeys e'' + kd e' + kp e = 0 up to the neglected Coriolis
   // terms, with inertia and gravity from the URDF model at the period's start posture.
@@ -214,6 +270,32 @@ void ScaraSimulator::advance()
   }
   bullet_->step(effort, dt_);
   ++step_;
+}
+
+void ScaraSimulator::advanceFreeCamera()
+{
+  // The same servo as the joints', on the body's six coordinates: the error of position and of
+  // orientation (a rotation vector) obeys e'' + kd e' + kp e = 0, the reference interpolated
+  // over the control period as the joint set points are (linearly, and along the rotation's
+  // axis), with the body's weight compensated. A cube's inertia is the same about every axis,
+  // so the torque needs no gyroscopic term.
+  const double fraction = static_cast<double>(step_ - segment_start_) / static_cast<double>(steps_per_control_);
+  const Eigen::Vector3d p_ref = segment_from_.position + fraction * (segment_to_.position - segment_from_.position);
+  const Eigen::Vector3d v_ref = (segment_to_.position - segment_from_.position) / control_period_;
+  const Eigen::Matrix3d r_from = segment_from_.rotation();
+  const Eigen::Vector3d turn = rotationVector(segment_to_.rotation() * r_from.transpose());
+  const Eigen::Matrix3d r_ref = Eigen::AngleAxisd(fraction * turn.norm(), turn.norm() > 0.0 ? turn.normalized()
+                                                                                            : Eigen::Vector3d::UnitX())
+                                    .toRotationMatrix() *
+                                r_from;
+  const Eigen::Vector3d w_ref = turn / control_period_;
+  const Eigen::Isometry3d pose = free_->pose();
+  const Eigen::Vector3d force =
+      free_->mass() * (kp_ * (p_ref - pose.translation()) + kd_ * (v_ref - free_->linearVelocity()) -
+                       scenario_.servo.gravity);
+  const Eigen::Vector3d torque =
+      free_->inertia() * (kp_ * rotationVector(r_ref * pose.linear().transpose()) + kd_ * (w_ref - free_->angularVelocity()));
+  free_->step(force, torque, dt_);
 }
 
 bool ScaraSimulator::stepControlPeriod()
@@ -267,6 +349,30 @@ void ScaraSimulator::hold()
 void ScaraSimulator::applyIncrement(const CameraIncrement& increment)
 {
   const MotionConfig& m = scenario_.motion;
+  if (free_)
+  {
+    const Eigen::Vector3d t_limit = Eigen::Vector3d::Constant(m.max_translation_per_sample);
+    const Eigen::Vector3d r_limit = Eigen::Vector3d::Constant(m.max_rotation_per_sample);
+    const Eigen::Vector3d translation = increment.translation.cwiseMax(-t_limit).cwiseMin(t_limit);
+    const Eigen::Vector3d rotation = increment.rotation.cwiseMax(-r_limit).cwiseMin(r_limit);
+    if (translation != increment.translation || rotation != increment.rotation)
+      ++stats_.saturated;
+    ++stats_.applied;
+    cancelMove();
+    // In the camera frame of the image it answers, the camera as it is now: the translation
+    // along its axes, the rotation about them, applied to the goal.
+    const Eigen::Matrix3d camera = cameraOpticalPose().linear();
+    const Eigen::Matrix3d turn = camera *
+                                 Eigen::AngleAxisd(rotation.norm(), rotation.norm() > 0.0 ? rotation.normalized()
+                                                                                          : Eigen::Vector3d::UnitX())
+                                     .toRotationMatrix() *
+                                 camera.transpose();
+    Eigen::Isometry3d goal = opticalFrame(goal_);
+    goal.translation() += camera * translation;
+    goal.linear() = turn * goal.linear();
+    goal_ = CameraPose::fromOptical(goal, goal_.yaw);
+    return;
+  }
   Eigen::Vector3d translation = increment.translation;
   const Eigen::Vector3d limit = Eigen::Vector3d::Constant(m.max_translation_per_sample);
   translation = translation.cwiseMax(-limit).cwiseMin(limit);
@@ -295,11 +401,22 @@ CameraPose ScaraSimulator::lag(const CameraPose& y, const CameraPose& r_now, con
   for (int i = 0; i < 3; ++i)
     out.position[i] = lagStep(y.position[i], r_now.position[i], r_next.position[i], a, control_period_);
   out.yaw = lagStep(y.yaw, r_now.yaw, r_next.yaw, scenario_.motion.rotation_lag_pole, control_period_);
+  if (free_)
+  {
+    // Each angle as its own axis, as the heading (the free camera's pitch stays off +-pi/2).
+    out.pitch = lagStep(y.pitch, r_now.pitch, r_next.pitch, scenario_.motion.rotation_lag_pole, control_period_);
+    out.roll = lagStep(y.roll, r_now.roll, r_next.roll, scenario_.motion.rotation_lag_pole, control_period_);
+  }
   return out;
 }
 
 bool ScaraSimulator::feasible(const CameraPose& pose, JointVector* q) const
 {
+  if (free_)
+  {
+    *q = JointVector::Zero();
+    return finite(pose);
+  }
   if (!model_.inverse(pose, q_to_, q))
     return false;
   for (int j = 0; j < 4; ++j)
@@ -341,18 +458,28 @@ void ScaraSimulator::onControlTick()
     goal_ = next;
     ++stats_.workspace_limited;
   }
-  q_from_ = q_to_;
-  q_to_ = q;
   segment_start_ = step_;
-  inertia_ = model_.massMatrix(q_from_);
-  gravity_effort_ = model_.gravityCompensation(q_from_, scenario_.servo.gravity);
+  if (free_)
+  {
+    segment_from_ = tick_pose_;
+    segment_to_ = next;
+  }
+  else
+  {
+    q_from_ = q_to_;
+    q_to_ = q;
+    inertia_ = model_.massMatrix(q_from_);
+    gravity_effort_ = model_.gravityCompensation(q_from_, scenario_.servo.gravity);
+  }
   tick_pose_ = next;
 
   if (move_ && now + control_period_ >= move_->endTime())
   {
     const CameraPose& target = move_->target();
     if ((next.position - target.position).norm() <= scenario_.motion.arrival_position_tolerance &&
-        std::fabs(next.yaw - target.yaw) <= scenario_.motion.arrival_yaw_tolerance)
+        std::fabs(next.yaw - target.yaw) <= scenario_.motion.arrival_yaw_tolerance &&
+        std::fabs(next.pitch - target.pitch) <= scenario_.motion.arrival_yaw_tolerance &&
+        std::fabs(next.roll - target.roll) <= scenario_.motion.arrival_yaw_tolerance)
     {
       goal_ = target;
       move_.reset();
@@ -364,23 +491,55 @@ void ScaraSimulator::onControlTick()
 
 JointVector ScaraSimulator::jointSetpoint() const
 {
+  if (free_)
+    return JointVector::Zero();
   const double fraction = static_cast<double>(step_ - segment_start_) / static_cast<double>(steps_per_control_);
   return q_from_ + std::min(1.0, fraction) * (q_to_ - q_from_);
 }
 
 CameraPose ScaraSimulator::cameraPose() const
 {
+  if (free_)
+    return CameraPose::fromOptical(free_->pose(), tick_pose_.yaw);
   return model_.forward(jointPositions());
 }
 
 Eigen::Isometry3d ScaraSimulator::cameraLinkPose() const
 {
+  if (free_)
+  {
+    Eigen::Isometry3d link = free_->pose();
+    link.linear() = link.linear() * linkInOptical();
+    return link;
+  }
   return model_.linkPose(jointPositions(), ScaraModel::kCameraLink);
 }
 
 Eigen::Isometry3d ScaraSimulator::cameraOpticalPose() const
 {
+  if (free_)
+    return free_->pose();
   return model_.opticalFramePose(jointPositions());
+}
+
+std::vector<std::string> ScaraSimulator::jointNames() const
+{
+  return free_ ? std::vector<std::string>() : model_.jointNames();
+}
+
+JointVector ScaraSimulator::jointPositions() const
+{
+  return free_ ? JointVector::Zero() : bullet_->jointPositions();
+}
+
+JointVector ScaraSimulator::jointVelocities() const
+{
+  return free_ ? JointVector::Zero() : bullet_->jointVelocities();
+}
+
+std::size_t ScaraSimulator::endStopEvents() const
+{
+  return free_ ? 0 : bullet_->endStopEvents();
 }
 
 CameraPose ScaraSimulator::cameraGoal() const

@@ -50,6 +50,14 @@ public:
     }
   }
 
+  std::string text(const std::string& field) const
+  {
+    const YAML::Node node = find(field);
+    if (!node.IsScalar())
+      fail(field, "must be a string");
+    return node.as<std::string>();
+  }
+
   long long integer(const std::string& field) const
   {
     const YAML::Node node = find(field);
@@ -199,6 +207,20 @@ bool isMultiple(double period, double step)
 
 }  // namespace
 
+std::string toString(RobotKind kind)
+{
+  return kind == RobotKind::Scara ? "scara" : "free_camera";
+}
+
+RobotKind parseRobotKind(const std::string& text)
+{
+  if (text == "scara")
+    return RobotKind::Scara;
+  if (text == "free_camera")
+    return RobotKind::FreeCamera;
+  throw std::invalid_argument("unknown robot kind '" + text + "' (expected 'scara' or 'free_camera')");
+}
+
 Scenario parseScenario(const std::string& yaml_text, const std::string& source)
 {
   const YAML::Node root = loadTree(yaml_text, source, 0);
@@ -257,10 +279,33 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source)
 
   s.start.position = r.vector<3>("start.camera_position");
   s.start.yaw = r.number("start.camera_yaw");
+  if (r.has("start.camera_pitch"))
+    s.start.pitch = r.number("start.camera_pitch");
+  if (r.has("start.camera_roll"))
+    s.start.roll = r.number("start.camera_roll");
+
+  if (r.has("robot.kind"))
+  {
+    const std::string kind = r.text("robot.kind");
+    try
+    {
+      s.robot.kind = parseRobotKind(kind);
+    }
+    catch (const std::invalid_argument&)
+    {
+      r.fail("robot.kind", "must be 'scara' or 'free_camera', not '" + kind + "'");
+    }
+  }
+  if (r.has("robot.mass"))
+    s.robot.mass = r.number("robot.mass");
+  if (r.has("robot.size"))
+    s.robot.size = r.number("robot.size");
 
   s.points.target = r.vector<3>("points.target");
   s.points.learning_starts = r.points("points.learning_starts", 4);
   s.points.test_starts = r.points("points.test_starts", 4);
+  if (r.has("points.test_start_angles"))
+    s.points.test_start_angles = r.points("points.test_start_angles", 4);
 
   s.tracking.object_start = r.vector<3>("tracking.object_start");
   s.tracking.object_end = r.vector<3>("tracking.object_end");
@@ -350,10 +395,27 @@ void validateScenario(const Scenario& s)
     fail("start.camera_position", "must be finite");
   if (!std::isfinite(s.start.yaw))
     fail("start.camera_yaw", "must be finite");
+  if (!(std::fabs(s.start.pitch) < 0.5 * M_PI))
+    fail("start.camera_pitch", "must be finite and within (-pi/2, pi/2)");
+  if (!std::isfinite(s.start.roll))
+    fail("start.camera_roll", "must be finite");
+  if (s.robot.kind == RobotKind::Scara && (s.start.pitch != 0.0 || s.start.roll != 0.0))
+    fail("start.camera_pitch", "and start.camera_roll must be 0 on the SCARA (robot.kind 'scara'), whose line of sight stays horizontal");
+  positive(s.robot.mass, "robot.mass");
+  positive(s.robot.size, "robot.size");
   if (s.points.learning_starts.size() != 4)
     fail("points.learning_starts", "must hold 4 points");
   if (s.points.test_starts.size() != 4)
     fail("points.test_starts", "must hold 4 points");
+  if (!s.points.test_start_angles.empty() && s.points.test_start_angles.size() != 4)
+    fail("points.test_start_angles", "must hold 4 [yaw, pitch, roll] triples when given");
+  for (const Eigen::Vector3d& angles : s.points.test_start_angles)
+  {
+    if (!angles.allFinite() || !(std::fabs(angles.y()) < 0.5 * M_PI))
+      fail("points.test_start_angles", "must be finite, |pitch| < pi/2");
+    if (s.robot.kind == RobotKind::Scara && (angles.y() != 0.0 || angles.z() != 0.0))
+      fail("points.test_start_angles", "must have pitch and roll 0 on the SCARA");
+  }
   non_negative(s.tracking.object_speed, "tracking.object_speed");
 }
 

@@ -263,19 +263,24 @@ ex::NetworkChoice parseNetwork(const std::string& text)
   }
 }
 
-std::vector<std::pair<Eigen::Vector3d, double>> parseStarts(const fvs::tools::Options& o, const ex::ExperimentRig& rig)
+std::vector<fvs::sim::CameraPose> parseStarts(const fvs::tools::Options& o, const ex::ExperimentRig& rig)
 {
-  std::vector<std::pair<Eigen::Vector3d, double>> starts;
+  std::vector<fvs::sim::CameraPose> starts;
   for (const std::string& text : o.all("--start"))
   {
     const std::vector<double> v = fvs::tools::parseNumbers("--start", text);
-    if (v.size() != 3 && v.size() != 4)
-      throw fvs::tools::UsageError("--start: expected x,y,z[,yaw] in metres and radians, got '" + text + "'");
-    starts.emplace_back(Eigen::Vector3d(v[0], v[1], v[2]), v.size() == 4 ? v[3] : 0.0);
+    if (v.size() != 3 && v.size() != 4 && v.size() != 6)
+      throw fvs::tools::UsageError("--start: expected x,y,z[,yaw[,pitch,roll]] in metres and radians, got '" + text +
+                                   "'");
+    fvs::sim::CameraPose start;
+    start.position = Eigen::Vector3d(v[0], v[1], v[2]);
+    start.yaw = v.size() >= 4 ? v[3] : 0.0;
+    start.pitch = v.size() == 6 ? v[4] : 0.0;
+    start.roll = v.size() == 6 ? v[5] : 0.0;
+    starts.push_back(start);
   }
   if (starts.empty())
-    for (const Eigen::Vector3d& a : rig.scenario().points.test_starts)
-      starts.emplace_back(a, 0.0);
+    starts = ex::testStarts(rig.scenario());
   return starts;
 }
 
@@ -561,7 +566,7 @@ int servo(const fvs::tools::Options& o)
   const ServoSetup servo_setup = makeServoSetup(o);
   ex::ExperimentRig& rig = *servo_setup.setup.rig;
   const LearntTables& learnt = servo_setup.learnt;
-  const std::vector<std::pair<Eigen::Vector3d, double>> starts = parseStarts(o, rig);
+  const std::vector<fvs::sim::CameraPose> starts = parseStarts(o, rig);
   if (o.has("--fault"))
   {
     fvs::sim::RenderSettings render = rig.simulator().renderer().settings();
@@ -576,8 +581,8 @@ int servo(const fvs::tools::Options& o)
     rig.simulator().renderer().setSettings(render);
   }
   // Refuse bad starts before anything runs or is written.
-  for (const auto& [position, yaw] : starts)
-    rig.placeCamera(position, yaw);
+  for (const fvs::sim::CameraPose& start : starts)
+    rig.placeCamera(start);
 
   std::vector<std::string> files;
   for (std::size_t i = 0; i < starts.size(); ++i)
@@ -591,14 +596,14 @@ int servo(const fvs::tools::Options& o)
   std::vector<ex::ServoRun> runs;
   for (std::size_t i = 0; i < starts.size(); ++i)
   {
-    runs.push_back(ex::runServo(runner, starts[i].first, starts[i].second, run_options));
+    runs.push_back(ex::runServo(runner, starts[i], run_options));
     const ex::ServoMetrics& m = runs.back().metrics;
-    std::printf("servo: start (%.4f, %.4f, %.4f) m yaw %.3f: %s after %zu samples (A->D %zu), final error %.3f mm, "
+    std::printf("servo: start %s: %s after %zu samples (A->D %zu), final error %.3f mm, angle error %.3f deg, "
                 "D->T path error mean %.3f mm max %.3f mm, overshoot %.3f mm, F3 RMS error %.2f %%, Eq. 12 classes "
                 "%zu-%zu weight %.2f, A->D path ratio %.5f\n",
-                starts[i].first.x(), starts[i].first.y(), starts[i].first.z(), starts[i].second,
-                m.arrived ? "arrived" : "NOT arrived", m.arrived ? m.samples_to_arrive : runs.back().samples.size(),
-                m.samples_a_to_d, m.final_error * 1000.0, m.dt_path_error_mean * 1000.0, m.dt_path_error_max * 1000.0,
+                ex::describePose(starts[i]).c_str(), m.arrived ? "arrived" : "NOT arrived",
+                m.arrived ? m.samples_to_arrive : runs.back().samples.size(), m.samples_a_to_d, m.final_error * 1000.0,
+                m.finalAngleError() * 180.0 / M_PI, m.dt_path_error_mean * 1000.0, m.dt_path_error_max * 1000.0,
                 m.overshoot * 1000.0, m.f3_rms_error_pct, m.eq12.lower, m.eq12.upper, m.eq12.upper_weight,
                 m.ad_path_ratio);
   }
@@ -640,9 +645,9 @@ int ablation(const fvs::tools::Options& o)
        }()
                                                      : std::vector<std::string>{ "learned", "initial", "constant:11" })
     networks.push_back(parseNetwork(text));
-  const std::vector<std::pair<Eigen::Vector3d, double>> starts = parseStarts(o, rig);
-  for (const auto& [position, yaw] : starts)
-    rig.placeCamera(position, yaw);
+  const std::vector<fvs::sim::CameraPose> starts = parseStarts(o, rig);
+  for (const fvs::sim::CameraPose& start : starts)
+    rig.placeCamera(start);
   std::vector<fvs::control::ServoParameters> laws;
   for (const char* law : { "paper", "predictive" })
     laws.push_back(lawParameters(o, rig, learnt.f3_at_d, law));
@@ -702,9 +707,9 @@ int compare(const fvs::tools::Options& o)
     options.gains.adaptive_slope = g[2];
   }
   options.max_samples = static_cast<std::size_t>(o.number("--max-samples", 300, 1, 100000));
-  const std::vector<std::pair<Eigen::Vector3d, double>> starts = parseStarts(o, rig);
-  for (const auto& [position, yaw] : starts)
-    rig.placeCamera(position, yaw);
+  const std::vector<fvs::sim::CameraPose> starts = parseStarts(o, rig);
+  for (const fvs::sim::CameraPose& start : starts)
+    rig.placeCamera(start);
   std::vector<std::string> files;
   for (std::size_t s = 0; s < starts.size(); ++s)
     for (const ex::ComparedController& c : controllers)

@@ -20,13 +20,25 @@ inline std::string shippedRulesDir()
   return std::string(FVS_SOURCE_DIR) + "/config/rules/";
 }
 
-/// config/scenario_paper.yaml, urdf/scara.urdf and the shipped yaw, pitch and range tables.
-inline std::unique_ptr<experiments::ExperimentRig> makePaperRig()
+/// The rig of a scenario, urdf/scara.urdf and the shipped yaw, pitch and range tables.
+inline std::unique_ptr<experiments::ExperimentRig> makeRig(const sim::Scenario& scenario)
 {
   const std::string source = FVS_SOURCE_DIR, rules = shippedRulesDir();
   return std::make_unique<experiments::ExperimentRig>(
-      sim::loadScenario(source + "/config/scenario_paper.yaml"), source + "/urdf/scara.urdf",
+      scenario, source + "/urdf/scara.urdf",
       estimation::loadEstimatorTables({ rules + "yaw.yaml", rules + "pitch.yaml", rules + "range.yaml" }));
+}
+
+/// config/scenario_paper.yaml.
+inline std::unique_ptr<experiments::ExperimentRig> makePaperRig()
+{
+  return makeRig(sim::loadScenario(std::string(FVS_SOURCE_DIR) + "/config/scenario_paper.yaml"));
+}
+
+/// config/scenario_free_camera.yaml: the six-DOF camera.
+inline std::unique_ptr<experiments::ExperimentRig> makeFreeCameraRig()
+{
+  return makeRig(sim::loadScenario(std::string(FVS_SOURCE_DIR) + "/config/scenario_free_camera.yaml"));
 }
 
 }  // namespace test_support

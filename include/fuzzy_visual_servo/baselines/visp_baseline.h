@@ -78,6 +78,13 @@ struct RobotAxes
   std::array<bool, 6> actuated = { true, true, true, false, true, false };
 
   static RobotAxes scara() { return RobotAxes(); }
+  /// All six: the free camera (sim::RobotKind::FreeCamera).
+  static RobotAxes all()
+  {
+    RobotAxes a;
+    a.actuated = { true, true, true, true, true, true };
+    return a;
+  }
   std::size_t count() const;
 };
 

@@ -60,7 +60,9 @@ struct ServoParameters
   double f3_at_d = 1.0;              ///< F3^D: the area at which D->T begins [px^2]
   double target_distance = 0.247;    ///< Z_T: T lies this far in front of the square on its normal [m]
   double kp = 0.7;                   ///< gain on the predicted gaze error, Eq. (23), (24); 0 < kp <= 1 [1]
-  double roll_gain = 0.5;            ///< deltaX6 = roll_gain (0 - gamma) where roll is actuated [1]
+  /// deltaX6 = roll_gain gamma where roll is actuated: gamma is the square's roll seen from the
+  /// camera, so turning the camera by gamma about its axis brings it to 0, [0, 1] [1]
+  double roll_gain = 0.5;
   double position_tolerance = 3e-4;  ///< arrival: estimated distance to T [m]
   double angle_tolerance = 0.0035;   ///< arrival: relative yaw and gaze angle [rad]
   bool pitch_and_roll_actuated = false;  ///< false on the SCARA: deltaX4 and deltaX6 are computed, not commanded
@@ -217,6 +219,8 @@ private:
     double turn = 0.0;                                  ///< camera turn until the next image [rad]
     Eigen::Vector3d pending = Eigen::Vector3d::Zero();  ///< translation commanded, not yet executed [m]
     double pending_yaw = 0.0;                           ///< rotation about camera y not yet executed [rad]
+    double pending_pitch = 0.0;                         ///< ... about camera x (where actuated) [rad]
+    double pending_roll = 0.0;                          ///< ... about camera z (where actuated) [rad]
     double distance_to_target_now = 0.0;                ///< at the image [m]
   };
   /// What observe() left for act().
@@ -269,6 +273,8 @@ private:
   // after the last applied command and the command that will be applied next.
   Eigen::Vector3d pending_translation_ = Eigen::Vector3d::Zero();  ///< [m]
   double pending_yaw_ = 0.0;                                        ///< about camera y [rad]
+  double pending_pitch_ = 0.0;                                      ///< about camera x [rad]
+  double pending_roll_ = 0.0;                                       ///< about camera z [rad]
   CameraIncrement queued_;                                          ///< last command, not yet applied
   std::optional<Eigen::Vector3d> expected_target_;  ///< T as the last image predicted it for this one
   Eigen::Vector3d target_motion_ = Eigen::Vector3d::Zero();          ///< filtered, per sample [m]

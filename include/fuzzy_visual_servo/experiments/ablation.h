@@ -53,7 +53,7 @@ struct AblationRun
 /// law's parameters from `laws` (e.g. the law files), F3^D as given.
 std::vector<AblationRun> runAblation(ExperimentRig& rig, const std::vector<control::ServoParameters>& laws,
                                      const std::vector<NetworkChoice>& networks,
-                                     const std::vector<std::pair<Eigen::Vector3d, double>>& starts,
+                                     const std::vector<sim::CameraPose>& starts,
                                      const learning::FmfnnSetFile& learned, const learning::TrajectoryLibrary& library,
                                      const ServoRunOptions& options = ServoRunOptions());
 

@@ -59,18 +59,23 @@ struct ComparisonRun
   std::string controller;
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
   double start_yaw = 0.0;
+  double start_pitch = 0.0;  ///< the free camera's [rad]
+  double start_roll = 0.0;   ///< the free camera's [rad]
+  sim::RobotKind robot = sim::RobotKind::Scara;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
   std::vector<ComparedSample> samples;
   bool arrived = false;
   std::size_t samples_to_arrive = 0;  ///< first sample from which the error stays within tolerance (0 when not)
   double final_error = 0.0;           ///< [m]
   double final_yaw_error = 0.0;       ///< [rad]
+  double final_angle_error = 0.0;     ///< largest of the yaw, pitch and roll errors at the end [rad]
   double max_deviation = 0.0;         ///< largest distance from the straight segment start-T [m]
   double path_ratio = 0.0;            ///< path length / |T - start| [1]
   double compute_us_median = 0.0;     ///< median of ComparedSample::compute_us over the samples it ran
   double control_law_us_median = 0.0;
   std::size_t saturated_commands = 0;  ///< commands the simulator clipped
-  /// Largest |increment| the controller asked of an axis the robot lacks (pitch, roll) [rad].
+  /// Largest |increment| the controller asked of an axis the robot lacks (pitch, roll on the
+  /// SCARA; 0 on the free camera, which has them all) [rad].
   double largest_unactuated_rotation = 0.0;
 };
 
@@ -83,7 +88,7 @@ ComparedController comparedController(const std::string& name, const control::Se
 /// Every controller from every start (starts outermost), in one process, on one rig.
 /// @throws std::invalid_argument for a start out of reach or without the square in view.
 std::vector<ComparisonRun> runComparison(ExperimentRig& rig, const std::vector<ComparedController>& controllers,
-                                         const std::vector<std::pair<Eigen::Vector3d, double>>& starts,
+                                         const std::vector<sim::CameraPose>& starts,
                                          const learning::FmfnnSet& networks, const learning::TrajectoryLibrary& library,
                                          const ComparisonOptions& options = ComparisonOptions());
 

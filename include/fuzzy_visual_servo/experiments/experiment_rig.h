@@ -4,6 +4,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -57,7 +58,9 @@ public:
   double targetDistance() const;
 
   /// Where the camera should be now: Z_T in front of the square's centre along the normal of its
-  /// face, looking at it (for the resting square of the scenario, T itself).
+  /// face, looking at it (for the resting square of the scenario, T itself). On the SCARA the
+  /// heading of the face's normal (pitch and roll 0, which it cannot change); on the free camera
+  /// its optical frame is the square's frame (facing it squarely, its edges along the image's).
   sim::CameraPose desiredCameraPose() const;
 
   /// Puts the camera at rest at `position` [m] with heading `yaw` [rad] (sim::ScaraSimulator::
@@ -66,6 +69,9 @@ public:
   /// @throws std::invalid_argument "start (x, y, z) m, yaw Y rad: ..." naming the reason: out of
   ///         reach of the robot, or the square not in view.
   void placeCamera(const Eigen::Vector3d& position, double yaw,
+                   const std::function<void(sim::ScaraSimulator&)>& arrange_scene = nullptr);
+  /// The same with the start's pitch and roll (the free camera; 0 on the SCARA).
+  void placeCamera(const sim::CameraPose& start,
                    const std::function<void(sim::ScaraSimulator&)>& arrange_scene = nullptr);
 
   /// Runs the simulator to the next visual sample and passes the image the camera delivers
@@ -89,8 +95,13 @@ private:
   sim::CameraFaults faults_;
 };
 
+/// A1..A4 of the scenario with their angles (points.test_start_angles; 0 without them).
+std::vector<sim::CameraPose> testStarts(const sim::Scenario& scenario);
+
 /// "(x, y, z) m, yaw Y rad", for messages.
 std::string describePose(const Eigen::Vector3d& position, double yaw);
+/// The same, with ", pitch P rad, roll R rad" when either is not 0.
+std::string describePose(const sim::CameraPose& pose);
 
 }  // namespace experiments
 }  // namespace fuzzy_visual_servo

@@ -1,6 +1,7 @@
 #ifndef FUZZY_VISUAL_SERVO_EXPERIMENTS_SERVO_RUNNER_H
 #define FUZZY_VISUAL_SERVO_EXPERIMENTS_SERVO_RUNNER_H
 
+#include <algorithm>
 #include <cstddef>
 #include <functional>
 #include <limits>
@@ -74,6 +75,8 @@ public:
   /// @throws std::invalid_argument for a start out of reach or without the square in view.
   void begin(const Eigen::Vector3d& position, double yaw,
              const std::function<void(sim::ScaraSimulator&)>& arrange_scene = nullptr);
+  /// The same from a pose with pitch and roll (the free camera).
+  void begin(const sim::CameraPose& start, const std::function<void(sim::ScaraSimulator&)>& arrange_scene = nullptr);
   /// The same for an evaluation run (ServoSession::startEvaluation(); a learning runner only).
   void beginEvaluation(const Eigen::Vector3d& position, double yaw,
                        learning::StepChange change = learning::StepChange());
@@ -117,6 +120,10 @@ struct ServoMetrics
   Eigen::Vector3d t = Eigen::Vector3d::Zero();  ///< desired camera position at the end [m]
   double final_error = 0.0;       ///< camera to T at the last sample [m]
   double final_yaw_error = 0.0;   ///< heading error at the last sample [rad]
+  double final_pitch_error = 0.0; ///< pitch error at the last sample [rad] (0 on the SCARA)
+  double final_roll_error = 0.0;  ///< roll error at the last sample [rad] (0 on the SCARA)
+  /// The largest of the three [rad].
+  double finalAngleError() const { return std::max({ final_yaw_error, final_pitch_error, final_roll_error }); }
   double dt_path_error_mean = 0.0;  ///< mean distance of the D->T samples from the segment D-T [m]
   double dt_path_error_max = 0.0;   ///< largest such distance [m]
   double ad_path_ratio = 0.0;     ///< A->D path length (sample to sample) / |D - A| [1]
@@ -172,6 +179,8 @@ struct ServoRun
 {
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
   double start_yaw = 0.0;
+  double start_pitch = 0.0;  ///< the free camera's [rad]
+  double start_roll = 0.0;   ///< the free camera's [rad]
   std::vector<ServoSample> samples;
   ServoMetrics metrics;
   sim::FaultCounts faults;            ///< what the camera faults did (ExperimentRig::setFaults)
@@ -184,6 +193,8 @@ struct ServoRun
 ///         servo that never reached D->T.
 ServoRun runServo(ServoRunner& runner, const Eigen::Vector3d& start, double yaw,
                   const ServoRunOptions& options = ServoRunOptions());
+/// The same from a pose with pitch and roll (the free camera).
+ServoRun runServo(ServoRunner& runner, const sim::CameraPose& start, const ServoRunOptions& options = ServoRunOptions());
 
 }  // namespace experiments
 }  // namespace fuzzy_visual_servo

@@ -17,12 +17,23 @@ namespace sim
 /// The four joint coordinates in chain order: theta1 [rad], theta2 [rad], d3 [m], theta4 [rad].
 using JointVector = Eigen::Vector4d;
 
-/// The part of the camera pose the SCARA can set: the optical centre and the heading of the
-/// (horizontal) line of sight.
+/// The camera pose: the optical centre, the heading and elevation of the line of sight, and the
+/// roll about it. The SCARA sets the first two only (its line of sight stays horizontal, pitch
+/// and roll 0); the free camera (RobotKind::FreeCamera) sets all six.
 struct CameraPose
 {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< optical centre, robot frame [m]
   double yaw = 0.0;  ///< heading of the optical axis, counter-clockwise about robot +z from +x [rad]
+  /// Elevation of the optical axis above the horizontal, a turn about optical +x [rad], |pitch| < pi/2.
+  double pitch = 0.0;
+  /// Turn about the optical axis (+z), image x right toward image y down [rad].
+  double roll = 0.0;
+
+  /// The optical frame's rotation in the robot frame: opticalRotation(yaw) Rx(pitch) Rz(roll).
+  Eigen::Matrix3d rotation() const;
+  /// The pose of an optical frame, its heading the one of `yaw_near` + k 2 pi nearest to it (so
+  /// that a heading followed over time does not jump by 2 pi).
+  static CameraPose fromOptical(const Eigen::Isometry3d& optical, double yaw_near = 0.0);
 };
 
 /// One actuated joint as read from the URDF.

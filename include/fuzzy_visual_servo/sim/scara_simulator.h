@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "fuzzy_visual_servo/sim/bullet_free_camera.h"
 #include "fuzzy_visual_servo/sim/bullet_scara.h"
 #include "fuzzy_visual_servo/sim/camera_increment.h"
 #include "fuzzy_visual_servo/sim/camera_renderer.h"
@@ -68,7 +69,14 @@ struct LinearMoveInfo
 /// motion.max_rotation_per_sample. A command given after the image of sample n is executed at
 /// sample n + timing.command_delay_samples (at the next sample boundary if that has passed).
 /// NaN/inf commands are refused and hold the robot still. Goals beyond the reach or the joint
-/// limits are cut where the camera leaves the reachable set. Not thread-safe.
+/// limits are cut where the camera leaves the reachable set.
+///
+/// With `robot.kind: free_camera` (config/scenario_free_camera.yaml) the same simulator flies a
+/// free camera body instead (BulletFreeCamera): on the same clocks, the reference of all six
+/// axes (position, heading, pitch and roll) passes through the same lag, and the same servo,
+/// on the body's pose instead of the joints, tracks it. It executes all six increments, each
+/// saturated at the same per-sample limits (rotations at g_βm), and has no workspace limits.
+/// Not thread-safe.
 class ScaraSimulator
 {
 public:
@@ -82,6 +90,9 @@ public:
   /// back at rest in its scenario pose, and the camera noise restarted from the scenario seed.
   /// @throws std::invalid_argument when the pose is out of reach.
   void reset(const Eigen::Vector3d& camera_position, double yaw);
+  /// The same with pitch and roll, which must be 0 on the SCARA.
+  /// @throws std::invalid_argument when the pose is out of reach, or not finite.
+  void reset(const CameraPose& pose);
 
   /// Queues one visual sample's increment (see class comment). Returns false, counts it and
   /// queues a hold instead when any component is NaN or infinite.
@@ -119,9 +130,12 @@ public:
 
   double time() const { return static_cast<double>(step_) * dt_; }  ///< sim time [s]
   std::uint64_t physicsSteps() const { return step_; }
-  std::vector<std::string> jointNames() const { return model_.jointNames(); }
-  JointVector jointPositions() const { return bullet_->jointPositions(); }   ///< [rad, rad, m, rad]
-  JointVector jointVelocities() const { return bullet_->jointVelocities(); } ///< [rad/s, rad/s, m/s, rad/s]
+  /// The robot carrying the camera (Scenario::robot).
+  RobotKind robotKind() const { return scenario_.robot.kind; }
+  /// The SCARA's joints; none (and zeros) for the free camera.
+  std::vector<std::string> jointNames() const;
+  JointVector jointPositions() const;   ///< [rad, rad, m, rad]
+  JointVector jointVelocities() const;  ///< [rad/s, rad/s, m/s, rad/s]
   JointVector jointSetpoint() const;  ///< the servo reference now
 
   CameraPose cameraPose() const;                ///< optical centre and heading, from the joints
@@ -135,7 +149,7 @@ public:
   const Scenario& scenario() const { return scenario_; }
   const ScaraModel& model() const { return model_; }
   const CommandStatistics& commandStatistics() const { return stats_; }
-  std::size_t endStopEvents() const { return bullet_->endStopEvents(); }
+  std::size_t endStopEvents() const;
   CameraRenderer& renderer() { return renderer_; }
 
 private:
@@ -148,6 +162,7 @@ private:
 
   void onVisualSample(std::uint64_t sample);
   void onControlTick();
+  void advanceFreeCamera();
   void applyIncrement(const CameraIncrement& increment);
   void hold();
   void cancelMove();
@@ -159,7 +174,8 @@ private:
 
   Scenario scenario_;
   ScaraModel model_;
-  std::unique_ptr<BulletScara> bullet_;
+  std::unique_ptr<BulletScara> bullet_;       ///< RobotKind::Scara
+  std::unique_ptr<BulletFreeCamera> free_;   ///< RobotKind::FreeCamera
   CameraRenderer renderer_;
   TargetObject object_;
 
@@ -173,6 +189,8 @@ private:
 
   CameraPose goal_;       ///< lag input while no linear move runs
   CameraPose tick_pose_;  ///< lag output at the end of the current control period
+  CameraPose segment_from_;  ///< free camera: reference at the start of the control period
+  CameraPose segment_to_;    ///< ... and at its end
   JointVector q_from_ = JointVector::Zero();
   JointVector q_to_ = JointVector::Zero();
   std::uint64_t segment_start_ = 0;

@@ -80,6 +80,8 @@ struct PaperPoints
   Eigen::Vector3d target = Eigen::Vector3d(0.253, 0.558, 0.108);  ///< T
   std::vector<Eigen::Vector3d> learning_starts;                   ///< L1..L4
   std::vector<Eigen::Vector3d> test_starts;                       ///< A1..A4
+  /// [yaw, pitch, roll] of each test start [rad]; optional in files (all 0), 4 when given.
+  std::vector<Eigen::Vector3d> test_start_angles;
 };
 
 /// The moving-object experiment of Fig. 11.
@@ -92,6 +94,30 @@ struct TrackingConfig
   Eigen::Vector3d camera_start = Eigen::Vector3d(0.390, 0.800, 0.390);  ///< [m]
 };
 
+/// What carries the camera.
+enum class RobotKind
+{
+  /// The paper's four-axis SCARA of urdf/scara.urdf: x, y, z and heading; the line of sight
+  /// stays horizontal (pitch and roll increments are not executed).
+  Scara,
+  /// A camera body flying free in the same Bullet world: all six increments executed, each
+  /// with the same lag and per-sample limits; no workspace limits.
+  FreeCamera,
+};
+
+/// "scara" or "free_camera", as in scenario files.
+std::string toString(RobotKind kind);
+/// @throws std::invalid_argument naming the text for any other.
+RobotKind parseRobotKind(const std::string& text);
+
+/// The scenario's `robot:` entry; optional in files (the SCARA).
+struct RobotConfig
+{
+  RobotKind kind = RobotKind::Scara;
+  double mass = 0.3;   ///< free camera: mass of the camera body [kg]
+  double size = 0.05;  ///< free camera: edge of the cube the body's inertia is that of [m]
+};
+
 /// Everything the simulator and the headless experiments read from config/scenario_paper.yaml.
 struct Scenario
 {
@@ -102,8 +128,11 @@ struct Scenario
   CameraConfig camera;
   RenderSettings render;
   std::uint64_t seed = 1;
+  RobotConfig robot;
   ObjectConfig object;
-  CameraPose start;  ///< camera pose after construction and reset()
+  /// Camera pose after construction and reset(); pitch and roll (start.camera_pitch,
+  /// start.camera_roll, optional in files) on the free camera only.
+  CameraPose start;
   PaperPoints points;
   TrackingConfig tracking;
 };
