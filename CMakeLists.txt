@@ -328,6 +328,8 @@ if(CATKIN_ENABLE_TESTING)
   fvs_rostest(test_servo_demo test/ros/demo_servo.test test/ros/test_servo_demo.cpp)
   # The same with one process per component (issue 15: the pipeline need not share a manager).
   add_rostest(test/ros/demo_servo_split.test DEPENDENCIES test_servo_demo)
+  # ... and on the six-DOF free camera (issue 12): the simulator nodelet in free-camera mode.
+  add_rostest(test/ros/demo_servo_free_camera.test DEPENDENCIES test_servo_demo)
   # ... and across two hosts: two network namespaces joined by a veth pair, the simulator on one,
   # extractor, estimator and controller on the other (test/ros/two_hosts.sh; needs root).
   catkin_run_tests_target(twohosts demo_servo_two_hosts twohosts-demo_servo_two_hosts.xml

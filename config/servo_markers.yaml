@@ -11,5 +11,8 @@ camera_frame: camera_optical_frame
 target_distance: 0.247
 # Side of the square [m], for the face marker.
 object_side: 0.04
+# Depth of the camera's view frustum drawn from camera/camera_info [m]; 0 = none. For the free
+# camera (robot:=free_camera), which has no robot model, this is what shows it.
+frustum_depth: 0.05
 # Camera path points kept per trial; the oldest go first beyond this.
 max_path_points: 4000

@@ -11,7 +11,9 @@
   <arg name="rules_dir" default="$(find fuzzy_visual_servo)/config/rules"
        doc="folder of the estimator's tables and the learned fmfnn.yaml, trajectories.yaml"/>
   <arg name="learned_dir" default="$(arg rules_dir)" doc="folder of fmfnn.yaml and trajectories.yaml"/>
-  <arg name="scenario" default="$(find fuzzy_visual_servo)/config/scenario_paper.yaml"/>
+  <arg name="robot" default="scara"
+       doc="scara (the paper's; config/scenario_paper.yaml) or free_camera (six DOF; config/scenario_free_camera.yaml): must match the scenario's robot.kind"/>
+  <arg name="scenario" default="$(eval find('fuzzy_visual_servo') + ('/config/scenario_free_camera.yaml' if arg('robot') == 'free_camera' else '/config/scenario_paper.yaml'))"/>
   <arg name="law" default="predictive"
        doc="control law of the servo controller, config/law_LAW.yaml: paper or predictive"/>
   <arg name="start_count" default="4" doc="servo from the first this many test starts A_i"/>
@@ -35,6 +37,7 @@
     <arg name="bond" value="$(arg bond)"/>
     <arg name="rules_dir" value="$(arg rules_dir)"/>
     <arg name="learned_dir" value="$(arg learned_dir)"/>
+    <arg name="robot" value="$(arg robot)"/>
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="start_paused" value="true"/>

@@ -8,7 +8,9 @@
   <arg name="bond" default="true" doc="false in rostests: Debian's nodelet aborts at teardown with bond"/>
   <arg name="rules_dir" default="$(find fuzzy_visual_servo)/config/rules" doc="folder of the estimator's tables"/>
   <arg name="learned_dir" default="$(arg rules_dir)" doc="folder of fmfnn.yaml and trajectories.yaml"/>
-  <arg name="scenario" default="$(find fuzzy_visual_servo)/config/scenario_paper.yaml"/>
+  <arg name="robot" default="scara"
+       doc="scara (the paper's; config/scenario_paper.yaml) or free_camera (six DOF; config/scenario_free_camera.yaml): must match the scenario's robot.kind"/>
+  <arg name="scenario" default="$(eval find('fuzzy_visual_servo') + ('/config/scenario_free_camera.yaml' if arg('robot') == 'free_camera' else '/config/scenario_paper.yaml'))"/>
   <arg name="urdf" default="$(find fuzzy_visual_servo)/urdf/scara.urdf"/>
   <arg name="real_time_factor" default="0.0" doc="simulated seconds per wall second; 0 = as fast as possible"/>
   <arg name="start_paused" default="false" doc="true: the simulation waits for unpause_physics"/>
@@ -17,6 +19,7 @@
   <include file="$(find fuzzy_visual_servo)/launch/sim.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="bond" value="$(arg bond)"/>
+    <arg name="robot" value="$(arg robot)"/>
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="urdf" value="$(arg urdf)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
@@ -28,5 +31,6 @@
     <arg name="rules_dir" value="$(arg rules_dir)"/>
     <arg name="learned_dir" value="$(arg learned_dir)"/>
     <arg name="law" value="$(arg law)"/>
+    <arg name="pitch_and_roll_actuated" value="$(eval arg('robot') == 'free_camera')"/>
   </include>
 </launch>

@@ -13,6 +13,8 @@
   <arg name="params" default="$(find fuzzy_visual_servo)/config/servo_controller.yaml"/>
   <arg name="law" default="predictive"
        doc="control law, config/law_LAW.yaml: paper (Eq. 14-24 on the image as it is) or predictive (the motion under way predicted)"/>
+  <arg name="pitch_and_roll_actuated" default="false"
+       doc="true where the robot executes pitch and roll (the free camera): deltaX4 (Eq. 23) and deltaX6 (F6) are then commanded"/>
   <arg name="bond_flag" value="$(eval '' if str(arg('bond')).lower() == 'true' else '--no-bond')"/>
   <arg name="command" value="$(eval 'standalone' if arg('manager') == '' else 'load')"/>
 
@@ -23,5 +25,6 @@
     <param name="fmfnn_file" value="$(arg fmfnn_file)"/>
     <param name="trajectory_library_file" value="$(arg trajectory_library_file)"/>
     <param name="range_table" value="$(arg range_table)"/>
+    <param name="pitch_and_roll_actuated" value="$(arg pitch_and_roll_actuated)"/>
   </node>
 </launch>

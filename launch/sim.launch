@@ -1,10 +1,13 @@
 <launch>
-  <!-- The simulated SCARA and camera in an existing nodelet manager (or standalone when no
-       manager is given), plus robot_state_publisher for the link TF. The simulator drives /clock:
+  <!-- The simulated SCARA (or, robot:=free_camera, the six-DOF free camera) and camera in an
+       existing nodelet manager (or standalone when no manager is given), plus, for the SCARA,
+       robot_state_publisher for the link TF. The simulator drives /clock:
        a manager given must run with /use_sim_time true; standalone, this file sets it. -->
   <arg name="manager" default="" doc="name of the nodelet manager to load into; empty: a standalone nodelet in its own process"/>
   <arg name="bond" default="true" doc="false in rostests: Debian's nodelet aborts at teardown with bond"/>
-  <arg name="scenario" default="$(find fuzzy_visual_servo)/config/scenario_paper.yaml"/>
+  <arg name="robot" default="scara"
+       doc="scara (the paper's; config/scenario_paper.yaml) or free_camera (six DOF; config/scenario_free_camera.yaml): must match the scenario's robot.kind"/>
+  <arg name="scenario" default="$(eval find('fuzzy_visual_servo') + ('/config/scenario_free_camera.yaml' if arg('robot') == 'free_camera' else '/config/scenario_paper.yaml'))"/>
   <arg name="urdf" default="$(find fuzzy_visual_servo)/urdf/scara.urdf"/>
   <arg name="real_time_factor" default="0.0" doc="simulated seconds per wall second; 0 = as fast as possible"/>
   <arg name="start_paused" default="false" doc="true: the simulation waits for the unpause_physics service before its first step"/>
@@ -13,7 +16,7 @@
   <arg name="command" value="$(eval 'standalone' if arg('manager') == '' else 'load')"/>
 
   <param if="$(eval arg('manager') == '')" name="/use_sim_time" value="true"/>
-  <param name="robot_description" textfile="$(arg urdf)"/>
+  <param if="$(eval arg('robot') == 'scara')" name="robot_description" textfile="$(arg urdf)"/>
   <node pkg="nodelet" type="nodelet" name="scara_sim" args="$(arg command) fuzzy_visual_servo/ScaraSim $(arg manager) $(arg bond_flag)">
     <rosparam command="load" file="$(arg params)"/>
     <param name="scenario_file" value="$(arg scenario)"/>
@@ -21,5 +24,6 @@
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="start_paused" value="$(arg start_paused)"/>
   </node>
-  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+  <!-- The free camera has no joints: the simulator publishes world -> camera_link itself. -->
+  <node if="$(eval arg('robot') == 'scara')" pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
 </launch>

@@ -10,6 +10,7 @@
   <arg name="rules_dir" default="$(find fuzzy_visual_servo)/config/rules" doc="folder of the estimator's tables"/>
   <arg name="learned_dir" default="$(arg rules_dir)" doc="folder of fmfnn.yaml and trajectories.yaml"/>
   <arg name="law" default="predictive" doc="control law, config/law_LAW.yaml: paper or predictive"/>
+  <arg name="pitch_and_roll_actuated" default="false" doc="true where the robot executes pitch and roll (the free camera)"/>
 
   <include file="$(find fuzzy_visual_servo)/launch/feature_extractor.launch">
     <arg name="manager" value="$(arg manager)"/>
@@ -27,5 +28,6 @@
     <arg name="trajectory_library_file" value="$(arg learned_dir)/trajectories.yaml"/>
     <arg name="range_table" value="$(arg rules_dir)/range.yaml"/>
     <arg name="law" value="$(arg law)"/>
+    <arg name="pitch_and_roll_actuated" value="$(arg pitch_and_roll_actuated)"/>
   </include>
 </launch>

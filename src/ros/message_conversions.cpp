@@ -246,10 +246,11 @@ sim::CameraPose cameraPoseFromMsg(const geometry_msgs::Pose& pose)
 {
   const Eigen::Quaterniond q(pose.orientation.w, pose.orientation.x, pose.orientation.y, pose.orientation.z);
   const Eigen::Vector3d line_of_sight = q * Eigen::Vector3d::UnitZ();
-  sim::CameraPose c;
-  c.position = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  c.yaw = std::atan2(line_of_sight.y(), line_of_sight.x());
-  return c;
+  Eigen::Isometry3d optical = Eigen::Isometry3d::Identity();
+  optical.linear() = q.normalized().toRotationMatrix();
+  optical.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  // The heading as the line of sight's (exactly the SCARA's), with the pitch and roll of the frame.
+  return sim::CameraPose::fromOptical(optical, std::atan2(line_of_sight.y(), line_of_sight.x()));
 }
 
 sensor_msgs::CameraInfo cameraInfoFromIntrinsics(const CameraIntrinsics& k)

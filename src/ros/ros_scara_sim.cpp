@@ -85,7 +85,20 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
   base.header.frame_id = "world";
   base.child_frame_id = "base_link";
   base.transform.rotation.w = 1.0;
-  static_tf_.sendTransform(base);
+  if (sim_->robotKind() == sim::RobotKind::Scara)
+  {
+    static_tf_.sendTransform(base);
+  }
+  else
+  {
+    // The free camera's optical frame on its body, as the URDF's camera_optical_joint puts it.
+    geometry_msgs::TransformStamped optical =
+        tf2::eigenToTransform(Eigen::Isometry3d(sim_->cameraLinkPose().inverse() * sim_->cameraOpticalPose()));
+    optical.transform.translation.x = optical.transform.translation.y = optical.transform.translation.z = 0.0;
+    optical.header.frame_id = "camera_link";
+    optical.child_frame_id = "camera_optical_frame";
+    static_tf_.sendTransform(std::vector<geometry_msgs::TransformStamped>{ base, optical });
+  }
 
   running_ = true;
   thread_ = std::thread([this] { run(); });
@@ -194,13 +207,25 @@ void RosScaraSim::publishState(const ros::Time& stamp)
   clock.clock = stamp;
   clock_pub_.publish(clock);
 
-  sensor_msgs::JointState joints;
-  joints.header.stamp = stamp;
-  joints.name = sim_->jointNames();
-  const sim::JointVector q = sim_->jointPositions(), qd = sim_->jointVelocities();
-  joints.position.assign(q.data(), q.data() + q.size());
-  joints.velocity.assign(qd.data(), qd.data() + qd.size());
-  joint_pub_.publish(joints);
+  if (sim_->robotKind() == sim::RobotKind::Scara)
+  {
+    sensor_msgs::JointState joints;
+    joints.header.stamp = stamp;
+    joints.name = sim_->jointNames();
+    const sim::JointVector q = sim_->jointPositions(), qd = sim_->jointVelocities();
+    joints.position.assign(q.data(), q.data() + q.size());
+    joints.velocity.assign(qd.data(), qd.data() + qd.size());
+    joint_pub_.publish(joints);
+  }
+  else
+  {
+    // No joints, no robot_state_publisher: the camera body's frame comes from here.
+    geometry_msgs::TransformStamped camera = tf2::eigenToTransform(sim_->cameraLinkPose());
+    camera.header.stamp = stamp;
+    camera.header.frame_id = "world";
+    camera.child_frame_id = "camera_link";
+    tf_.sendTransform(camera);
+  }
 
   geometry_msgs::TransformStamped object = tf2::eigenToTransform(sim_->objectPose());
   object.header.stamp = stamp;
@@ -267,7 +292,12 @@ bool RosScaraSim::resetCb(ResetCamera::Request& req, ResetCamera::Response& res)
   std::lock_guard<std::mutex> lock(sim_mutex_);
   try
   {
-    sim_->reset(Eigen::Vector3d(req.position.x, req.position.y, req.position.z), req.yaw);
+    sim::CameraPose start;
+    start.position = Eigen::Vector3d(req.position.x, req.position.y, req.position.z);
+    start.yaw = req.yaw;
+    start.pitch = req.pitch;
+    start.roll = req.roll;
+    sim_->reset(start);
   }
   catch (const std::exception& e)
   {

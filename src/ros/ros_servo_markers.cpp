@@ -21,6 +21,14 @@ RosServoMarkers::RosServoMarkers(ros::NodeHandle nh, ros::NodeHandle pnh)
   target_distance_ = pnh_.param("target_distance", 0.247);
   object_side_ = pnh_.param("object_side", 0.04);
   max_path_points_ = std::size_t(std::max(2, pnh_.param("max_path_points", 4000)));
+  frustum_depth_ = std::max(0.0, pnh_.param("frustum_depth", 0.05));
+  info_sub_ = nh_.subscribe<sensor_msgs::CameraInfo>("camera/camera_info", 1, [this](const sensor_msgs::CameraInfo::ConstPtr& m) {
+    if (m->K[0] > 0.0 && m->K[4] > 0.0 && m->width > 0 && m->height > 0)
+    {
+      camera_info_ = *m;
+      info_sub_.shutdown();  // the intrinsics are all it needs, once
+    }
+  });
   listener_ = std::make_unique<tf2_ros::TransformListener>(buffer_);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("servo_markers", 2);
   state_sub_ = nh_.subscribe<ServoState>("servo_state", 10, [this](const ServoState::ConstPtr& m) { stateCb(*m); });
@@ -132,6 +140,35 @@ void RosServoMarkers::publish(const ServoState& state)
   label("label_estimate", "object_estimate", 0.0, 0.052, 0.0, "fuzzy estimate");
   label("label_target", object_frame_, 0.0, -0.015, -target_distance_, "T");
   label("label_camera", camera_frame_, 0.0, -0.03, 0.0, "camera");
+
+  if (camera_info_ && frustum_depth_ > 0.0)
+  {
+    // The optical centre to the image's corners at frustum_depth, and the rectangle there.
+    const sensor_msgs::CameraInfo& k = *camera_info_;
+    auto frustum = marker("camera_frustum", visualization_msgs::Marker::LINE_LIST, camera_frame_, ros::Time());
+    frustum.scale.x = 0.001;
+    frustum.color.r = 0.3;
+    frustum.color.g = 0.8;
+    frustum.color.b = 1.0;
+    std::vector<geometry_msgs::Point> corners;
+    for (const auto& [u, v] : { std::pair<double, double>{ 0.0, 0.0 }, { double(k.width), 0.0 },
+                                { double(k.width), double(k.height) }, { 0.0, double(k.height) } })
+    {
+      geometry_msgs::Point p;
+      p.x = (u - k.K[2]) / k.K[0] * frustum_depth_;
+      p.y = (v - k.K[5]) / k.K[4] * frustum_depth_;
+      p.z = frustum_depth_;
+      corners.push_back(p);
+    }
+    for (std::size_t i = 0; i < corners.size(); ++i)
+    {
+      frustum.points.push_back(geometry_msgs::Point());
+      frustum.points.push_back(corners[i]);
+      frustum.points.push_back(corners[i]);
+      frustum.points.push_back(corners[(i + 1) % corners.size()]);
+    }
+    array.markers.push_back(frustum);
+  }
 
   auto path = marker("camera_path", visualization_msgs::Marker::LINE_STRIP, world_frame_, state.header.stamp);
   path.scale.x = 0.0015;

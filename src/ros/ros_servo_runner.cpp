@@ -11,6 +11,7 @@
 #include "fuzzy_visual_servo/ResetCamera.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 #include "fuzzy_visual_servo/ros/spin_until.h"
+#include "fuzzy_visual_servo/sim/target_object.h"
 
 namespace fuzzy_visual_servo
 {
@@ -30,6 +31,15 @@ RosServoRunner::RosServoRunner(ros::NodeHandle nh, const sim::Scenario& scenario
 sim::CameraPose RosServoRunner::desiredPose(const sim::Scenario& scenario)
 {
   const Eigen::Vector3d to_object = scenario.object.centre - scenario.points.target;
+  if (scenario.robot.kind == sim::RobotKind::FreeCamera)
+  {
+    // Facing the resting square squarely (experiments::ExperimentRig::desiredCameraPose).
+    const sim::TargetObject square(scenario.object.side, scenario.object.centre, scenario.object.yaw,
+                                   scenario.object.pitch);
+    Eigen::Isometry3d optical = square.pose(0.0);
+    optical.translation() -= to_object.norm() * optical.linear().col(2);
+    return sim::CameraPose::fromOptical(optical, std::atan2(to_object.y(), to_object.x()));
+  }
   sim::CameraPose desired;
   desired.position = scenario.points.target;
   desired.yaw = std::atan2(to_object.y(), to_object.x());
@@ -68,6 +78,15 @@ bool RosServoRunner::unpause()
 
 RosServoRun RosServoRunner::servoFrom(const Eigen::Vector3d& start, double yaw)
 {
+  sim::CameraPose pose;
+  pose.position = start;
+  pose.yaw = yaw;
+  return servoFrom(pose);
+}
+
+RosServoRun RosServoRunner::servoFrom(const sim::CameraPose& start_pose)
+{
+  const Eigen::Vector3d& start = start_pose.position;
   RosServoRun r;
   // Paused, the simulator publishes nothing, and every image it published has been answered:
   // nothing of before the reset is still on its way to the controller. Started while paused,
@@ -81,7 +100,9 @@ RosServoRun RosServoRunner::servoFrom(const Eigen::Vector3d& start, double yaw)
   reset.request.position.x = start.x();
   reset.request.position.y = start.y();
   reset.request.position.z = start.z();
-  reset.request.yaw = yaw;
+  reset.request.yaw = start_pose.yaw;
+  reset.request.pitch = start_pose.pitch;
+  reset.request.roll = start_pose.roll;
   std_srvs::Trigger trigger;
   const bool was_reset = ros::service::call(nh_.resolveName("reset"), reset) && reset.response.success;
   const bool started = was_reset && ros::service::call(nh_.resolveName(options_.controller + "/start"), trigger) &&

@@ -63,7 +63,7 @@ public:
     }
     std::vector<RunResult> results;
     for (std::size_t i = 0; i < std::min(start_count_, scenario_.points.test_starts.size()); ++i)
-      results.push_back(servoFrom("A" + std::to_string(i + 1), scenario_.points.test_starts[i]));
+      results.push_back(servoFrom("A" + std::to_string(i + 1), experiments::testStarts(scenario_)[i]));
     // Each run ends paused: the robot stays where the last one ended, and a recording beside
     // the demo ends with it rather than with idle images until the launch is down.
     if (!pnh_.param("pause_when_done", true) && !runner_.unpause())
@@ -105,12 +105,13 @@ private:
            });
   }
 
-  RunResult servoFrom(const std::string& label, const Eigen::Vector3d& start)
+  RunResult servoFrom(const std::string& label, const sim::CameraPose& start_pose)
   {
+    const Eigen::Vector3d& start = start_pose.position;
     RunResult r;
     r.label = label;
     r.start = start;
-    const RosServoRun run = runner_.servoFrom(start);
+    const RosServoRun run = runner_.servoFrom(start_pose);
     r.samples = run.samples.size();
     r.failure = run.failure;
     if (run.samples.empty())
@@ -138,9 +139,9 @@ private:
     std::snprintf(line, sizeof(line), "Fuzzy visual servo demo: %zu start(s) to T = (%.4f, %.4f, %.4f) m, ",
                   results.size(), t.x(), t.y(), t.z());
     text += line + ("scenario " + scenario_.source) + "\ncontrol law: " + law_ + "\n\n";
-    std::snprintf(line, sizeof(line), "%-5s %-26s %-7s %7s %15s %23s %10s %14s %12s\n", "start", "position [m]",
-                  "arrived", "samples", "final err [mm]", "D->T path mean/max [mm]", "A->D ratio", "overshoot [mm]",
-                  "F3 RMS [%]");
+    std::snprintf(line, sizeof(line), "%-5s %-26s %-7s %7s %15s %16s %23s %10s %14s %12s\n", "start", "position [m]",
+                  "arrived", "samples", "final err [mm]", "angle err [deg]", "D->T path mean/max [mm]", "A->D ratio",
+                  "overshoot [mm]", "F3 RMS [%]");
     text += line;
     std::size_t arrived = 0;
     for (const RunResult& r : results)
@@ -150,9 +151,9 @@ private:
       if (r.metrics)
       {
         const experiments::ServoMetrics& m = *r.metrics;
-        std::snprintf(line, sizeof(line), "%-5s %-26s %-7s %7zu %15.3f %13.3f / %7.3f %10.4f %14.3f %12.2f\n",
+        std::snprintf(line, sizeof(line), "%-5s %-26s %-7s %7zu %15.3f %16.3f %13.3f / %7.3f %10.4f %14.3f %12.2f\n",
                       r.label.c_str(), position, m.arrived ? "yes" : "NO", m.arrived ? m.samples_to_arrive : r.samples,
-                      1e3 * m.final_error, 1e3 * m.dt_path_error_mean, 1e3 * m.dt_path_error_max, m.ad_path_ratio,
+                      1e3 * m.final_error, m.finalAngleError() * 180.0 / M_PI, 1e3 * m.dt_path_error_mean, 1e3 * m.dt_path_error_max, m.ad_path_ratio,
                       1e3 * m.overshoot, m.f3_rms_error_pct);
         arrived += m.arrived ? 1 : 0;
       }

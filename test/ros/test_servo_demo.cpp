@@ -35,7 +35,9 @@ protected:
   {
     ros::NodeHandle pnh("~");
     scenario_ = fvs::sim::loadScenario(pnh.param<std::string>("scenario_file", ""));
-    a1_ = scenario_.points.test_starts.at(0);
+    // A1 with its angles (points.test_start_angles: the free camera's are turned in all three).
+    start_ = ex::testStarts(scenario_).at(0);
+    a1_ = start_.position;
     const std::size_t delay = std::size_t(scenario_.timing.command_delay_samples);
 
     // What demo_supervisor does for each start, with the headless runner's limits.
@@ -47,7 +49,7 @@ protected:
     ros_failure_ = ros_runner.waitForPipeline();
     if (ros_failure_.empty())
     {
-      fvs::RosServoRun run = ros_runner.servoFrom(a1_);
+      fvs::RosServoRun run = ros_runner.servoFrom(start_);
       ros_samples_ = std::move(run.samples);
       ros_failure_ = run.failure;
     }
@@ -63,10 +65,11 @@ protected:
                               fvs::estimation::EstimatorTablePaths::inDirectory(rules)));
     ex::ServoRunner runner(rig, fvs::learning::loadFmfnnSet(learned + "/fmfnn.yaml").set, library,
                            rig.servoParameters(library.fullSpeedF3AtD()));
-    headless_ = ex::runServo(runner, a1_, 0.0);
+    headless_ = ex::runServo(runner, start_);
   }
 
   static fvs::sim::Scenario scenario_;
+  static fvs::sim::CameraPose start_;
   static Eigen::Vector3d a1_;
   static std::vector<ex::ServoSample> ros_samples_;
   static std::string ros_failure_;
@@ -75,6 +78,7 @@ protected:
 };
 
 fvs::sim::Scenario ServoDemo::scenario_;
+fvs::sim::CameraPose ServoDemo::start_;
 Eigen::Vector3d ServoDemo::a1_;
 std::vector<ex::ServoSample> ServoDemo::ros_samples_;
 std::string ServoDemo::ros_failure_;
@@ -91,6 +95,13 @@ TEST_F(ServoDemo, RosPipelineArrivesAtTFromA1WithinTolerance)
   EXPECT_LE(ros_metrics_->final_error, tolerance);
   EXPECT_NEAR((ros_metrics_->a - a1_).norm(), 0.0, EPS);
   EXPECT_LE((ros_samples_.front().camera.position - a1_).norm(), 1e-6) << "the run did not begin at rest at A1";
+  // In each angle too (0 on the SCARA; the free camera's goal, issue 12: 0.3 deg).
+  const double angle_tolerance = ros::NodeHandle("~").param("final_angle_tolerance", 0.3 * M_PI / 180.0);
+  RecordProperty("final_angle_error_udeg",
+                 std::to_string(int(std::lround(1e6 * ros_metrics_->finalAngleError() * 180.0 / M_PI))));
+  EXPECT_LE(ros_metrics_->finalAngleError(), angle_tolerance);
+  EXPECT_NEAR(ros_samples_.front().camera.pitch, start_.pitch, 1e-5);
+  EXPECT_NEAR(ros_samples_.front().camera.roll, start_.roll, 1e-5);
 }
 
 TEST_F(ServoDemo, RosPipelineEndsWhereTheHeadlessRunnerEnds)

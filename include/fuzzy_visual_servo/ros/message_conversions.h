@@ -54,8 +54,9 @@ learning::TrajectorySample fromMsg(const FeatureTrajectorySample& msg);
 /// @throws std::invalid_argument "camera_info: K: <field> ..." (checkIntrinsics()).
 CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info);
 
-/// The camera pose (optical centre, heading of the line of sight) of a ground_truth/camera_pose
-/// message, whose orientation is that of camera_optical_frame (z along the line of sight).
+/// The camera pose (optical centre, heading and pitch of the line of sight, roll about it) of a
+/// ground_truth/camera_pose message, whose orientation is that of camera_optical_frame (z along
+/// the line of sight).
 sim::CameraPose cameraPoseFromMsg(const geometry_msgs::Pose& pose);
 
 /// CameraInfo of an undistorted pinhole camera (plumb_bob with zero distortion).

@@ -12,6 +12,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <visualization_msgs/Marker.h>
 
 #include "fuzzy_visual_servo/PoseEstimate.h"
@@ -22,7 +23,10 @@ namespace fuzzy_visual_servo
 /// What a person looks at in rviz while the servo runs (or a bag plays): servo_markers with the
 /// target T, the point D, the desired line D->T, the camera's path so far, the square's face and
 /// the phase; and the estimator's view of the square as the TF frame object_estimate, beside the
-/// simulator's object. Needs only servo_state, estimate and TF, so it works from a bag too.
+/// simulator's object; and the camera's view frustum (its image's corners at frustum_depth along
+/// the rays camera_info gives), which for the free camera, a body without a robot model, is
+/// what shows it in rviz. Needs only servo_state, estimate, camera_info and TF, so it works from
+/// a bag too.
 /// Parameters: config/servo_markers.yaml.
 class RosServoMarkers
 {
@@ -41,6 +45,9 @@ private:
   std::string world_frame_, object_frame_, camera_frame_;
   double target_distance_ = 0.247, object_side_ = 0.04;
   std::size_t max_path_points_ = 4000;
+  double frustum_depth_ = 0.05;  ///< [m], 0: no frustum
+  std::optional<sensor_msgs::CameraInfo> camera_info_;  ///< the first received
+  ros::Subscriber info_sub_;
   tf2_ros::Buffer buffer_;
   std::unique_ptr<tf2_ros::TransformListener> listener_;
   tf2_ros::TransformBroadcaster broadcaster_;

@@ -55,6 +55,8 @@ public:
   /// simulator paused where the run ended. The samples' time is the run's simulation time (its
   /// ROS stamp less the reset's start_time).
   RosServoRun servoFrom(const Eigen::Vector3d& start, double yaw = 0.0);
+  /// The same from a pose with pitch and roll (the free camera).
+  RosServoRun servoFrom(const sim::CameraPose& start);
 
   /// pause_physics, unpause_physics.
   /// @return whether the call succeeded
