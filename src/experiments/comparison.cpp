@@ -290,14 +290,15 @@ std::string comparisonMarkdown(const std::vector<ComparisonRun>& runs, const Com
 {
   std::ostringstream out;
   out << "| start [cm] | controller | samples to arrive (" << fixed(options.arrival_tolerance * kMillimetre, 1)
-      << " mm) | final error [mm] | max deviation from start–T [mm] | path ratio | controller update [µs] | of it "
-         "vpServo::computeControlLaw [µs] |\n";
-  out << "|---|---|---|---|---|---|---|---|\n";
+      << " mm) | final error [mm] | final angle error [°] | max deviation from start–T [mm] | path ratio | "
+         "controller update [µs] | of it vpServo::computeControlLaw [µs] |\n";
+  out << "|---|---|---|---|---|---|---|---|---|\n";
   for (const ComparisonRun& r : runs)
     out << "| (" << fixed(r.start.x() * 100, 2) << ", " << fixed(r.start.y() * 100, 2) << ", "
         << fixed(r.start.z() * 100, 2) << ") | " << r.controller << " | "
         << (r.arrived ? std::to_string(r.samples_to_arrive) : std::string("not arrived")) << " | "
-        << fixed(r.final_error * kMillimetre, 3) << " | " << fixed(r.max_deviation * kMillimetre, 2) << " | "
+        << fixed(r.final_error * kMillimetre, 3) << " | " << fixed(r.final_angle_error * kDegree, 3) << " | "
+        << fixed(r.max_deviation * kMillimetre, 2) << " | "
         << fixed(r.path_ratio, 3) << " | " << fixed(r.compute_us_median, 1) << " | "
         << (r.controller.rfind("fuzzy", 0) == 0 ? std::string("–") : fixed(r.control_law_us_median, 1)) << " |\n";
   return out.str();

@@ -89,6 +89,33 @@ TEST_F(BaselinesTest, EveryControllerArrivesFromA1AndNoneAsksForAnAxisTheScaraLa
   }
 }
 
+TEST_F(BaselinesTest, OnTheFreeCameraIbvsUsesAllSixAxesAndArrivesBesideTheFuzzyServo)
+{
+  // The same comparison on the six-DOF camera (config/scenario_free_camera.yaml), from A1 turned
+  // in all three angles: the baselines' task then selects all six axes.
+  rig = test_support::makeFreeCameraRig();
+  std::vector<ComparedController> controllers;
+  for (const char* n : { "fuzzy-predictive", "ibvs" })
+    controllers.push_back(comparedController(n, law("paper"), law("predictive")));
+  const sim::CameraPose start = testStarts(rig->scenario()).front();
+  ASSERT_GT(std::abs(start.roll), 0.1);
+  const std::vector<ComparisonRun> runs = runComparison(*rig, controllers, { start }, learned->set, *library);
+  ASSERT_EQ(runs.size(), 2u);
+  for (const ComparisonRun& r : runs)
+  {
+    SCOPED_TRACE(r.controller);
+    EXPECT_EQ(r.robot, sim::RobotKind::FreeCamera);
+    EXPECT_TRUE(r.arrived);
+    EXPECT_LE(r.final_error, 0.0005);
+    EXPECT_LE(r.final_angle_error, 0.3 * M_PI / 180.0);
+    EXPECT_EQ(r.start_roll, start.roll);
+    double largest_roll = 0.0;
+    for (const ComparedSample& s : r.samples)
+      largest_roll = std::max(largest_roll, std::abs(s.command.rotation.z()));
+    EXPECT_GT(largest_roll, 0.01);  // roll is commanded (on the SCARA it is exactly 0)
+  }
+}
+
 TEST_F(BaselinesTest, AGainBeyondWhatTheDelayedLagAllowsDoesNotArrive)
 {
   // The metric can fail: IBVS at 8/s (1.3 per visual sample, with a sample of command delay and
