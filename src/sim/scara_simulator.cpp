@@ -62,6 +62,13 @@ Eigen::Vector3d rotationVector(const Eigen::Matrix3d& r)
   return a.angle() * a.axis();
 }
 
+/// The rotation of a rotation vector [rad].
+Eigen::Matrix3d fromRotationVector(const Eigen::Vector3d& v)
+{
+  const double angle = v.norm();
+  return angle > 0.0 ? Eigen::AngleAxisd(angle, v / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+}
+
 /// camera_link (x forward, z up) in the optical frame (z forward, x right, y down).
 Eigen::Matrix3d linkInOptical()
 {
@@ -284,10 +291,7 @@ void ScaraSimulator::advanceFreeCamera()
   const Eigen::Vector3d v_ref = (segment_to_.position - segment_from_.position) / control_period_;
   const Eigen::Matrix3d r_from = segment_from_.rotation();
   const Eigen::Vector3d turn = rotationVector(segment_to_.rotation() * r_from.transpose());
-  const Eigen::Matrix3d r_ref = Eigen::AngleAxisd(fraction * turn.norm(), turn.norm() > 0.0 ? turn.normalized()
-                                                                                            : Eigen::Vector3d::UnitX())
-                                    .toRotationMatrix() *
-                                r_from;
+  const Eigen::Matrix3d r_ref = fromRotationVector(fraction * turn) * r_from;
   const Eigen::Vector3d w_ref = turn / control_period_;
   const Eigen::Isometry3d pose = free_->pose();
   const Eigen::Vector3d force =
@@ -362,11 +366,7 @@ void ScaraSimulator::applyIncrement(const CameraIncrement& increment)
     // In the camera frame of the image it answers, the camera as it is now: the translation
     // along its axes, the rotation about them, applied to the goal.
     const Eigen::Matrix3d camera = cameraOpticalPose().linear();
-    const Eigen::Matrix3d turn = camera *
-                                 Eigen::AngleAxisd(rotation.norm(), rotation.norm() > 0.0 ? rotation.normalized()
-                                                                                          : Eigen::Vector3d::UnitX())
-                                     .toRotationMatrix() *
-                                 camera.transpose();
+    const Eigen::Matrix3d turn = camera * fromRotationVector(rotation) * camera.transpose();
     Eigen::Isometry3d goal = opticalFrame(goal_);
     goal.translation() += camera * translation;
     goal.linear() = turn * goal.linear();
