@@ -85,6 +85,7 @@ add_library(${PROJECT_NAME}_core
   src/estimation/calibration.cpp
   src/estimation/fuzzy_pose_estimator.cpp
   src/estimation/sim_calibration.cpp
+  src/estimation/square_pnp.cpp
   src/experiments/ablation.cpp
   src/experiments/experiment_rig.cpp
   src/experiments/report.cpp

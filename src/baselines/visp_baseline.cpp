@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include <Eigen/Geometry>
-#include <opencv2/calib3d.hpp>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpMatrix.h>
 #include <visp3/core/vpVelocityTwistMatrix.h>
@@ -86,43 +85,6 @@ std::size_t RobotAxes::count() const
   for (bool a : actuated)
     n += a ? 1 : 0;
   return n;
-}
-
-std::array<Eigen::Vector3d, 4> squareCorners(double side)
-{
-  const double h = 0.5 * side;
-  return { Eigen::Vector3d(-h, -h, 0.0), Eigen::Vector3d(h, -h, 0.0), Eigen::Vector3d(-h, h, 0.0),
-           Eigen::Vector3d(h, h, 0.0) };
-}
-
-Eigen::Isometry3d squarePoseFromCorners(const features::QuadFeatures& f, double side)
-{
-  if (!f.valid || !(f.fx > 0.0) || !(f.fy > 0.0))
-    throw std::invalid_argument("squarePoseFromCorners: no valid corners with intrinsics");
-  // SOLVEPNP_IPPE_SQUARE wants the corners in this order and frame: (-h, h), (h, h), (h, -h),
-  // (-h, -h) with z = 0, i.e. y up; ours are 1 top-left, 2 top-right, 3 bottom-left, 4
-  // bottom-right in an image with y down.
-  const double h = 0.5 * side;
-  const std::vector<cv::Point3d> object = { { -h, h, 0.0 }, { h, h, 0.0 }, { h, -h, 0.0 }, { -h, -h, 0.0 } };
-  const int order[4] = { 0, 1, 3, 2 };
-  std::vector<cv::Point2d> image;
-  for (int i : order)
-    image.emplace_back(f.corners[std::size_t(i)].x(), f.corners[std::size_t(i)].y());
-  const cv::Matx33d k(f.fx, 0.0, f.cx, 0.0, f.fy, f.cy, 0.0, 0.0, 1.0);
-  cv::Vec3d rvec, tvec;
-  if (!cv::solvePnP(object, image, k, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_IPPE_SQUARE))
-    throw std::invalid_argument("squarePoseFromCorners: solvePnP found no pose");
-  cv::Matx33d r;
-  cv::Rodrigues(rvec, r);
-  // The PnP frame (x right, y up, z out of the face) turned into squareCorners()' (y down, z in).
-  Eigen::Matrix3d rotation;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      rotation(i, j) = r(i, j);
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear() = rotation * Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
-  pose.translation() = Eigen::Vector3d(tvec[0], tvec[1], tvec[2]);
-  return pose;
 }
 
 /// The vpServo task and its features, kept alive between updates (vpServo holds pointers to them).

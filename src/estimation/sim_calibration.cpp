@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core/eigen.hpp>
+#include "fuzzy_visual_servo/estimation/square_pnp.h"
 
 namespace fuzzy_visual_servo
 {
@@ -118,12 +117,6 @@ AccuracyReport measureAccuracy(sim::ScaraSimulator& simulator, const std::shared
   const FuzzyPoseEstimator estimator(tables, parameters);
   parameters.perspective_size_correction = false;
   const FuzzyPoseEstimator paper_estimator(tables, parameters);
-  const double h = 0.5 * scenario.object.side;
-  // SOLVEPNP_IPPE_SQUARE's corner order, in our object frame (x right, y down): bottom-left,
-  // bottom-right, top-right, top-left, i.e. Fig. 2 corners 3, 4, 2, 1.
-  const std::vector<cv::Point3d> square{ { -h, h, 0 }, { h, h, 0 }, { h, -h, 0 }, { -h, -h, 0 } };
-  const std::array<int, 4> pnp_order{ 2, 3, 1, 0 };
-  const cv::Mat camera_matrix = (cv::Mat_<double>(3, 3) << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
 
   std::vector<double> fuzzy_yaw, fuzzy_range, paper_range, pnp_yaw, pnp_range, fuzzy_pitch, pnp_pitch;
   for (const ViewPose& v : views)
@@ -158,17 +151,10 @@ AccuracyReport measureAccuracy(sim::ScaraSimulator& simulator, const std::shared
     fuzzy_range.push_back(100.0 * std::abs(e.z / true_depth - 1.0));
     paper_range.push_back(100.0 * std::abs(paper_estimator.estimate(f).z / true_depth - 1.0));
 
-    std::vector<cv::Point2d> image_points;
-    for (int i : pnp_order)
-      image_points.emplace_back(f.corners[i].x(), f.corners[i].y());
-    cv::Mat rvec, tvec, r;
-    cv::solvePnP(square, image_points, camera_matrix, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_IPPE_SQUARE);
-    cv::Rodrigues(rvec, r);
-    Eigen::Matrix3d rotation;
-    cv::cv2eigen(r, rotation);
-    pnp_yaw.push_back(std::abs(relativeYaw(rotation) - true_yaw) * 180.0 / M_PI);
-    pnp_pitch.push_back(std::abs(relativePitch(rotation) - true_pitch) * 180.0 / M_PI);
-    pnp_range.push_back(100.0 * std::abs(tvec.at<double>(2) / true_depth - 1.0));
+    const Eigen::Isometry3d pnp = squarePoseFromCorners(f, scenario.object.side);
+    pnp_yaw.push_back(std::abs(relativeYaw(pnp.linear()) - true_yaw) * 180.0 / M_PI);
+    pnp_pitch.push_back(std::abs(relativePitch(pnp.linear()) - true_pitch) * 180.0 / M_PI);
+    pnp_range.push_back(100.0 * std::abs(pnp.translation().z() / true_depth - 1.0));
   }
   simulator.reset(scenario.start.position, scenario.start.yaw);
   AccuracyReport report;

@@ -36,7 +36,7 @@ std::array<Eigen::Vector3d, 4> trueCorners(const ExperimentRig& rig)
 {
   const Eigen::Isometry3d camera_to_object =
       rig.simulator().cameraOpticalPose().inverse() * rig.simulator().objectPose();
-  std::array<Eigen::Vector3d, 4> corners = baselines::squareCorners(rig.scenario().object.side);
+  std::array<Eigen::Vector3d, 4> corners = estimation::squareCorners(rig.scenario().object.side);
   for (Eigen::Vector3d& c : corners)
     c = camera_to_object * c;
   return corners;

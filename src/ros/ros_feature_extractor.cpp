@@ -113,15 +113,7 @@ void RosFeatureExtractor::process(const sensor_msgs::ImageConstPtr& image, const
   features::QuadFeatures result;
   {
     std::lock_guard<std::mutex> lock(tracker_mutex_);
-    const auto same = [](const features::QuadDetectorConfig& a, const features::QuadDetectorConfig& b) {
-      return a.threshold_mode == b.threshold_mode && a.fixed_threshold == b.fixed_threshold &&
-             a.min_area == b.min_area && a.subpixel_window == b.subpixel_window &&
-             a.ambiguity_ratio == b.ambiguity_ratio && a.decimation == b.decimation;
-    };
-    const auto same_camera = [](const CameraIntrinsics& a, const CameraIntrinsics& b) {
-      return a.fx == b.fx && a.fy == b.fy && a.cx == b.cx && a.cy == b.cy && a.width == b.width && a.height == b.height;
-    };
-    if (!tracker_ || !same(config, tracker_config_) || !same_camera(intrinsics, tracker_intrinsics_))
+    if (!tracker_ || config != tracker_config_ || intrinsics != tracker_intrinsics_)
     {
       tracker_ = std::make_unique<features::FeatureTracker>(config, intrinsics, track);
       tracker_config_ = config;

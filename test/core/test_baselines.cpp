@@ -139,7 +139,7 @@ TEST_F(BaselinesTest, PbvsPoseFromTheCornersIsTheSquaresPose)
   rig->placeCamera(t.position, t.yaw);
   const Observation o = rig->observe();
   ASSERT_TRUE(o.features.valid);
-  const Eigen::Isometry3d estimated = baselines::squarePoseFromCorners(o.features, rig->scenario().object.side);
+  const Eigen::Isometry3d estimated = estimation::squarePoseFromCorners(o.features, rig->scenario().object.side);
   const Eigen::Isometry3d truth = rig->simulator().cameraOpticalPose().inverse() * rig->simulator().objectPose();
   EXPECT_LT((estimated.translation() - truth.translation()).norm(), 0.001);
   EXPECT_LT(Eigen::AngleAxisd(estimated.linear().transpose() * truth.linear()).angle(), 2.0 * M_PI / 180.0);

@@ -15,6 +15,7 @@
 
 #include "fuzzy_visual_servo/common/camera_increment.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_estimate.h"
+#include "fuzzy_visual_servo/estimation/square_pnp.h"
 #include "fuzzy_visual_servo/features/quad_features.h"
 
 namespace fuzzy_visual_servo
@@ -144,15 +145,9 @@ private:
   double last_error_norm_ = 0.0;
 };
 
-/// The square's corners in its own frame (x right, y down, z into the face), in the order of the
-/// features' corners (1 top-left, 2 top-right, 3 bottom-left, 4 bottom-right) [m].
-std::array<Eigen::Vector3d, 4> squareCorners(double side);
-
-/// The pose of the square in the camera's optical frame from the four ordered corners and the
-/// intrinsics the features carry (cv::solvePnP, SOLVEPNP_IPPE_SQUARE, undistorted image); the
-/// object frame as squareCorners().
-/// @throws std::invalid_argument when the features are invalid or solvePnP fails.
-Eigen::Isometry3d squarePoseFromCorners(const features::QuadFeatures& f, double side);
+/// The square's model and its pose from the corners are the core's (estimation/square_pnp.h).
+using estimation::squareCorners;
+using estimation::squarePoseFromCorners;
 
 }  // namespace baselines
 }  // namespace fuzzy_visual_servo

@@ -20,6 +20,12 @@ struct CameraIntrinsics
   int width = 640;    ///< image width [px]
   int height = 480;   ///< image height [px]
 
+  bool operator==(const CameraIntrinsics& o) const
+  {
+    return fx == o.fx && fy == o.fy && cx == o.cx && cy == o.cy && width == o.width && height == o.height;
+  }
+  bool operator!=(const CameraIntrinsics& o) const { return !(*this == o); }
+
   /// Intrinsics of a sensor of size sensor_width x sensor_height [m] behind a lens of focal
   /// length focal [m], imaged at width x height pixels, principal point at the image centre.
   static CameraIntrinsics fromSensor(double focal, double sensor_width, double sensor_height,

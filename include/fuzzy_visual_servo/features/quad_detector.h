@@ -44,6 +44,15 @@ struct QuadDetectorConfig
   int decimation = 4;              ///< coarse search on an image this many times smaller; 1 = full size
   double min_contrast = 30.0;      ///< darkest to brightest (decimated) grey level below this => NoBlob
   int edge_window = 3;             ///< half width of the band across an edge used to locate it [px]
+
+  bool operator==(const QuadDetectorConfig& o) const
+  {
+    return threshold_mode == o.threshold_mode && fixed_threshold == o.fixed_threshold && min_area == o.min_area &&
+           subpixel_window == o.subpixel_window && ambiguity_ratio == o.ambiguity_ratio &&
+           approx_epsilon == o.approx_epsilon && min_fill_ratio == o.min_fill_ratio && decimation == o.decimation &&
+           min_contrast == o.min_contrast && edge_window == o.edge_window;
+  }
+  bool operator!=(const QuadDetectorConfig& o) const { return !(*this == o); }
 };
 
 struct QuadDetection
