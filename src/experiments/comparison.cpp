@@ -98,7 +98,7 @@ ComparisonRun runFuzzy(ExperimentRig& rig, const ComparedController& controller,
     run.samples.push_back(fromServoSample(s));
   run.target = servo.samples.back().desired.position;
   run.final_yaw_error = wrapAngle(servo.samples.back().camera.yaw - servo.samples.back().desired.yaw);
-  run.final_angle_error = angleError(servo.samples.back().camera, servo.samples.back().desired);
+  run.final_angle_error = servo.metrics.finalAngleError();
   run.saturated_commands = servo.saturated_commands;
   return run;
 }

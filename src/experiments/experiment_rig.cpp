@@ -1,7 +1,6 @@
 #include "fuzzy_visual_servo/experiments/experiment_rig.h"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace fuzzy_visual_servo
@@ -28,20 +27,7 @@ std::vector<sim::CameraPose> testStarts(const sim::Scenario& scenario)
 
 std::string describePose(const Eigen::Vector3d& position, double yaw)
 {
-  sim::CameraPose pose;
-  pose.position = position;
-  pose.yaw = yaw;
-  return describePose(pose);
-}
-
-std::string describePose(const sim::CameraPose& pose)
-{
-  std::ostringstream s;
-  s << "(" << pose.position.x() << ", " << pose.position.y() << ", " << pose.position.z() << ") m, yaw " << pose.yaw
-    << " rad";
-  if (pose.pitch != 0.0 || pose.roll != 0.0)
-    s << ", pitch " << pose.pitch << " rad, roll " << pose.roll << " rad";
-  return s.str();
+  return sim::describePose(sim::CameraPose::heading(position, yaw));
 }
 
 ExperimentRig::ExperimentRig(const sim::Scenario& scenario, const std::string& urdf_path,
@@ -64,11 +50,7 @@ sim::CameraPose ExperimentRig::desiredCameraPose() const
   // The object's z axis points into the face; the viewer stands on the other side.
   const Eigen::Vector3d into_face = object.linear().col(2);
   if (simulator_.robotKind() == sim::RobotKind::FreeCamera)
-  {
-    Eigen::Isometry3d optical = object;
-    optical.translation() = object.translation() - targetDistance() * into_face;
-    return sim::CameraPose::fromOptical(optical, simulator_.cameraPose().yaw);
-  }
+    return sim::CameraPose::facing(object, targetDistance(), simulator_.cameraPose().yaw);
   sim::CameraPose pose;
   pose.position = object.translation() - targetDistance() * into_face;
   pose.yaw = std::atan2(into_face.y(), into_face.x());
@@ -78,17 +60,14 @@ sim::CameraPose ExperimentRig::desiredCameraPose() const
 void ExperimentRig::placeCamera(const Eigen::Vector3d& position, double yaw,
                                 const std::function<void(sim::ScaraSimulator&)>& arrange_scene)
 {
-  sim::CameraPose pose;
-  pose.position = position;
-  pose.yaw = yaw;
-  placeCamera(pose, arrange_scene);
+  placeCamera(sim::CameraPose::heading(position, yaw), arrange_scene);
 }
 
 void ExperimentRig::placeCamera(const sim::CameraPose& pose,
                                 const std::function<void(sim::ScaraSimulator&)>& arrange_scene)
 {
   const std::string start = "start " + describePose(pose);
-  if (!pose.position.allFinite() || !std::isfinite(pose.yaw) || !std::isfinite(pose.pitch) || !std::isfinite(pose.roll))
+  if (!pose.allFinite())
     throw std::invalid_argument(start + ": not a finite pose");
   if (simulator_.robotKind() == sim::RobotKind::Scara && (pose.pitch != 0.0 || pose.roll != 0.0))
     throw std::invalid_argument(start + ": the SCARA's line of sight stays horizontal (pitch and roll must be 0; "

@@ -28,10 +28,7 @@ ServoRunner::ServoRunner(ExperimentRig& rig, learning::FmfnnSet networks, learni
 void ServoRunner::begin(const Eigen::Vector3d& position, double yaw,
                         const std::function<void(sim::ScaraSimulator&)>& arrange_scene)
 {
-  sim::CameraPose pose;
-  pose.position = position;
-  pose.yaw = yaw;
-  begin(pose, arrange_scene);
+  begin(sim::CameraPose::heading(position, yaw), arrange_scene);
 }
 
 void ServoRunner::begin(const sim::CameraPose& start, const std::function<void(sim::ScaraSimulator&)>& arrange_scene)
@@ -282,10 +279,7 @@ bool referenceEnded(const std::vector<ServoSample>& samples, const learning::Tra
 
 ServoRun runServo(ServoRunner& runner, const Eigen::Vector3d& start, double yaw, const ServoRunOptions& options)
 {
-  sim::CameraPose pose;
-  pose.position = start;
-  pose.yaw = yaw;
-  return runServo(runner, pose, options);
+  return runServo(runner, sim::CameraPose::heading(start, yaw), options);
 }
 
 ServoRun runServo(ServoRunner& runner, const sim::CameraPose& start_pose, const ServoRunOptions& options)

@@ -36,9 +36,7 @@ sim::CameraPose RosServoRunner::desiredPose(const sim::Scenario& scenario)
     // Facing the resting square squarely (experiments::ExperimentRig::desiredCameraPose).
     const sim::TargetObject square(scenario.object.side, scenario.object.centre, scenario.object.yaw,
                                    scenario.object.pitch);
-    Eigen::Isometry3d optical = square.pose(0.0);
-    optical.translation() -= to_object.norm() * optical.linear().col(2);
-    return sim::CameraPose::fromOptical(optical, std::atan2(to_object.y(), to_object.x()));
+    return sim::CameraPose::facing(square.pose(0.0), to_object.norm(), std::atan2(to_object.y(), to_object.x()));
   }
   sim::CameraPose desired;
   desired.position = scenario.points.target;
@@ -78,10 +76,7 @@ bool RosServoRunner::unpause()
 
 RosServoRun RosServoRunner::servoFrom(const Eigen::Vector3d& start, double yaw)
 {
-  sim::CameraPose pose;
-  pose.position = start;
-  pose.yaw = yaw;
-  return servoFrom(pose);
+  return servoFrom(sim::CameraPose::heading(start, yaw));
 }
 
 RosServoRun RosServoRunner::servoFrom(const sim::CameraPose& start_pose)

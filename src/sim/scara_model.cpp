@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
@@ -418,6 +419,31 @@ JointVector ScaraModel::gravityCompensation(const JointVector& q, const Eigen::V
     }
   }
   return tau;
+}
+
+CameraPose CameraPose::heading(const Eigen::Vector3d& position, double yaw)
+{
+  CameraPose pose;
+  pose.position = position;
+  pose.yaw = yaw;
+  return pose;
+}
+
+CameraPose CameraPose::facing(const Eigen::Isometry3d& object, double distance, double yaw_near)
+{
+  Eigen::Isometry3d optical = object;
+  optical.translation() -= distance * object.linear().col(2);
+  return fromOptical(optical, yaw_near);
+}
+
+std::string describePose(const CameraPose& pose)
+{
+  std::ostringstream s;
+  s << "(" << pose.position.x() << ", " << pose.position.y() << ", " << pose.position.z() << ") m, yaw " << pose.yaw
+    << " rad";
+  if (pose.pitch != 0.0 || pose.roll != 0.0)
+    s << ", pitch " << pose.pitch << " rad, roll " << pose.roll << " rad";
+  return s.str();
 }
 
 Eigen::Matrix3d CameraPose::rotation() const

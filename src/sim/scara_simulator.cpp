@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace fuzzy_visual_servo
@@ -30,21 +29,6 @@ double lagStep(double y, double r0, double r1, double a, double h)
   const double decay = std::exp(-a * h);
   const double gain = 1.0 - decay;
   return decay * y + gain * r0 + (r1 - r0) * (1.0 - gain / (a * h));
-}
-
-std::string describe(const CameraPose& pose)
-{
-  std::ostringstream s;
-  s << "(" << pose.position.x() << ", " << pose.position.y() << ", " << pose.position.z() << ") m, yaw "
-    << pose.yaw << " rad";
-  if (pose.pitch != 0.0 || pose.roll != 0.0)
-    s << ", pitch " << pose.pitch << " rad, roll " << pose.roll << " rad";
-  return s.str();
-}
-
-bool finite(const CameraPose& pose)
-{
-  return pose.position.allFinite() && std::isfinite(pose.yaw) && std::isfinite(pose.pitch) && std::isfinite(pose.roll);
 }
 
 Eigen::Isometry3d opticalFrame(const CameraPose& pose)
@@ -103,18 +87,15 @@ ScaraSimulator::ScaraSimulator(const Scenario& scenario, const std::string& urdf
 
 void ScaraSimulator::reset(const Eigen::Vector3d& camera_position, double yaw)
 {
-  CameraPose pose;
-  pose.position = camera_position;
-  pose.yaw = yaw;
-  reset(pose);
+  reset(CameraPose::heading(camera_position, yaw));
 }
 
 void ScaraSimulator::reset(const CameraPose& pose)
 {
   if (free_)
   {
-    if (!finite(pose) || !(std::fabs(pose.pitch) < 0.5 * M_PI))
-      throw std::invalid_argument("ScaraSimulator::reset: camera pose " + describe(pose) +
+    if (!pose.allFinite() || !(std::fabs(pose.pitch) < 0.5 * M_PI))
+      throw std::invalid_argument("ScaraSimulator::reset: camera pose " + describePose(pose) +
                                   " is not a finite pose with |pitch| < pi/2");
     free_->setPose(opticalFrame(pose));
     segment_from_ = segment_to_ = pose;
@@ -123,7 +104,7 @@ void ScaraSimulator::reset(const CameraPose& pose)
   {
     JointVector q;
     if (pose.pitch != 0.0 || pose.roll != 0.0 || !model_.inverse(pose, q_to_, &q))
-      throw std::invalid_argument("ScaraSimulator::reset: camera pose " + describe(pose) + " is out of reach");
+      throw std::invalid_argument("ScaraSimulator::reset: camera pose " + describePose(pose) + " is out of reach");
     bullet_->setJointState(q, JointVector::Zero());
     q_from_ = q_to_ = q;
     inertia_ = model_.massMatrix(q);
@@ -179,8 +160,8 @@ double ScaraSimulator::nextTickTime() const
 const LinearMoveInfo& ScaraSimulator::beginMove(const CameraPose& target)
 {
   JointVector q;
-  if (!finite(target) || (!free_ && !model_.inverse(target, q_to_, &q)))
-    throw std::invalid_argument("ScaraSimulator::startLinearMove: target " + describe(target) + " is out of reach");
+  if (!target.allFinite() || (!free_ && !model_.inverse(target, q_to_, &q)))
+    throw std::invalid_argument("ScaraSimulator::startLinearMove: target " + describePose(target) + " is out of reach");
   pending_.clear();
   const MotionConfig& m = scenario_.motion;
   const double visual_period = scenario_.timing.visual_period;
@@ -415,7 +396,7 @@ bool ScaraSimulator::feasible(const CameraPose& pose, JointVector* q) const
   if (free_)
   {
     *q = JointVector::Zero();
-    return finite(pose);
+    return pose.allFinite();
   }
   if (!model_.inverse(pose, q_to_, q))
     return false;

@@ -101,7 +101,7 @@ std::vector<sim::CameraPose> testStarts(const sim::Scenario& scenario);
 /// "(x, y, z) m, yaw Y rad", for messages.
 std::string describePose(const Eigen::Vector3d& position, double yaw);
 /// The same, with ", pitch P rad, roll R rad" when either is not 0.
-std::string describePose(const sim::CameraPose& pose);
+using sim::describePose;
 
 }  // namespace experiments
 }  // namespace fuzzy_visual_servo

@@ -2,6 +2,7 @@
 #define FUZZY_VISUAL_SERVO_SIM_SCARA_MODEL_H
 
 #include <array>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,12 +30,26 @@ struct CameraPose
   /// Turn about the optical axis (+z), image x right toward image y down [rad].
   double roll = 0.0;
 
+  /// At `position` [m] with heading `yaw` [rad], pitch and roll 0 (the SCARA's poses).
+  static CameraPose heading(const Eigen::Vector3d& position, double yaw);
+  /// `distance` [m] in front of the face of a square whose frame is `object` (z into the face),
+  /// facing it squarely: the optical frame is the square's, moved back along its normal. The
+  /// heading as fromOptical() takes it.
+  static CameraPose facing(const Eigen::Isometry3d& object, double distance, double yaw_near = 0.0);
+
+  bool allFinite() const
+  {
+    return position.allFinite() && std::isfinite(yaw) && std::isfinite(pitch) && std::isfinite(roll);
+  }
   /// The optical frame's rotation in the robot frame: opticalRotation(yaw) Rx(pitch) Rz(roll).
   Eigen::Matrix3d rotation() const;
   /// The pose of an optical frame, its heading the one of `yaw_near` + k 2 pi nearest to it (so
   /// that a heading followed over time does not jump by 2 pi).
   static CameraPose fromOptical(const Eigen::Isometry3d& optical, double yaw_near = 0.0);
 };
+
+/// "(x, y, z) m, yaw Y rad", with ", pitch P rad, roll R rad" when either is not 0, for messages.
+std::string describePose(const CameraPose& pose);
 
 /// One actuated joint as read from the URDF.
 struct JointInfo
