@@ -16,7 +16,7 @@ CATKIN  := catkin_make -C $(WS) -j$(JOBS) -DCMAKE_BUILD_TYPE=Release \
            -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3
 SETUP   := source $(WS)/devel/setup.bash
 
-.PHONY: all deps build demo test test-sanitize sanitize-configure fuzz lint bench clean
+.PHONY: all deps build demo test test-sanitize sanitize-configure fuzz lint bench bench-rosbags clean
 
 all: build
 
@@ -59,6 +59,21 @@ test: build lint
 bench: build
 	@$(SETUP) && for b in $(WS)/devel/lib/fuzzy_visual_servo/bench_*; do \
 	  echo "== $$(basename $$b)"; $$b --benchmark_repetitions=5 --benchmark_report_aggregates_only=true; done
+
+# The bag-read comparison of the README: bench_retrain's readers and rosbag floors, then Python's
+# rosbags package (pip, into a venv of its own, for this benchmark only) on the same recording.
+ROSBAGS_VENV := $(WS)/venv-rosbags
+ROSBAGS_BAG  := $(WS)/bench_retrain_recording.bag
+bench-rosbags: build
+	@$(ROSBAGS_VENV)/bin/python -c "import rosbags" 2>/dev/null || { /usr/bin/python3 -m venv $(ROSBAGS_VENV) || \
+	  { echo "bench-rosbags: python3 -m venv failed; apt-get install python3-venv"; exit 1; }; \
+	  $(ROSBAGS_VENV)/bin/pip install --quiet rosbags; }
+	@rm -f $(ROSBAGS_BAG)
+	@$(SETUP) && $(WS)/devel/lib/fuzzy_visual_servo/bench_retrain --write_bag=$(ROSBAGS_BAG)
+	@$(SETUP) && $(WS)/devel/lib/fuzzy_visual_servo/bench_retrain --benchmark_filter='read|rosbag' \
+	  --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+	@$(ROSBAGS_VENV)/bin/python scripts/bench_rosbags_read.py $(ROSBAGS_BAG)
+	@rm -f $(ROSBAGS_BAG)
 
 # --- make test-sanitize and make fuzz: one clang workspace with ASan + UBSan ---------------
 # .ws-sanitize builds the package with clang-14 at -O1 under -fsanitize=address,undefined (any

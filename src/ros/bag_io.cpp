@@ -1,20 +1,27 @@
 #include "fuzzy_visual_servo/ros/bag_io.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
+#include <string_view>
 #include <system_error>
 #include <tuple>
 #include <utility>
 #include <vector>
 
-#include <boost/make_shared.hpp>
 #include <bzlib.h>
 #include <ros/exception.h>
 #include <roslz4/lz4s.h>
@@ -158,51 +165,6 @@ struct Budgeted<Generated<Allocator>>
 };
 
 template <class Message>
-std::vector<typename Message::ConstPtr> readTopic(const rosbag::Bag& bag, const std::string& path,
-                                                  const std::string& topic)
-{
-  rosbag::View view(bag, rosbag::TopicQuery(topicNames(topic)));
-  requireType<Message>(view, path);
-  std::vector<typename Message::ConstPtr> messages;
-  messages.reserve(view.size());
-  std::vector<std::uint8_t> bytes;
-  for (const rosbag::MessageInstance& m : view)
-  {
-    const auto where = [&] {
-      return path + ": topic " + m.getTopic() + ": message at t = " + std::to_string(m.getTime().toSec()) + " s";
-    };
-    auto msg = boost::make_shared<Message>();
-    try
-    {
-      bytes.resize(m.size());
-      ros::serialization::OStream out(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
-      m.write(out);
-      {
-        const BudgetScope scope(16 * bytes.size() + (std::size_t(1) << 16));
-        typename Budgeted<Message>::type trial;
-        ros::serialization::IStream in(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
-        ros::serialization::deserialize(in, trial);
-      }
-      ros::serialization::IStream in(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
-      ros::serialization::deserialize(in, *msg);
-    }
-    catch (const ros::Exception& e)  // the bytes do not decode as the connection's declared type
-    {
-      throw std::runtime_error(where() + " does not decode as " + ros::message_traits::DataType<Message>::value() +
-                               " (" + e.what() +
-                               "): it is damaged, or was written with another type on the same connection");
-    }
-    catch (const std::bad_alloc&)  // a claimed array length beyond the message's bytes (or memory)
-    {
-      throw std::runtime_error(where() + " claims an array larger than the message (" + std::to_string(bytes.size()) +
-                               " bytes): the bag is damaged");
-    }
-    messages.push_back(std::move(msg));
-  }
-  return messages;
-}
-
-template <class Message>
 [[noreturn]] void failMissing(const rosbag::Bag& bag, const std::string& path, const std::string& topic,
                               const std::string& why)
 {
@@ -211,12 +173,74 @@ template <class Message>
                            topicList(bag));
 }
 
-/// What one bag holds, read and type-checked.
+/// What one bag holds, read and type-checked: the samples converted, the D_TO_T trials of
+/// servo_state (what readRetrainingBags() checks against the samples), the libraries whole.
 struct BagContents
 {
-  std::vector<FeatureTrajectorySample::ConstPtr> samples;
+  std::vector<learning::TrajectorySample> samples;
   std::vector<ReferenceTrajectories::ConstPtr> references;
-  std::vector<ServoState::ConstPtr> states;
+  std::vector<std::size_t> trials_in_d_to_t;  ///< in the order of the bag; repeats only after another trial
+};
+
+/// A bag file mapped read-only into memory, for the framing check: the walk reads it in place,
+/// without a copy of the file (a 90 MB bag took 0.6 s to copy into a string through
+/// istreambuf_iterator, longer than rosbag takes to open it).
+class MappedFile
+{
+public:
+  explicit MappedFile(const std::string& path)
+  {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+      throw std::runtime_error(path + ": cannot open the bag: " + std::strerror(errno));
+    struct stat st;
+    if (::fstat(fd, &st) != 0)
+    {
+      const int error = errno;
+      ::close(fd);
+      throw std::runtime_error(path + ": cannot read the bag: " + std::strerror(error));
+    }
+    size_ = static_cast<std::size_t>(st.st_size);
+    if (size_ > 0)
+    {
+      void* data = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
+      if (data == MAP_FAILED)
+      {
+        const int error = errno;
+        ::close(fd);
+        throw std::runtime_error(path + ": cannot read the bag: " + std::strerror(error));
+      }
+      data_ = static_cast<const char*>(data);
+      ::madvise(data, size_, MADV_SEQUENTIAL);
+    }
+    ::close(fd);
+  }
+  ~MappedFile()
+  {
+    if (data_)
+      ::munmap(const_cast<char*>(data_), size_);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+
+  std::string_view bytes() const { return { data_, size_ }; }
+
+private:
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+/// What the framing check learned on the way that reading the messages needs: the largest
+/// message record of each connection, in data bytes.
+struct BagFraming
+{
+  std::map<std::uint32_t, std::size_t> largest_message;
+
+  std::size_t largestMessage(std::uint32_t connection) const
+  {
+    const auto it = largest_message.find(connection);
+    return it == largest_message.end() ? 0 : it->second;
+  }
 };
 
 /// rosbag trusts the lengths a bag's records give: a header length of 4 GiB is allocated before
@@ -229,6 +253,10 @@ struct BagContents
 /// plausible, and every offset an index-data record gives must be the start of a
 /// message record of the chunk before it. A record cut off at the end of the file (a recorder that
 /// crashed) is left to rosbag, which says how to reindex.
+///
+/// The walk reads the file in place and allocates nothing per record (header fields are views
+/// into the bytes, the records' offsets a sorted vector), so that it costs a small part of what
+/// rosbag itself takes to open and read the bag (bench_retrain).
 class RecordFraming
 {
 public:
@@ -236,10 +264,11 @@ public:
 
   /// Walks the top-level records from begin, and checks that the positions rosbag jumps to (the
   /// bag header's index_pos, each chunk info's chunk_pos) are records of the walk.
-  void check(const std::string& bytes, std::size_t begin) const
+  BagFraming check(std::string_view bytes, std::size_t begin) const
   {
     Walk top;
-    walk(bytes, begin, "top-level", &top);
+    BagFraming framing;
+    walk(bytes, begin, "top-level", &top, &framing);
     for (const auto& [record, position, is_index] : top.jumps)
     {
       if (position == 0 && is_index)
@@ -250,9 +279,10 @@ public:
              "an index (at byte " + std::to_string(position) + "), but the file ends inside a record");
       if (position >= bytes.size())
         fail("top-level", record, "a position (" + std::to_string(position) + ") beyond the end of the file");
-      if (!top.ops.count(position))
+      if (find(top.ops, position) == top.ops.end())
         fail("top-level", record, "a position (" + std::to_string(position) + ") that is not the start of a record");
     }
+    return framing;
   }
 
 private:
@@ -261,21 +291,54 @@ private:
   static constexpr char kOpMessage = '\x02', kOpIndex = '\x04', kOpChunk = '\x05', kOpChunkInfo = '\x06',
                         kOpConnection = '\x07';
 
+  /// Each whole record's start and op, in the order of the walk, which is that of the offsets.
+  using Ops = std::vector<std::pair<std::size_t, char>>;
+
   struct Walk
   {
-    std::map<std::size_t, char> ops;                          ///< each whole record's start and op
+    Ops ops;
     std::vector<std::tuple<std::size_t, std::size_t, bool>> jumps;  ///< (record, position it names, index_pos)
-    bool complete = true;                                     ///< no cut-off tail
+    bool complete = true;                                           ///< no cut-off tail
   };
 
+  /// A record header's fields as (name, value) views into the bytes. rosbag parses them into a
+  /// map, so of two fields of one name the last one counts, as value() returns it.
+  class Fields
+  {
+  public:
+    std::optional<std::string_view> value(std::string_view name) const
+    {
+      std::optional<std::string_view> found;
+      for (const auto& [n, v] : fields_)
+        if (n == name)
+          found = v;
+      return found;
+    }
+    void clear() { fields_.clear(); }
+    void add(std::string_view name, std::string_view value) { fields_.emplace_back(name, value); }
+
+  private:
+    std::vector<std::pair<std::string_view, std::string_view>> fields_;
+  };
+
+  static Ops::const_iterator find(const Ops& ops, std::size_t offset)
+  {
+    const auto it = std::lower_bound(ops.begin(), ops.end(), offset,
+                                     [](const std::pair<std::size_t, char>& op, std::size_t o) { return op.first < o; });
+    return it != ops.end() && it->first == offset ? it : ops.end();
+  }
+
   /// Walks the records of bytes from begin into out; chunks are walked in turn, and each
-  /// index-data record checked against the chunk before it.
-  void walk(const std::string& bytes, std::size_t begin, const char* where, Walk* out) const
+  /// index-data record checked against the chunk before it. Message records of a chunk count
+  /// into framing's largest message of their connection.
+  void walk(std::string_view bytes, std::size_t begin, const char* where, Walk* out, BagFraming* framing) const
   {
     std::size_t at = begin;
     std::size_t chunk_at = 0;
-    std::map<std::size_t, char> chunk_ops;  // the records of the last chunk, by offset
+    Walk chunk;  // the records of the last chunk
     bool chunk_seen = false;
+    Fields fields;
+    std::string decompressed;
     while (at < bytes.size())
     {
       if (bytes.size() - at < 4)
@@ -286,11 +349,11 @@ private:
       if (bytes.size() - at - 4 < header_length)
         return void(out->complete = false);  // rosbag's read of the header fails before it parses it
       // rosbag parses a whole header even when the file ends right after it.
-      const std::map<std::string, std::string> fields = headerFields(bytes.substr(at + 4, header_length), where, at);
+      headerFields(bytes.substr(at + 4, header_length), where, at, "header", &fields);
       // rosbag jumps to these whatever the record's data, even one that runs past the file.
       for (const char* name : { "index_pos", "chunk_pos" })
-        if (fields.count(name))
-          out->jumps.emplace_back(at, field(fields, name, 8, where, at), std::string(name) == "index_pos");
+        if (fields.value(name))
+          out->jumps.emplace_back(at, field(fields, name, 8, where, at), std::string_view(name) == "index_pos");
       if (bytes.size() - at - 4 - header_length < 4)
         return void(out->complete = false);
       const std::size_t data_at = at + 4 + header_length + 4;
@@ -299,69 +362,82 @@ private:
         fail(where, at, "a record of " + std::to_string(data_length) + " data bytes");
       if (bytes.size() - data_at < data_length)
         return void(out->complete = false);
-      const auto op = fields.find("op");
-      const char code = op == fields.end() || op->second.size() != 1 ? '\0' : op->second[0];
-      out->ops[at] = code;  // a whole record, fields within its header: rosbag may jump here
+      const std::optional<std::string_view> op = fields.value("op");
+      const char code = !op || op->size() != 1 ? '\0' : (*op)[0];
+      out->ops.emplace_back(at, code);  // a whole record, fields within its header: rosbag may jump here
+      const std::string_view data = bytes.substr(data_at, data_length);
       if (code == kOpChunk)
       {
-        Walk chunk;
-        walk(chunkBytes(bytes.substr(data_at, data_length), fields, at), 0, "chunk", &chunk);
+        chunk.ops.clear();
+        chunk.jumps.clear();
+        chunk.complete = true;
+        walk(chunkBytes(data, fields, at, &decompressed), 0, "chunk", &chunk, framing);
         if (!chunk.complete)
           fail(where, at, "a chunk whose last record runs past the chunk");
         chunk_at = at;
-        chunk_ops = std::move(chunk.ops);
         chunk_seen = true;
       }
+      else if (code == kOpMessage)
+      {
+        const std::optional<std::string_view> connection = fields.value("conn");
+        if (connection && connection->size() == 4)  // else rosbag refuses the record itself
+        {
+          std::size_t& largest = framing->largest_message[std::uint32_t(word(*connection, 0))];
+          largest = std::max(largest, data_length);
+        }
+      }
       else if (code == kOpConnection)  // its data is the connection's header, which rosbag parses as trusted
-        headerFields(bytes.substr(data_at, data_length), where, at, "connection header");
+      {
+        Fields connection_header;
+        headerFields(data, where, at, "connection header", &connection_header);
+      }
       else if (code == kOpChunkInfo)
         checkChunkInfo(fields, data_length, where, at);
       else if (code == kOpIndex)
       {
         if (!chunk_seen)
           fail(where, at, "an index-data record before any chunk");
-        checkIndex(fields, bytes.substr(data_at, data_length), chunk_ops, chunk_at, where, at);
+        checkIndex(fields, data, chunk.ops, chunk_at, where, at);
       }
       at = data_at + data_length;
     }
   }
 
-  /// A chunk's records as rosbag will see them: uncompressed, or decompressed to the size the
-  /// chunk gives (rosbag reads into a buffer of that size whatever the decompressor produced).
-  std::string chunkBytes(const std::string& data, const std::map<std::string, std::string>& fields,
-                         std::size_t at) const
+  /// A chunk's records as rosbag will see them: uncompressed, or decompressed (into *buffer) to
+  /// the size the chunk gives (rosbag reads into a buffer of that size whatever the decompressor
+  /// produced).
+  std::string_view chunkBytes(std::string_view data, const Fields& fields, std::size_t at, std::string* buffer) const
   {
-    const auto compression = fields.find("compression");
-    if (compression == fields.end())
+    const std::optional<std::string_view> compression = fields.value("compression");
+    if (!compression)
       fail("top-level", at, "a chunk without a compression field");
-    if (compression->second == "none")
+    if (*compression == "none")
       return data;
     const std::size_t size = field(fields, "size", 4, "top-level", at);
     if (size > kMaxData)
       fail("top-level", at, "a chunk of " + std::to_string(size) + " uncompressed bytes");
-    std::string out(size, '\0');
+    buffer->assign(size, '\0');
     unsigned int produced = static_cast<unsigned int>(size);
-    std::string in = data;  // both decompressors take a non-const input
+    std::string in(data);  // both decompressors take a non-const input
     bool ok = false;
-    if (compression->second == "bz2")
-      ok = BZ2_bzBuffToBuffDecompress(out.data(), &produced, in.data(), static_cast<unsigned int>(in.size()), 0, 0) ==
-           BZ_OK;
-    else if (compression->second == "lz4")
-      ok = roslz4_buffToBuffDecompress(in.data(), static_cast<unsigned int>(in.size()), out.data(), &produced) ==
+    if (*compression == "bz2")
+      ok = BZ2_bzBuffToBuffDecompress(buffer->data(), &produced, in.data(), static_cast<unsigned int>(in.size()), 0,
+                                      0) == BZ_OK;
+    else if (*compression == "lz4")
+      ok = roslz4_buffToBuffDecompress(in.data(), static_cast<unsigned int>(in.size()), buffer->data(), &produced) ==
            ROSLZ4_OK;
     else
-      fail("top-level", at, "a chunk compressed as \"" + compression->second + "\" (rosbag knows none, bz2, lz4)");
+      fail("top-level", at, "a chunk compressed as \"" + std::string(*compression) + "\" (rosbag knows none, bz2, lz4)");
     if (!ok || produced != size)
       fail("top-level", at,
-           "a " + compression->second + " chunk that does not decompress to the " + std::to_string(size) +
+           "a " + std::string(*compression) + " chunk that does not decompress to the " + std::to_string(size) +
                " bytes it gives");
-    return out;
+    return *buffer;
   }
 
   /// A chunk-info record (version 1): `count` entries of (connection, message count), 8 bytes
   /// each. rosbag reads as many as `count` says and the next record from where that leaves it.
-  void checkChunkInfo(const std::map<std::string, std::string>& fields, std::size_t data_length, const char* where,
-                      std::size_t at) const
+  void checkChunkInfo(const Fields& fields, std::size_t data_length, const char* where, std::size_t at) const
   {
     if (field(fields, "ver", 4, where, at) != 1)
       fail(where, at, "a chunk-info record of a version other than 1");
@@ -374,9 +450,8 @@ private:
 
   /// An index-data record (version 1): count entries of (time, offset) for one connection, each
   /// offset that of a message record in the chunk before (connection records may precede it).
-  void checkIndex(const std::map<std::string, std::string>& fields, const std::string& data,
-                  const std::map<std::size_t, char>& chunk_ops, std::size_t chunk_at, const char* where,
-                  std::size_t at) const
+  void checkIndex(const Fields& fields, std::string_view data, const Ops& chunk_ops, std::size_t chunk_at,
+                  const char* where, std::size_t at) const
   {
     if (field(fields, "ver", 4, where, at) != 1)
       fail(where, at, "an index-data record of a version other than 1");
@@ -388,11 +463,12 @@ private:
                " bytes (12 per entry)");
     for (std::size_t e = 0; e < count; ++e)
     {
-      std::size_t offset = word(data, e * 12 + 8);
-      auto record = chunk_ops.find(offset);
+      const std::size_t offset = word(data, e * 12 + 8);
+      auto record = find(chunk_ops, offset);
+      const bool starts_a_record = record != chunk_ops.end();
       while (record != chunk_ops.end() && record->second == kOpConnection)
         ++record;
-      if (chunk_ops.find(offset) == chunk_ops.end() || record == chunk_ops.end() || record->second != kOpMessage)
+      if (!starts_a_record || record == chunk_ops.end() || record->second != kOpMessage)
         fail(where, at,
              "an index entry (" + std::to_string(e) + ") at offset " + std::to_string(offset) +
                  " that is not a message record of the chunk at byte " + std::to_string(chunk_at));
@@ -400,19 +476,19 @@ private:
   }
 
   /// A little-endian unsigned field of the given width; refused when it has another.
-  std::size_t field(const std::map<std::string, std::string>& fields, const char* name, std::size_t width,
-                    const char* where, std::size_t at) const
+  std::size_t field(const Fields& fields, const char* name, std::size_t width, const char* where,
+                    std::size_t at) const
   {
-    const auto value = fields.find(name);
-    if (value == fields.end() || value->second.size() != width)
+    const std::optional<std::string_view> value = fields.value(name);
+    if (!value || value->size() != width)
       fail(where, at, std::string("a field ") + name + " that is not " + std::to_string(width) + " bytes");
     std::size_t v = 0;
     for (std::size_t i = width; i-- > 0;)
-      v = (v << 8) | static_cast<unsigned char>(value->second[i]);
+      v = (v << 8) | static_cast<unsigned char>((*value)[i]);
     return v;
   }
 
-  static std::size_t word(const std::string& bytes, std::size_t at)
+  static std::size_t word(std::string_view bytes, std::size_t at)
   {
     std::size_t v = 0;
     for (int i = 3; i >= 0; --i)
@@ -420,22 +496,22 @@ private:
     return v;
   }
 
-  std::map<std::string, std::string> headerFields(const std::string& header, const char* where, std::size_t at,
-                                                  const std::string& what = "header") const
+  /// Splits a header into *fields; each must lie within the header and hold a '='.
+  void headerFields(std::string_view header, const char* where, std::size_t at, const char* what,
+                    Fields* fields) const
   {
-    std::map<std::string, std::string> fields;
+    fields->clear();
     for (std::size_t f = 0; f < header.size();)
     {
       if (header.size() - f < 4 || word(header, f) > header.size() - f - 4)
-        fail(where, at, "a " + what + " field that runs past its " + what);
-      const std::string field = header.substr(f + 4, word(header, f));
+        fail(where, at, std::string("a ") + what + " field that runs past its " + what);
+      const std::string_view field = header.substr(f + 4, word(header, f));
       const std::size_t eq = field.find('=');
-      if (eq == std::string::npos)
-        fail(where, at, "a " + what + " field without '='");
-      fields[field.substr(0, eq)] = field.substr(eq + 1);
+      if (eq == std::string_view::npos)
+        fail(where, at, std::string("a ") + what + " field without '='");
+      fields->add(field.substr(0, eq), field.substr(eq + 1));
       f += 4 + field.size();
     }
-    return fields;
   }
 
   [[noreturn]] void fail(const char* where, std::size_t at, const std::string& what) const
@@ -447,18 +523,62 @@ private:
   std::string path_;
 };
 
-void checkRecordFraming(const std::string& path)
+BagFraming checkRecordFraming(const std::string& path)
 {
-  std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const MappedFile file(path);
+  const std::string_view bytes = file.bytes();
   // rosbag scans the first line as "#ROS%s V%d.%d", so any word after "#ROS" passes it: only
   // the line rosbag writes is accepted here.
-  if (bytes.compare(0, 4, "#ROS") != 0)
-    return;  // rosbag says what it is not
-  static const std::string kMagic = "#ROSBAG V2.0\n";
-  if (bytes.compare(0, kMagic.size(), kMagic) != 0)
+  if (bytes.substr(0, 4) != "#ROS")
+    return {};  // rosbag says what it is not
+  static constexpr std::string_view kMagic = "#ROSBAG V2.0\n";
+  if (bytes.substr(0, kMagic.size()) != kMagic)
     throw std::runtime_error(path + ": not a readable bag (truncated or corrupt): its first line is not \"#ROSBAG V2.0\"");
-  RecordFraming(path).check(bytes, kMagic.size());
+  return RecordFraming(path).check(bytes, kMagic.size());
+}
+
+/// Decodes every message of the topic, in the order of the bag, and hands it to
+/// visit(message_instance, message), the message in its Budgeted type: one decode, in place
+/// from rosbag's chunk buffer, and nothing kept that visit does not keep. The budget of a
+/// message is what an honest message of its connection's largest size could take (the framing
+/// check measured them), so a damaged array length is refused before it is allocated.
+template <class Message, class Visit>
+void forEachMessage(const rosbag::Bag& bag, const std::string& path, const std::string& topic,
+                    const BagFraming& framing, Visit visit)
+{
+  using Decoded = typename Budgeted<Message>::type;
+  rosbag::View view(bag, rosbag::TopicQuery(topicNames(topic)));
+  requireType<Message>(view, path);
+  std::size_t largest = 0;
+  for (const rosbag::ConnectionInfo* c : view.getConnections())
+    largest = std::max(largest, framing.largestMessage(c->id));
+  const std::size_t budget = 16 * largest + (std::size_t(1) << 16);
+  for (const rosbag::MessageInstance& m : view)
+  {
+    const auto where = [&] {
+      return path + ": topic " + m.getTopic() + ": message at t = " + std::to_string(m.getTime().toSec()) + " s";
+    };
+    boost::shared_ptr<Decoded> msg;
+    try
+    {
+      const BudgetScope scope(budget);
+      msg = m.instantiate<Decoded>();
+    }
+    catch (const ros::Exception& e)  // the bytes do not decode as the connection's declared type
+    {
+      throw std::runtime_error(where() + " does not decode as " + ros::message_traits::DataType<Message>::value() +
+                               " (" + e.what() +
+                               "): it is damaged, or was written with another type on the same connection");
+    }
+    catch (const std::bad_alloc&)  // a claimed array length beyond the message's bytes (or memory)
+    {
+      throw std::runtime_error(where() + " claims an array larger than the message (" + std::to_string(m.size()) +
+                               " bytes): the bag is damaged");
+    }
+    if (!msg)  // requireType() checked the connections; rosbag checks them again
+      throw std::runtime_error(where() + " is not a " + ros::message_traits::DataType<Message>::value());
+    visit(m, *msg);
+  }
 }
 
 /// Runs body on the opened bag, turning rosbag's exceptions, which can also come from reading
@@ -469,12 +589,12 @@ auto withBag(const std::string& path, Body body)
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error))
     throw std::runtime_error(path + ": no such bag file");
-  checkRecordFraming(path);
+  const BagFraming framing = checkRecordFraming(path);
   try
   {
     rosbag::Bag bag;
     bag.open(path, rosbag::bagmode::Read);
-    return body(bag);
+    return body(bag, framing);
   }
   catch (const rosbag::BagUnindexedException&)
   {
@@ -497,11 +617,24 @@ std::size_t countTopic(const rosbag::Bag& bag, const std::string& path, const st
 BagContents readBag(const std::string& path, const BagRequirements& requirements, const BagTopics& topics,
                     bool reference_required_here)
 {
-  return withBag(path, [&](const rosbag::Bag& bag) {
+  return withBag(path, [&](const rosbag::Bag& bag, const BagFraming& framing) {
     BagContents contents;
-    contents.samples = readTopic<FeatureTrajectorySample>(bag, path, topics.trajectory_samples);
-    contents.references = readTopic<ReferenceTrajectories>(bag, path, topics.reference_trajectories);
-    contents.states = readTopic<ServoState>(bag, path, topics.servo_state);
+    forEachMessage<FeatureTrajectorySample>(bag, path, topics.trajectory_samples, framing,
+                                            [&](const rosbag::MessageInstance&, const auto& sample) {
+                                              contents.samples.push_back(fromMsg(sample));
+                                            });
+    // One message per latched connection: after the budgeted decode has shown its lengths honest,
+    // it is decoded again into the type the conversions take.
+    forEachMessage<ReferenceTrajectories>(bag, path, topics.reference_trajectories, framing,
+                                          [&](const rosbag::MessageInstance& m, const auto&) {
+                                            contents.references.push_back(m.instantiate<ReferenceTrajectories>());
+                                          });
+    forEachMessage<ServoState>(bag, path, topics.servo_state, framing,
+                               [&](const rosbag::MessageInstance&, const auto& state) {
+                                 std::vector<std::size_t>& trials = contents.trials_in_d_to_t;
+                                 if (state.phase == ServoState::D_TO_T && (trials.empty() || trials.back() != state.trial))
+                                   trials.push_back(state.trial);
+                               });
     if (requirements.trajectory_samples && contents.samples.empty())
       failMissing<FeatureTrajectorySample>(bag, path, topics.trajectory_samples,
                                            "so it holds no D->T samples to retrain from open loop (record the "
@@ -529,7 +662,7 @@ std::vector<BagInventory> inspectBags(const std::vector<std::string>& paths, con
 {
   std::vector<BagInventory> inventories;
   for (const std::string& path : paths)
-    inventories.push_back(withBag(path, [&](const rosbag::Bag& bag) {
+    inventories.push_back(withBag(path, [&](const rosbag::Bag& bag, const BagFraming&) {
       BagInventory inventory;
       inventory.path = path;
       inventory.trajectory_samples = countTopic<FeatureTrajectorySample>(bag, path, topics.trajectory_samples);
@@ -551,7 +684,7 @@ RetrainingInput readRetrainingBags(const std::vector<std::string>& paths, const 
     const std::string& path = paths[b];
     // With several bags, one holding the library is enough (checked after the loop).
     const bool reference_required_here = requirements.reference_trajectories && paths.size() == 1;
-    const BagContents contents = readBag(path, requirements, topics, reference_required_here);
+    BagContents contents = readBag(path, requirements, topics, reference_required_here);
 
     const std::string reference_where = path + ", topic " + topics.reference_trajectories;
     std::optional<ReferenceLibrary> library;
@@ -583,22 +716,19 @@ RetrainingInput readRetrainingBags(const std::vector<std::string>& paths, const 
                                      describeStart(input.library->starts[i]) + " in " + input.library_bag);
     }
 
-    std::vector<learning::TrajectorySample> samples;
-    samples.reserve(contents.samples.size());
-    for (const FeatureTrajectorySample::ConstPtr& m : contents.samples)
-      samples.push_back(fromMsg(*m));
+    const std::vector<learning::TrajectorySample> samples = std::move(contents.samples);
     const std::string source = path + ", topic " + topics.trajectory_samples;
     std::vector<learning::RecordedSegment> segments = learning::splitIntoSegments(samples, source);
 
     // A trial the controller ran in D_TO_T without a recorded sample is a hole in the data.
     std::set<std::size_t> trials_with_samples;
-    for (const learning::TrajectorySample& s : samples)
-      trials_with_samples.insert(s.trial);
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      if (i == 0 || samples[i].trial != samples[i - 1].trial)
+        trials_with_samples.insert(samples[i].trial);
     std::set<std::size_t> reported;
-    for (const ServoState::ConstPtr& state : contents.states)
-      if (state->phase == ServoState::D_TO_T && !trials_with_samples.count(state->trial) &&
-          reported.insert(state->trial).second)
-        segments.push_back(learning::RecordedSegment{ source + " (servo_state shows the trial in D_TO_T)", state->trial, 0, {} });
+    for (const std::size_t trial : contents.trials_in_d_to_t)
+      if (!trials_with_samples.count(trial) && reported.insert(trial).second)
+        segments.push_back(learning::RecordedSegment{ source + " (servo_state shows the trial in D_TO_T)", trial, 0, {} });
 
     input.samples += samples.size();
     for (learning::RecordedSegment& s : segments)

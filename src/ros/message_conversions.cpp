@@ -214,20 +214,6 @@ FeatureTrajectorySample toMsg(const learning::TrajectorySample& s, const std_msg
   return msg;
 }
 
-learning::TrajectorySample fromMsg(const FeatureTrajectorySample& msg)
-{
-  learning::TrajectorySample s;
-  s.trial = msg.trial;
-  s.trajectory_class = msg.trajectory_class;
-  s.t = msg.t;
-  s.time_since_d = msg.time_since_d;
-  s.f3 = msg.f3;
-  s.f3_reference = msg.f3_reference;
-  s.delta_f3_at_d = msg.delta_f3;
-  s.commanded_dx3 = msg.commanded_dx3;
-  return s;
-}
-
 CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info)
 {
   CameraIntrinsics k;

@@ -48,7 +48,21 @@ control::ServoStatus fromMsg(const ServoState& msg);
 /// Field for field and lossless both ways, so that a bag of these messages replays to the same
 /// weights as the online trial that recorded it.
 FeatureTrajectorySample toMsg(const learning::TrajectorySample& sample, const std_msgs::Header& header);
-learning::TrajectorySample fromMsg(const FeatureTrajectorySample& msg);
+/// For any allocator of the message's containers (bag_io decodes bags with one of its own).
+template <class Allocator>
+learning::TrajectorySample fromMsg(const FeatureTrajectorySample_<Allocator>& msg)
+{
+  learning::TrajectorySample s;
+  s.trial = msg.trial;
+  s.trajectory_class = msg.trajectory_class;
+  s.t = msg.t;
+  s.time_since_d = msg.time_since_d;
+  s.f3 = msg.f3;
+  s.f3_reference = msg.f3_reference;
+  s.delta_f3_at_d = msg.delta_f3;
+  s.commanded_dx3 = msg.commanded_dx3;
+  return s;
+}
 
 /// Intrinsics from the K matrix and size of a CameraInfo.
 /// @throws std::invalid_argument "camera_info: K: <field> ..." (checkIntrinsics()).
