@@ -89,9 +89,12 @@ CATKIN_SAN  := catkin_make -C $(WS_SAN) -j$(JOBS) -DCMAKE_BUILD_TYPE=RelWithDebI
                -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DCMAKE_CXX_FLAGS="$(SAN_FLAGS)" \
                -DCMAKE_EXE_LINKER_FLAGS="$(SAN_FLAGS)" -DCMAKE_SHARED_LINKER_FLAGS="$(SAN_FLAGS)" \
                -DFVS_FUZZ=ON -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3
-# Gtests that need no ROS master but run no tool and no core code of their own: not rebuilt
-# under the sanitizers (test-sanitize runs every other gtest, i.e. not the rostests).
-SAN_SKIP    := test_parameter_defaults test_exact_stamp_pairing
+# Gtests not rebuilt under the sanitizers (test-sanitize runs every other gtest, i.e. not the
+# rostests): two that run no tool and no core code of their own, and test_experiments, whose
+# tool runs the servo loop that test_baselines, test_free_camera and test_sim run under the
+# sanitizers too, and which alone took 137 s of the sanitized run (CI budget,
+# docs/sanitizers_and_fuzzing.md).
+SAN_SKIP    := test_parameter_defaults test_exact_stamp_pairing test_experiments
 SAN_OPTIONS := ASAN_SYMBOLIZER_PATH=$(LLVM_BIN)/llvm-symbolizer \
   LSAN_OPTIONS=suppressions=$(CURDIR)/test/sanitize/lsan.supp:print_suppressions=0
 SAN_ENV     := ROS_HOME=$(WS_SAN)/ros_home $(SAN_OPTIONS) \
@@ -118,7 +121,7 @@ test-sanitize: sanitize-configure
 	  { grep -E -A5 'error|Error' $(WS_SAN)/build.log | head -60; exit 1; }
 	@rm -rf $(WS_SAN)/build/test_results $(SAN_REPORTS) && mkdir -p $(SAN_REPORTS) $(WS_SAN)/ros_home
 	@echo "running them (log: $(WS_SAN)/run_tests.log)"
-	@$(SAN_ENV) $(MAKE) -C $(WS_SAN)/build -j1 $$(sed 's/^/run_tests_fuzzy_visual_servo_gtest_/' $(WS_SAN)/tests.txt) \
+	@$(SAN_ENV) $(MAKE) -C $(WS_SAN)/build -j$(JOBS) $$(sed 's/^/run_tests_fuzzy_visual_servo_gtest_/' $(WS_SAN)/tests.txt) \
 	  > $(WS_SAN)/run_tests.log 2>&1 || { tail -50 $(WS_SAN)/run_tests.log; exit 1; }
 	@/usr/bin/python3 scripts/summarize_test_results.py $(WS_SAN)/build/test_results || true
 	@if [ -n "$$(ls -A $(SAN_REPORTS))" ]; then for r in $(SAN_REPORTS)/*; do echo "== $$r"; head -60 "$$r"; done; \

@@ -5,6 +5,7 @@
 
 #include "fuzzy_visual_servo/io/yaml_io.h"
 #include "fuzzy_visual_servo/learning/retraining.h"
+#include "report_support.h"
 
 namespace fuzzy_visual_servo
 {
@@ -12,7 +13,7 @@ namespace experiments
 {
 namespace
 {
-constexpr double kMillimetre = 1000.0;  // [mm/m]
+using report_support::kMillimetre;
 const std::string kConstantPrefix = "constant:";
 }  // namespace
 

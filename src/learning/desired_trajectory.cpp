@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "fuzzy_visual_servo/io/yaml_io.h"
+#include "value_errors.h"
 
 namespace fuzzy_visual_servo
 {
@@ -14,16 +15,8 @@ namespace learning
 {
 namespace
 {
-[[noreturn]] void fail(const std::string& owner, const std::string& field, const std::string& message)
-{
-  throw std::invalid_argument(owner + ": " + field + ": " + message);
-}
-
-// Number in a message; formatDouble() refuses the non-finite values a message may have to show.
-std::string text(double value)
-{
-  return std::isfinite(value) ? io::formatDouble(value) : std::to_string(value);
-}
+using value_errors::fail;
+using value_errors::text;
 
 std::string indexed(const std::string& field, std::size_t i)
 {

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "fuzzy_visual_servo/io/yaml_io.h"
+#include "value_errors.h"
 
 namespace fuzzy_visual_servo
 {
@@ -14,15 +15,8 @@ namespace learning
 {
 namespace
 {
-std::string text(double value)
-{
-  return std::isfinite(value) ? io::formatDouble(value) : std::to_string(value);
-}
-
-[[noreturn]] void fail(const std::string& owner, const std::string& field, const std::string& message)
-{
-  throw std::invalid_argument(owner + ": " + field + ": " + message);
-}
+using value_errors::fail;
+using value_errors::text;
 
 void checkApproachAreas(const std::string& owner, double f3_at_d, double f3_at_t)
 {

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "fuzzy_visual_servo/io/yaml_io.h"
+#include "value_errors.h"
 
 namespace fuzzy_visual_servo
 {
@@ -17,12 +18,7 @@ namespace learning
 {
 namespace
 {
-// Number in a message; formatDouble() refuses the non-finite values a recording may hold.
-std::string text(double value)
-{
-  return std::isfinite(value) ? io::formatDouble(value) : std::to_string(value);
-}
-
+using value_errors::text;
 [[noreturn]] void fail(const RecordedSegment& segment, const std::string& message)
 {
   throw std::invalid_argument(segment.describe() + ": " + message);

@@ -12,23 +12,14 @@
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 #include <LinearMath/btDefaultMotionState.h>
 
+#include "bullet_conversions.h"
+
 namespace fuzzy_visual_servo
 {
 namespace sim
 {
-namespace
-{
-btVector3 toBullet(const Eigen::Vector3d& v)
-{
-  return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z()));
-}
-
-Eigen::Vector3d fromBullet(const btVector3& v)
-{
-  return Eigen::Vector3d(v.x(), v.y(), v.z());
-}
-
-}  // namespace
+using bullet::fromBullet;
+using bullet::toBullet;
 
 struct BulletFreeCamera::Impl
 {

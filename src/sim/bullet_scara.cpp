@@ -7,23 +7,16 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLink.h>
 #include <Eigen/Eigenvalues>
 
+#include "bullet_conversions.h"
+
 namespace fuzzy_visual_servo
 {
 namespace sim
 {
 namespace
 {
-btVector3 toBullet(const Eigen::Vector3d& v)
-{
-  return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z()));
-}
-
-btQuaternion toBulletRotation(const Eigen::Matrix3d& r)
-{
-  const Eigen::Quaterniond q(r);
-  return btQuaternion(static_cast<btScalar>(q.x()), static_cast<btScalar>(q.y()), static_cast<btScalar>(q.z()),
-                      static_cast<btScalar>(q.w()));
-}
+using bullet::toBullet;
+using bullet::toBulletRotation;
 
 /// A rigid group of URDF links joined by fixed joints, moved by one actuated joint.
 struct Body
