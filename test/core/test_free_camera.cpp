@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "fuzzy_visual_servo/control/law_file.h"
+#include "fuzzy_visual_servo/experiments/ablation.h"
 #include "fuzzy_visual_servo/experiments/servo_runner.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
@@ -197,10 +198,15 @@ protected:
                                  rig->servoParameters(library->fullSpeedF3AtD()));
   }
 
-  experiments::ServoRun servo(const sim::CameraPose& start, const control::ServoParameters& parameters)
+  experiments::ServoRun servo(const sim::CameraPose& start, const control::ServoParameters& parameters,
+                              const char* network = "learned")
   {
-    experiments::ServoRunner runner(*rig, learned->set, *library, parameters);
-    return experiments::runServo(runner, start);
+    const learning::FmfnnSet networks =
+        experiments::chooseNetworks(experiments::NetworkChoice::parse(network), *learned, *library);
+    experiments::ServoRunner runner(*rig, networks, *library, parameters);
+    experiments::ServoRunOptions options;
+    options.library = &*library;  // for the F3 error along the desired trajectory
+    return experiments::runServo(runner, start, options);
   }
 
   std::unique_ptr<experiments::ExperimentRig> rig;
@@ -257,6 +263,28 @@ TEST_F(FreeCameraServo, PitchAndRollControlIsWhatLevelsTheCamera)
   // (The Z-Y-X roll moves a little as the heading turns about the rolled camera's y axis.)
   EXPECT_GT(run.metrics.final_roll_error, 0.9 * std::abs(start.roll));
   EXPECT_GT(run.metrics.finalAngleError(), 10.0 * kDegree);
+}
+
+TEST_F(FreeCameraServo, TheLearntNetworksAreWhatApproachesOnTheFreeCameraToo)
+{
+  // The ablation of the SCARA's AblationTest on the free camera, whose pitch and roll loops run
+  // beside the D->T approach: with Eq. (3)'s rules before learning, or a network that knows
+  // nothing (every weight 11 mm), in place of the learnt FMFNN, the F3 error along the desired
+  // trajectory, which the FMFNN is trained to minimise, is at least twice the learnt one's, from
+  // A1..A4 on average.
+  const std::vector<sim::CameraPose> starts = experiments::testStarts(rig->scenario());
+  const auto meanF3Error = [&](const char* network) {
+    double sum = 0.0;
+    for (const sim::CameraPose& start : starts)
+    {
+      const experiments::ServoMetrics m = servo(start, law("predictive"), network).metrics;
+      sum += std::isfinite(m.f3_rms_error_pct) ? m.f3_rms_error_pct : 1e9;
+    }
+    return sum / double(starts.size());
+  };
+  const double learnt = meanF3Error("learned");
+  for (const char* ablated : { "initial", "constant:11" })
+    EXPECT_LE(2.0 * learnt, meanF3Error(ablated)) << ablated << " against the learnt networks' " << learnt << " %";
 }
 
 TEST_F(FreeCameraServo, PredictiveLawLevelsSoonerThanThePapers)
