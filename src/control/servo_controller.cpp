@@ -279,8 +279,12 @@ void ServoController::advanceModel()
   pending_yaw_ = pending_yaw_ * keep + queued_.rotation.y();
   // Pitch and roll (0 where not actuated: limit() commands none) run out the same way; the
   // frames of the model turn with the heading only, the larger and the only one on the SCARA.
-  pending_pitch_ = pending_pitch_ * keep + queued_.rotation.x();
-  pending_roll_ = pending_roll_ * keep + queued_.rotation.z();
+  // Without the model (its ablation) both stay 0: taken as executed the moment they are commanded.
+  if (parameters_.model_pending_pitch_and_roll)
+  {
+    pending_pitch_ = pending_pitch_ * keep + queued_.rotation.x();
+    pending_roll_ = pending_roll_ * keep + queued_.rotation.z();
+  }
 }
 
 ServoController::Geometry ServoController::predictedGeometry(const estimation::FuzzyEstimate& e) const

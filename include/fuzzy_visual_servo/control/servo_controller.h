@@ -78,6 +78,11 @@ struct ServoParameters
   /// Robot model of the predictive law: the motion already commanded but not yet seen.
   double lag_pole = 6.5;             ///< each axis follows its commands as a/(s + a) (Fig. 6) [1/s]
   double sample_period = 0.16;       ///< visual sampling period [s]
+  /// The predictive law's model of the pitch and roll still under way, where they are actuated
+  /// (docs/paper_notes.md, Eq. 23). Off only for its ablation: the model then takes them as
+  /// executed at once, as it did before the free camera (the pitch rang and ended 0.85-0.93 deg
+  /// off); not a ROS parameter.
+  bool model_pending_pitch_and_roll = true;
 };
 
 /// What the controller knows after a sample, for ServoState and the experiments.
