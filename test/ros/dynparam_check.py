@@ -37,6 +37,17 @@ class Latest:
         self.messages = []
         self.sub = rospy.Subscriber(topic, kind, self.messages.append, queue_size=100)
 
+    def stamped(self, stamp, timeout=10.0):
+        """The message of this stamp: it may come after a message of another topic that was
+        published after it (each topic has a connection of its own)."""
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            found = [m for m in self.messages if m.header.stamp == stamp]
+            if found:
+                return found[0]
+            time.sleep(0.01)
+        return None
+
     def after(self, count=3, timeout=30.0):
         """`count` messages received after this call."""
         start = len(self.messages)
@@ -86,16 +97,13 @@ class Dynparam(unittest.TestCase):
         for correct in ("true", "false"):
             dynparam("/fuzzy_estimator", "perspective_size_correction", correct)
             time.sleep(0.5)
-            pairs = {}
-            for f in self.features.after(5):
-                pairs[f.header.stamp] = f.f3
             estimates = [e for e in self.estimates.after(5) if e.valid]
             self.assertTrue(estimates)
             # F3_hat / F3 of an image: what the correction divides by.
             e = estimates[-1]
-            f3 = [m.f3 for m in self.features.messages if m.header.stamp == e.header.stamp]
-            self.assertTrue(f3, "no features of the estimate's image")
-            ratios[correct] = e.f3_hat / f3[0]
+            features = self.features.stamped(e.header.stamp)
+            self.assertIsNotNone(features, "no features of the estimate's image")
+            ratios[correct] = e.f3_hat / features.f3
         dynparam("/fuzzy_estimator", "perspective_size_correction", "true")
         self.assertGreater(abs(ratios["true"] - ratios["false"]), 1e-5, ratios)
 
