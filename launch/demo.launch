@@ -49,6 +49,7 @@
   </include>
   <include if="$(arg rviz)" file="$(find fuzzy_visual_servo)/launch/view.launch">
     <arg name="markers" value="false"/>
+    <arg name="urdf" value="$(find fuzzy_visual_servo)/urdf/$(arg robot).urdf"/>
   </include>
 
   <!-- The recorder stops (and closes the bag) with the launch. -->

@@ -17,6 +17,9 @@
 
   <param if="$(eval arg('manager') == '')" name="/use_sim_time" value="true"/>
   <param if="$(eval arg('robot') == 'scara')" name="robot_description" textfile="$(arg urdf)"/>
+  <!-- rviz's RobotModel of the free camera: its one link, which the simulator places on TF. -->
+  <param if="$(eval arg('robot') == 'free_camera')" name="robot_description"
+         textfile="$(find fuzzy_visual_servo)/urdf/free_camera.urdf"/>
   <node pkg="nodelet" type="nodelet" name="scara_sim" args="$(arg command) fuzzy_visual_servo/ScaraSim $(arg manager) $(arg bond_flag)">
     <rosparam command="load" file="$(arg params)"/>
     <param name="scenario_file" value="$(arg scenario)"/>

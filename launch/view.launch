@@ -6,7 +6,7 @@
   <arg name="markers" default="true" doc="start the ServoMarkers nodelet here (false when the pipeline already runs it)"/>
   <arg name="rviz" default="true" doc="false: everything but rviz, for a viewer of your own (the bag-playback test embeds rviz)"/>
   <arg name="use_sim_time" default="true"/>
-  <arg name="urdf" default="$(find fuzzy_visual_servo)/urdf/scara.urdf"/>
+  <arg name="urdf" default="$(find fuzzy_visual_servo)/urdf/scara.urdf" doc="the robot rviz draws: urdf/scara.urdf, or urdf/free_camera.urdf for the free camera"/>
   <arg name="config" default="$(find fuzzy_visual_servo)/rviz/fuzzy_visual_servo.rviz"/>
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <param name="robot_description" textfile="$(arg urdf)"/>
