@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -414,16 +415,49 @@ std::string emittedText(const YAML::Emitter& out)
   return std::string(out.c_str()) + "\n";
 }
 
-std::string readTextFile(const std::string& path)
+std::string readTextFile(const std::string& path, std::size_t max_bytes)
 {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
+  // Opened without blocking (a FIFO with no writer would block open() and read() for ever, and
+  // with them the nodelet's callback, issue 26), then checked on the descriptor itself, so the
+  // file checked is the file read.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0)
     throw std::runtime_error(systemError(path, "cannot open for reading"));
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  if (in.bad())
-    throw std::runtime_error(systemError(path, "cannot read"));
-  return contents.str();
+  struct Closer
+  {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{ fd };
+  struct stat st;
+  if (::fstat(fd, &st) != 0)
+    throw std::runtime_error(systemError(path, "cannot stat"));
+  if (!S_ISREG(st.st_mode))
+    throw std::runtime_error(path + ": not a regular file (" +
+                             (S_ISDIR(st.st_mode)  ? "a directory" :
+                              S_ISFIFO(st.st_mode) ? "a FIFO" :
+                              S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device" :
+                              S_ISSOCK(st.st_mode) ? "a socket" : "not a file") +
+                             "), refused");
+  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes)
+    throw std::runtime_error(path + ": " + std::to_string(st.st_size) + " bytes, more than the " +
+                             std::to_string(max_bytes) + " bytes a table or configuration file may have; refused");
+  std::string contents;
+  char buffer[65536];
+  for (;;)
+  {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n < 0)
+      throw std::runtime_error(systemError(path, "cannot read"));
+    if (n == 0)
+      break;
+    contents.append(buffer, static_cast<std::size_t>(n));
+    if (contents.size() > max_bytes)  // grew while being read
+      throw std::runtime_error(path + ": more than the " + std::to_string(max_bytes) +
+                               " bytes a table or configuration file may have; refused");
+  }
+  return contents;
 }
 
 void writeFileAtomically(const std::string& path, const std::string& contents)

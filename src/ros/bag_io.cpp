@@ -746,6 +746,19 @@ RetrainingInput readRetrainingBags(const std::vector<std::string>& paths, const 
   return input;
 }
 
+namespace
+{
+/// A rosbag::Bag whose open() or close() threw while writing (a full disk, `ulimit -f`) is still
+/// open, and its destructor would close it again and throw out of a noexcept destructor:
+/// std::terminate, exit 134 (issue 26). Such a bag is parked here, reachable and never
+/// destroyed, until the process ends.
+void parkUnclosable(std::unique_ptr<rosbag::Bag> bag)
+{
+  static std::vector<std::unique_ptr<rosbag::Bag>>* const unclosable = new std::vector<std::unique_ptr<rosbag::Bag>>();
+  unclosable->push_back(std::move(bag));
+}
+}  // namespace
+
 BagWriter::BagWriter(const std::string& path, bool replace) : path_(path), active_path_(path + kActiveSuffix)
 {
   try
@@ -760,10 +773,12 @@ BagWriter::BagWriter(const std::string& path, bool replace) : path_(path), activ
   }
   try
   {
-    bag_.open(active_path_, rosbag::bagmode::Write);
+    bag_->open(active_path_, rosbag::bagmode::Write);
   }
   catch (const rosbag::BagException& e)
   {
+    parkUnclosable(std::move(bag_));
+    std::remove(active_path_.c_str());
     throw std::runtime_error(active_path_ + ": cannot create the bag: " + e.what());
   }
 }
@@ -774,11 +789,12 @@ BagWriter::~BagWriter()
     return;
   try
   {
-    bag_.close();
+    bag_->close();
   }
   catch (const std::exception&)
   {
     // Nothing to report from a destructor; the partial file goes anyway.
+    parkUnclosable(std::move(bag_));
   }
   std::remove(active_path_.c_str());
 }
@@ -787,7 +803,7 @@ void BagWriter::close()
 {
   try
   {
-    bag_.close();
+    bag_->close();
   }
   catch (const rosbag::BagException& e)
   {

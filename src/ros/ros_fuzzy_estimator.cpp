@@ -7,6 +7,7 @@
 #include "fuzzy_visual_servo/PoseEstimate.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 #include "fuzzy_visual_servo/ros/parameters.h"
+#include "fuzzy_visual_servo/ros/reload_service.h"
 
 namespace fuzzy_visual_servo
 {
@@ -23,11 +24,7 @@ RosFuzzyEstimator::RosFuzzyEstimator(ros::NodeHandle nh, ros::NodeHandle pnh)
   estimate_pub_ = nh_.advertise<PoseEstimate>("estimate", 10);
   features_sub_ =
       nh_.subscribe<ImageFeatures>("features", 10, [this](const ImageFeatures::ConstPtr& m) { featuresCb(*m); });
-  reload_srv_ = pnh_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
-      "reload_tables", [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-        res.success = reload(&res.message);
-        return true;
-      });
+  reload_srv_ = std::make_unique<OffPathTriggerService>(pnh_, "reload_tables", [this](std::string* m) { return reload(m); });
 }
 
 estimation::EstimatorTablePaths RosFuzzyEstimator::tablePaths() const
@@ -50,7 +47,7 @@ bool RosFuzzyEstimator::reload(std::string* message)
   }
   catch (const std::exception& e)
   {
-    *message = std::string("tables unchanged: ") + e.what();
+    *message = printableReply(std::string("tables unchanged: ") + e.what());
     ROS_ERROR_NAMED(name_, "reload_tables: %s", message->c_str());
     return false;
   }

@@ -14,6 +14,7 @@
 #include "fuzzy_visual_servo/learning/retraining.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 #include "fuzzy_visual_servo/ros/parameters.h"
+#include "fuzzy_visual_servo/ros/reload_service.h"
 
 namespace fuzzy_visual_servo
 {
@@ -67,7 +68,7 @@ RosServoController::RosServoController(ros::NodeHandle nh, ros::NodeHandle pnh)
   });
   start_srv_ = advertiseTrigger(pnh_, "start", [this](std::string* m) { return start(m); });
   stop_srv_ = advertiseTrigger(pnh_, "stop", [this](std::string* m) { return stop(m); });
-  reload_srv_ = advertiseTrigger(pnh_, "reload_tables", [this](std::string* m) { return reload(m); });
+  reload_srv_ = std::make_unique<OffPathTriggerService>(pnh_, "reload_tables", [this](std::string* m) { return reload(m); });
   save_srv_ = advertiseTrigger(pnh_, "save_tables", [this](std::string* m) { return save(m); });
 }
 
@@ -130,6 +131,7 @@ void RosServoController::publishReferenceTrajectories()
 void RosServoController::configure(const ServoControllerConfig& c)
 {
   std::lock_guard<std::mutex> lock(mutex_);
+  ++configure_generation_;
   control::ServoParameters p = session_->parameters();
   p.kp = c.kp;
   p.position_tolerance = c.position_tolerance;
@@ -179,18 +181,36 @@ bool RosServoController::stop(std::string* message)
 
 bool RosServoController::reload(std::string* message)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const control::ServoPhase phase = session_->controller().phase();
-  if (phase != control::ServoPhase::Idle && phase != control::ServoPhase::Arrived)
-  {
+  // On the service's own thread (OffPathTriggerService): the files are read without the lock the
+  // images take, and the new session is swapped in under it.
+  const auto busy = [&] {
+    const control::ServoPhase phase = session_->controller().phase();
+    if (phase == control::ServoPhase::Idle || phase == control::ServoPhase::Arrived)
+      return false;
     *message = std::string("tables unchanged: the servo is in ") + control::phaseName(phase) +
                "; call stop first, a servo keeps the tables it started with";
     ROS_ERROR_NAMED(name_, "reload_tables: %s", message->c_str());
-    return false;
+    return true;
+  };
+  control::ServoParameters tunable;
+  std::size_t trials = 0, generation = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (busy())
+      return false;
+    tunable = session_->parameters();
+    trials = session_->trial();
+    generation = configure_generation_;
   }
   try
   {
-    session_ = makeSession(session_->parameters(), session_->trial());
+    std::unique_ptr<control::ServoSession> fresh = makeSession(tunable, trials);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (busy())
+      return false;
+    if (generation != configure_generation_)  // reconfigured meanwhile: build on the new values
+      fresh = makeSession(session_->parameters(), session_->trial());
+    session_ = std::move(fresh);
     publishReferenceTrajectories();
     const control::ServoTablePaths& paths = session_->tables().paths;
     *message = "loaded " + paths.fmfnn + ", " + paths.trajectory_library + ", " + paths.range_table;
@@ -199,7 +219,7 @@ bool RosServoController::reload(std::string* message)
   }
   catch (const std::exception& e)
   {
-    *message = std::string("tables unchanged: ") + e.what();
+    *message = printableReply(std::string("tables unchanged: ") + e.what());
     ROS_ERROR_NAMED(name_, "reload_tables: %s", message->c_str());
     return false;
   }

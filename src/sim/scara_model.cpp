@@ -38,14 +38,19 @@ double yawOf(const Eigen::Matrix3d& r)
 }
 
 /// The 2 pi turn of a revolute angle that lies within [lower, upper] and nearest to seed.
+/// Bounded for any finite input: the angle is first reduced to the turn nearest the seed, so
+/// only the three turns around it are tried (a loop counting turns from the raw angle would
+/// never advance once the turn count passes 2^53, issue 26).
 bool nearestTurn(double angle, double seed, double lower, double upper, double* out)
 {
-  const double k0 = std::round((seed - angle) / (2.0 * M_PI));
+  if (!std::isfinite(angle) || !std::isfinite(seed))
+    return false;
+  const double near = seed + std::remainder(angle - seed, 2.0 * M_PI);
   bool found = false;
   double best = 0.0;
-  for (double k = k0 - 1.0; k <= k0 + 1.0; k += 1.0)
+  for (int k = -1; k <= 1; ++k)
   {
-    const double candidate = angle + 2.0 * M_PI * k;
+    const double candidate = near + 2.0 * M_PI * k;
     if (candidate < lower || candidate > upper)
       continue;
     if (!found || std::fabs(candidate - seed) < std::fabs(best - seed))
@@ -298,8 +303,10 @@ bool ScaraModel::inverse(const CameraPose& pose, const JointVector& seed, JointV
 {
   if (!pose.position.allFinite() || !std::isfinite(pose.yaw))
     return false;
-  // Heading of the flange frame (after the roll joint), and the roll axis point below it.
-  const double flange_yaw = pose.yaw - optical_yaw_in_flange_;
+  // Heading of the flange frame (after the roll joint), and the roll axis point below it; from
+  // the heading reduced to [-pi, pi], so that the joints of a huge heading are those of the
+  // heading the rest of the simulator takes it for (CameraPose::reduced()).
+  const double flange_yaw = pose.reduced().yaw - optical_yaw_in_flange_;
   const Eigen::Vector3d wrist = pose.position - rotZ(flange_yaw) * tail_.translation();
 
   const Eigen::Vector3d t0 = segment_[0].translation();
@@ -444,6 +451,14 @@ std::string describePose(const CameraPose& pose)
   if (pose.pitch != 0.0 || pose.roll != 0.0)
     s << ", pitch " << pose.pitch << " rad, roll " << pose.roll << " rad";
   return s.str();
+}
+
+CameraPose CameraPose::reduced() const
+{
+  CameraPose r = *this;
+  r.yaw = std::remainder(yaw, 2.0 * M_PI);
+  r.roll = std::remainder(roll, 2.0 * M_PI);
+  return r;
 }
 
 Eigen::Matrix3d CameraPose::rotation() const

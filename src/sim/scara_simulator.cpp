@@ -90,8 +90,9 @@ void ScaraSimulator::reset(const Eigen::Vector3d& camera_position, double yaw)
   reset(CameraPose::heading(camera_position, yaw));
 }
 
-void ScaraSimulator::reset(const CameraPose& pose)
+void ScaraSimulator::reset(const CameraPose& requested)
 {
+  const CameraPose pose = requested.reduced();
   if (free_)
   {
     if (!pose.allFinite() || !(std::fabs(pose.pitch) < 0.5 * M_PI))
@@ -157,8 +158,9 @@ double ScaraSimulator::nextTickTime() const
   return static_cast<double>(tick * steps_per_control_) * dt_;
 }
 
-const LinearMoveInfo& ScaraSimulator::beginMove(const CameraPose& target)
+const LinearMoveInfo& ScaraSimulator::beginMove(const CameraPose& requested)
 {
+  const CameraPose target = requested.reduced();
   JointVector q;
   if (!target.allFinite() || (!free_ && !model_.inverse(target, q_to_, &q)))
     throw std::invalid_argument("ScaraSimulator::startLinearMove: target " + describePose(target) + " is out of reach");

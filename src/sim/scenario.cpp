@@ -8,6 +8,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "fuzzy_visual_servo/io/yaml_io.h"
+
 namespace fuzzy_visual_servo
 {
 namespace sim
@@ -159,12 +161,7 @@ YAML::Node overlay(const YAML::Node& base, const YAML::Node& over)
 
 std::string readScenarioFile(const std::string& path)
 {
-  std::ifstream file(path);
-  if (!file)
-    throw std::runtime_error(path + ": cannot open scenario file");
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
+  return io::readTextFile(path);  // a regular file of bounded size, never a blocking FIFO
 }
 
 YAML::Node loadFileTree(const std::string& path, int depth)

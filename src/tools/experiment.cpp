@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <exception>
 #include <map>
 #include <sstream>
 
@@ -117,7 +118,11 @@ public:
       for (const char* law : { "paper", "predictive" })
         inputs_.push_back(o.path("--laws-dir", "config") + "/law_" + law + ".yaml");
     if (o.has("--out"))
+    {
       folder_ = o.get("--out", "");
+      if (folder_.empty())
+        throw fvs::tools::UsageError("--out: an empty path names no folder");
+    }
     else
       for (int n = 1; folder_.empty() || fs::exists(fs::symlink_status(folder_)); ++n)
         folder_ = fs::path("runs") / (name + "-" + std::to_string(n));
@@ -151,13 +156,37 @@ public:
       claim(folder_ / file);
   }
 
+  Outputs(const Outputs&) = delete;
+  Outputs& operator=(const Outputs&) = delete;
+
+  /// A subcommand that ends by an exception (a full disk, a failed run) leaves nothing new
+  /// behind: the files this object created and the folder, when it created it, are removed.
+  /// Files it replaced are already replaced (atomically) and stay.
+  ~Outputs()
+  {
+    if (std::uncaught_exceptions() <= exceptions_at_start_)
+      return;
+    std::error_code ignored;
+    for (const fs::path& path : created_)
+      fs::remove(path, ignored);
+    if (created_folder_)
+      fs::remove(folder_, ignored);  // only when empty
+  }
+
   /// Writes `text` to `file` in the output folder, creating the folder.
   void write(const std::string& file, const std::string& text) const
   {
     const fs::path path = folder_ / file;
     check(path.string(), inputs_, fvs::io::Replace::RegularFile, "output");
-    fs::create_directories(folder_);
+    if (!fs::exists(fs::symlink_status(folder_)))
+    {
+      fs::create_directories(folder_);
+      created_folder_ = true;
+    }
+    const bool is_new = !fs::exists(fs::symlink_status(path));
     fvs::io::writeFileAtomically(path.string(), text);
+    if (is_new)
+      created_.push_back(path);
   }
 
   const fs::path& folder() const { return folder_; }
@@ -188,6 +217,9 @@ private:
   fs::path folder_;
   std::string bag_;
   bool force_bag_ = false;
+  const int exceptions_at_start_ = std::uncaught_exceptions();
+  mutable std::vector<fs::path> created_;
+  mutable bool created_folder_ = false;
 };
 
 struct Setup

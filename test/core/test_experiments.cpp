@@ -640,6 +640,41 @@ TEST_F(ExperimentOutputs, ASubcommandThatFailsLeavesNothingBehind)
   EXPECT_EQ(entries(), before);
 }
 
+TEST_F(ExperimentOutputs, AFullDiskEndsInAnErrorAndLeavesNothingBehind)
+{
+  // Issue 26: with the file size limit of a full disk the bag's write threw out of rosbag's
+  // destructor (exit 134), and a failed CSV write left an empty output folder. Each now exits 1
+  // naming the file, and leaves no bag, no bag.active, no temporary file and no folder.
+  const std::set<std::string> before = entries();
+  // 4 KiB: the CSV (12 KiB) cannot be written; 50 KiB: the bag (180 KiB) cannot.
+  const std::string bag = " --bag " + (dir_ / "x.bag").string();
+  for (const auto& [extra, blocks] : std::vector<std::pair<std::string, int>>{ { "", 4 }, { bag, 4 }, { bag, 50 } })
+    {
+      const test_support::CommandResult r = test_support::runCommand(
+          "trap '' XFSZ; ulimit -f " + std::to_string(blocks) + "; " + std::string(EXPERIMENT_TOOL) +
+          " servo --start 0.13,0.585,0.108 --fmfnn " + kRules + "fmfnn.yaml" + common_ + " --out " +
+          (dir_ / "o").string() + extra);
+      EXPECT_EQ(r.status, 1) << blocks << " blocks" << extra << "\n" << r.output;
+      EXPECT_NE(r.output.find(dir_.string()), std::string::npos) << r.output;  // names the file
+      EXPECT_EQ(entries(), before) << blocks << " blocks" << extra;
+    }
+}
+
+TEST_F(ExperimentOutputs, AHugeStartHeadingIsBoundedWork)
+{
+  // Issue 26: `--start x,y,z,1e300` (and +-1e17) never returned. The heading is reduced like any
+  // other, so each answers at once: here the heading points away from the square, refused.
+  for (const char* yaw : { "1e300", "1e17", "-1e17" })
+  {
+    const test_support::CommandResult r = test_support::runCommand(
+        "timeout -s KILL 60 " + std::string(EXPERIMENT_TOOL) + " servo --start 0.13,0.585,0.108," + yaw +
+        " --fmfnn " + kRules + "fmfnn.yaml" + common_ + " --out " + (dir_ / "o").string());
+    EXPECT_EQ(r.status, 1) << yaw << "\n" << r.output;
+    EXPECT_NE(r.output.find("not in view"), std::string::npos) << r.output;
+  }
+  EXPECT_TRUE(entries().empty());
+}
+
 TEST_F(ExperimentOutputs, TablesThatDoNotBelongTogetherAreRefusedAsTheNodeletRefusesThem)
 {
   // Three networks for a library of four classes: accepted headless before, refused by the

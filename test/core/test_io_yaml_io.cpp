@@ -235,6 +235,34 @@ TEST_F(YamlIoTest, EmittedDoublesKeepFullPrecision)
     EXPECT_EQ(bitsOf(back[i]), bitsOf(doubles[i]));
 }
 
+TEST_F(YamlIoTest, OnlyARegularFileOfBoundedSizeIsRead)
+{
+  // Issue 26: a FIFO with no writer blocked the reader (and the nodelet serving images) for
+  // ever. A FIFO, a directory and a device are refused at once, saying which; so is a file over
+  // the size bound, and a file of exactly the bound is read.
+  const std::string fifo = path("table.fifo");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto refusal = [](const std::string& file, std::size_t max_bytes) {
+    try
+    {
+      readTextFile(file, max_bytes);
+    }
+    catch (const std::runtime_error& e)
+    {
+      return std::string(e.what());
+    }
+    return std::string("read");
+  };
+  EXPECT_NE(refusal(fifo, kMaxTextFileBytes).find(fifo + ": not a regular file (a FIFO)"), std::string::npos);
+  EXPECT_NE(refusal(directory, kMaxTextFileBytes).find("(a directory)"), std::string::npos);
+  EXPECT_NE(refusal("/dev/zero", kMaxTextFileBytes).find("(a device)"), std::string::npos);
+  const std::string file = path("sized.yaml");
+  writePlain(file, std::string(100, 'x'));
+  EXPECT_EQ(refusal(file, 100), "read");
+  EXPECT_NE(refusal(file, 99).find("100 bytes, more than the 99 bytes"), std::string::npos);
+  EXPECT_NE(refusal(path("missing.yaml"), 100).find("missing.yaml: cannot open"), std::string::npos);
+}
+
 TEST_F(YamlIoTest, AtomicWriteReplacesContentKeepsModeAndLeavesNoTemporary)
 {
   const std::string file = path("data.yaml");

@@ -183,6 +183,28 @@ TEST_F(ScaraModelTest, InverseKinematicsRejectsUnreachablePoses)
   EXPECT_EQ(q, untouched);
 }
 
+TEST_F(ScaraModelTest, InverseKinematicsOfAHugeHeadingIsBoundedAndThatOfItsReducedHeading)
+{
+  // Issue 26: a heading of 1e17 rad or more made the search over 2 pi turns loop for ever. Any
+  // finite heading now answers at once, with the joints of the same heading reduced to [-pi, pi].
+  CameraPose pose;
+  pose.position = Eigen::Vector3d(0.13, 0.585, 0.108);
+  for (double yaw : { 1e300, 1e17, -1e17, 4.0e15, -7.5 })
+  {
+    pose.yaw = yaw;
+    JointVector huge, reduced;
+    const bool reached = model_->inverse(pose, seed_, &huge);
+    ASSERT_EQ(reached, model_->inverse(pose.reduced(), seed_, &reduced)) << "yaw " << yaw;
+    if (reached)
+    {
+      EXPECT_LT((huge - reduced).norm(), 1e-9) << "yaw " << yaw;
+    }
+    EXPECT_LE(std::fabs(pose.reduced().yaw), M_PI) << "yaw " << yaw;
+  }
+  pose.yaw = 0.3;
+  EXPECT_EQ(pose.reduced().yaw, 0.3);  // the identity within [-pi, pi]
+}
+
 TEST_F(ScaraModelTest, MassMatrixIsSymmetricPositiveDefinite)
 {
   for (const JointVector& q : random_joints_)

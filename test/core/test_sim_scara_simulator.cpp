@@ -362,6 +362,24 @@ TEST_F(ScaraSimulatorTest, ObjectMovesAlongItsLineAtItsSpeed)
   EXPECT_GT(normal.head<2>().normalized().dot(to_camera.head<2>().normalized()), 0.99);
 }
 
+TEST_F(ScaraSimulatorTest, ResetToAHugeHeadingIsTheResetToItsReducedHeading)
+{
+  // Issue 26: reset (the scenario's start, --start, ScaraSim's reset service) with a heading of
+  // 1e300 or +-1e17 rad hung the simulator; it now resets to the same heading reduced to [-pi, pi].
+  for (double yaw : { 1e300, 1e17, -1e17 })
+  {
+    const CameraPose asked = CameraPose::heading(scenario_.start.position, yaw);
+    sim_->reset(asked);
+    const CameraPose huge = sim_->cameraPose();
+    sim_->reset(asked.reduced());
+    const CameraPose reduced = sim_->cameraPose();
+    EXPECT_LT((huge.position - reduced.position).norm(), 1e-9) << "yaw " << yaw;
+    EXPECT_NEAR(huge.yaw, reduced.yaw, 1e-9) << "yaw " << yaw;
+    EXPECT_LE(std::fabs(huge.yaw), M_PI) << "yaw " << yaw;
+    sim_->advance();  // and it simulates on from there
+  }
+}
+
 TEST_F(ScaraSimulatorTest, RejectsUnreachablePosesAndBadScenarios)
 {
   EXPECT_THROW(sim_->reset(Eigen::Vector3d(2.0, 0.0, 0.1), 0.0), std::invalid_argument);

@@ -4,7 +4,12 @@
 // that say valid with nothing usable in them, non-finite motions. Every bad image is answered
 // with features that are not valid and say why; nothing dies; and a servo from A1 afterwards
 // still arrives at T.
+#include <sys/stat.h>
+
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <future>
 #include <limits>
 #include <map>
 #include <string>
@@ -14,6 +19,7 @@
 #include <image_transport/image_transport.h>
 #include <ros/ros.h>
 #include <sensor_msgs/image_encodings.h>
+#include <std_srvs/Trigger.h>
 
 #include "fuzzy_visual_servo/CameraMotion.h"
 #include "fuzzy_visual_servo/ImageFeatures.h"
@@ -250,6 +256,77 @@ TEST_F(HostileInputs, UnderCameraFaultsTheServoArrivesOrStopsAndSaysLost)
   const auto& samples = run.samples;
   EXPECT_LT((samples.back().camera.position - samples[samples.size() - 4].camera.position).norm(), 1e-5)
       << "the camera still moves with the square gone";
+}
+
+/// Calls a Trigger service from its own thread; the answer, or "no answer" after `timeout` [s].
+std::pair<bool, std::string> triggerWithin(const std::string& service, double timeout)
+{
+  auto call = std::async(std::launch::async, [service] {
+    std_srvs::Trigger srv;
+    const bool called = ros::service::call(service, srv);
+    return std::make_pair(called && srv.response.success, srv.response.message);
+  });
+  if (call.wait_for(std::chrono::duration<double>(timeout)) != std::future_status::ready)
+  {
+    call.wait();  // the call cannot be abandoned; the test has failed by then
+    return { false, "no answer within " + std::to_string(timeout) + " s" };
+  }
+  return call.get();
+}
+
+TEST_F(HostileInputs, ReloadingFromAFifoOrADirectoryIsRefusedAtOnceAndNeverStallsTheImages)
+{
+  // Issue 26: a table parameter naming a FIFO made reload_tables block for ever on the callback
+  // that serves the images, and the pipeline with it. Now such a file is refused at once, on the
+  // service's own thread, with a message saying what it is, and the images flow meanwhile.
+  const std::string dir = "/tmp/fvs_reload_" + std::to_string(::getpid());
+  const std::string fifo = dir + "/table.yaml";
+  ASSERT_EQ(::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  ros::NodeHandle nh;
+  std::string yaw_table, fmfnn_file;
+  ASSERT_TRUE(nh.getParam("fuzzy_estimator/yaw_table", yaw_table));
+  ASSERT_TRUE(nh.getParam("servo_controller/fmfnn_file", fmfnn_file));
+
+  fvs::RosServoOptions options;
+  options.wall_timeout = 120.0;
+  fvs::RosServoRunner runner(nh_, scenario_, options);
+  ASSERT_EQ(runner.waitForPipeline(), "");
+  // The estimator reloads in any phase: during a servo, from a FIFO and from a directory.
+  std::vector<std::pair<bool, std::string>> replies;
+  auto reloads = std::async(std::launch::async, [&] {
+    for (const std::string& path : { fifo, dir })
+    {
+      nh.setParam("fuzzy_estimator/yaw_table", path);
+      replies.push_back(triggerWithin("fuzzy_estimator/reload_tables", 5.0));
+      ros::WallDuration(0.3).sleep();
+    }
+  });
+  const fvs::RosServoRun run = runner.servoFrom(scenario_.points.test_starts.at(0));
+  reloads.wait();
+  nh.setParam("fuzzy_estimator/yaw_table", yaw_table);
+  ASSERT_EQ(replies.size(), 2u);
+  EXPECT_FALSE(replies[0].first);
+  EXPECT_NE(replies[0].second.find("a FIFO"), std::string::npos) << replies[0].second;
+  EXPECT_FALSE(replies[1].first);
+  EXPECT_NE(replies[1].second.find("a directory"), std::string::npos) << replies[1].second;
+  // Every image of the servo was answered, one visual period apart, and it arrived on the old tables.
+  ASSERT_EQ(run.failure, "");
+  ASSERT_GT(run.samples.size(), 2u);
+  for (std::size_t i = 1; i < run.samples.size(); ++i)
+    EXPECT_LE(run.samples[i].time - run.samples[i - 1].time, 2.0 * scenario_.timing.visual_period + 1e-6)
+        << "sample " << i;
+  EXPECT_EQ(run.samples.back().status.phase, fvs::control::ServoPhase::Arrived);
+  // The controller reloads when idle (arrived now): refused at once too.
+  nh.setParam("servo_controller/fmfnn_file", fifo);
+  const auto controller = triggerWithin("servo_controller/reload_tables", 5.0);
+  nh.setParam("servo_controller/fmfnn_file", fmfnn_file);
+  EXPECT_FALSE(controller.first);
+  EXPECT_NE(controller.second.find("a FIFO"), std::string::npos) << controller.second;
+  // Both still serve afterwards from their own files.
+  EXPECT_TRUE(triggerWithin("fuzzy_estimator/reload_tables", 5.0).first);
+  EXPECT_TRUE(triggerWithin("servo_controller/reload_tables", 5.0).first);
+  ASSERT_EQ(::system(("rm -rf " + dir).c_str()), 0);
 }
 
 }  // namespace

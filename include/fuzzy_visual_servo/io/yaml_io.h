@@ -109,8 +109,15 @@ void emitDoubles(YAML::Emitter& out, const std::vector<double>& values);
 /// Emitted text of a complete document. @throws std::runtime_error when the emitter failed.
 std::string emittedText(const YAML::Emitter& out);
 
-/// Reads a whole file. @throws std::runtime_error naming the file when it cannot be read.
-std::string readTextFile(const std::string& path);
+/// The largest table, scenario or parameter file readTextFile() reads by default [bytes]. The
+/// package's own are under 30 KiB.
+constexpr std::size_t kMaxTextFileBytes = std::size_t(16) << 20;
+
+/// Reads a whole file, bounded work for any path: only a regular file of at most `max_bytes`
+/// (checked with fstat on the opened descriptor, opened without blocking). A FIFO, a directory,
+/// a device or a larger file is refused, saying which.
+/// @throws std::runtime_error naming the file when it cannot be read or is refused.
+std::string readTextFile(const std::string& path, std::size_t max_bytes = kMaxTextFileBytes);
 
 /// Replaces path by a file holding contents, atomically: writes a temporary file in the same
 /// directory, flushes it to disk and renames it over path. Readers see the old or the new file,

@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include <Eigen/Core>
@@ -100,7 +102,14 @@ public:
   template <class Message>
   void write(const std::string& topic, const ros::Time& time, const Message& msg)
   {
-    bag_.write(topic, time, msg);
+    try
+    {
+      bag_->write(topic, time, msg);
+    }
+    catch (const rosbag::BagException& e)
+    {
+      throw std::runtime_error(active_path_ + ": cannot write " + topic + ": " + e.what());
+    }
   }
 
   /// Writes the index and renames the file to its final path.
@@ -112,7 +121,8 @@ public:
 private:
   std::string path_;
   std::string active_path_;
-  rosbag::Bag bag_;
+  /// Never null. Held by pointer so that a Bag whose close() threw can be parked (~BagWriter).
+  std::unique_ptr<rosbag::Bag> bag_ = std::make_unique<rosbag::Bag>();
   bool closed_ = false;
 };
 

@@ -11,6 +11,7 @@
 #include "fuzzy_visual_servo/FuzzyEstimatorConfig.h"
 #include "fuzzy_visual_servo/ImageFeatures.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
+#include "fuzzy_visual_servo/ros/reload_service.h"
 
 namespace fuzzy_visual_servo
 {
@@ -37,7 +38,8 @@ private:
   std::unique_ptr<dynamic_reconfigure::Server<FuzzyEstimatorConfig>> reconfigure_;
   ros::Publisher estimate_pub_;
   ros::Subscriber features_sub_;
-  ros::ServiceServer reload_srv_;
+  /// ~reload_tables, served on its own thread: reading the files never delays an image.
+  std::unique_ptr<OffPathTriggerService> reload_srv_;
 };
 
 }  // namespace fuzzy_visual_servo

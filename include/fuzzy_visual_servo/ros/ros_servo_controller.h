@@ -13,6 +13,7 @@
 #include "fuzzy_visual_servo/ServoControllerConfig.h"
 #include "fuzzy_visual_servo/control/servo_session.h"
 #include "fuzzy_visual_servo/ros/exact_stamp_pairing.h"
+#include "fuzzy_visual_servo/ros/reload_service.h"
 
 namespace fuzzy_visual_servo
 {
@@ -52,13 +53,16 @@ private:
   ros::NodeHandle nh_, pnh_;
   std::string name_;  ///< for the log
   std::mutex mutex_;
-  std::unique_ptr<control::ServoSession> session_;
+  std::unique_ptr<control::ServoSession> session_;  ///< swapped under mutex_
   ExactStampPairing<ImageFeatures, PoseEstimate> pairing_;
 
   std::unique_ptr<dynamic_reconfigure::Server<ServoControllerConfig>> reconfigure_;
   ros::Publisher motion_pub_, state_pub_, sample_pub_, reference_pub_;
   ros::Subscriber features_sub_, estimate_sub_;
-  ros::ServiceServer start_srv_, stop_srv_, reload_srv_, save_srv_;
+  ros::ServiceServer start_srv_, stop_srv_, save_srv_;
+  /// ~reload_tables, served on its own thread: reading the files never delays an image.
+  std::unique_ptr<OffPathTriggerService> reload_srv_;
+  std::size_t configure_generation_ = 0;  ///< dynamic_reconfigure calls so far
 };
 
 }  // namespace fuzzy_visual_servo

@@ -41,6 +41,10 @@ struct CameraPose
   {
     return position.allFinite() && std::isfinite(yaw) && std::isfinite(pitch) && std::isfinite(roll);
   }
+  /// The same pose with yaw and roll reduced to [-pi, pi] (std::remainder: exact, and the identity
+  /// there). Every entry point of the simulator takes poses through it, so that a heading of
+  /// 1e300 rad is an ordinary heading and not 10^299 turns to walk (issue 26).
+  CameraPose reduced() const;
   /// The optical frame's rotation in the robot frame: opticalRotation(yaw) Rx(pitch) Rz(roll).
   Eigen::Matrix3d rotation() const;
   /// The pose of an optical frame, its heading the one of `yaw_near` + k 2 pi nearest to it (so
