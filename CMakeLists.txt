@@ -145,6 +145,7 @@ add_custom_command(TARGET ${PROJECT_NAME}_core POST_BUILD
 # --- ROS-free baselines: ViSP's servos fed from the same pipeline, and `experiment compare` ---
 add_library(${PROJECT_NAME}_baselines
   src/baselines/visp_baseline.cpp
+  src/experiments/benchmark.cpp
   src/experiments/comparison.cpp
 )
 target_include_directories(${PROJECT_NAME}_baselines SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
@@ -273,6 +274,14 @@ if(CATKIN_ENABLE_TESTING)
     EXPERIMENT_TOOL="$<TARGET_FILE:experiment>")
   target_compile_options(test_baselines PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_baselines experiment)
+
+  # `experiment benchmark`: Wilson intervals, the seeded draw, the tool's determinism (issue 22).
+  catkin_add_gtest(test_benchmark test/core/test_benchmark.cpp)
+  target_link_libraries(test_benchmark ${PROJECT_NAME}_baselines gtest_main)
+  target_compile_definitions(test_benchmark PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    EXPERIMENT_TOOL="$<TARGET_FILE:experiment>")
+  target_compile_options(test_benchmark PRIVATE ${FVS_WARNINGS})
+  add_dependencies(test_benchmark experiment)
 
   foreach(t fuzzy_takagi_sugeno_table fuzzy_triangular_partition io_rule_table_file io_yaml_io
             learning_approach learning_desired_trajectory learning_files learning_fmfnn learning_online

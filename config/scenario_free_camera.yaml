@@ -30,3 +30,11 @@ points:
     - [-0.12, 0.17, -0.26]                # -6.9, 9.7, -15 deg
     - [0.0, -0.17, 0.17]                  # 0, -9.7, 9.7 deg
     - [-0.17, 0.26, -0.20]                # -9.7, 15, -11.5 deg
+
+benchmark:                                # the paper's envelope, with the free camera's pitch and roll too
+  x: [0.10, 0.21]                         # [m]
+  y: [0.46, 0.66]                         # [m]
+  z: [0.080, 0.135]                       # [m]
+  yaw: [-0.26, 0.26]                      # [rad]
+  pitch: [-0.26, 0.26]                    # [rad] +-15 deg elevation of the line of sight
+  roll: [-0.26, 0.26]                     # [rad] +-15 deg about it

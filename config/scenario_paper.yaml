@@ -77,3 +77,10 @@ tracking:                                 # Fig. 11, tracking a moving object al
   # atan2(0.558 - 0.800, 0.430 - 0.390) = -1.40699 rad.
   object_yaw: -1.4069881311510957         # [rad]
   camera_start: [0.390, 0.800, 0.390]     # (39.0, 80.0, 39.0) cm
+
+benchmark:                                # `experiment benchmark`: seeded random starts, each coordinate uniform in
+                                          # its range (a start whose square is not wholly in view is drawn again)
+  x: [0.10, 0.21]                         # [m] 10 .. 21 cm: from before L1 to past L4
+  y: [0.46, 0.66]                         # [m] 46 .. 66 cm: either side of T's line of sight, out to A4's offset
+  z: [0.080, 0.135]                       # [m] 8 .. 13.5 cm: below and above T's height
+  yaw: [-0.26, 0.26]                      # [rad] +-15 deg about the heading of T's line of sight

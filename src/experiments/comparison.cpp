@@ -92,14 +92,18 @@ ComparisonRun runFuzzy(ExperimentRig& rig, const ComparedController& controller,
   ServoRunOptions run_options;
   run_options.max_samples = options.max_samples;
   run_options.library = &library;
-  const ServoRun servo = runServo(runner, start, run_options);
+  const ServoRun servo = recordServo(runner, start, run_options);
   ComparisonRun run;
   for (const ServoSample& s : servo.samples)
     run.samples.push_back(fromServoSample(s));
-  run.target = servo.samples.back().desired.position;
-  run.final_yaw_error = wrapAngle(servo.samples.back().camera.yaw - servo.samples.back().desired.yaw);
-  run.final_angle_error = servo.metrics.finalAngleError();
+  const ServoSample& last = servo.samples.back();
+  run.target = last.desired.position;
+  run.final_yaw_error = wrapAngle(last.camera.yaw - last.desired.yaw);
+  run.final_angle_error = angleError(last.camera, last.desired);
   run.saturated_commands = servo.saturated_commands;
+  run.reported_arrival = std::any_of(servo.samples.begin(), servo.samples.end(), [](const ServoSample& s) {
+    return s.status.phase == control::ServoPhase::Arrived;
+  });
   return run;
 }
 
@@ -135,6 +139,7 @@ ComparisonRun runBaseline(ExperimentRig& rig, baselines::VispBaseline& controlle
   run.final_yaw_error = wrapAngle(run.samples.back().camera.yaw - desired.yaw);
   run.final_angle_error = angleError(run.samples.back().camera, desired);
   run.saturated_commands = rig.simulator().commandStatistics().saturated;
+  run.reported_arrival = within >= options.settle_samples;
   return run;
 }
 }  // namespace
@@ -198,41 +203,54 @@ void judgeRun(ComparisonRun& run, const ComparisonOptions& options)
   run.control_law_us_median = median(law);
 }
 
+TaughtControllers::TaughtControllers(ExperimentRig& rig, std::vector<ComparedController> controllers,
+                                     const learning::FmfnnSet& networks, const learning::TrajectoryLibrary& library,
+                                     const ComparisonOptions& options)
+  : rig_(rig), controllers_(std::move(controllers)), networks_(networks), library_(library), options_(options)
+{
+  // The baselines are taught once, from T: what the camera sees there is their desired image.
+  taught_.resize(controllers_.size());
+  for (std::size_t c = 0; c < controllers_.size(); ++c)
+  {
+    if (!controllers_[c].baseline)
+      continue;
+    taught_[c] = std::make_unique<baselines::VispBaseline>(*controllers_[c].baseline, options.gains,
+                                                           rig.scenario().robot.kind == sim::RobotKind::Scara
+                                                               ? baselines::RobotAxes::scara()
+                                                               : baselines::RobotAxes::all(),
+                                                           rig.scenario().object.side,
+                                                           rig.scenario().timing.visual_period);
+    const auto [features, estimate] = viewFromTarget(rig, options.teaching_images);
+    taught_[c]->teach(features, estimate, trueCorners(rig));
+  }
+}
+
+TaughtControllers::~TaughtControllers() = default;
+
+ComparisonRun TaughtControllers::run(std::size_t c, const sim::CameraPose& start)
+{
+  ComparisonRun run = controllers_.at(c).fuzzy ? runFuzzy(rig_, controllers_[c], start, networks_, library_, options_)
+                                               : runBaseline(rig_, *taught_[c], start, options_);
+  run.controller = controllers_[c].name;
+  run.start = start.position;
+  run.start_yaw = start.yaw;
+  run.start_pitch = start.pitch;
+  run.start_roll = start.roll;
+  run.robot = rig_.scenario().robot.kind;
+  judgeRun(run, options_);
+  return run;
+}
+
 std::vector<ComparisonRun> runComparison(ExperimentRig& rig, const std::vector<ComparedController>& controllers,
                                          const std::vector<sim::CameraPose>& starts,
                                          const learning::FmfnnSet& networks, const learning::TrajectoryLibrary& library,
                                          const ComparisonOptions& options)
 {
-  // The baselines are taught once, from T: what the camera sees there is their desired image.
-  std::vector<std::unique_ptr<baselines::VispBaseline>> taught(controllers.size());
-  for (std::size_t c = 0; c < controllers.size(); ++c)
-  {
-    if (!controllers[c].baseline)
-      continue;
-    taught[c] = std::make_unique<baselines::VispBaseline>(*controllers[c].baseline, options.gains,
-                                                          rig.scenario().robot.kind == sim::RobotKind::Scara
-                                                              ? baselines::RobotAxes::scara()
-                                                              : baselines::RobotAxes::all(),
-                                                          rig.scenario().object.side,
-                                                          rig.scenario().timing.visual_period);
-    const auto [features, estimate] = viewFromTarget(rig, options.teaching_images);
-    taught[c]->teach(features, estimate, trueCorners(rig));
-  }
+  TaughtControllers taught(rig, controllers, networks, library, options);
   std::vector<ComparisonRun> runs;
   for (const sim::CameraPose& start : starts)
-    for (std::size_t c = 0; c < controllers.size(); ++c)
-    {
-      ComparisonRun run = controllers[c].fuzzy ? runFuzzy(rig, controllers[c], start, networks, library, options)
-                                               : runBaseline(rig, *taught[c], start, options);
-      run.controller = controllers[c].name;
-      run.start = start.position;
-      run.start_yaw = start.yaw;
-      run.start_pitch = start.pitch;
-      run.start_roll = start.roll;
-      run.robot = rig.scenario().robot.kind;
-      judgeRun(run, options);
-      runs.push_back(std::move(run));
-    }
+    for (std::size_t c = 0; c < taught.size(); ++c)
+      runs.push_back(taught.run(c, start));
   return runs;
 }
 

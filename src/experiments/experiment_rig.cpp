@@ -68,17 +68,18 @@ void ExperimentRig::placeCamera(const sim::CameraPose& pose,
 {
   const std::string start = "start " + describePose(pose);
   if (!pose.allFinite())
-    throw std::invalid_argument(start + ": not a finite pose");
+    throw StartRefused(StartRefused::Reason::NotFinite, start + ": not a finite pose");
   if (simulator_.robotKind() == sim::RobotKind::Scara && (pose.pitch != 0.0 || pose.roll != 0.0))
-    throw std::invalid_argument(start + ": the SCARA's line of sight stays horizontal (pitch and roll must be 0; "
-                                        "robot.kind free_camera has all six)");
+    throw StartRefused(StartRefused::Reason::Unactuated,
+                       start + ": the SCARA's line of sight stays horizontal (pitch and roll must be 0; "
+                               "robot.kind free_camera has all six)");
   try
   {
     simulator_.reset(pose);
   }
   catch (const std::invalid_argument&)
   {
-    throw std::invalid_argument(start + ": outside the workspace (out of reach of the robot)");
+    throw StartRefused(StartRefused::Reason::OutOfReach, start + ": outside the workspace (out of reach of the robot)");
   }
   faults_.reset();
   tracker_.reset();  // a new view: the first image is searched whole
@@ -91,7 +92,8 @@ void ExperimentRig::placeCamera(const sim::CameraPose& pose,
     // One pixel of margin: the detector refuses a square that touches the border.
     if (!k.project(corner, &pixel) || pixel.x() < 1.0 || pixel.y() < 1.0 || pixel.x() > k.width - 2.0 ||
         pixel.y() > k.height - 2.0)
-      throw std::invalid_argument(start + ": the target is not in view (the square is not wholly inside the image)");
+      throw StartRefused(StartRefused::Reason::NotInView,
+                         start + ": the target is not in view (the square is not wholly inside the image)");
   }
 }
 

@@ -284,6 +284,15 @@ ServoRun runServo(ServoRunner& runner, const Eigen::Vector3d& start, double yaw,
 
 ServoRun runServo(ServoRunner& runner, const sim::CameraPose& start_pose, const ServoRunOptions& options)
 {
+  ServoRun run = recordServo(runner, start_pose, options);
+  run.metrics = servoMetrics(run.samples, start_pose.position,
+                             static_cast<std::size_t>(runner.rig().scenario().timing.command_delay_samples),
+                             options.library);
+  return run;
+}
+
+ServoRun recordServo(ServoRunner& runner, const sim::CameraPose& start_pose, const ServoRunOptions& options)
+{
   const Eigen::Vector3d& start = start_pose.position;
   ServoRun run;
   run.start = start;
@@ -304,9 +313,6 @@ ServoRun runServo(ServoRunner& runner, const sim::CameraPose& start_pose, const 
   }
   run.faults = runner.rig().faults().counts();
   run.saturated_commands = runner.rig().simulator().commandStatistics().saturated;
-  run.metrics = servoMetrics(run.samples, start,
-                             static_cast<std::size_t>(runner.rig().scenario().timing.command_delay_samples),
-                             options.library);
   return run;
 }
 

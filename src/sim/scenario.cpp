@@ -310,6 +310,20 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source)
   s.tracking.object_yaw = r.number("tracking.object_yaw");
   s.tracking.camera_start = r.vector<3>("tracking.camera_start");
 
+  if (r.has("benchmark"))
+  {
+    BenchmarkEnvelope e;
+    e.x = r.vector<2>("benchmark.x");
+    e.y = r.vector<2>("benchmark.y");
+    e.z = r.vector<2>("benchmark.z");
+    e.yaw = r.vector<2>("benchmark.yaw");
+    if (r.has("benchmark.pitch"))
+      e.pitch = r.vector<2>("benchmark.pitch");
+    if (r.has("benchmark.roll"))
+      e.roll = r.vector<2>("benchmark.roll");
+    s.benchmark = e;
+  }
+
   validateScenario(s);
   return s;
 }
@@ -414,6 +428,23 @@ void validateScenario(const Scenario& s)
       fail("points.test_start_angles", "must have pitch and roll 0 on the SCARA");
   }
   non_negative(s.tracking.object_speed, "tracking.object_speed");
+  if (s.benchmark)
+  {
+    const BenchmarkEnvelope& e = *s.benchmark;
+    for (const auto& [range, field] : { std::pair<const Eigen::Vector2d*, const char*>{ &e.x, "benchmark.x" },
+                                        { &e.y, "benchmark.y" }, { &e.z, "benchmark.z" },
+                                        { &e.yaw, "benchmark.yaw" }, { &e.pitch, "benchmark.pitch" },
+                                        { &e.roll, "benchmark.roll" } })
+      if (!range->allFinite() || !(range->x() <= range->y()))
+        fail(field, "must be a finite range [low, high] with low <= high");
+    if (!(std::fabs(e.pitch.x()) < 0.5 * M_PI) || !(std::fabs(e.pitch.y()) < 0.5 * M_PI))
+      fail("benchmark.pitch", "must lie within (-pi/2, pi/2)");
+    if (!(std::fabs(e.yaw.x()) <= M_PI) || !(std::fabs(e.yaw.y()) <= M_PI) || !(std::fabs(e.roll.x()) <= M_PI) ||
+        !(std::fabs(e.roll.y()) <= M_PI))
+      fail("benchmark.yaw", "and benchmark.roll must lie within [-pi, pi]");
+    if (s.robot.kind == RobotKind::Scara && (e.pitch.cwiseAbs().maxCoeff() != 0.0 || e.roll.cwiseAbs().maxCoeff() != 0.0))
+      fail("benchmark.pitch", "and benchmark.roll must be [0, 0] on the SCARA, whose line of sight stays horizontal");
+  }
 }
 
 }  // namespace sim

@@ -14,6 +14,7 @@
 
 #include "fuzzy_visual_servo/control/law_file.h"
 #include "fuzzy_visual_servo/control/servo_session.h"
+#include "fuzzy_visual_servo/experiments/benchmark.h"
 #include "fuzzy_visual_servo/experiments/comparison.h"
 #include "fuzzy_visual_servo/experiments/ablation.h"
 #include "fuzzy_visual_servo/experiments/report.h"
@@ -43,6 +44,9 @@ const char* const kUsage =
     "       experiment ablation [--start x,y,z[,yaw]]... [--networks N,N,...] [LEARNT] [COMMON]\n"
     "       experiment compare [--start x,y,z[,yaw]]... [--controllers LIST] [--ibvs-gain L] [--pbvs-gain L]\n"
     "                          [--adaptive-gain L0,LINF,SLOPE] [--max-samples N] [LEARNT] [COMMON]\n"
+    "       experiment benchmark [--starts N] [--seed S] [--controllers LIST] [--fault SPEC] [--network N]\n"
+    "                            [--ibvs-gain L] [--pbvs-gain L] [--adaptive-gain L0,LINF,SLOPE] [--max-samples N]\n"
+    "                            [LEARNT] [COMMON]\n"
     "COMMON: [--out DIR] [--scenario FILE] [--urdf FILE] [--rules-dir DIR] [--bag OUT.bag [--force]] [--full-frame]\n"
     "LEARNT: [--fmfnn FILE] [--trajectories FILE] [--laws-dir DIR]\n"
     "train records the linear moves L1..L4 -> T (one D, that of L1), trains one FMFNN per class for N trials\n"
@@ -66,6 +70,14 @@ const char* const kUsage =
     "  (default 1 and 0.75), --adaptive-gain vpAdaptiveGain's lambda(0), lambda(inf) [1/s] and slope (default\n"
     "  2,0.5,30); --max-samples N per run (default 300); writes summary.json, compare.md and one CSV per run\n"
     "  (compare_<start>_<controller>.csv). Exits 1 unless every run arrived within 0.5 mm.\n"
+    "benchmark runs every --controllers (default all five of compare's) from the same --starts N seeded random\n"
+    "  starts (default 100, at most 100000; --seed S, default 1), each coordinate uniform in the scenario's\n"
+    "  benchmark: block; a draw out of reach or without the square wholly in view is drawn again and counted.\n"
+    "  Success: the controller's arrival rule (ARRIVED for the fuzzy laws) with the ground truth within 0.5 mm\n"
+    "  of T (and 0.3 deg on the free camera); an arrival the ground truth contradicts is a false arrival.\n"
+    "  Writes summary.json (per controller: success rate with its 95 % Wilson interval, samples median / p90 /\n"
+    "  max, final error, overshoot, and the same by thirds of distance to T), benchmark.md (printed too) and\n"
+    "  runs.csv (one line per run); progress on stderr. The same seed gives the same files byte for byte.\n"
     "--law paper|predictive: the control law, law_<L>.yaml in --laws-dir (default the package's config/;\n"
     "  default law predictive).\n"
     "--network learned|initial|constant:MM: the learnt tables, Eq. (3)'s rules before learning, or every weight\n"
@@ -314,6 +326,23 @@ std::vector<fvs::sim::CameraPose> parseStarts(const fvs::tools::Options& o, cons
   if (starts.empty())
     starts = ex::testStarts(rig.scenario());
   return starts;
+}
+
+/// --fault SPEC, when given: the camera faults from now on, and the noise and blur it sets.
+void applyFaults(const fvs::tools::Options& o, ex::ExperimentRig& rig)
+{
+  if (!o.has("--fault"))
+    return;
+  fvs::sim::RenderSettings render = rig.simulator().renderer().settings();
+  try
+  {
+    rig.setFaults(fvs::sim::parseFaultSpec(o.get("--fault", ""), &render));
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw fvs::tools::UsageError(std::string("--fault: ") + e.what());
+  }
+  rig.simulator().renderer().setSettings(render);
 }
 
 /// --bag, when given: the runs (each as the next trial) with the library they used.
@@ -599,19 +628,7 @@ int servo(const fvs::tools::Options& o)
   ex::ExperimentRig& rig = *servo_setup.setup.rig;
   const LearntTables& learnt = servo_setup.learnt;
   const std::vector<fvs::sim::CameraPose> starts = parseStarts(o, rig);
-  if (o.has("--fault"))
-  {
-    fvs::sim::RenderSettings render = rig.simulator().renderer().settings();
-    try
-    {
-      rig.setFaults(fvs::sim::parseFaultSpec(o.get("--fault", ""), &render));
-    }
-    catch (const std::invalid_argument& e)
-    {
-      throw fvs::tools::UsageError(std::string("--fault: ") + e.what());
-    }
-    rig.simulator().renderer().setSettings(render);
-  }
+  applyFaults(o, rig);
   // Refuse bad starts before anything runs or is written.
   for (const fvs::sim::CameraPose& start : starts)
     rig.placeCamera(start);
@@ -702,19 +719,20 @@ std::vector<std::string> splitList(const std::string& text)
   return items;
 }
 
-int compare(const fvs::tools::Options& o)
+const char* const kAllControllers = "fuzzy-predictive,fuzzy-paper,ibvs,ibvs-adaptive,pbvs";
+
+/// --controllers (default kAllControllers), each once, the fuzzy laws with their law files.
+std::vector<ex::ComparedController> parseControllers(const fvs::tools::Options& o, const ex::ExperimentRig& rig,
+                                                     const LearntTables& learnt)
 {
-  const Outputs out(o, "compare", { "--scenario", "--urdf", "--fmfnn", "--trajectories" }, true);
-  if (out.hasBag())
-    throw fvs::tools::UsageError("--bag: compare writes no bag");
-  Setup setup = makeRig(o);
-  ex::ExperimentRig& rig = *setup.rig;
-  const LearntTables learnt = loadLearntTables(o);
   const fvs::control::ServoParameters paper = lawParameters(o, rig, learnt.f3_at_d, "paper");
   const fvs::control::ServoParameters predictive = lawParameters(o, rig, learnt.f3_at_d, "predictive");
   std::vector<ex::ComparedController> controllers;
-  for (const std::string& name : splitList(o.get("--controllers", "fuzzy-predictive,fuzzy-paper,ibvs,ibvs-adaptive,pbvs")))
+  std::set<std::string> seen;
+  for (const std::string& name : splitList(o.get("--controllers", kAllControllers)))
   {
+    if (!seen.insert(name).second)
+      throw fvs::tools::UsageError("--controllers: '" + name + "' is named twice");
     try
     {
       controllers.push_back(ex::comparedController(name, paper, predictive));
@@ -726,6 +744,12 @@ int compare(const fvs::tools::Options& o)
   }
   if (controllers.empty())
     throw fvs::tools::UsageError("--controllers: no controller given");
+  return controllers;
+}
+
+/// --ibvs-gain, --pbvs-gain, --adaptive-gain and --max-samples.
+ex::ComparisonOptions comparisonOptions(const fvs::tools::Options& o)
+{
   ex::ComparisonOptions options;
   options.gains.ibvs = o.number("--ibvs-gain", options.gains.ibvs, 1e-3, 100.0);
   options.gains.pbvs = o.number("--pbvs-gain", options.gains.pbvs, 1e-3, 100.0);
@@ -739,6 +763,28 @@ int compare(const fvs::tools::Options& o)
     options.gains.adaptive_slope = g[2];
   }
   options.max_samples = static_cast<std::size_t>(o.number("--max-samples", 300, 1, 100000));
+  return options;
+}
+
+/// The names of the controllers, comma-separated, for summary.json.
+std::string controllerNames(const std::vector<ex::ComparedController>& controllers)
+{
+  std::string names;
+  for (const ex::ComparedController& c : controllers)
+    names += (names.empty() ? "" : ",") + c.name;
+  return names;
+}
+
+int compare(const fvs::tools::Options& o)
+{
+  const Outputs out(o, "compare", { "--scenario", "--urdf", "--fmfnn", "--trajectories" }, true);
+  if (out.hasBag())
+    throw fvs::tools::UsageError("--bag: compare writes no bag");
+  Setup setup = makeRig(o);
+  ex::ExperimentRig& rig = *setup.rig;
+  const LearntTables learnt = loadLearntTables(o);
+  const std::vector<ex::ComparedController> controllers = parseControllers(o, rig, learnt);
+  const ex::ComparisonOptions options = comparisonOptions(o);
   const std::vector<fvs::sim::CameraPose> starts = parseStarts(o, rig);
   for (const fvs::sim::CameraPose& start : starts)
     rig.placeCamera(start);
@@ -759,16 +805,55 @@ int compare(const fvs::tools::Options& o)
   ex::RunSettings settings = { { "scenario", setup.scenario_file },
                                { "fmfnn", learnt.fmfnn_path },
                                { "trajectories", learnt.library_path } };
-  std::string names;
-  for (const ex::ComparedController& c : controllers)
-    names += (names.empty() ? "" : ",") + c.name;
-  settings["controllers"] = names;
+  settings["controllers"] = controllerNames(controllers);
   writeSummaryAndTable(out, ex::comparisonSummaryJson(runs, files, options, settings),
                        ex::comparisonMarkdown(runs, options), "compare.md");
   bool all = true;
   for (const ex::ComparisonRun& r : runs)
     all = all && r.arrived;
   return all ? 0 : 1;
+}
+
+int benchmark(const fvs::tools::Options& o)
+{
+  const Outputs out(o, "benchmark", { "--scenario", "--urdf", "--fmfnn", "--trajectories" }, true);
+  if (out.hasBag())
+    throw fvs::tools::UsageError("--bag: benchmark writes no bag");
+  const std::size_t count = o.count("--starts", 100, 1);
+  if (count > ex::kMaxBenchmarkStarts)
+    throw fvs::tools::UsageError("--starts: at most " + std::to_string(ex::kMaxBenchmarkStarts));
+  const std::uint64_t seed = o.count("--seed", 1);
+  Setup setup = makeRig(o);
+  ex::ExperimentRig& rig = *setup.rig;
+  if (!rig.scenario().benchmark)
+    throw fvs::tools::UsageError("--scenario " + setup.scenario_file +
+                                 ": no benchmark: block (the envelope the starts are drawn in)");
+  const LearntTables learnt = loadLearntTables(o);
+  const ex::NetworkChoice network = parseNetwork(o.get("--network", "learned"));
+  ex::BenchmarkOptions options;
+  options.comparison = comparisonOptions(o);
+  const std::vector<ex::ComparedController> controllers = parseControllers(o, rig, learnt);
+  out.claimInFolder({ "summary.json", "benchmark.md", "runs.csv" });
+  const fvs::learning::FmfnnSet networks = ex::chooseNetworks(network, learnt.file, learnt.library.library);
+  // The baselines are taught from T before the faults: a user teaches on the plant at rest.
+  ex::TaughtControllers taught(rig, controllers, networks, learnt.library.library, options.comparison);
+  applyFaults(o, rig);
+  const ex::BenchmarkStarts starts = ex::drawBenchmarkStarts(rig, *rig.scenario().benchmark, count, seed);
+  const ex::BenchmarkResult result =
+      ex::runBenchmark(rig, taught, starts, options, [&](std::size_t done, std::size_t all) {
+        std::fprintf(stderr, "benchmark: start %zu of %zu done (%zu controllers)\n", done, all, controllers.size());
+      });
+  ex::RunSettings settings = { { "scenario", setup.scenario_file },
+                               { "fmfnn", learnt.fmfnn_path },
+                               { "trajectories", learnt.library_path },
+                               { "network", network.name() },
+                               { "controllers", controllerNames(controllers) } };
+  if (o.has("--fault"))
+    settings["fault"] = o.get("--fault", "");
+  out.write("runs.csv", ex::formatBenchmarkCsv(result));
+  writeSummaryAndTable(out, ex::benchmarkSummaryJson(result, seed, options, settings),
+                       ex::benchmarkMarkdown(result, seed, options), "benchmark.md");
+  return 0;
 }
 
 int track(const fvs::tools::Options& o)
@@ -827,7 +912,7 @@ int main(int argc, char** argv)
       return 0;
     }
     if (argc < 2)
-      throw fvs::tools::UsageError("missing subcommand (train, learning-rules, servo, track, ablation or compare)");
+      throw fvs::tools::UsageError("missing subcommand (train, learning-rules, servo, track, ablation, compare or benchmark)");
     const std::string command = argv[1];
     const std::set<std::string> learnt = { "--fmfnn", "--trajectories" };
     const auto options = [&](const std::set<std::string>& valued) {
@@ -848,10 +933,14 @@ int main(int argc, char** argv)
     if (command == "compare")
       return compare(options(with(with(with(kCommon, learnt), kLaw),
                                    { "--start", "--controllers", "--ibvs-gain", "--pbvs-gain", "--adaptive-gain", "--max-samples" })));
+    if (command == "benchmark")
+      return benchmark(options(with(with(with(kCommon, learnt), kLaw),
+                                     { "--starts", "--seed", "--controllers", "--fault", "--network", "--ibvs-gain",
+                                       "--pbvs-gain", "--adaptive-gain", "--max-samples" })));
     if (command == "track")
       return track(options(with(with(with(kCommon, learnt), kLaw),
                                  { "--from", "--to", "--speed", "--object-yaw", "--camera", "--law", "--network" })));
     throw fvs::tools::UsageError("unknown subcommand '" + command +
-                                 "' (train, learning-rules, servo, track, ablation or compare)");
+                                 "' (train, learning-rules, servo, track, ablation, compare or benchmark)");
   });
 }

@@ -3,6 +3,7 @@
 
 // `experiment compare`: the fuzzy/FMFNN servo beside ViSP's classic controllers on the same
 // simulated robot, camera, target, pipeline and clocks.
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -64,7 +65,10 @@ struct ComparisonRun
   sim::RobotKind robot = sim::RobotKind::Scara;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
   std::vector<ComparedSample> samples;
-  bool arrived = false;
+  bool arrived = false;  ///< by the ground truth: from some sample on always within the tolerance
+  /// By the controller's own rule: ARRIVED for the fuzzy laws (the servo's estimate); for a
+  /// baseline its stop rule, settle_samples within the tolerance.
+  bool reported_arrival = false;
   std::size_t samples_to_arrive = 0;  ///< first sample from which the error stays within tolerance (0 when not)
   double final_error = 0.0;           ///< [m]
   double final_yaw_error = 0.0;       ///< [rad]
@@ -84,6 +88,34 @@ struct ComparisonRun
 /// @throws std::invalid_argument naming the known controllers.
 ComparedController comparedController(const std::string& name, const control::ServoParameters& paper,
                                       const control::ServoParameters& predictive);
+
+/// The controllers of a comparison on one rig, the baselines taught once from the view at T,
+/// each ready to run from any start.
+class TaughtControllers
+{
+public:
+  /// `networks` and `library` (the fuzzy laws') must outlive this object.
+  TaughtControllers(ExperimentRig& rig, std::vector<ComparedController> controllers,
+                    const learning::FmfnnSet& networks, const learning::TrajectoryLibrary& library,
+                    const ComparisonOptions& options);
+  ~TaughtControllers();
+  TaughtControllers(const TaughtControllers&) = delete;
+  TaughtControllers& operator=(const TaughtControllers&) = delete;
+
+  std::size_t size() const { return controllers_.size(); }
+  const ComparedController& controller(std::size_t c) const { return controllers_.at(c); }
+  /// Controller c from `start`, judged (judgeRun()).
+  /// @throws std::invalid_argument for a start out of reach or without the square in view.
+  ComparisonRun run(std::size_t c, const sim::CameraPose& start);
+
+private:
+  ExperimentRig& rig_;
+  std::vector<ComparedController> controllers_;
+  const learning::FmfnnSet& networks_;
+  const learning::TrajectoryLibrary& library_;
+  ComparisonOptions options_;
+  std::vector<std::unique_ptr<baselines::VispBaseline>> taught_;
+};
 
 /// Every controller from every start (starts outermost), in one process, on one rig.
 /// @throws std::invalid_argument for a start out of reach or without the square in view.

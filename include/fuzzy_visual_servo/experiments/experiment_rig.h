@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,25 @@ namespace experiments
 {
 /// What one visual sample gives the control loop: the image and where the camera was (the
 /// robot's own kinematics), and what the feature extractor and the fuzzy estimator made of it.
+/// Why ExperimentRig::placeCamera() refused a start: an std::invalid_argument whose reason a
+/// caller that draws starts (`experiment benchmark`) can count.
+class StartRefused : public std::invalid_argument
+{
+public:
+  enum class Reason
+  {
+    NotFinite,
+    Unactuated,  ///< pitch or roll on the SCARA
+    OutOfReach,
+    NotInView,
+  };
+  StartRefused(Reason reason, const std::string& message) : std::invalid_argument(message), reason_(reason) {}
+  Reason reason() const { return reason_; }
+
+private:
+  Reason reason_;
+};
+
 struct Observation
 {
   /// Whether the camera delivered an image at this sample (sim::CameraFaults); without one,
@@ -66,7 +86,7 @@ public:
   /// Puts the camera at rest at `position` [m] with heading `yaw` [rad] (sim::ScaraSimulator::
   /// reset), then lets `arrange_scene` place or move the square, then checks that the whole
   /// square is in front of the camera and inside the image.
-  /// @throws std::invalid_argument "start (x, y, z) m, yaw Y rad: ..." naming the reason: out of
+  /// @throws StartRefused "start (x, y, z) m, yaw Y rad: ..." naming the reason: out of
   ///         reach of the robot, or the square not in view.
   void placeCamera(const Eigen::Vector3d& position, double yaw,
                    const std::function<void(sim::ScaraSimulator&)>& arrange_scene = nullptr);

@@ -195,6 +195,11 @@ ServoRun runServo(ServoRunner& runner, const Eigen::Vector3d& start, double yaw,
                   const ServoRunOptions& options = ServoRunOptions());
 /// The same from a pose with pitch and roll (the free camera).
 ServoRun runServo(ServoRunner& runner, const sim::CameraPose& start, const ServoRunOptions& options = ServoRunOptions());
+/// The samples of runServo(), without the metrics of Fig. 10 (`metrics` left empty): for runs
+/// judged otherwise (`experiment compare`, `experiment benchmark`), which are results also when
+/// the servo never reached D->T.
+/// @throws std::invalid_argument for a start out of reach or without the square in view.
+ServoRun recordServo(ServoRunner& runner, const sim::CameraPose& start, const ServoRunOptions& options = ServoRunOptions());
 
 }  // namespace experiments
 }  // namespace fuzzy_visual_servo

@@ -2,6 +2,7 @@
 #define FUZZY_VISUAL_SERVO_SIM_SCENARIO_H
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -94,6 +95,17 @@ struct TrackingConfig
   Eigen::Vector3d camera_start = Eigen::Vector3d(0.390, 0.800, 0.390);  ///< [m]
 };
 
+/// Where `experiment benchmark` draws its seeded random starts: each coordinate uniform in its
+/// closed range [low, high]. Robot frame [m], angles [rad]; pitch and roll on the free camera
+/// only (the SCARA's are 0).
+struct BenchmarkEnvelope
+{
+  Eigen::Vector2d x = Eigen::Vector2d::Zero(), y = Eigen::Vector2d::Zero(), z = Eigen::Vector2d::Zero();
+  Eigen::Vector2d yaw = Eigen::Vector2d::Zero();
+  Eigen::Vector2d pitch = Eigen::Vector2d::Zero();
+  Eigen::Vector2d roll = Eigen::Vector2d::Zero();
+};
+
 /// What carries the camera.
 enum class RobotKind
 {
@@ -135,6 +147,8 @@ struct Scenario
   CameraPose start;
   PaperPoints points;
   TrackingConfig tracking;
+  /// The `benchmark:` block, optional in files; `experiment benchmark` refuses a scenario without.
+  std::optional<BenchmarkEnvelope> benchmark;
 };
 
 /// Reads and validates a scenario file. A file may begin with `extends: OTHER.yaml` (a path

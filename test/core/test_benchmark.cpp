@@ -1,0 +1,219 @@
+// `experiment benchmark` (issue 22): seeded random starts in the scenario's envelope, every
+// controller from the same starts, success rates with 95 % Wilson intervals. The interval
+// against values computed independently, the draw against its envelope, the tool's output
+// against itself for one seed, and the metric against a configuration that must fail.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <string>
+
+#include "fuzzy_visual_servo/experiments/benchmark.h"
+#include "fuzzy_visual_servo/learning/fmfnn_file.h"
+#include "fuzzy_visual_servo/learning/trajectory_library_file.h"
+#include "fuzzy_visual_servo/control/law_file.h"
+#include "../support/paper_rig.h"
+#include "../support/run_command.h"
+#include "../support/temp_dir_test.h"
+
+namespace fuzzy_visual_servo
+{
+namespace
+{
+using namespace experiments;
+namespace fs = std::filesystem;
+const std::string kSource = FVS_SOURCE_DIR;
+const std::string kRules = kSource + "/config/rules/";
+constexpr double EPS = 1e-9;
+
+std::string slurp(const fs::path& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(WilsonInterval, MatchesTheRootsOfTheScoreEquation)
+{
+  // The bounds p solve (k/n - p)^2 = z^2 p (1 - p) / n; these roots were computed from that
+  // quadratic, not from the closed form the code uses.
+  struct Known
+  {
+    std::size_t k, n;
+    double low, high;
+  };
+  for (const Known& c : { Known{ 5, 10, 0.236593090512564, 0.763406909487436 },
+                          Known{ 55, 100, 0.4524460299744212, 0.6438546202048804 },
+                          Known{ 99, 100, 0.9455138038212931, 0.9982325679358607 },
+                          Known{ 1, 3, 0.061491944720396215, 0.7923403991979523 } })
+  {
+    const WilsonInterval w = wilsonInterval(c.k, c.n);
+    EXPECT_NEAR(w.low, c.low, EPS) << c.k << " of " << c.n;
+    EXPECT_NEAR(w.high, c.high, EPS) << c.k << " of " << c.n;
+  }
+}
+
+TEST(WilsonInterval, IsExactAtTheEndsAndNarrowsWithTrials)
+{
+  EXPECT_EQ(wilsonInterval(0, 10).low, 0.0);
+  EXPECT_NEAR(wilsonInterval(0, 10).high, 0.2775327998628892, EPS);  // z^2 / (n + z^2)
+  EXPECT_EQ(wilsonInterval(10, 10).high, 1.0);
+  EXPECT_NEAR(wilsonInterval(10, 10).low, 1.0 - 0.2775327998628892, EPS);
+  EXPECT_EQ(wilsonInterval(0, 0).low, 0.0);
+  EXPECT_EQ(wilsonInterval(0, 0).high, 1.0);
+  // 100 of 100 still leaves a 95 % chance that the true rate is as low as 96.3 %.
+  EXPECT_NEAR(wilsonInterval(100, 100).low, 0.963, 1e-3);
+  double width = 1.0;
+  for (std::size_t n : { 10u, 100u, 1000u, 10000u })
+  {
+    const WilsonInterval w = wilsonInterval(n / 2, n);
+    EXPECT_LT(w.high - w.low, width) << n;
+    EXPECT_LE(w.low, 0.5);
+    EXPECT_GE(w.high, 0.5);
+    width = w.high - w.low;
+  }
+  EXPECT_THROW(wilsonInterval(3, 2), std::invalid_argument);
+}
+
+TEST(BenchmarkStarts, AreDrawnInTheEnvelopeWithTheSquareInViewAndDependOnlyOnTheSeed)
+{
+  auto rig = test_support::makePaperRig();
+  const sim::BenchmarkEnvelope& e = *rig->scenario().benchmark;
+  const BenchmarkStarts a = drawBenchmarkStarts(*rig, e, 40, 7);
+  const BenchmarkStarts b = drawBenchmarkStarts(*rig, e, 40, 7);
+  const BenchmarkStarts other = drawBenchmarkStarts(*rig, e, 40, 8);
+  ASSERT_EQ(a.poses.size(), 40u);
+  std::size_t same_as_other = 0;
+  for (std::size_t i = 0; i < a.poses.size(); ++i)
+  {
+    const sim::CameraPose& p = a.poses[i];
+    EXPECT_GE(p.position.x(), e.x.x());
+    EXPECT_LE(p.position.x(), e.x.y());
+    EXPECT_GE(p.position.y(), e.y.x());
+    EXPECT_LE(p.position.y(), e.y.y());
+    EXPECT_GE(p.position.z(), e.z.x());
+    EXPECT_LE(p.position.z(), e.z.y());
+    EXPECT_GE(p.yaw, e.yaw.x());
+    EXPECT_LE(p.yaw, e.yaw.y());
+    EXPECT_EQ(p.pitch, 0.0);  // the SCARA's
+    EXPECT_NO_THROW(rig->placeCamera(p));
+    EXPECT_EQ(p.position, b.poses[i].position);
+    EXPECT_EQ(p.yaw, b.poses[i].yaw);
+    same_as_other += p.position == other.poses[i].position ? 1 : 0;
+  }
+  EXPECT_EQ(a.redrawn_not_in_view, b.redrawn_not_in_view);
+  EXPECT_EQ(same_as_other, 0u);
+  // The paper's envelope reaches past the field of view: some draws are refused and drawn again.
+  EXPECT_GT(a.redrawn_not_in_view, 0u);
+  EXPECT_THROW(drawBenchmarkStarts(*rig, e, kMaxBenchmarkStarts + 1, 1), std::invalid_argument);
+  // An envelope with no start in view is refused, not drawn for ever.
+  sim::BenchmarkEnvelope away = e;
+  away.yaw = Eigen::Vector2d(2.5, 3.0);  // looking away from the square
+  EXPECT_THROW(drawBenchmarkStarts(*rig, away, 1, 1), std::invalid_argument);
+}
+
+TEST(BenchmarkStatistics, SplitTheStartsInThirdsByDistanceAndCountOnlyWhatTheTruthConfirms)
+{
+  std::vector<BenchmarkRun> runs(7);
+  std::vector<const BenchmarkRun*> all;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+  {
+    runs[i].start_index = i;
+    runs[i].distance_to_target = 0.1 + 0.01 * static_cast<double>(i);
+    runs[i].samples = 10 + i;
+    runs[i].final_error = 1e-4 * static_cast<double>(i + 1);
+    runs[i].verdict = i == 3 ? BenchmarkVerdict::FalseArrival : i == 5 ? BenchmarkVerdict::NotArrived
+                                                                      : BenchmarkVerdict::Success;
+    all.push_back(&runs[i]);
+  }
+  const BenchmarkStatistics s = benchmarkStatistics(all);
+  EXPECT_EQ(s.starts, 7u);
+  EXPECT_EQ(s.successes, 5u);
+  EXPECT_EQ(s.false_arrivals, 1u);
+  EXPECT_NEAR(s.success_rate, 5.0 / 7.0, EPS);
+  EXPECT_EQ(s.samples_median, 12.0);  // of 10, 11, 12, 14, 16: the successes only
+  EXPECT_EQ(s.samples_p90, 16.0);
+  EXPECT_EQ(s.samples_max, 16.0);
+  EXPECT_NEAR(s.final_error_max, 7e-4, EPS);  // over every run, failures included
+  EXPECT_TRUE(std::isnan(benchmarkStatistics({ &runs[5] }).samples_median));
+}
+
+class BenchmarkTool : public test_support::TempDirTest
+{
+protected:
+  BenchmarkTool() : TempDirTest("fvs_benchmark") {}
+
+  test_support::CommandResult benchmark(const std::string& out, const std::string& extra) const
+  {
+    return test_support::runCommand(std::string(EXPERIMENT_TOOL) + " benchmark --scenario " + kSource +
+                                    "/config/scenario_paper.yaml --urdf " + kSource + "/urdf/scara.urdf --rules-dir " +
+                                    kRules + " --laws-dir " + kSource + "/config --fmfnn " + kRules +
+                                    "fmfnn.yaml --trajectories " + kRules + "trajectories.yaml --out " + path(out) +
+                                    " " + extra);
+  }
+};
+
+TEST_F(BenchmarkTool, TheSameSeedGivesTheSameFilesByteForByte)
+{
+  const std::string options = "--starts 4 --seed 3 --controllers fuzzy-predictive,ibvs";
+  const test_support::CommandResult first = benchmark("a", options);
+  ASSERT_EQ(first.status, 0) << first.output;
+  const test_support::CommandResult second = benchmark("b", options);
+  ASSERT_EQ(second.status, 0) << second.output;
+  for (const char* file : { "summary.json", "benchmark.md", "runs.csv" })
+  {
+    EXPECT_FALSE(slurp(fs::path(path("a")) / file).empty()) << file;
+    EXPECT_EQ(slurp(fs::path(path("a")) / file), slurp(fs::path(path("b")) / file)) << file;
+  }
+  EXPECT_NE(first.output.find("benchmark: start 4 of 4 done"), std::string::npos) << first.output;
+  const std::string summary = slurp(fs::path(path("a")) / "summary.json");
+  for (const char* field : { "\"wilson_low\"", "\"wilson_high\"", "\"samples_p90\"", "\"overshoot_max_mm\"",
+                             "\"by_distance\"", "\"controller\": \"ibvs\"" })
+    EXPECT_NE(summary.find(field), std::string::npos) << field;
+  // Another seed, other starts.
+  ASSERT_EQ(benchmark("c", "--starts 4 --seed 4 --controllers fuzzy-predictive,ibvs").status, 0);
+  EXPECT_NE(slurp(fs::path(path("a")) / "runs.csv"), slurp(fs::path(path("c")) / "runs.csv"));
+}
+
+TEST_F(BenchmarkTool, ABadConfigurationFailsTheMetric)
+{
+  // A metric must be able to fail: every network weight 11 mm flies into the square (the
+  // ablation's constant network), and an unknown or repeated controller is refused.
+  const test_support::CommandResult bad = benchmark("bad", "--starts 6 --controllers fuzzy-predictive --network constant:11");
+  ASSERT_EQ(bad.status, 0) << bad.output;
+  EXPECT_NE(slurp(fs::path(path("bad")) / "summary.json").find("\"successes\": 0,"), std::string::npos)
+      << slurp(fs::path(path("bad")) / "benchmark.md");
+  const test_support::CommandResult twice = benchmark("twice", "--starts 2 --controllers ibvs,ibvs");
+  EXPECT_EQ(twice.status, 2) << twice.output;
+  EXPECT_NE(twice.output.find("named twice"), std::string::npos) << twice.output;
+  EXPECT_EQ(benchmark("many", "--starts 100001").status, 2);
+  EXPECT_FALSE(fs::exists(path("twice")));
+}
+
+TEST(BenchmarkRuns, ACommandDelayTheLawDoesNotModelShowsInTheSuccessRate)
+{
+  // The instrument sees what issue 22 reports: the shipped tables and law, one sample more
+  // delay than they were made for. The paper's plant: all of 8 seeded starts; with the delay,
+  // some fail or arrive off T. (The goal of issue 22 is to make the second as good as the first.)
+  auto rig = test_support::makePaperRig();
+  const auto learned = learning::loadFmfnnSet(kRules + "fmfnn.yaml");
+  const auto library = learning::loadTrajectoryLibrary(kRules + "trajectories.yaml").library;
+  const control::ServoParameters predictive =
+      control::applyLawFile(kSource + "/config/law_predictive.yaml", rig->servoParameters(library.fullSpeedF3AtD()));
+  const std::vector<ComparedController> controllers = { comparedController("fuzzy-predictive", predictive, predictive) };
+  const BenchmarkOptions options;
+  const BenchmarkStarts starts = drawBenchmarkStarts(*rig, *rig->scenario().benchmark, 8, 11);
+  TaughtControllers taught(*rig, controllers, learned.set, library, options.comparison);
+  const BenchmarkResult paper = runBenchmark(*rig, taught, starts, options);
+  EXPECT_EQ(paper.controllers.at(0).all.successes, 8u);
+  sim::FaultSettings delay;
+  delay.delay_samples = 1;
+  rig->setFaults(delay);
+  const BenchmarkResult delayed = runBenchmark(*rig, taught, starts, options);
+  EXPECT_LT(delayed.controllers.at(0).all.successes, 8u);
+}
+
+}  // namespace
+}  // namespace fuzzy_visual_servo
