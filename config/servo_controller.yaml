@@ -20,6 +20,13 @@ target_distance: 0.247
 # Pole a of the robot's lag a/(s + a) per axis, for predicting commanded motion not yet seen in
 # the image [1/s] (paper Fig. 6: 6.5).
 lag_pole: 6.5
+# Visual samples from the image a command answers to the start of its execution, for the same
+# prediction [samples] (paper Sec. 5: one; at most 10). The scenario's timing.command_delay_samples.
+command_delay_samples: 1
+# true: an image's age is the arrival time less its header.stamp, in visual periods (rounded, at
+# most 10), and the predictive law plans over it, so that an image that arrives late is acted on
+# as late; false: every image is taken as fresh (a camera whose stamps are on another clock).
+image_age_from_stamp: true
 # false on the SCARA: deltaX4 (pitch, Eq. 23) and deltaX6 (roll) are computed but never commanded.
 pitch_and_roll_actuated: false
 

@@ -59,19 +59,19 @@ bool usable(const features::QuadFeatures& f, const estimation::FuzzyEstimate& e)
          f.f3 > 0.0 && e.z > 0.0 && e.f3_hat > 0.0 && std::abs(e.g_alpha) < M_PI_2 && std::abs(e.g_beta) < M_PI_2;
 }
 
+/// Whether T (at `target`, the square at `object`, both in the camera frame) is still ahead: not
+/// past T on the square's side of it within 45 degrees of the normal there, as an overshoot on
+/// the L path is; a camera beside T, however slightly nearer the square, is still to approach it.
+bool beforeTarget(const Eigen::Vector3d& object, const Eigen::Vector3d& target)
+{
+  const Eigen::Vector3d to_square = (object - target).normalized();
+  return !((-target).dot(to_square) > std::sqrt(0.5) * target.norm());
+}
+
 Eigen::Vector3d unit(const Eigen::Vector3d& v)
 {
   const double n = v.norm();
   return n > 0.0 ? Eigen::Vector3d(v / n) : Eigen::Vector3d::Zero();
-}
-
-/// How many samples of the square's motion a tracking servo leads T by when it predicts it: one
-/// of command delay, then T / (1 - e^{-aT}) for the lag a/(s + a), which, driven by a reference
-/// held over each sample, follows a ramp without error at the sample instants when the
-/// reference leads it by that much.
-double trackingLead(const ServoParameters& p)
-{
-  return 1.0 + 1.0 / (1.0 - std::exp(-p.lag_pole * p.sample_period));
 }
 
 /// The range table F3_hat -> Z inverted: Z -> the area the L path shows at that distance.
@@ -201,6 +201,11 @@ void ServoController::setParameters(const ServoParameters& p)
   positive(p.angle_tolerance, "angle_tolerance");
   positive(p.lag_pole, "lag_pole");
   positive(p.sample_period, "sample_period");
+  for (const auto& [value, name] : { std::pair<int, const char*>{ p.command_delay_samples, "command_delay_samples" },
+                                     { p.network_latency_samples, "network_latency_samples" } })
+    if (value < 0 || value > kMaxCommandDelaySamples)
+      throw std::invalid_argument(std::string("ServoParameters: ") + name + ": must be within [0, " +
+                                  std::to_string(kMaxCommandDelaySamples) + "]");
   if (!(p.kp > 0.0 && p.kp <= 1.0))
     throw std::invalid_argument("ServoParameters: kp: must be in (0, 1] (Eq. 23, 24)");
   toString(p.law);
@@ -231,9 +236,9 @@ void ServoController::begin(bool trial)
   observed_ = Observed::Nothing;
   status_ = ServoStatus();  // nothing of an earlier servo
   // The robot is at rest when a servo begins (after a reset or an arrival): nothing pending.
-  pending_translation_.setZero();
-  pending_yaw_ = pending_pitch_ = pending_roll_ = 0.0;
-  queued_ = CameraIncrement();
+  sample_ = 0;
+  history_.assign(1, StartedMotion());
+  issued_.clear();
   previous_distance_.reset();
   samples_since_previous_ = 1;
   expected_target_.reset();
@@ -259,35 +264,69 @@ void ServoController::enter(ServoPhase phase)
 
 void ServoController::remember(const CameraIncrement& c)
 {
-  queued_ = c;
+  if (!predicts())
+    return;
+  // The command answers the image of this sample and starts command_delay_samples later; with
+  // no delay it is under way at once.
+  const std::uint64_t start = sample_ + static_cast<std::uint64_t>(parameters_.command_delay_samples);
+  if (start == sample_)
+    addStarted(history_.back(), c);
+  else
+    issued_.push_back({ start, c });
 }
 
-void ServoController::advanceModel()
+void ServoController::addStarted(StartedMotion& m, const CameraIncrement& c) const
 {
-  if (!predicts())
-  {
-    pending_translation_.setZero();
-    pending_yaw_ = pending_pitch_ = pending_roll_ = 0.0;
-    return;
-  }
-  // The robot model: a command is applied one visual sample after its image and each axis then
-  // follows it as a/(s + a), so over a sample the unexecuted part shrinks by exp(-a T). From the
-  // previous image's frame to this one, then the command applied at this image:
-  const double keep = std::exp(-parameters_.lag_pole * parameters_.sample_period);
-  const double turn = pending_yaw_ * (1.0 - keep);
-  pending_translation_ = turned(pending_translation_ * keep, turn) + queued_.translation;
-  pending_yaw_ = pending_yaw_ * keep + queued_.rotation.y();
+  m.translation += c.translation;
+  m.yaw += c.rotation.y();
   // Pitch and roll (0 where not actuated: limit() commands none) run out the same way; the
   // frames of the model turn with the heading only, the larger and the only one on the SCARA.
   // Without the model (its ablation) both stay 0: taken as executed the moment they are commanded.
   if (parameters_.model_pending_pitch_and_roll)
   {
-    pending_pitch_ = pending_pitch_ * keep + queued_.rotation.x();
-    pending_roll_ = pending_roll_ * keep + queued_.rotation.z();
+    m.pitch += c.rotation.x();
+    m.roll += c.rotation.z();
   }
 }
 
-ServoController::Geometry ServoController::predictedGeometry(const estimation::FuzzyEstimate& e) const
+void ServoController::advanceModel()
+{
+  if (!predicts())
+    return;
+  // The robot model: a command starts command_delay_samples after its image and each axis then
+  // follows it as a/(s + a), so over a sample the unexecuted part shrinks by exp(-a T). From the
+  // previous sample's frame to this one, then the commands that start at this sample:
+  const double keep = std::exp(-parameters_.lag_pole * parameters_.sample_period);
+  StartedMotion m = history_.back();
+  const double turn = m.yaw * (1.0 - keep);
+  m.translation = turned(m.translation * keep, turn);
+  m.yaw *= keep;
+  m.pitch *= keep;
+  m.roll *= keep;
+  ++sample_;
+  for (const IssuedCommand& c : issued_)
+    if (c.start == sample_)
+      addStarted(m, c.increment);
+  history_.push_back(m);
+  // An image older than kMaxImageAgeSamples is taken as that old: nothing before is needed.
+  while (history_.size() > kMaxImageAgeSamples + 1)
+    history_.pop_front();
+  const std::uint64_t oldest = sample_ + 1 - history_.size();
+  while (!issued_.empty() && issued_.front().start <= oldest)
+    issued_.pop_front();
+}
+
+ServoController::StartedMotion ServoController::unexecutedNow() const
+{
+  StartedMotion m = history_.back();
+  for (const IssuedCommand& c : issued_)
+    if (c.start > sample_)
+      addStarted(m, c.increment);
+  return m;
+}
+
+ServoController::Geometry ServoController::predictedGeometry(const estimation::FuzzyEstimate& e,
+                                                             std::size_t image_age) const
 {
   // The square and T in the camera frame of the image (Eq. 17-19): the centre lies along the
   // gaze angles at depth Z_c*; T lies Z_T in front of the face, whose normal the estimated
@@ -295,28 +334,105 @@ ServoController::Geometry ServoController::predictedGeometry(const estimation::F
   const Eigen::Isometry3d square = estimation::objectPoseInCamera(e);
   const Eigen::Vector3d object = square.translation();
   const Eigen::Vector3d target = square * Eigen::Vector3d(0.0, 0.0, -parameters_.target_distance);
-  // ... and in the frame of the next image, when the new command is applied (the predictive
-  // law; the paper's has nothing pending, so the two frames are one).
-  const double keep = std::exp(-parameters_.lag_pole * parameters_.sample_period);
-  const Eigen::Vector3d move = pending_translation_ * (1.0 - keep);
-  const double turn = pending_yaw_ * (1.0 - keep);
   Geometry g;
   g.distance_to_target_now = target.norm();
   g.target_now = target;
-  // Past T (on the square's side of it) when within 45 degrees of the normal there, as an
-  // overshoot on the L path is; a camera beside T, however slightly nearer the square, is
-  // still to approach it.
-  const Eigen::Vector3d to_square = (object - target).normalized();
-  g.before_target = !((-target).dot(to_square) > std::sqrt(0.5) * target.norm());
-  g.move = move;
-  g.turn = turn;
-  g.object = turned(object - move, turn);
-  g.target = turned(target - move, turn);
-  g.pending = turned(pending_translation_ * keep, turn);
-  g.pending_yaw = pending_yaw_ * keep;
-  g.pending_pitch = pending_pitch_ * keep;
-  g.pending_roll = pending_roll_ * keep;
+  g.before_target = beforeTarget(object, target);
+  // ... and in the frame the camera will have when the new command starts (the predictive
+  // law; the paper's has nothing pending and no delay, so the two frames are one).
+  const Forecast f = forecast(image_age);
+  g.move = f.move;
+  g.turn = f.turn;
+  g.move_next = f.move_next;
+  g.turn_next = f.turn_next;
+  g.latency = f.latency;
+  g.network_distance = networkDistance(object, target, f);
+  const StartedMotion& m = f.pending;
+  g.object = turned(object - g.move, g.turn);
+  g.target = turned(target - g.move, g.turn);
+  g.pending = m.translation;
+  g.pending_yaw = m.yaw;
+  g.pending_pitch = m.pitch;
+  g.pending_roll = m.roll;
   return g;
+}
+
+ServoController::Forecast ServoController::forecast(std::size_t image_age) const
+{
+  Forecast f;
+  if (!predicts())
+    return f;
+  // From the motion under way at the exposure, over the samples of the image's age and of the
+  // command delay, with the commands that start meanwhile; and over at least the one sample to
+  // the next image, for the tracker.
+  const std::size_t age = std::min(image_age, history_.size() - 1);
+  const std::uint64_t exposure = sample_ - age;
+  f.latency = age + static_cast<std::size_t>(parameters_.command_delay_samples);
+  StartedMotion m = history_[history_.size() - 1 - age];
+  f.pending = m;
+  const double keep = std::exp(-parameters_.lag_pole * parameters_.sample_period);
+  // A latency shorter than the networks': back from the exposure over the motion the model
+  // executed in the samples before it, to where the networks' plant would have taken its image.
+  const std::size_t network_latency = static_cast<std::size_t>(parameters_.network_latency_samples);
+  for (std::size_t b = 1; f.latency + b <= network_latency && age + b < history_.size(); ++b)
+  {
+    const StartedMotion& before = history_[history_.size() - 1 - age - b];
+    const double step_turn = before.yaw * (1.0 - keep);
+    // A point's coordinates one sample earlier: turned(x, -step_turn) + executed, which keeps the
+    // form turned(x - move_network, turn_network).
+    f.move_network -= turned(before.translation * (1.0 - keep), step_turn - f.turn_network);
+    f.turn_network -= step_turn;
+  }
+  Eigen::Vector3d move = Eigen::Vector3d::Zero();
+  double turn = 0.0;
+  for (std::size_t k = 1; k <= std::max<std::size_t>(f.latency, 1); ++k)
+  {
+    // One sample: the part executed, into the exposure's frame, and the rest into the new one.
+    const double step_turn = m.yaw * (1.0 - keep);
+    move += turned(m.translation * (1.0 - keep), -turn);
+    m.translation = turned(m.translation * keep, step_turn);
+    m.yaw *= keep;
+    m.pitch *= keep;
+    m.roll *= keep;
+    turn += step_turn;
+    for (const IssuedCommand& c : issued_)
+      if (c.start == exposure + k)
+        addStarted(m, c.increment);
+    if (k == 1)
+    {
+      f.move_next = move;
+      f.turn_next = turn;
+    }
+    if (k == f.latency)
+    {
+      f.move = move;
+      f.turn = turn;
+      f.pending = m;
+    }
+    if (k + static_cast<std::size_t>(parameters_.network_latency_samples) == f.latency)
+    {
+      f.move_network = move;
+      f.turn_network = turn;
+    }
+  }
+  return f;
+}
+
+double ServoController::networkDistance(const Eigen::Vector3d& object, const Eigen::Vector3d& target,
+                                        const Forecast& f) const
+{
+  const Eigen::Vector3d o = turned(object - f.move_network, f.turn_network);
+  const Eigen::Vector3d t = turned(target - f.move_network, f.turn_network);
+  return beforeTarget(o, t) ? t.norm() : -t.norm();
+}
+
+double ServoController::trackingLead(const Geometry& g) const
+{
+  // How many samples of the square's motion a tracking servo leads T by when it predicts it:
+  // the samples from the exposure to the command's start, then T / (1 - e^{-aT}) for the lag
+  // a/(s + a), which, driven by a reference held over each sample, follows a ramp without error
+  // at the sample instants when the reference leads it by that much.
+  return static_cast<double>(g.latency) + 1.0 / (1.0 - std::exp(-parameters_.lag_pole * parameters_.sample_period));
 }
 
 void ServoController::identifyApproach(double distance_to_target)
@@ -393,7 +509,7 @@ CameraIncrement ServoController::trackTarget(const Geometry& g, double step) con
     return approachAlongLine(g, towardSquareThroughTarget(g), step);
   // The square's motion is carried by a feed-forward of one sample of it; the networks' step
   // closes what is left to the led aim, along the line to it.
-  const Eigen::Vector3d aim = g.target + trackingLead(parameters_) * target_motion_;
+  const Eigen::Vector3d aim = g.target + trackingLead(g) * target_motion_;
   const Eigen::Vector3d u = (g.before_target ? 1.0 : -1.0) * unit(aim - g.pending);
   CameraIncrement c;
   c.translation = target_motion_ + step * u - across(g.pending, u);
@@ -460,11 +576,12 @@ void ServoController::estimateTargetMotion(Geometry& g)
     position = *expected_target_ + parameters_.target_position_gain * residual;
     target_motion_ += parameters_.target_velocity_gain * residual;
   }
-  target_motion_ = turned(target_motion_, g.turn);  // into the next frame, with everything else
-  const Eigen::Vector3d next = turned(position - g.move, g.turn);
-  expected_target_ = next + target_motion_;
+  // Into the next image's frame, with everything else; T for the command in the command's
+  // frame (the lead, trackingLead(), covers the samples to it).
+  target_motion_ = turned(target_motion_, g.turn_next);
+  expected_target_ = turned(position - g.move_next, g.turn_next) + target_motion_;
   if (parameters_.track && parameters_.predict_target_motion)
-    g.target = next;
+    g.target = turned(position - g.move, g.turn);
 }
 
 CameraIncrement ServoController::limit(CameraIncrement c, bool* limited) const
@@ -492,7 +609,8 @@ bool ServoController::needsTrialStep() const
   return observed_ == Observed::Moving && trial_ && status_.phase == ServoPhase::DToT;
 }
 
-const ServoStatus& ServoController::observe(const features::QuadFeatures& f, const estimation::FuzzyEstimate& e)
+const ServoStatus& ServoController::observe(const features::QuadFeatures& f, const estimation::FuzzyEstimate& e,
+                                            std::size_t image_age)
 {
   if (observed_ != Observed::Nothing)
     throw std::logic_error("ServoController::observe: the last image was observed but not acted on (act())");
@@ -502,14 +620,14 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
   if (seen)
   {
     // What the image says, at rest too (the experiments compare it with F3^R after arrival).
-    geometry_ = predictedGeometry(e);
+    geometry_ = predictedGeometry(e, image_age);
     status_.f3 = f.f3;
     status_.position_error = geometry_.distance_to_target_now;
     status_.yaw_error = e.beta;
     status_.gaze_error = e.g_beta;
-    // The distance to T counts negative past T, as the area then exceeds F3^T on the L path.
-    status_.f3_equivalent = equivalentArea(e, geometry_.before_target ? geometry_.distance_to_target_now
-                                                                      : -geometry_.distance_to_target_now);
+    // The distance to T counts negative past T, as the area then exceeds F3^T on the L path;
+    // with a latency longer than the networks', where the camera will be that much later.
+    status_.f3_equivalent = equivalentArea(e, geometry_.network_distance);
   }
   const bool resting = status_.phase == ServoPhase::Idle || status_.phase == ServoPhase::Arrived;
   if (resting || !seen)
@@ -545,10 +663,11 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
     // At rest: the predictive law knows that all it commanded, the command applied at this image
     // included, has run out; the paper's law only sees that the last image was within the
     // tolerance too.
-    const bool settled = predicts() ? pending_translation_.norm() < 0.5 * parameters_.position_tolerance &&
-                                          std::abs(pending_yaw_) < 0.5 * parameters_.angle_tolerance &&
-                                          std::abs(pending_pitch_) < 0.5 * parameters_.angle_tolerance &&
-                                          std::abs(pending_roll_) < 0.5 * parameters_.angle_tolerance
+    const StartedMotion left = unexecutedNow();
+    const bool settled = predicts() ? left.translation.norm() < 0.5 * parameters_.position_tolerance &&
+                                          std::abs(left.yaw) < 0.5 * parameters_.angle_tolerance &&
+                                          std::abs(left.pitch) < 0.5 * parameters_.angle_tolerance &&
+                                          std::abs(left.roll) < 0.5 * parameters_.angle_tolerance
                                     : was_within;
     // Where pitch and roll are actuated, they must have arrived too.
     const bool level = !parameters_.pitch_and_roll_actuated ||
@@ -588,13 +707,13 @@ CameraIncrement ServoController::stopIncrement() const
   CameraIncrement c;
   if (!predicts())
     return c;
-  // What the model has still to execute when this command is applied, in that frame (as
+  // What the model has still to execute when this command starts, in that frame (as
   // predictedGeometry() moves it there), taken back.
-  const double keep = std::exp(-parameters_.lag_pole * parameters_.sample_period);
-  c.translation = -turned(pending_translation_ * keep, pending_yaw_ * (1.0 - keep));
-  c.rotation.y() = -pending_yaw_ * keep;
-  c.rotation.x() = -pending_pitch_ * keep;
-  c.rotation.z() = -pending_roll_ * keep;
+  const StartedMotion pending = forecast(0).pending;
+  c.translation = -pending.translation;
+  c.rotation.y() = -pending.yaw;
+  c.rotation.x() = -pending.pitch;
+  c.rotation.z() = -pending.roll;
   return c;
 }
 
@@ -661,7 +780,7 @@ ServoCommand ServoController::finish(std::optional<double> trial_step)
   {
     const bool leads = parameters_.track && parameters_.predict_target_motion;
     status_.approach_step =
-        networkStep(leads ? equivalentArea(e, (g.target_now + trackingLead(parameters_) * target_motion_).norm() *
+        networkStep(leads ? equivalentArea(e, (g.target_now + trackingLead(g) * target_motion_).norm() *
                                                   (g.before_target ? 1.0 : -1.0))
                           : status_.f3_equivalent);
     c = parameters_.track ? trackTarget(g, status_.approach_step)

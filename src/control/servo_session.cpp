@@ -109,7 +109,7 @@ std::string ServoSession::stop()
 }
 
 SessionSample ServoSession::update(const features::QuadFeatures& features, const estimation::FuzzyEstimate& estimate,
-                                   double time)
+                                   double time, double now)
 {
   SessionSample out;
   out.trial = trial_;
@@ -130,7 +130,9 @@ SessionSample ServoSession::update(const features::QuadFeatures& features, const
   }
   controller_.skipSamples(out.missed_samples);
   last_time_ = time;
-  const ServoStatus& observed = controller_.observe(features, estimate);
+  const double age = std::isfinite(now) ? std::round((now - time) / parameters_.sample_period) : 0.0;
+  const ServoStatus& observed = controller_.observe(
+      features, estimate, static_cast<std::size_t>(std::clamp(age, 0.0, static_cast<double>(kMaxImageAgeSamples))));
   std::optional<learning::TrajectorySample> learnt;
   try
   {

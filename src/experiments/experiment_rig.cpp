@@ -127,6 +127,7 @@ control::ServoParameters ExperimentRig::servoParameters(double f3_at_d) const
   p.f3_at_d = f3_at_d;
   p.target_distance = targetDistance();
   p.lag_pole = s.motion.lag_pole;
+  p.command_delay_samples = s.timing.command_delay_samples;
   p.pitch_and_roll_actuated = s.robot.kind == sim::RobotKind::FreeCamera;
   p.sample_period = s.timing.visual_period;
   return p;

@@ -62,7 +62,7 @@ ServoSample ServoRunner::step()
   if (o.delivered)
   {
     const auto start = std::chrono::steady_clock::now();
-    out = session_.update(o.features, o.estimate, o.sample.time);
+    out = session_.update(o.features, o.estimate, o.sample.time, s.time);
     s.compute_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   }
   else

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <ctime>
+#include <limits>
 #include <utility>
 
 #include <std_srvs/Trigger.h>
@@ -48,6 +49,7 @@ ros::ServiceServer advertiseTrigger(ros::NodeHandle& pnh, const std::string& nam
 RosServoController::RosServoController(ros::NodeHandle nh, ros::NodeHandle pnh)
   : nh_(std::move(nh)), pnh_(std::move(pnh)), name_(pnh_.getNamespace()), pairing_(kPairingQueue)
 {
+  image_age_from_stamp_ = pnh_.param("image_age_from_stamp", image_age_from_stamp_);
   session_ = makeSession(control::ServoParameters(), 0);
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<ServoControllerConfig>>(pnh_);
   reconfigure_->setCallback([this](ServoControllerConfig& c, uint32_t) { configure(c); });
@@ -92,6 +94,7 @@ std::unique_ptr<control::ServoSession> RosServoController::makeSession(const con
   p.sample_period = pnh_.param("sample_period", library.samplePeriod());
   p.target_distance = pnh_.param("target_distance", p.target_distance);
   p.lag_pole = pnh_.param("lag_pole", p.lag_pole);
+  p.command_delay_samples = pnh_.param("command_delay_samples", p.command_delay_samples);
   p.pitch_and_roll_actuated = pnh_.param("pitch_and_roll_actuated", p.pitch_and_roll_actuated);
   p.law = ros_parameters::parsed(pnh_, "law", control::toString(control::kDefaultLaw), control::parseControlLaw);
 
@@ -273,7 +276,9 @@ void RosServoController::answer(const ImageFeatures& features, const PoseEstimat
   control::SessionSample out;
   try
   {
-    out = session_->update(fromMsg(features), fromMsg(estimate), header.stamp.toSec());
+    // The image's age from its stamp: one that arrives late is acted on as late.
+    out = session_->update(fromMsg(features), fromMsg(estimate), header.stamp.toSec(),
+                           image_age_from_stamp_ ? ros::Time::now().toSec() : std::numeric_limits<double>::quiet_NaN());
   }
   catch (const std::exception& e)
   {

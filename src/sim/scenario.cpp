@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "fuzzy_visual_servo/common/camera_increment.h"
 #include "fuzzy_visual_servo/io/yaml_io.h"
 
 namespace fuzzy_visual_servo
@@ -229,8 +230,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source)
   s.timing.control_period = r.number("timing.control_period");
   s.timing.visual_period = r.number("timing.visual_period");
   const long long delay = r.integer("timing.command_delay_samples");
-  if (delay < 0 || delay > 1000)
-    r.fail("timing.command_delay_samples", "must be between 0 and 1000");
+  if (delay < 0 || delay > kMaxCommandDelaySamples)
+    r.fail("timing.command_delay_samples", "must be between 0 and " + std::to_string(kMaxCommandDelaySamples));
   s.timing.command_delay_samples = static_cast<int>(delay);
 
   s.motion.lag_pole = r.number("motion.lag_pole");

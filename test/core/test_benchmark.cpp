@@ -5,12 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <set>
 #include <string>
 
+#include "fuzzy_visual_servo/experiments/ablation.h"
 #include "fuzzy_visual_servo/experiments/benchmark.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
@@ -213,6 +216,88 @@ TEST(BenchmarkRuns, ACommandDelayTheLawDoesNotModelShowsInTheSuccessRate)
   rig->setFaults(delay);
   const BenchmarkResult delayed = runBenchmark(*rig, taught, starts, options);
   EXPECT_LT(delayed.controllers.at(0).all.successes, 8u);
+}
+
+/// The predictive law with the shipped tables from `count` seeded starts of the paper's
+/// envelope (or A1..A4 when count is 0) on the paper's plant with `delay` samples of command
+/// delay and images `late` samples late; `adjust` changes the law's parameters.
+class PlantLatency : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    learned = learning::loadFmfnnSet(kRules + "fmfnn.yaml");
+    library = learning::loadTrajectoryLibrary(kRules + "trajectories.yaml").library;
+  }
+
+  BenchmarkStatistics run(int delay, int late, std::size_t count, const std::string& network = "learned",
+                          const std::function<void(control::ServoParameters&)>& adjust = nullptr) const
+  {
+    sim::Scenario scenario = sim::loadScenario(kSource + "/config/scenario_paper.yaml");
+    scenario.timing.command_delay_samples = delay;
+    auto rig = test_support::makeRig(scenario);
+    control::ServoParameters law = control::applyLawFile(kSource + "/config/law_predictive.yaml",
+                                                         rig->servoParameters(library->fullSpeedF3AtD()));
+    if (adjust)
+      adjust(law);
+    const BenchmarkOptions options;
+    const learning::FmfnnSet networks = chooseNetworks(NetworkChoice::parse(network), *learned, *library);
+    TaughtControllers taught(*rig, { comparedController("fuzzy-predictive", law, law) }, networks, *library,
+                             options.comparison);
+    sim::FaultSettings faults;
+    faults.delay_samples = late;
+    rig->setFaults(faults);
+    BenchmarkStarts starts;
+    if (count == 0)
+      starts.poses = testStarts(rig->scenario());
+    else
+      starts = drawBenchmarkStarts(*rig, *rig->scenario().benchmark, count, 5);
+    return runBenchmark(*rig, taught, starts, options).controllers.at(0).all;
+  }
+
+  std::optional<learning::FmfnnSetFile> learned;
+  std::optional<learning::TrajectoryLibrary> library;
+};
+
+TEST_F(PlantLatency, ImagesThatArriveLateAreActedOnAsLateAndTheServoArrives)
+{
+  // Issue 22: with the shipped tables, images one sample late made 49 of 100 starts fail. The
+  // law reads each image's age from its stamp and plans over it.
+  const BenchmarkStatistics late = run(1, 1, 10);
+  EXPECT_GE(late.successes, 9u);
+  EXPECT_EQ(late.false_arrivals, 0u);
+  EXPECT_GE(run(1, 2, 0).successes, 4u) << "two samples late, A1..A4";
+}
+
+TEST_F(PlantLatency, APlantWithAnotherCommandDelayArrivesWithTheShippedTablesWhenTheLawKnowsIt)
+{
+  for (int delay : { 0, 2, 3 })
+  {
+    const BenchmarkStatistics s = run(delay, 0, 0);
+    EXPECT_EQ(s.successes, 4u) << "command delay " << delay << ", A1..A4";
+  }
+}
+
+TEST_F(PlantLatency, ALawToldTheWrongDelayFailsOnThatPlant)
+{
+  // The metric can fail: two samples of command delay, the law told one (and not reading the
+  // images' age, which is 0 here) fails most starts; told two, it arrives.
+  const BenchmarkStatistics wrong =
+      run(2, 0, 10, "learned", [](control::ServoParameters& p) { p.command_delay_samples = 1; });
+  EXPECT_LE(wrong.successes, 7u);
+  EXPECT_GE(run(2, 0, 10).successes, 9u);
+}
+
+TEST_F(PlantLatency, TheLearntNetworksAndTheirHorizonAreWhatServesAtAnotherLatency)
+{
+  // Ablation of what the latency model adds: Psi evaluated on the image's own area instead of
+  // the area the networks' one-sample plant would have shown (network_latency_samples = the
+  // plant's latency) fails on a two-sample plant; with the horizon but every weight 11 mm
+  // instead of the learnt networks the camera flies into the square. The networks serve.
+  const BenchmarkStatistics no_horizon =
+      run(2, 0, 10, "learned", [](control::ServoParameters& p) { p.network_latency_samples = 2; });
+  EXPECT_LE(no_horizon.successes, 7u);
+  EXPECT_EQ(run(2, 0, 4, "constant:11").successes, 0u);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <future>
 #include <limits>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,23 @@ protected:
         "features", 1000, [this](const fvs::ImageFeatures::ConstPtr& m) { features_[m->header.stamp] = m; });
     motion_sub_ = nh_.subscribe<fvs::CameraMotion>(
         "camera_motion", 1000, [this](const fvs::CameraMotion::ConstPtr& m) { motions_[m->header.stamp] = m; });
+  }
+
+  /// A runner of at most `max_samples` per servo once the pipeline is up (null, with a
+  /// failure recorded, when it does not come up).
+  std::unique_ptr<fvs::RosServoRunner> readyRunner(std::size_t max_samples)
+  {
+    fvs::RosServoOptions options;
+    options.wall_timeout = 120.0;
+    options.max_samples = max_samples;
+    auto runner = std::make_unique<fvs::RosServoRunner>(nh_, scenario_, options);
+    const std::string failure = runner->waitForPipeline();
+    if (!failure.empty())
+    {
+      ADD_FAILURE() << failure;
+      return nullptr;
+    }
+    return runner;
   }
 
   /// A stamp none of the simulator's images has: after its last, off its 40 ms grid.
@@ -208,7 +226,7 @@ TEST_F(HostileInputs, BadInputsAreAnsweredAndTheServoStillArrives)
 }
 
 /// Sets ScaraSim's camera faults through its dynamic_reconfigure service (the others keep their values).
-bool setFaults(double drop, int occlusion_start, int occlusion_samples)
+bool setFaults(double drop, int occlusion_start, int occlusion_samples, int delay_samples = 0)
 {
   dynamic_reconfigure::Reconfigure srv;
   dynamic_reconfigure::DoubleParameter d;
@@ -216,7 +234,8 @@ bool setFaults(double drop, int occlusion_start, int occlusion_samples)
   d.value = drop;
   srv.request.config.doubles.push_back(d);
   for (const auto& [name, value] : { std::pair<const char*, int>{ "occlusion_start", occlusion_start },
-                                     { "occlusion_samples", occlusion_samples }, { "fault_seed", 3 } })
+                                     { "occlusion_samples", occlusion_samples }, { "fault_seed", 3 },
+                                     { "delay_samples", delay_samples } })
   {
     dynamic_reconfigure::IntParameter i;
     i.name = name;
@@ -228,11 +247,9 @@ bool setFaults(double drop, int occlusion_start, int occlusion_samples)
 
 TEST_F(HostileInputs, UnderCameraFaultsTheServoArrivesOrStopsAndSaysLost)
 {
-  fvs::RosServoOptions options;
-  options.wall_timeout = 120.0;
-  options.max_samples = 60;
-  fvs::RosServoRunner runner(nh_, scenario_, options);
-  ASSERT_EQ(runner.waitForPipeline(), "");
+  const auto ready = readyRunner(60);
+  ASSERT_TRUE(ready);
+  fvs::RosServoRunner& runner = *ready;
   const double period = scenario_.timing.visual_period;
 
   // 10 % of the images never published: the servo arrives, and images were missing.
@@ -256,6 +273,34 @@ TEST_F(HostileInputs, UnderCameraFaultsTheServoArrivesOrStopsAndSaysLost)
   const auto& samples = run.samples;
   EXPECT_LT((samples.back().camera.position - samples[samples.size() - 4].camera.position).norm(), 1e-5)
       << "the camera still moves with the square gone";
+}
+
+TEST_F(HostileInputs, ImagesPublishedLateAreActedOnAsLate)
+{
+  // Issue 22: every image published one visual sample late, stamped with its exposure. The
+  // controller reads the age from the stamp (~image_age_from_stamp) and plans over it: the
+  // servo arrives within 0.5 mm, where it overshot by 4.5-6.9 mm and half the starts failed.
+  const auto ready = readyRunner(120);
+  ASSERT_TRUE(ready);
+  fvs::RosServoRunner& runner = *ready;
+  ASSERT_TRUE(setFaults(0.0, 0, 1, 1));
+  // Two of `experiment benchmark`'s seeded starts (seed 1, starts 2 and 3) from which the servo,
+  // taking every image as fresh, ended 5.7 and 3.7 mm from T after 300 samples, cycling there.
+  std::vector<fvs::RosServoRun> runs;
+  for (const auto& [start, yaw] : { std::pair<Eigen::Vector3d, double>{ { 0.14605353822948525, 0.5043267347986793,
+                                                                          0.12343085832285661 },
+                                                                        -0.1301154798233111 },
+                                    { { 0.13146459968884994, 0.5139879008318962, 0.10610265931270599 },
+                                      0.12947520638259596 } })
+    runs.push_back(runner.servoFrom(start, yaw));
+  ASSERT_TRUE(setFaults(0.0, 0, 1, 0));
+  for (const fvs::RosServoRun& run : runs)
+  {
+    ASSERT_EQ(run.failure, "");
+    ASSERT_FALSE(run.samples.empty());
+    EXPECT_EQ(run.samples.back().status.phase, fvs::control::ServoPhase::Arrived);
+    EXPECT_LT(run.samples.back().positionError(), 5e-4);
+  }
 }
 
 /// Calls a Trigger service from its own thread; the answer, or "no answer" after `timeout` [s].
@@ -288,10 +333,9 @@ TEST_F(HostileInputs, ReloadingFromAFifoOrADirectoryIsRefusedAtOnceAndNeverStall
   ASSERT_TRUE(nh.getParam("fuzzy_estimator/yaw_table", yaw_table));
   ASSERT_TRUE(nh.getParam("servo_controller/fmfnn_file", fmfnn_file));
 
-  fvs::RosServoOptions options;
-  options.wall_timeout = 120.0;
-  fvs::RosServoRunner runner(nh_, scenario_, options);
-  ASSERT_EQ(runner.waitForPipeline(), "");
+  const auto ready = readyRunner(300);
+  ASSERT_TRUE(ready);
+  fvs::RosServoRunner& runner = *ready;
   // The estimator reloads in any phase: during a servo, from a FIFO and from a directory.
   std::vector<std::pair<bool, std::string>> replies;
   auto reloads = std::async(std::launch::async, [&] {

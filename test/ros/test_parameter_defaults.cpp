@@ -167,6 +167,8 @@ TEST(ParameterDefaults, ServoControllerAgreesEverywhere)
                     { "target_velocity_gain", p.target_velocity_gain } },
                   { { "target_distance", p.target_distance },
                     { "lag_pole", p.lag_pole },
+                    { "command_delay_samples", double(p.command_delay_samples) },
+                    { "image_age_from_stamp", 1.0 },
                     { "pitch_and_roll_actuated", p.pitch_and_roll_actuated },
                     { "learn_class", learning.trajectory_class },
                     { "learning_hold_samples", double(learning.hold_samples) } });

@@ -2,6 +2,8 @@
 #define FUZZY_VISUAL_SERVO_CONTROL_SERVO_CONTROLLER_H
 
 #include <memory>
+#include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
 
@@ -78,12 +80,26 @@ struct ServoParameters
   /// Robot model of the predictive law: the motion already commanded but not yet seen.
   double lag_pole = 6.5;             ///< each axis follows its commands as a/(s + a) (Fig. 6) [1/s]
   double sample_period = 0.16;       ///< visual sampling period [s]
+  /// Visual samples from the image a command answers to the start of its execution (§5: one),
+  /// [0, kMaxCommandDelaySamples] [samples]. An image that is itself late (observe()'s
+  /// image_age) adds its age to it.
+  int command_delay_samples = 1;
+  /// The samples from an image's exposure to its command's start on the plant the networks were
+  /// learnt on (the shipped tables': one, §5). Where the latency is longer, the predictive law
+  /// evaluates Psi (Eq. 12, 20) on the area that plant would have shown: the area predicted
+  /// that many samples before the command starts (docs/paper_notes.md, "A law that follows the
+  /// plant"); [0, kMaxCommandDelaySamples] [samples].
+  int network_latency_samples = 1;
   /// The predictive law's model of the pitch and roll still under way, where they are actuated
   /// (docs/paper_notes.md, Eq. 23). Off only for its ablation: the model then takes them as
   /// executed at once, as it did before the free camera (the pitch rang and ended 0.85-0.93 deg
   /// off); not a ROS parameter.
   bool model_pending_pitch_and_roll = true;
 };
+
+/// The largest age of an image the model looks back over [samples]; an older image is taken
+/// as this old.
+constexpr std::size_t kMaxImageAgeSamples = 10;
 
 /// What the controller knows after a sample, for ServoState and the experiments.
 struct ServoStatus
@@ -176,8 +192,12 @@ public:
 
   /// First half of a sample: the phase, the measured and identified quantities of the image
   /// (ServoStatus but the command's approach_step, pitch_increment and limited).
+  /// @param image_age visual samples between the image's exposure and now (0 for an image
+  ///        taken this sample; a late image, e.g. `--fault delay=K`, is K): the predictive law
+  ///        plans from the motion under way at the exposure, over the age and the command delay
   /// @throws std::logic_error when the last observe() was not followed by act().
-  const ServoStatus& observe(const features::QuadFeatures& features, const estimation::FuzzyEstimate& estimate);
+  const ServoStatus& observe(const features::QuadFeatures& features, const estimation::FuzzyEstimate& estimate,
+                             std::size_t image_age = 0);
   /// After observe(): whether this sample is a learning trial's D->T sample, whose step the
   /// caller gives (act(trial_step)).
   bool needsTrialStep() const;
@@ -209,9 +229,51 @@ public:
   }
 
 private:
+  /// The motion of the commands whose execution has started, not yet executed, in the camera
+  /// frame of one visual sample (the predictive law's robot model).
+  struct StartedMotion
+  {
+    Eigen::Vector3d translation = Eigen::Vector3d::Zero();  ///< [m]
+    double yaw = 0.0;    ///< about camera y [rad]
+    double pitch = 0.0;  ///< about camera x [rad]
+    double roll = 0.0;   ///< about camera z [rad]
+  };
+  /// A command and the visual sample its execution starts at.
+  struct IssuedCommand
+  {
+    std::uint64_t start = 0;
+    CameraIncrement increment;
+  };
+  /// The robot model run from an image's exposure to the start of the new command.
+  struct Forecast
+  {
+    Eigen::Vector3d move = Eigen::Vector3d::Zero();  ///< camera displacement, exposure's frame [m]
+    double turn = 0.0;                               ///< camera turn [rad]
+    /// The same over the one sample to the next image's exposure, for the tracker of T.
+    Eigen::Vector3d move_next = Eigen::Vector3d::Zero();
+    double turn_next = 0.0;
+    /// Samples from the exposure to the command's start: the image's age plus the command delay.
+    std::size_t latency = 0;
+    StartedMotion pending;  ///< under way when the command starts, in that frame
+    /// The camera displacement and turn from the exposure to network_latency_samples before the
+    /// command starts, where Psi is evaluated: forward when the latency is longer than that,
+    /// back over the samples before the exposure when it is shorter.
+    Eigen::Vector3d move_network = Eigen::Vector3d::Zero();
+    double turn_network = 0.0;
+  };
+  void addStarted(StartedMotion& m, const CameraIncrement& c) const;
+  /// The unexecuted motion under way now, of the started and the issued commands alike.
+  StartedMotion unexecutedNow() const;
+  /// Nothing for the paper's law, which knows no robot model.
+  Forecast forecast(std::size_t image_age) const;
+  /// The distance to T [m] at the forecast's network horizon, counted negative past T (as the
+  /// area then exceeds F3^T on the L path), for equivalentArea().
+  double networkDistance(const Eigen::Vector3d& object, const Eigen::Vector3d& target, const Forecast& f) const;
+
   /// Everything the law needs, in the camera frame the robot will have when the new command
-  /// starts (one visual sample after the image), with the motion still pending then. For the
-  /// paper's law, which knows no robot model, nothing is pending and this is the image's frame.
+  /// starts (command_delay_samples after the image, plus its age), with the motion still
+  /// pending then. For the paper's law, which knows no robot model, nothing is pending and this
+  /// is the image's frame.
   struct Geometry
   {
     Eigen::Vector3d object = Eigen::Vector3d::Zero();      ///< the square's centre [m]
@@ -220,8 +282,12 @@ private:
     /// Whether T lies between the camera and the square (or beside the camera), in the image's
     /// frame: false once the camera has passed T toward the square.
     bool before_target = true;
-    Eigen::Vector3d move = Eigen::Vector3d::Zero();     ///< camera displacement until the next image [m]
-    double turn = 0.0;                                  ///< camera turn until the next image [rad]
+    Eigen::Vector3d move = Eigen::Vector3d::Zero();     ///< camera displacement until the command starts [m]
+    double turn = 0.0;                                  ///< camera turn until the command starts [rad]
+    Eigen::Vector3d move_next = Eigen::Vector3d::Zero();  ///< ... until the next image's exposure [m]
+    double turn_next = 0.0;                               ///< ... until the next image's exposure [rad]
+    std::size_t latency = 0;                              ///< Forecast::latency [samples]
+    double network_distance = 0.0;                        ///< networkDistance() [m]
     Eigen::Vector3d pending = Eigen::Vector3d::Zero();  ///< translation commanded, not yet executed [m]
     double pending_yaw = 0.0;                           ///< rotation about camera y not yet executed [rad]
     double pending_pitch = 0.0;                         ///< ... about camera x (where actuated) [rad]
@@ -241,7 +307,8 @@ private:
   ServoCommand finish(std::optional<double> trial_step);
   CameraIncrement stopIncrement() const;
   void advanceModel();
-  Geometry predictedGeometry(const estimation::FuzzyEstimate& e) const;
+  Geometry predictedGeometry(const estimation::FuzzyEstimate& e, std::size_t image_age) const;
+  double trackingLead(const Geometry& g) const;
   bool predicts() const { return parameters_.law == ControlLaw::Predictive; }
   void identifyApproach(double distance_to_target);
   bool atRest(double distance_to_target) const;
@@ -274,13 +341,11 @@ private:
   std::optional<double> previous_distance_;  ///< estimated distance to T at the last image seen [m]
   std::size_t samples_since_previous_ = 1;   ///< visual samples from that image to the next one
   std::vector<double> class_steps_;  ///< per class, the closing distance per sample it passed D with [m]
-  // Motion commanded but not yet executed, in the frame of the last image: the remainder right
-  // after the last applied command and the command that will be applied next.
-  Eigen::Vector3d pending_translation_ = Eigen::Vector3d::Zero();  ///< [m]
-  double pending_yaw_ = 0.0;                                        ///< about camera y [rad]
-  double pending_pitch_ = 0.0;                                      ///< about camera x [rad]
-  double pending_roll_ = 0.0;                                       ///< about camera z [rad]
-  CameraIncrement queued_;                                          ///< last command, not yet applied
+  std::uint64_t sample_ = 0;  ///< visual samples since begin()
+  /// The started motion at each of the last samples, the newest (sample_) last.
+  std::deque<StartedMotion> history_ = std::deque<StartedMotion>(1);  ///< never empty
+  /// Commands that start after the oldest sample of history_, in the order issued.
+  std::deque<IssuedCommand> issued_;
   std::optional<Eigen::Vector3d> expected_target_;  ///< T as the last image predicted it for this one
   Eigen::Vector3d target_motion_ = Eigen::Vector3d::Zero();          ///< filtered, per sample [m]
 };

@@ -2,6 +2,7 @@
 #define FUZZY_VISUAL_SERVO_CONTROL_SERVO_SESSION_H
 
 #include <cstddef>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -105,8 +106,11 @@ public:
   /// controller's robot model counts the visual samples since the last image from the times:
   /// for those without an image the robot executed no new command. An image not newer than the
   /// last by half a sample period is a repeated frame and gives no motion (SessionSample::stale).
+  /// `now` [s], when known (finite), is when the image reached the servo: the image is then
+  /// (now - time) / sample_period samples old, rounded, at most kMaxImageAgeSamples, and the
+  /// predictive law plans over that age too (ServoController::observe()).
   SessionSample update(const features::QuadFeatures& features, const estimation::FuzzyEstimate& estimate,
-                       double time);
+                       double time, double now = std::numeric_limits<double>::quiet_NaN());
 
   /// Sets the servo's parameters. A servo under way keeps the F3^D, A->D step, law and target
   /// prediction its start gave it (a learning trial its class's); the rest applies at once.

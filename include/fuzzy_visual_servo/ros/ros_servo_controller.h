@@ -63,6 +63,8 @@ private:
   /// ~reload_tables, served on its own thread: reading the files never delays an image.
   std::unique_ptr<OffPathTriggerService> reload_srv_;
   std::size_t configure_generation_ = 0;  ///< dynamic_reconfigure calls so far
+  /// ~image_age_from_stamp: the image's age is now - its stamp (false: every image is fresh).
+  bool image_age_from_stamp_ = true;
 };
 
 }  // namespace fuzzy_visual_servo
