@@ -19,7 +19,9 @@ RosFeatureExtractor::RosFeatureExtractor(ros::NodeHandle nh, ros::NodeHandle pnh
 {
   it_ = std::make_unique<image_transport::ImageTransport>(nh_);
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<FeatureExtractorConfig>>(pnh_);
-  reconfigure_->setCallback([this](FeatureExtractorConfig& c, uint32_t) { configure(c); });
+  reconfigure_->setCallback([this](FeatureExtractorConfig& c, uint32_t) {
+    in_effect_(c, [this](const FeatureExtractorConfig& x) { configure(x); });
+  });
 
   std::lock_guard<std::mutex> lock(connect_mutex_);
   const auto connect = [this] { connectCb(); };

@@ -18,8 +18,10 @@ RosFuzzyEstimator::RosFuzzyEstimator(ros::NodeHandle nh, ros::NodeHandle pnh)
   tables_ = estimation::loadEstimatorTables(tablePaths());
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<FuzzyEstimatorConfig>>(pnh_);
   reconfigure_->setCallback([this](FuzzyEstimatorConfig& c, uint32_t) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    config_ = c;
+    in_effect_(c, [this](const FuzzyEstimatorConfig& x) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      config_ = x;
+    });
   });
   estimate_pub_ = nh_.advertise<PoseEstimate>("estimate", 10);
   features_sub_ =

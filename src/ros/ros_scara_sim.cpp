@@ -79,7 +79,8 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
   pause_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &pause_queue_);
   pause_spinner_->start();
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<ScaraSimConfig>>(pnh_);
-  reconfigure_->setCallback([this](ScaraSimConfig& c, uint32_t) { configure(c); });
+  reconfigure_->setCallback(
+      [this](ScaraSimConfig& c, uint32_t) { in_effect_(c, [this](const ScaraSimConfig& x) { configure(x); }); });
 
   geometry_msgs::TransformStamped base;
   base.header.frame_id = "world";
@@ -118,10 +119,6 @@ RosScaraSim::~RosScaraSim()
 void RosScaraSim::configure(const ScaraSimConfig& c)
 {
   std::lock_guard<std::mutex> lock(sim_mutex_);
-  sim::RenderSettings render = sim_->renderer().settings();
-  render.noise_sigma = c.noise_sigma;
-  render.blur_sigma = c.blur_sigma;
-  sim_->renderer().setSettings(render);
   sim::FaultSettings faults;
   faults.drop_probability = c.drop_probability;
   faults.delay_samples = c.delay_samples;
@@ -129,14 +126,11 @@ void RosScaraSim::configure(const ScaraSimConfig& c)
   faults.occlusion_start = c.occlusion_start;
   faults.occlusion_samples = c.occlusion_samples;
   faults.seed = static_cast<std::uint64_t>(c.fault_seed);
-  try
-  {
-    faults_.setSettings(faults);
-  }
-  catch (const std::invalid_argument& e)
-  {
-    ROS_ERROR_NAMED(name_, "faults unchanged: %s", e.what());
-  }
+  faults_.setSettings(faults);  // first: it refuses (throws) before anything has changed
+  sim::RenderSettings render = sim_->renderer().settings();
+  render.noise_sigma = c.noise_sigma;
+  render.blur_sigma = c.blur_sigma;
+  sim_->renderer().setSettings(render);
   if (faults.any())
     ROS_WARN_NAMED(name_, "camera faults on: drop %.2f, delay %d, repeat %.2f, occlusion %d from image %d",
                    faults.drop_probability, faults.delay_samples, faults.repeat_probability, faults.occlusion_samples,

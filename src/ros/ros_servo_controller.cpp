@@ -52,7 +52,9 @@ RosServoController::RosServoController(ros::NodeHandle nh, ros::NodeHandle pnh)
   image_age_from_stamp_ = pnh_.param("image_age_from_stamp", image_age_from_stamp_);
   session_ = makeSession(control::ServoParameters(), 0);
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<ServoControllerConfig>>(pnh_);
-  reconfigure_->setCallback([this](ServoControllerConfig& c, uint32_t) { configure(c); });
+  reconfigure_->setCallback([this](ServoControllerConfig& c, uint32_t) {
+    in_effect_(c, [this](const ServoControllerConfig& x) { configure(x); });
+  });
 
   motion_pub_ = nh_.advertise<CameraMotion>("camera_motion", 10);
   state_pub_ = nh_.advertise<ServoState>("servo_state", 10);
@@ -147,14 +149,7 @@ void RosServoController::configure(const ServoControllerConfig& c)
   p.predict_target_motion = c.predict_target_motion;
   p.target_position_gain = c.target_position_gain;
   p.target_velocity_gain = c.target_velocity_gain;
-  try
-  {
-    session_->setParameters(p);
-  }
-  catch (const std::exception& e)
-  {
-    ROS_ERROR_NAMED(name_, "parameters unchanged: %s", e.what());
-  }
+  session_->setParameters(p);  // refuses (throws) with nothing changed
 }
 
 bool RosServoController::start(std::string* message)

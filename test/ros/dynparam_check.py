@@ -118,6 +118,27 @@ class Dynparam(unittest.TestCase):
         self.assertGreater(largest, 0.5 * limit, "the servo did not move")
         self.assertLessEqual(largest, limit + 1e-9)
 
+    def test_every_float_parameter_refuses_nan_and_reports_what_is_in_effect(self):
+        """Issue 26: NaN passed dynamic_reconfigure's clamping; the nodelets kept their values
+        but `dynparam get` and parameter_updates reported nan. Every double parameter of every
+        tunable nodelet set to NaN is refused and the value in effect stays what the server
+        reports. (Infinity never reaches a nodelet: dynamic_reconfigure clamps it to the range's
+        bound, which then is in effect, as the reply says.)"""
+        from dynamic_reconfigure.msg import Config, DoubleParameter
+        from dynamic_reconfigure.srv import Reconfigure
+        checked = 0
+        for node in ("/scara_sim", "/feature_extractor", "/fuzzy_estimator", "/servo_controller"):
+            rospy.wait_for_service(node + "/set_parameters", timeout=30)
+            set_parameters = rospy.ServiceProxy(node + "/set_parameters", Reconfigure)
+            before = {d.name: d.value for d in set_parameters(Config()).config.doubles}
+            self.assertTrue(before, node)
+            for name in before:
+                answer = set_parameters(Config(doubles=[DoubleParameter(name=name, value=float("nan"))]))
+                after = {d.name: d.value for d in answer.config.doubles}
+                self.assertEqual(after, before, "%s %s = nan: reported %r" % (node, name, after.get(name)))
+                checked += 1
+        self.assertGreaterEqual(checked, 15)
+
 
 def _point(xyz):
     from geometry_msgs.msg import Point

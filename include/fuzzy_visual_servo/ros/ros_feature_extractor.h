@@ -8,6 +8,7 @@
 #include <image_transport/image_transport.h>
 #include <ros/ros.h>
 
+#include "fuzzy_visual_servo/ros/reconfigure.h"
 #include "fuzzy_visual_servo/FeatureExtractorConfig.h"
 #include "fuzzy_visual_servo/features/feature_extractor.h"
 #include "fuzzy_visual_servo/features/quad_detector.h"
@@ -38,6 +39,8 @@ private:
   ros::NodeHandle nh_, pnh_;
   std::string name_;  ///< for the log
   std::unique_ptr<image_transport::ImageTransport> it_;
+  /// What reconfigure_ reports is what is in effect: a refused configuration is written back.
+  ReconfigureInEffect<FeatureExtractorConfig> in_effect_{ name_ };
   std::unique_ptr<dynamic_reconfigure::Server<FeatureExtractorConfig>> reconfigure_;
   std::mutex connect_mutex_, config_mutex_;
   features::QuadDetectorConfig detector_config_;

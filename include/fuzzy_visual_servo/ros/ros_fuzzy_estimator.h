@@ -8,6 +8,7 @@
 #include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
 
+#include "fuzzy_visual_servo/ros/reconfigure.h"
 #include "fuzzy_visual_servo/FuzzyEstimatorConfig.h"
 #include "fuzzy_visual_servo/ImageFeatures.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
@@ -35,6 +36,8 @@ private:
   std::mutex mutex_;
   std::shared_ptr<const estimation::EstimatorTables> tables_;
   FuzzyEstimatorConfig config_;
+  /// What reconfigure_ reports is what is in effect: a refused configuration is written back.
+  ReconfigureInEffect<FuzzyEstimatorConfig> in_effect_{ name_ };
   std::unique_ptr<dynamic_reconfigure::Server<FuzzyEstimatorConfig>> reconfigure_;
   ros::Publisher estimate_pub_;
   ros::Subscriber features_sub_;

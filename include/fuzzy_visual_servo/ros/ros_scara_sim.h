@@ -14,6 +14,7 @@
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include "fuzzy_visual_servo/ros/reconfigure.h"
 #include "fuzzy_visual_servo/CameraMotion.h"
 #include "fuzzy_visual_servo/LinearMove.h"
 #include "fuzzy_visual_servo/ResetCamera.h"
@@ -90,6 +91,8 @@ private:
   ros::ServiceServer reset_srv_, move_srv_, object_srv_, pause_srv_, unpause_srv_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
+  /// What reconfigure_ reports is what is in effect: a refused configuration is written back.
+  ReconfigureInEffect<ScaraSimConfig> in_effect_{ name_ };
   std::unique_ptr<dynamic_reconfigure::Server<ScaraSimConfig>> reconfigure_;
 };
 

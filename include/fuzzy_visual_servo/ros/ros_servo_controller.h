@@ -8,6 +8,7 @@
 #include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
 
+#include "fuzzy_visual_servo/ros/reconfigure.h"
 #include "fuzzy_visual_servo/ImageFeatures.h"
 #include "fuzzy_visual_servo/PoseEstimate.h"
 #include "fuzzy_visual_servo/ServoControllerConfig.h"
@@ -56,6 +57,8 @@ private:
   std::unique_ptr<control::ServoSession> session_;  ///< swapped under mutex_
   ExactStampPairing<ImageFeatures, PoseEstimate> pairing_;
 
+  /// What reconfigure_ reports is what is in effect: a refused configuration is written back.
+  ReconfigureInEffect<ServoControllerConfig> in_effect_{ name_ };
   std::unique_ptr<dynamic_reconfigure::Server<ServoControllerConfig>> reconfigure_;
   ros::Publisher motion_pub_, state_pub_, sample_pub_, reference_pub_;
   ros::Subscriber features_sub_, estimate_sub_;
