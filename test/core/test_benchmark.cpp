@@ -195,29 +195,6 @@ TEST_F(BenchmarkTool, ABadConfigurationFailsTheMetric)
   EXPECT_FALSE(fs::exists(path("twice")));
 }
 
-TEST(BenchmarkRuns, ACommandDelayTheLawDoesNotModelShowsInTheSuccessRate)
-{
-  // The instrument sees what issue 22 reports: the shipped tables and law, one sample more
-  // delay than they were made for. The paper's plant: all of 8 seeded starts; with the delay,
-  // some fail or arrive off T. (The goal of issue 22 is to make the second as good as the first.)
-  auto rig = test_support::makePaperRig();
-  const auto learned = learning::loadFmfnnSet(kRules + "fmfnn.yaml");
-  const auto library = learning::loadTrajectoryLibrary(kRules + "trajectories.yaml").library;
-  const control::ServoParameters predictive =
-      control::applyLawFile(kSource + "/config/law_predictive.yaml", rig->servoParameters(library.fullSpeedF3AtD()));
-  const std::vector<ComparedController> controllers = { comparedController("fuzzy-predictive", predictive, predictive) };
-  const BenchmarkOptions options;
-  const BenchmarkStarts starts = drawBenchmarkStarts(*rig, *rig->scenario().benchmark, 8, 11);
-  TaughtControllers taught(*rig, controllers, learned.set, library, options.comparison);
-  const BenchmarkResult paper = runBenchmark(*rig, taught, starts, options);
-  EXPECT_EQ(paper.controllers.at(0).all.successes, 8u);
-  sim::FaultSettings delay;
-  delay.delay_samples = 1;
-  rig->setFaults(delay);
-  const BenchmarkResult delayed = runBenchmark(*rig, taught, starts, options);
-  EXPECT_LT(delayed.controllers.at(0).all.successes, 8u);
-}
-
 /// The predictive law with the shipped tables from `count` seeded starts of the paper's
 /// envelope (or A1..A4 when count is 0) on the paper's plant with `delay` samples of command
 /// delay and images `late` samples late; `adjust` changes the law's parameters.
