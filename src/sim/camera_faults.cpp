@@ -1,6 +1,7 @@
 #include "fuzzy_visual_servo/sim/camera_faults.h"
 
 #include <cmath>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -60,14 +61,20 @@ FaultSettings parseFaultSpec(const std::string& spec, RenderSettings* render)
 {
   FaultSettings s;
   RenderSettings r = render ? *render : RenderSettings();
+  if (spec.empty())
+    throw std::invalid_argument("fault '': empty, expected key=value,... (drop, delay, repeat, occlude, noise, blur, seed)");
   std::istringstream in(spec);
   std::string item;
+  std::set<std::string> seen;
   while (std::getline(in, item, ','))
   {
     const std::size_t eq = item.find('=');
     if (eq == std::string::npos || eq == 0)
       throw std::invalid_argument("fault '" + item + "': expected key=value (drop, delay, repeat, occlude, noise, blur, seed)");
     const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+    // Issue 26: "drop=0.1,drop=0.2" was the last one's without a word.
+    if (!seen.insert(key).second)
+      throw std::invalid_argument("fault '" + key + "': given twice in '" + spec + "'");
     if (key == "drop")
       s.drop_probability = parseNumber(key, value);
     else if (key == "repeat")

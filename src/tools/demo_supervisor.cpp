@@ -101,7 +101,7 @@ private:
   static bool allArrived(const std::vector<RunResult>& results)
   {
     return !results.empty() && std::all_of(results.begin(), results.end(), [](const RunResult& r) {
-             return r.metrics && r.metrics->arrived;
+             return r.metrics && r.metrics->arrived && !r.metrics->falseArrival();
            });
   }
 
@@ -122,6 +122,9 @@ private:
                                             library_ ? &*library_ : nullptr);
       if (!r.metrics->arrived)
         r.failure = "not arrived within " + std::to_string(run.samples.size()) + " samples";
+      else if (r.metrics->falseArrival())
+        r.failure = "the servo reported ARRIVED, but the ground truth puts the camera " +
+                    std::to_string(1e3 * r.metrics->final_error) + " mm from T: a false arrival";
     }
     catch (const std::exception& e)
     {
@@ -152,10 +155,11 @@ private:
       {
         const experiments::ServoMetrics& m = *r.metrics;
         std::snprintf(line, sizeof(line), "%-5s %-26s %-7s %7zu %15.3f %16.3f %13.3f / %7.3f %10.4f %14.3f %12.2f\n",
-                      r.label.c_str(), position, m.arrived ? "yes" : "NO", m.arrived ? m.samples_to_arrive : r.samples,
+                      r.label.c_str(), position, !m.arrived ? "NO" : m.falseArrival() ? "FALSE" : "yes",
+                      m.arrived ? m.samples_to_arrive : r.samples,
                       1e3 * m.final_error, m.finalAngleError() * 180.0 / M_PI, 1e3 * m.dt_path_error_mean, 1e3 * m.dt_path_error_max, m.ad_path_ratio,
                       1e3 * m.overshoot, m.f3_rms_error_pct);
-        arrived += m.arrived ? 1 : 0;
+        arrived += m.arrived && !m.falseArrival() ? 1 : 0;
       }
       else
         std::snprintf(line, sizeof(line), "%-5s %-26s %-7s %7zu\n", r.label.c_str(), position, "NO", r.samples);

@@ -56,7 +56,8 @@ const char* const kUsage =
     "learning-rules trains with each --config (default: Eq. 11 as printed and the variants of docs/experiments.md)\n"
     "  side by side and writes one table; no tables are written.\n"
     "servo servos from each --start (default A1..A4 of the scenario) to T; positions in metres in the robot\n"
-    "  frame, yaw in radians (default 0: looking along robot +X).\n"
+    "  frame, yaw in radians (default 0: looking along robot +X). Exits 1 unless every start arrived, and\n"
+    "  when an ARRIVED is contradicted by the ground truth (more than 0.5 mm from T: a false arrival).\n"
     "  --fault SPEC: camera faults, comma-separated: drop=P (chance an image is lost), delay=K (images arrive K\n"
     "  samples late), repeat=P (the previous frame again instead of the new one), occlude=N[@S|@D+S] (the square\n"
     "  hidden for N samples, N = forever for good, from sample S or S samples after D), noise=SIGMA [grey],\n"
@@ -670,8 +671,22 @@ int servo(const fvs::tools::Options& o)
   out.write("summary.json", ex::servoSummaryJson(runs, files, learnt.f3_at_d, settings));
   std::printf("servo: wrote %s\n", (out.folder() / "summary.json").c_str());
   bool all = true;
-  for (const ex::ServoRun& r : runs)
+  for (std::size_t i = 0; i < runs.size(); ++i)
+  {
+    const ex::ServoRun& r = runs[i];
     all = all && r.metrics.arrived;
+    // Headless the truth is known: an ARRIVED it contradicts is no arrival (issue 26, row 8).
+    if (r.metrics.falseArrival())
+    {
+      std::fprintf(stderr,
+                   "experiment: servo: start %s: the servo reported ARRIVED, but the camera is %.3f mm from T by "
+                   "the ground truth (more than %.1f mm): a false arrival. Do the scenario's object and camera "
+                   "match the tables'?\n",
+                   ex::describePose(starts[i]).c_str(), r.metrics.final_error * 1000.0,
+                   ex::kTrueArrivalTolerance * 1000.0);
+      all = false;
+    }
+  }
   return all ? 0 : 1;
 }
 

@@ -194,6 +194,7 @@ TEST(CameraFaults, SpecsParseAndBadOnesAreRefusedNamingTheKey)
     { "delay=0.5", "delay" },           { "repeat=x", "repeat" },    { "occlude=0", "occlusion_samples" },
     { "occlude=3@0", "occlude" },       { "noise=60", "noise" },     { "blur=-1", "blur" },
     { "speed=3", "unknown" },           { "drop", "key=value" },     { "seed=-2", "seed" },
+    { "drop=0.1,drop=0.2", "twice" },   { "", "empty" },             { "noise=3,delay=1,noise=4", "twice" },
   };
   for (const auto& [spec, named] : bad)
   {

@@ -660,6 +660,24 @@ TEST_F(ExperimentOutputs, AFullDiskEndsInAnErrorAndLeavesNothingBehind)
     }
 }
 
+TEST_F(ExperimentOutputs, AnArrivalTheGroundTruthContradictsFailsTheRun)
+{
+  // Issue 26, row 8: a square of 4.6 cm where the tables were made for 4 cm; the servo reported
+  // ARRIVED 37 mm from T and the tool exited 0.
+  const fs::path scenario = dir_ / "big_square.yaml";
+  {
+    std::ofstream(scenario) << "extends: " << kSource << "/config/scenario_paper.yaml\nobject:\n  side: 0.046\n";
+  }
+  const test_support::CommandResult r = test_support::runCommand(
+      std::string(EXPERIMENT_TOOL) + " servo --start 0.13,0.585,0.108 --fmfnn " + kRules + "fmfnn.yaml --scenario " +
+      scenario.string() + " --urdf " + kSource + "/urdf/scara.urdf --rules-dir " + kRules + " --laws-dir " + kSource +
+      "/config --trajectories " + kRules + "trajectories.yaml --out " + (dir_ / "o").string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("a false arrival"), std::string::npos) << r.output;
+  // The shipped scenario still exits 0.
+  EXPECT_EQ(servo(" --out " + (dir_ / "p").string()).status, 0);
+}
+
 TEST_F(ExperimentOutputs, AHugeStartHeadingIsBoundedWork)
 {
   // Issue 26: `--start x,y,z,1e300` (and +-1e17) never returned. The heading is reduced like any

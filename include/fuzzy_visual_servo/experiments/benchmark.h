@@ -53,7 +53,7 @@ BenchmarkStarts drawBenchmarkStarts(ExperimentRig& rig, const sim::BenchmarkEnve
 /// How a run is judged.
 struct BenchmarkOptions
 {
-  double position_tolerance = 0.0005;            ///< ground truth at the end [m]
+  double position_tolerance = kTrueArrivalTolerance;  ///< ground truth at the end [m]
   double angle_tolerance = 0.3 * 3.14159265358979323846 / 180.0;  ///< ground truth at the end, free camera [rad]
   ComparisonOptions comparison;                  ///< how each run is bounded and the baselines' gains
 };

@@ -31,7 +31,7 @@ struct ComparedController
 /// How each run is judged and bounded.
 struct ComparisonOptions
 {
-  double arrival_tolerance = 0.0005;  ///< arrived: from some sample on, always this close to T [m]
+  double arrival_tolerance = kTrueArrivalTolerance;  ///< arrived: from some sample on, always this close to T [m]
   std::size_t max_samples = 300;      ///< a run ends here at the latest
   /// A baseline run ends once it has stayed within the tolerance for this many samples (the
   /// fuzzy runs end as `experiment servo` ends them, after ARRIVED and settling).

@@ -109,6 +109,10 @@ struct ServoRunOptions
   const learning::TrajectoryLibrary* library = nullptr;
 };
 
+/// How close to T the ground truth must put the camera for an arrival to be one: the 0.5 mm of
+/// the experiments' goals. A run that reports ARRIVED farther away is a false arrival [m].
+constexpr double kTrueArrivalTolerance = 0.0005;
+
 /// What Fig. 10 shows of one servo, from the ground truth.
 struct ServoMetrics
 {
@@ -124,6 +128,9 @@ struct ServoMetrics
   double final_roll_error = 0.0;  ///< roll error at the last sample [rad] (0 on the SCARA)
   /// The largest of the three [rad].
   double finalAngleError() const { return std::max({ final_yaw_error, final_pitch_error, final_roll_error }); }
+  /// ARRIVED reported while the ground truth puts the camera farther than kTrueArrivalTolerance
+  /// from T: a silent wrong answer, which the tools report as a failure (issue 26).
+  bool falseArrival() const { return arrived && !(final_error <= kTrueArrivalTolerance); }
   double dt_path_error_mean = 0.0;  ///< mean distance of the D->T samples from the segment D-T [m]
   double dt_path_error_max = 0.0;   ///< largest such distance [m]
   double ad_path_ratio = 0.0;     ///< A->D path length (sample to sample) / |D - A| [1]
