@@ -349,6 +349,9 @@ void validateScenario(const Scenario& s)
   };
 
   positive(s.timing.physics_step, "timing.physics_step");
+  // Bounded work per visual sample (issue 26): 1e-7 s ran past every timeout without output.
+  if (!(s.timing.physics_step >= kMinPhysicsStep))
+    fail("timing.physics_step", "must be at least " + io::formatDouble(kMinPhysicsStep) + " s");
   positive(s.timing.control_period, "timing.control_period");
   positive(s.timing.visual_period, "timing.visual_period");
   if (!isMultiple(s.timing.control_period, s.timing.physics_step))

@@ -50,7 +50,7 @@ const char* const kUsage =
     "COMMON: [--out DIR] [--scenario FILE] [--urdf FILE] [--rules-dir DIR] [--bag OUT.bag [--force]] [--full-frame]\n"
     "LEARNT: [--fmfnn FILE] [--trajectories FILE] [--laws-dir DIR]\n"
     "train records the linear moves L1..L4 -> T (one D, that of L1), trains one FMFNN per class for N trials\n"
-    "  (default 10; Eq. 11 on the firing rules, d = 1 by default), each followed by a run with learning frozen,\n"
+    "  (default 10, at most 1000; Eq. 11 on the firing rules, d = 1 by default), each followed by a run with learning frozen,\n"
     "  and writes fmfnn.yaml and trajectories.yaml into --tables-out (default the output folder).\n"
     "  Deterministic: the same options give byte-identical tables.\n"
     "learning-rules trains with each --config (default: Eq. 11 as printed and the variants of docs/experiments.md)\n"
@@ -453,6 +453,17 @@ ServoSetup makeServoSetup(const fvs::tools::Options& o)
   return s;
 }
 
+/// The most learning trials one subcommand runs (--trials): a run stays bounded work.
+constexpr std::size_t kMaxTrials = 1000;
+
+std::size_t trialCount(const fvs::tools::Options& o, std::size_t fallback)
+{
+  const std::size_t trials = o.count("--trials", fallback, 1);
+  if (trials > kMaxTrials)
+    throw fvs::tools::UsageError("--trials: at most " + std::to_string(kMaxTrials));
+  return trials;
+}
+
 std::string percentList(const std::vector<double>& values)
 {
   std::string s;
@@ -464,7 +475,7 @@ std::string percentList(const std::vector<double>& values)
 int train(const fvs::tools::Options& o)
 {
   ex::TrainingOptions options;
-  options.trials = o.count("--trials", options.trials, 1);
+  options.trials = trialCount(o, options.trials);
   options.layout.rule_count = o.count("--rules", options.layout.rule_count, 3);
   options.hold_samples = o.count("--hold", options.hold_samples, 1);
   options.learning = learningOptions(o);
@@ -593,7 +604,7 @@ int learningRules(const fvs::tools::Options& o)
   for (const std::string& c : configs)
     rules.push_back(parseRuleConfig(c));
   ex::TrainingOptions options;
-  options.trials = o.count("--trials", 30, 1);
+  options.trials = trialCount(o, 30);
   options.throw_on_failed_run = false;  // a rule that drives the camera away is a result here
   Setup setup = makeRig(o);
   ex::ExperimentRig& rig = *setup.rig;

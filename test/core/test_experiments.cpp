@@ -630,13 +630,20 @@ TEST_F(ExperimentOutputs, ASubcommandThatFailsLeavesNothingBehind)
       "trajectories.yaml" + out);
   EXPECT_NE(bad_table.status, 0);
   EXPECT_NE(bad_table.output.find("range.yaml"), std::string::npos) << bad_table.output;
-  const test_support::CommandResult rules = test_support::runCommand(
-      std::string(EXPERIMENT_TOOL) + " train --rules 1 --trials 1" + common_ + out);
+  // train takes no --laws-dir or --trajectories: its own inputs only, so that each refusal
+  // below is the one named (the usage alone names every option).
+  const std::string train = std::string(EXPERIMENT_TOOL) + " train --scenario " + kSource +
+                            "/config/scenario_paper.yaml --urdf " + kSource + "/urdf/scara.urdf --rules-dir " + kRules;
+  const test_support::CommandResult rules = test_support::runCommand(train + " --rules 1 --trials 1" + out);
   EXPECT_EQ(rules.status, 2) << rules.output;
-  const test_support::CommandResult date = test_support::runCommand(
-      std::string(EXPERIMENT_TOOL) + " train --date 2026-13-45 --trials 1" + common_ + out);
+  EXPECT_EQ(rules.output.rfind("experiment: --rules", 0), 0u) << rules.output;
+  // Counts are capped (issue 26): 10^9 trials ran past every timeout without output.
+  const test_support::CommandResult trials = test_support::runCommand(train + " --trials 1000000000" + out);
+  EXPECT_EQ(trials.status, 2) << trials.output;
+  EXPECT_EQ(trials.output.rfind("experiment: --trials: at most 1000", 0), 0u) << trials.output;
+  const test_support::CommandResult date = test_support::runCommand(train + " --date 2026-13-45 --trials 1" + out);
   EXPECT_EQ(date.status, 2) << date.output;
-  EXPECT_NE(date.output.find("--date"), std::string::npos) << date.output;
+  EXPECT_EQ(date.output.rfind("experiment: --date", 0), 0u) << date.output;
   EXPECT_EQ(entries(), before);
 }
 

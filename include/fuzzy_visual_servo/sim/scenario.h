@@ -16,6 +16,11 @@ namespace fuzzy_visual_servo
 {
 namespace sim
 {
+/// The shortest Bullet step a scenario may ask for [s]: at 1e-5 s a start already takes about
+/// 1.4 s of wall time per visual sample's worth of servo, so the work of any accepted scenario
+/// stays bounded.
+constexpr double kMinPhysicsStep = 1e-5;
+
 /// Clocks of the simulation (paper Sec. 5).
 struct TimingConfig
 {
