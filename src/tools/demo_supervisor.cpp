@@ -185,6 +185,27 @@ private:
 
 int main(int argc, char** argv)
 {
+  // Before ros::init and the master: --help answers at once, and anything but ROS remappings
+  // (name:=value, which ros::init takes) is refused with the usage.
+  const char* const usage =
+      "usage: demo_supervisor [name:=value ...]\n"
+      "A ROS node (launch/demo.launch starts it): waits for the pipeline, servos from each start of its\n"
+      "~starts (default A1..A4 of ~scenario_file), prints the summary table and writes it to\n"
+      "~summary_file; exits 0 iff every run arrived (docs: README, demo_supervisor).\n";
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h")
+    {
+      std::cout << usage;
+      return 0;
+    }
+    if (arg.find(":=") == std::string::npos)
+    {
+      std::cerr << "demo_supervisor: unexpected argument " << arg << " (only ROS remappings name:=value)\n" << usage;
+      return 2;
+    }
+  }
   ros::init(argc, argv, "demo_supervisor");
   try
   {

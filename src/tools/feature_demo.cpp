@@ -34,11 +34,41 @@ std::vector<Eigen::Vector3d> squareCorners(const Frame& frame)
     corners.push_back(frame.centre + r * c);
   return corners;
 }
+
+const char* const kUsage =
+    "usage: feature_demo [FRAMES]\n"
+    "Renders FRAMES images (a whole number, 2..100000; default 24) of the 4 cm square as the camera\n"
+    "approaches it from 37 cm to 24.7 cm, extracts F1..F6 from each and compares the centre with the\n"
+    "exact projection; ends in a summary.\n";
+
+/// FRAMES from the command line; 0 after printing the usage for --help; -1 for anything else.
+int parseFrames(int argc, char** argv)
+{
+  if (argc == 1)
+    return 24;
+  const std::string arg = argv[1];
+  if (argc == 2 && (arg == "--help" || arg == "-h"))
+  {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  char* end = nullptr;
+  const long frames = argc == 2 && !arg.empty() && arg[0] != '-' ? std::strtol(arg.c_str(), &end, 10) : -1;
+  if (end == nullptr || *end != '\0' || frames < 2 || frames > 100000)
+  {
+    std::fprintf(stderr, "feature_demo: expected FRAMES, a whole number from 2 to 100000, not '%s'\n%s",
+                 argc == 2 ? arg.c_str() : "several arguments", kUsage);
+    return -1;
+  }
+  return static_cast<int>(frames);
+}
 }  // namespace
 
 int main(int argc, char** argv)
 {
-  const int frames = argc > 1 ? std::max(2, std::atoi(argv[1])) : 24;
+  const int frames = parseFrames(argc, argv);
+  if (frames <= 0)
+    return frames == 0 ? 0 : 2;
   const fvs::CameraIntrinsics k = fvs::CameraIntrinsics::fromSensor(7.5e-3, 6.4e-3, 4.8e-3, 640, 480);
   fvs::sim::CameraRenderer renderer(k, fvs::sim::RenderSettings(), 7);
   const fvs::features::FeatureExtractor extractor(fvs::features::QuadDetectorConfig(), k);

@@ -47,7 +47,12 @@ int main(int argc, char** argv)
   return fvs::tools::runTool("make_retrain_playback_bag", kUsage, [&] {
     const fvs::tools::Options o(argc, argv,
                                 { "--out-dir", "--scenario", "--urdf", "--rules-dir", "--laws-dir", "--start", "--max-samples" },
-                                { "--force" });
+                                { "--force", "--help" });
+    if (o.has("--help"))
+    {
+      std::cout << kUsage;
+      return 0;
+    }
     if (!o.has("--out-dir"))
       throw fvs::tools::UsageError("--out-dir is required");
     const fs::path out_dir = o.get("--out-dir", "");
