@@ -119,7 +119,9 @@ void RosServoMarkers::publish(const ServoState& state)
   text.pose.position.y = -0.06;  // above the square (object y points down), clear of the robot at T
   text.scale.z = 0.02;
   text.color.r = text.color.g = 1.0;
-  text.text = state.phase_name + "  trial " + std::to_string(state.trial) + "  e = " +
+  // The servo's own estimate of its distance to T, not the ground truth: said so on screen
+  // (issue 24), since the two can differ (ARRIVED at an estimated 0.3 mm, truly 0.08 mm).
+  text.text = state.phase_name + "  trial " + std::to_string(state.trial) + "  estimated e = " +
               std::to_string(int(std::lround(state.position_error * 1e4)) / 10.0).substr(0, 5) + " mm";
   array.markers.push_back(text);
 
