@@ -336,6 +336,9 @@ if(CATKIN_ENABLE_TESTING)
   # Degenerate images and malformed messages into the running pipeline; it servos afterwards.
   fvs_rostest(test_hostile_inputs test/ros/hostile_inputs.test test/ros/test_hostile_inputs.cpp)
 
+  # A component unloaded mid-servo: LOST, the robot stops, the lockstep goes on (issue 26).
+  fvs_rostest(test_stale_inputs test/ros/stale_inputs.test test/ros/test_stale_inputs.cpp)
+
   # A nodelet that cannot start says why on /rosout.
   fvs_rostest(test_startup_errors test/ros/startup_errors.test test/ros/test_startup_errors.cpp)
 

@@ -27,6 +27,11 @@ command_delay_samples: 1
 # most 10), and the predictive law plans over it, so that an image that arrives late is acted on
 # as late; false: every image is taken as fresh (a camera whose stamps are on another clock).
 image_age_from_stamp: true
+# Wall time features may wait for their estimate, or a running servo for features, before the
+# input is stale [s], (0, 60]: such features are answered as a lost target (LOST on servo_state,
+# the motion under way taken back, no motion after), and no features at all is logged. Below
+# ScaraSim's command_timeout (5 s), so that the lockstep hears of it first.
+stale_timeout: 2.0
 # false on the SCARA: deltaX4 (pitch, Eq. 23) and deltaX6 (roll) are computed but never commanded.
 pitch_and_roll_actuated: false
 

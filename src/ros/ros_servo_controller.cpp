@@ -64,12 +64,22 @@ RosServoController::RosServoController(ros::NodeHandle nh, ros::NodeHandle pnh)
   publishReferenceTrajectories();
   features_sub_ = nh_.subscribe<ImageFeatures>("features", 10, [this](const ImageFeatures::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
+    last_features_ = ros::WallTime::now();
+    if (pairing_.waitingFirst() == 0)
+      features_waiting_since_ = last_features_;
     arrived(pairing_.addFirst(m), "features");
   });
   estimate_sub_ = nh_.subscribe<PoseEstimate>("estimate", 10, [this](const PoseEstimate::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     arrived(pairing_.addSecond(m), "estimate");
   });
+  stale_after_ = pnh_.param("stale_timeout", stale_after_);
+  if (!(stale_after_ > 0.0 && stale_after_ <= 60.0))
+    throw std::invalid_argument(pnh_.resolveName("stale_timeout") + ": " + std::to_string(stale_after_) +
+                                " is not within (0, 60] s");
+  last_features_ = ros::WallTime::now();
+  stale_timer_ = nh_.createWallTimer(ros::WallDuration(std::max(0.01, stale_after_ / 4.0)),
+                                     [this](const ros::WallTimerEvent&) { watchInputs(); });
   start_srv_ = advertiseTrigger(pnh_, "start", [this](std::string* m) { return start(m); });
   stop_srv_ = advertiseTrigger(pnh_, "stop", [this](std::string* m) { return stop(m); });
   reload_srv_ = std::make_unique<OffPathTriggerService>(pnh_, "reload_tables", [this](std::string* m) { return reload(m); });
@@ -258,16 +268,60 @@ template <class Arrival>
 void RosServoController::arrived(const Arrival& a, const char* topic)
 {
   if (a.clock_went_back)
+  {
     session_->clockWentBack();
+    stale_answered_.clear();
+  }
   if (a.dropped)
     ROS_WARN_THROTTLE_NAMED(5.0, name_, "%s at t = %.3f s was never paired, dropped", topic, a.dropped->toSec());
-  if (a.pair)
+  // An estimate that comes after its features were answered as stale pairs with nothing new.
+  if (a.pair && stale_answered_.erase(a.pair->first->header.stamp) == 0)
     answer(*a.pair->first, *a.pair->second);
+}
+
+void RosServoController::watchInputs()
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const control::ServoPhase phase = session_->controller().phase();
+  const bool servoing = phase == control::ServoPhase::AToD || phase == control::ServoPhase::DToT ||
+                        phase == control::ServoPhase::Lost;
+  const ros::WallTime now = ros::WallTime::now();
+  if (pairing_.waitingFirst() > 0 && (now - features_waiting_since_).toSec() > stale_after_)
+  {
+    // Features without their estimate: answered as an image without the square, so that the
+    // robot stops (the predictive law takes back what is under way) and the lockstep goes on.
+    const ImageFeatures::ConstPtr features = pairing_.takeOldestFirst();
+    if (!reported_stale_)
+      ROS_ERROR_NAMED(name_, "input stale: the features of t = %.3f s got no estimate within %.2f s of wall time "
+                      "(is the FuzzyEstimator running?); the servo reports LOST and commands no motion",
+                      features->header.stamp.toSec(), stale_after_);
+    reported_stale_ = true;
+    PoseEstimate none;
+    none.header = features->header;
+    none.valid = false;
+    none.reason = "stale: no estimate";
+    stale_answered_.insert(features->header.stamp);
+    while (stale_answered_.size() > 64)
+      stale_answered_.erase(stale_answered_.begin());
+    answer(*features, none);
+    features_waiting_since_ = now;
+    return;
+  }
+  if (servoing && (now - last_features_).toSec() > stale_after_)
+  {
+    // No image, no command, and no servo_state (one per image answered): the log says so.
+    if (!reported_stale_)
+      ROS_ERROR_NAMED(name_, "input stale: no features for %.2f s of wall time while servoing (is the simulator or "
+                      "camera, or the FeatureExtractor, running?); no motion is commanded", (now - last_features_).toSec());
+    reported_stale_ = true;
+  }
 }
 
 void RosServoController::answer(const ImageFeatures& features, const PoseEstimate& estimate)
 {
   const std_msgs::Header& header = features.header;
+  if (estimate.valid)
+    reported_stale_ = false;
   control::SessionSample out;
   try
   {

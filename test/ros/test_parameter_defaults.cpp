@@ -169,6 +169,7 @@ TEST(ParameterDefaults, ServoControllerAgreesEverywhere)
                     { "lag_pole", p.lag_pole },
                     { "command_delay_samples", double(p.command_delay_samples) },
                     { "image_age_from_stamp", 1.0 },
+                    { "stale_timeout", 2.0 },
                     { "pitch_and_roll_actuated", p.pitch_and_roll_actuated },
                     { "learn_class", learning.trajectory_class },
                     { "learning_hold_samples", double(learning.hold_samples) } });

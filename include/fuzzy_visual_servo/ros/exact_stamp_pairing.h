@@ -53,6 +53,17 @@ public:
 
   /// Unpaired messages waiting [first topic, second topic].
   std::size_t waitingFirst() const { return first_.size(); }
+  /// Removes and returns the oldest message of the first topic still waiting for its partner
+  /// (null when none waits): for a caller that gives up on the partner. A partner that comes
+  /// later pairs with nothing.
+  FirstPtr takeOldestFirst()
+  {
+    if (first_.empty())
+      return nullptr;
+    FirstPtr oldest = first_.begin()->second;
+    first_.erase(first_.begin());
+    return oldest;
+  }
   std::size_t waitingSecond() const { return second_.size(); }
 
 private:

@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 
 #include <dynamic_reconfigure/server.h>
@@ -48,6 +49,11 @@ private:
   bool reload(std::string* message);
   bool save(std::string* message);
   void answer(const ImageFeatures& features, const PoseEstimate& estimate);
+  /// The wall-clock watch over the inputs (~stale_timeout): features that wait too long for
+  /// their estimate are answered as a lost target (LOST on servo_state, the robot stops); no
+  /// features at all while a servo runs is logged (there is no image to answer). Called by
+  /// stale_timer_.
+  void watchInputs();
   template <class Arrival>
   void arrived(const Arrival& a, const char* topic);
 
@@ -68,6 +74,16 @@ private:
   std::size_t configure_generation_ = 0;  ///< dynamic_reconfigure calls so far
   /// ~image_age_from_stamp: the image's age is now - its stamp (false: every image is fresh).
   bool image_age_from_stamp_ = true;
+  /// ~stale_timeout: wall time features may wait for their estimate, or a servo for features,
+  /// before the input is stale [s]. Below ScaraSim's command_timeout, so that the lockstep hears
+  /// of it first.
+  double stale_after_ = 2.0;
+  ros::WallTimer stale_timer_;
+  ros::WallTime features_waiting_since_;  ///< when the oldest features still unpaired arrived
+  ros::WallTime last_features_;           ///< when the last features arrived
+  /// Stamps answered as stale; their estimate, should it still come, pairs with nothing.
+  std::set<ros::Time> stale_answered_;
+  bool reported_stale_ = false;           ///< the staleness was logged (once per episode)
 };
 
 }  // namespace fuzzy_visual_servo
