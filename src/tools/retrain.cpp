@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 #include <system_error>
+#include <vector>
 
 #include <ros/init.h>
 
@@ -33,7 +34,8 @@ const char* const kUsage =
     "               [--rule printed|paper_sign|membership_weighted] [--eta RATE] [--credit-delay N]\n"
     "  closed loop: [--trials N] [--seed S] [--hold N] [--start x,y,z ...] [--scenario FILE] [--urdf FILE]\n"
     "               [--rules-dir DIR]\n"
-    "Retrains the FMFNN set CURRENT.yaml (Eq. 11) from the bags and writes NEW.yaml.\n"
+    "Retrains the FMFNN set CURRENT.yaml (Eq. 11) from the bags and writes NEW.yaml. The same bag file\n"
+    "given twice (under one name or two) is refused: each recording is learnt from once.\n"
     "  open-loop   (default when the bags hold trajectory_samples): replays the recorded D->T samples,\n"
     "              each trial once, starting from CURRENT.yaml's weights; for recordings of a real robot.\n"
     "  closed-loop (default when the bags hold reference_trajectories but no trajectory_samples): trains\n"
@@ -241,6 +243,23 @@ fvs::learning::FmfnnSetFile retrainClosedLoop(const fvs::tools::Options& o, cons
 
 }  // namespace
 
+namespace
+{
+/// Issue 26, row 10: the same bag given twice (under one name or two) trained twice. Refused,
+/// naming both; a bag that cannot be read is left for the reader to name.
+void refuseRepeatedRecordings(const std::vector<std::string>& bags)
+{
+  for (std::size_t i = 0; i < bags.size(); ++i)
+    for (std::size_t j = i + 1; j < bags.size(); ++j)
+    {
+      std::error_code error;
+      if (std::filesystem::equivalent(bags[i], bags[j], error) && !error)
+        throw fvs::tools::UsageError("--bag " + bags[j] + ": the same file as --bag " + bags[i] +
+                                     "; each recording is learnt from once");
+    }
+}
+}  // namespace
+
 int main(int argc, char** argv)
 {
   // roslaunch (launch/retrain.launch) appends __name:= and __log:= arguments.
@@ -265,6 +284,7 @@ int main(int argc, char** argv)
     const std::vector<std::string> bags = o.all("--bag");
     if (bags.empty())
       throw fvs::tools::UsageError("--bag is required");
+    refuseRepeatedRecordings(bags);
     if (!o.has("--table") || !o.has("--out"))
       throw fvs::tools::UsageError("--table and --out are required");
     const std::string table_path = o.get("--table", "");

@@ -387,6 +387,20 @@ TEST_F(RetrainBagTest, RetrainToolFromSeveralBagsLearnsFromEachInTurn)
   EXPECT_NE(learning::loadFmfnnSet(out).set, *online);
 }
 
+TEST_F(RetrainBagTest, RetrainToolRefusesTheSameBagFileTwice)
+{
+  // Issue 26, row 10: `--bag run.bag --bag run.bag` trained twice (largest weight change 1.74
+  // mm against 0.87). The same file, under its name or another spelling of it: refused, nothing
+  // written.
+  for (const std::string& second : { bag, (dir / "." / fs::path(bag).filename()).string() })
+  {
+    const CommandResult r = retrain("--bag " + bag + " --bag " + second + " --table " + table + " --out " + out);
+    EXPECT_EQ(r.status, 2) << r.output;
+    expectContains(r.output, { "the same file as --bag", "learnt from once" });
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 TEST_F(RetrainBagTest, RetrainToolNeverWritesOverAnInput)
 {
   const std::string before = readBytes(table);
