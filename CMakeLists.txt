@@ -268,12 +268,16 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_experiments PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_experiments experiment)
 
-  catkin_add_gtest(test_baselines test/core/test_baselines.cpp)
-  target_link_libraries(test_baselines ${PROJECT_NAME}_baselines gtest_main)
-  target_compile_definitions(test_baselines PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    EXPERIMENT_TOOL="$<TARGET_FILE:experiment>")
-  target_compile_options(test_baselines PRIVATE ${FVS_WARNINGS})
-  add_dependencies(test_baselines experiment)
+  # On the baselines library (ViSP): `experiment compare`, and `experiment benchmark`'s Wilson
+  # intervals, seeded draw and determinism (issue 22).
+  foreach(t baselines benchmark)
+    catkin_add_gtest(test_${t} test/core/test_${t}.cpp)
+    target_link_libraries(test_${t} ${PROJECT_NAME}_baselines gtest_main)
+    target_compile_definitions(test_${t} PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      EXPERIMENT_TOOL="$<TARGET_FILE:experiment>")
+    target_compile_options(test_${t} PRIVATE ${FVS_WARNINGS})
+    add_dependencies(test_${t} experiment)
+  endforeach()
 
   # Every tool answers --help and refuses an unknown flag, without a master (issue 24).
   catkin_add_gtest(test_tool_usage test/core/test_tool_usage.cpp)
@@ -282,14 +286,6 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_tool_usage PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_tool_usage calibrate demo_supervisor estimator_accuracy experiment extract_features
     feature_demo make_retrain_playback_bag pipeline_latency retrain)
-
-  # `experiment benchmark`: Wilson intervals, the seeded draw, the tool's determinism (issue 22).
-  catkin_add_gtest(test_benchmark test/core/test_benchmark.cpp)
-  target_link_libraries(test_benchmark ${PROJECT_NAME}_baselines gtest_main)
-  target_compile_definitions(test_benchmark PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    EXPERIMENT_TOOL="$<TARGET_FILE:experiment>")
-  target_compile_options(test_benchmark PRIVATE ${FVS_WARNINGS})
-  add_dependencies(test_benchmark experiment)
 
   foreach(t fuzzy_takagi_sugeno_table fuzzy_triangular_partition io_rule_table_file io_yaml_io
             learning_approach learning_desired_trajectory learning_files learning_fmfnn learning_online

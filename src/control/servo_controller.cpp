@@ -289,6 +289,22 @@ void ServoController::addStarted(StartedMotion& m, const CameraIncrement& c) con
   }
 }
 
+double ServoController::keepPerSample() const
+{
+  return std::exp(-parameters_.lag_pole * parameters_.sample_period);
+}
+
+Eigen::Vector3d ServoController::runOneSample(StartedMotion& m, double keep, double* turn)
+{
+  *turn = m.yaw * (1.0 - keep);
+  const Eigen::Vector3d executed = m.translation * (1.0 - keep);
+  m.translation = turned(m.translation * keep, *turn);
+  m.yaw *= keep;
+  m.pitch *= keep;
+  m.roll *= keep;
+  return executed;
+}
+
 void ServoController::advanceModel()
 {
   if (!predicts())
@@ -296,13 +312,9 @@ void ServoController::advanceModel()
   // The robot model: a command starts command_delay_samples after its image and each axis then
   // follows it as a/(s + a), so over a sample the unexecuted part shrinks by exp(-a T). From the
   // previous sample's frame to this one, then the commands that start at this sample:
-  const double keep = std::exp(-parameters_.lag_pole * parameters_.sample_period);
   StartedMotion m = history_.back();
-  const double turn = m.yaw * (1.0 - keep);
-  m.translation = turned(m.translation * keep, turn);
-  m.yaw *= keep;
-  m.pitch *= keep;
-  m.roll *= keep;
+  double turn = 0.0;
+  runOneSample(m, keepPerSample(), &turn);
   ++sample_;
   for (const IssuedCommand& c : issued_)
     if (c.start == sample_)
@@ -370,17 +382,18 @@ ServoController::Forecast ServoController::forecast(std::size_t image_age) const
   f.latency = age + static_cast<std::size_t>(parameters_.command_delay_samples);
   StartedMotion m = history_[history_.size() - 1 - age];
   f.pending = m;
-  const double keep = std::exp(-parameters_.lag_pole * parameters_.sample_period);
+  const double keep = keepPerSample();
   // A latency shorter than the networks': back from the exposure over the motion the model
   // executed in the samples before it, to where the networks' plant would have taken its image.
   const std::size_t network_latency = static_cast<std::size_t>(parameters_.network_latency_samples);
   for (std::size_t b = 1; f.latency + b <= network_latency && age + b < history_.size(); ++b)
   {
-    const StartedMotion& before = history_[history_.size() - 1 - age - b];
-    const double step_turn = before.yaw * (1.0 - keep);
+    StartedMotion before = history_[history_.size() - 1 - age - b];
+    double step_turn = 0.0;
+    const Eigen::Vector3d executed = runOneSample(before, keep, &step_turn);
     // A point's coordinates one sample earlier: turned(x, -step_turn) + executed, which keeps the
     // form turned(x - move_network, turn_network).
-    f.move_network -= turned(before.translation * (1.0 - keep), step_turn - f.turn_network);
+    f.move_network -= turned(executed, step_turn - f.turn_network);
     f.turn_network -= step_turn;
   }
   Eigen::Vector3d move = Eigen::Vector3d::Zero();
@@ -388,12 +401,8 @@ ServoController::Forecast ServoController::forecast(std::size_t image_age) const
   for (std::size_t k = 1; k <= std::max<std::size_t>(f.latency, 1); ++k)
   {
     // One sample: the part executed, into the exposure's frame, and the rest into the new one.
-    const double step_turn = m.yaw * (1.0 - keep);
-    move += turned(m.translation * (1.0 - keep), -turn);
-    m.translation = turned(m.translation * keep, step_turn);
-    m.yaw *= keep;
-    m.pitch *= keep;
-    m.roll *= keep;
+    double step_turn = 0.0;
+    move += turned(runOneSample(m, keep, &step_turn), -turn);
     turn += step_turn;
     for (const IssuedCommand& c : issued_)
       if (c.start == exposure + k)
@@ -432,7 +441,7 @@ double ServoController::trackingLead(const Geometry& g) const
   // the samples from the exposure to the command's start, then T / (1 - e^{-aT}) for the lag
   // a/(s + a), which, driven by a reference held over each sample, follows a ramp without error
   // at the sample instants when the reference leads it by that much.
-  return static_cast<double>(g.latency) + 1.0 / (1.0 - std::exp(-parameters_.lag_pole * parameters_.sample_period));
+  return static_cast<double>(g.latency) + 1.0 / (1.0 - keepPerSample());
 }
 
 void ServoController::identifyApproach(double distance_to_target)

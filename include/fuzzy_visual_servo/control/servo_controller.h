@@ -262,6 +262,12 @@ private:
     double turn_network = 0.0;
   };
   void addStarted(StartedMotion& m, const CameraIncrement& c) const;
+  /// exp(-a T): the part of a started motion the lag a/(s + a) leaves unexecuted after a sample.
+  double keepPerSample() const;
+  /// One visual sample of the lag: returns the translation executed in it (in the frame the
+  /// sample starts in) and sets `turn` to the heading change executed; `m` becomes the rest, in
+  /// the frame the sample ends in.
+  static Eigen::Vector3d runOneSample(StartedMotion& m, double keep, double* turn);
   /// The unexecuted motion under way now, of the started and the issued commands alike.
   StartedMotion unexecutedNow() const;
   /// Nothing for the paper's law, which knows no robot model.
