@@ -4,7 +4,9 @@ uint8 IDLE = 0        # not started, or stopped: zero motion
 uint8 A_TO_D = 1      # F3 < F3^D: along the line of sight at full speed, holding the gaze
 uint8 D_TO_T = 2      # F3 >= F3^D: along the straight line to T, step from the FMFNN (Eq. 12, 20)
 uint8 ARRIVED = 3     # at T within the tolerances: zero motion
-uint8 LOST = 4        # features not valid: zero motion until the square is seen again
+uint8 LOST = 4        # features not valid: the camera stops until the square is seen again (the
+                      # predictive law's first LOST motion takes back what is still under way,
+                      # then zero; the paper's law commands zero)
 
 std_msgs/Header header     # stamp and frame of the image this state answers
 uint8 phase                # one of the constants above

@@ -1,7 +1,11 @@
 #!/usr/bin/python3
 """Prints one line per failed test case and a closing 'tests: N passed, N failed' line from the
 JUnit XML files under a catkin test_results folder. Exits 1 when nothing ran or anything failed;
-catkin_test_results stays the verdict in the Makefile, this is the readable summary."""
+catkin_test_results stays the verdict in the Makefile, this is the readable summary.
+
+A skipped case is listed with its reason. One skipped without a reason (GoogleTest's message
+is then only the file and line) counts as failed: that is what a fixture whose SetUpTestSuite
+threw looks like, every case of it skipped and the run otherwise green."""
 import glob
 import os
 import sys
@@ -18,9 +22,14 @@ for path in sorted(glob.glob(os.path.join(results, "**", "*.xml"), recursive=Tru
         continue
     for case in root.iter("testcase"):
         name = "%s.%s" % (case.get("classname", ""), case.get("name", ""))
-        if case.find("skipped") is not None:
-            continue
-        ok = case.find("failure") is None and case.find("error") is None
+        skipped = case.find("skipped")
+        if skipped is not None:
+            text = (skipped.get("message") or skipped.text or "").strip()
+            reason = "\n".join(line for line in text.splitlines() if not line.startswith("/"))
+            print("SKIPPED %s (%s): %s" % (name, os.path.relpath(path, results), reason or "no reason given"))
+            if reason:
+                continue
+        ok = skipped is None and case.find("failure") is None and case.find("error") is None
         # rostest reports each gtest case twice (its own XML and the gtest one): count once.
         key = (os.path.basename(os.path.dirname(path)), name)
         cases[key] = cases.get(key, True) and ok

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <optional>
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -182,15 +183,28 @@ TEST_F(ServoControllerNodelet, StartedServoApproachesAlongTheLineOfSightInAToD)
   EXPECT_FALSE(a.sample) << "trajectory samples are for D->T only";
 }
 
-TEST_F(ServoControllerNodelet, LostSquareGivesLostAndZeroMotionThenResumes)
+TEST_F(ServoControllerNodelet, LostSquareGivesLostAndStopsTheCameraThenResumes)
 {
+  // The predictive law (the launch's default) stops the camera where the motion under way
+  // leaves it: its first LOST answer takes back what is still to be executed (opposite to the
+  // last motion, and no larger), and then nothing is left to take back.
   ASSERT_TRUE(call("servo_controller/start"));
-  ASSERT_TRUE(exchange(squareAt(0.37)).state);
+  const Answer moving = exchange(squareAt(0.37));
+  ASSERT_TRUE(moving.motion && moving.state);
+  ASSERT_GT(translationNorm(*moving.motion), 0.0);
   const Answer lost = exchange(lostSquare());
   ASSERT_TRUE(lost.motion && lost.state);
   EXPECT_EQ(lost.state->phase, fvs::ServoState::LOST);
-  EXPECT_EQ(translationNorm(*lost.motion), 0.0);
-  EXPECT_EQ(rotationNorm(*lost.motion), 0.0);
+  const double along = lost.motion->translation.x * moving.motion->translation.x +
+                       lost.motion->translation.y * moving.motion->translation.y +
+                       lost.motion->translation.z * moving.motion->translation.z;
+  EXPECT_LT(along, 0.0) << "the first LOST answer takes back the motion under way";
+  EXPECT_LE(translationNorm(*lost.motion), translationNorm(*moving.motion) + EPS);
+  const Answer still_lost = exchange(lostSquare());
+  ASSERT_TRUE(still_lost.motion && still_lost.state);
+  EXPECT_EQ(still_lost.state->phase, fvs::ServoState::LOST);
+  EXPECT_LT(translationNorm(*still_lost.motion), 1e-9) << "nothing is left under way";
+  EXPECT_LT(rotationNorm(*still_lost.motion), 1e-9);
   const Answer again = exchange(squareAt(0.36));
   ASSERT_TRUE(again.state);
   EXPECT_EQ(again.state->phase, fvs::ServoState::A_TO_D);
@@ -212,24 +226,32 @@ TEST_F(ServoControllerNodelet, DToTPublishesTheSamplesOfItsDesiredTrajectory)
   ASSERT_TRUE(at_d.state);
   ASSERT_EQ(at_d.state->phase, fvs::ServoState::D_TO_T);
   ASSERT_TRUE(at_d.sample) << "no trajectory_samples message at D";
+  // The sample is the area at the estimated distance to T (f3_equivalent), and the crossing of
+  // F3^D falls between the two images: its time is the fraction of a sample since then.
   EXPECT_EQ(at_d.sample->t, 0u);
-  EXPECT_EQ(at_d.sample->time_since_d, 0.0);
+  EXPECT_GE(at_d.sample->time_since_d, 0.0);
+  EXPECT_LT(at_d.sample->time_since_d, kSamplePeriod);
   EXPECT_EQ(at_d.sample->trial, at_d.state->trial);
-  EXPECT_EQ(at_d.sample->f3, at_d.state->f3);
-  EXPECT_NEAR(at_d.sample->delta_f3, at_d.state->f3 - before.state->f3, EPS * at_d.state->f3);
+  EXPECT_EQ(at_d.sample->f3, at_d.state->f3_equivalent);
+  EXPECT_EQ(at_d.sample->delta_f3, at_d.state->delta_f3);
+  EXPECT_GT(at_d.sample->delta_f3, 0.0) << "the camera closes in on T";
   EXPECT_EQ(at_d.sample->commanded_dx3, at_d.state->approach_step);
   EXPECT_GT(at_d.sample->commanded_dx3, 0.0);
   const fvs::learning::ClassBracket b = library.bracket(at_d.sample->delta_f3);
   const std::size_t nearest = b.upper_weight >= 0.5 ? b.upper : b.lower;
   EXPECT_EQ(at_d.sample->trajectory_class, nearest);
-  EXPECT_EQ(at_d.sample->f3_reference, library.trajectory(nearest).reference(0));
+  const fvs::learning::DesiredTrajectory& desired = library.trajectory(nearest);
+  EXPECT_NEAR(at_d.sample->f3_reference, desired.referenceSinceCrossing(at_d.sample->time_since_d / kSamplePeriod),
+              1e-9 * at_d.sample->f3_reference);
   EXPECT_EQ(at_d.state->f3_reference, at_d.sample->f3_reference);
 
   const Answer next = exchange(squareAt(depth_at_d - 0.012));
   ASSERT_TRUE(next.sample);
   EXPECT_EQ(next.sample->t, 1u);
-  EXPECT_NEAR(next.sample->time_since_d, kSamplePeriod, EPS);
-  EXPECT_EQ(next.sample->f3_reference, library.trajectory(nearest).reference(1));
+  EXPECT_NEAR(next.sample->time_since_d, at_d.sample->time_since_d + kSamplePeriod, 1e-9);
+  EXPECT_NEAR(next.sample->f3_reference, desired.referenceSinceCrossing(next.sample->time_since_d / kSamplePeriod),
+              1e-9 * next.sample->f3_reference);
+  EXPECT_GT(next.sample->f3_reference, at_d.sample->f3_reference) << "F3^R grows toward F3^T";
   EXPECT_EQ(next.sample->delta_f3, at_d.sample->delta_f3) << "deltaF3 is frozen at D";
 }
 
@@ -265,6 +287,41 @@ TEST_F(ServoControllerNodelet, TablesAreNotSwappedDuringAServoNorFromABadFile)
   EXPECT_EQ(after.state->phase, fvs::ServoState::A_TO_D);
 }
 
+TEST_F(ServoControllerNodelet, EstimatesThatComeAfterTheNextFeaturesAreNotTakenAsStale)
+{
+  // Without the simulator's lockstep (a real camera), the features of the next image often come
+  // before the estimate of the last, so that some features are always waiting. For longer than
+  // the stale timeout (2 s of wall time) every image is answered as servoed, never as LOST: the
+  // staleness is that of the oldest features waiting, not of the first to wait.
+  ASSERT_TRUE(call("servo_controller/start"));
+  const fvs::estimation::FuzzyPoseEstimator estimator(tables_, {});
+  const fvs::features::QuadFeatures square = squareAt(0.37);
+  const std::size_t states_before = states_.size();
+  std::optional<fvs::ImageFeatures> previous;
+  std::size_t images = 0;
+  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(3.5);
+  while (ros::WallTime::now() < until)
+  {
+    std_msgs::Header header;
+    header.stamp = base_stamp_ + ros::Duration(kSamplePeriod * double(++image_count_));
+    header.frame_id = "camera_optical_frame";
+    const fvs::ImageFeatures features = fvs::toMsg(square, header);
+    features_pub_.publish(features);
+    waitFor([] { return false; }, 0.03);  // so that these features surely come first
+    if (previous)
+      estimate_pub_.publish(fvs::toMsg(estimator.estimate(fvs::fromMsg(*previous)), previous->header));
+    previous = features;
+    ++images;
+    waitFor([] { return false; }, 0.07);
+  }
+  estimate_pub_.publish(fvs::toMsg(estimator.estimate(fvs::fromMsg(*previous)), previous->header));
+  ASSERT_TRUE(waitFor([&] { return states_.size() >= states_before + images; }, kWaitSeconds))
+      << states_.size() - states_before << " of " << images << " images answered";
+  for (std::size_t i = states_before; i < states_.size(); ++i)
+    EXPECT_EQ(states_[i]->phase_name, "A_TO_D") << "image of t = " << states_[i]->header.stamp.toSec();
+  ASSERT_TRUE(call("servo_controller/stop"));
+}
+
 TEST(FeatureTrajectorySampleConversion, RoundTripsEveryFieldExactly)
 {
   fvs::learning::TrajectorySample s;
@@ -285,5 +342,7 @@ int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_servo_controller_nodelet");
+  // Started before the suite's SetUpTestSuite reads the clock: a throw there skips every case.
+  ros::NodeHandle nh;
   return RUN_ALL_TESTS();
 }
