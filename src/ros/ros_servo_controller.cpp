@@ -65,9 +65,12 @@ RosServoController::RosServoController(ros::NodeHandle nh, ros::NodeHandle pnh)
   features_sub_ = nh_.subscribe<ImageFeatures>("features", 10, [this](const ImageFeatures::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     last_features_ = ros::WallTime::now();
-    if (pairing_.waitingFirst() == 0)
-      features_waiting_since_ = last_features_;
-    arrived(pairing_.addFirst(m), "features");
+    const auto a = pairing_.addFirst(m);
+    if (a.clock_went_back)
+      features_arrival_.clear();
+    if (!a.pair)
+      features_arrival_[m->header.stamp] = last_features_;
+    arrived(a, "features");
   });
   estimate_sub_ = nh_.subscribe<PoseEstimate>("estimate", 10, [this](const PoseEstimate::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -286,7 +289,11 @@ void RosServoController::watchInputs()
   const bool servoing = phase == control::ServoPhase::AToD || phase == control::ServoPhase::DToT ||
                         phase == control::ServoPhase::Lost;
   const ros::WallTime now = ros::WallTime::now();
-  if (pairing_.waitingFirst() > 0 && (now - features_waiting_since_).toSec() > stale_after_)
+  // The arrival times of features no longer waiting (paired, dropped, or before a clock jump).
+  const std::optional<ros::Time> oldest = pairing_.oldestFirst();
+  for (auto i = features_arrival_.begin(); i != features_arrival_.end() && (!oldest || i->first < *oldest);)
+    i = features_arrival_.erase(i);
+  if (oldest && features_arrival_.count(*oldest) > 0 && (now - features_arrival_.at(*oldest)).toSec() > stale_after_)
   {
     // Features without their estimate: answered as an image without the square, so that the
     // robot stops (the predictive law takes back what is under way) and the lockstep goes on.
@@ -304,7 +311,7 @@ void RosServoController::watchInputs()
     while (stale_answered_.size() > 64)
       stale_answered_.erase(stale_answered_.begin());
     answer(*features, none);
-    features_waiting_since_ = now;
+    features_arrival_.erase(features->header.stamp);
     return;
   }
   if (servoing && (now - last_features_).toSec() > stale_after_)

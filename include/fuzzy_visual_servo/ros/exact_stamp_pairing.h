@@ -53,6 +53,13 @@ public:
 
   /// Unpaired messages waiting [first topic, second topic].
   std::size_t waitingFirst() const { return first_.size(); }
+  /// Stamp of the oldest message of the first topic still waiting (none when none waits).
+  std::optional<ros::Time> oldestFirst() const
+  {
+    if (first_.empty())
+      return std::nullopt;
+    return first_.begin()->first;
+  }
   /// Removes and returns the oldest message of the first topic still waiting for its partner
   /// (null when none waits): for a caller that gives up on the partner. A partner that comes
   /// later pairs with nothing.

@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <mutex>
+#include <map>
 #include <set>
 #include <string>
 
@@ -79,7 +80,10 @@ private:
   /// of it first.
   double stale_after_ = 2.0;
   ros::WallTimer stale_timer_;
-  ros::WallTime features_waiting_since_;  ///< when the oldest features still unpaired arrived
+  /// When each features message still unpaired arrived, by stamp: without the lockstep (a real
+  /// camera) the next features often come before the estimate of the last, so that some are
+  /// always waiting, and the staleness is that of the oldest of them.
+  std::map<ros::Time, ros::WallTime> features_arrival_;
   ros::WallTime last_features_;           ///< when the last features arrived
   /// Stamps answered as stale; their estimate, should it still come, pairs with nothing.
   std::set<ros::Time> stale_answered_;
