@@ -4,16 +4,18 @@ tunable nodelets, what its parameter documents (issue 15), one parameter per cfg
 ScaraSim noise_sigma (the background's grey-level spread), FeatureExtractor min_area (a square
 smaller than it is not found), FuzzyEstimator perspective_size_correction (F3_hat of an off-axis
 view), ServoController max_translation (no command beyond it)."""
+import collections
 import os
 import subprocess
 import sys
+import threading
 import time
 import unittest
 
 import numpy
 import rospy
 import rostest
-from fuzzy_visual_servo.msg import CameraMotion, ImageFeatures, PoseEstimate
+from fuzzy_visual_servo.msg import CameraMotion, ImageFeatures, PoseEstimate, ServoState
 from fuzzy_visual_servo.srv import ResetCamera
 from sensor_msgs.msg import Image
 from std_srvs.srv import Empty, Trigger
@@ -31,18 +33,30 @@ def dynparam(node, name, value):
 
 
 class Latest:
-    """The messages of a topic from a moment on."""
+    """The last messages of a topic (at most `keep`, so that a long test at a fast simulator
+    does not hoard every image it was sent), and a count of all received."""
 
-    def __init__(self, topic, kind):
-        self.messages = []
-        self.sub = rospy.Subscriber(topic, kind, self.messages.append, queue_size=100)
+    def __init__(self, topic, kind, keep=2000):
+        self.messages = collections.deque(maxlen=keep)
+        self.received = 0
+        self.lock = threading.Lock()
+        self.sub = rospy.Subscriber(topic, kind, self._add, queue_size=100)
+
+    def _add(self, message):
+        with self.lock:
+            self.messages.append(message)
+            self.received += 1
+
+    def snapshot(self):
+        with self.lock:
+            return list(self.messages), self.received
 
     def stamped(self, stamp, timeout=10.0):
         """The message of this stamp: it may come after a message of another topic that was
         published after it (each topic has a connection of its own)."""
         deadline = time.time() + timeout
         while time.time() < deadline:
-            found = [m for m in self.messages if m.header.stamp == stamp]
+            found = [m for m in self.snapshot()[0] if m.header.stamp == stamp]
             if found:
                 return found[0]
             time.sleep(0.01)
@@ -50,12 +64,14 @@ class Latest:
 
     def after(self, count=3, timeout=30.0):
         """`count` messages received after this call."""
-        start = len(self.messages)
+        start = self.snapshot()[1]
         deadline = time.time() + timeout
-        while len(self.messages) < start + count and time.time() < deadline:
+        while self.snapshot()[1] < start + count and time.time() < deadline:
             time.sleep(0.01)
-        assert len(self.messages) >= start + count, "no message on %s" % self.sub.name
-        return self.messages[start:start + count]
+        messages, received = self.snapshot()
+        assert received >= start + count, "no message on %s" % self.sub.name
+        newer = messages[len(messages) - (received - start):]
+        return newer[:count]
 
 
 class Dynparam(unittest.TestCase):
@@ -110,10 +126,22 @@ class Dynparam(unittest.TestCase):
     def test_servo_controller_max_translation(self):
         limit = 0.004
         dynparam("/servo_controller", "max_translation", limit)
+        states = Latest("/servo_state", ServoState)
         rospy.ServiceProxy("/servo_controller/start", Trigger)()
-        motions = self.motions.after(10)
+        # The motions that answer images servoed after the start: with the simulator running
+        # as fast as it can, this script's subscriptions lag by many samples, so the next
+        # messages received may still be idle answers to images of before the start.
+        deadline = time.time() + 30.0
+        servoed = []
+        while len(servoed) < 10 and time.time() < deadline:
+            servoed = [s.header.stamp for s in states.snapshot()[0]
+                       if s.phase in (ServoState.A_TO_D, ServoState.D_TO_T)]
+            time.sleep(0.01)
         rospy.ServiceProxy("/servo_controller/stop", Trigger)()
         dynparam("/servo_controller", "max_translation", 0.011)
+        self.assertGreaterEqual(len(servoed), 10, "fewer than 10 images servoed after start")
+        motions = [self.motions.stamped(stamp) for stamp in servoed[:10]]
+        self.assertNotIn(None, motions, "a servoed image without its camera_motion")
         largest = max(max(abs(m.translation.x), abs(m.translation.y), abs(m.translation.z)) for m in motions)
         self.assertGreater(largest, 0.5 * limit, "the servo did not move")
         self.assertLessEqual(largest, limit + 1e-9)
