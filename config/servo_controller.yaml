@@ -13,16 +13,14 @@
 # Not set here, so that they follow the trajectory library; set them to override:
 #   f3_at_d [px^2]: F3^D, the area at which D->T begins; by default F3^D of the trajectory class
 #     that passes D at full speed (the largest approach step at D), as the `experiment` tool does.
-#   sample_period [s]: visual period of the robot model and of time_since_d; by default the
-#     library's sample_period (0.16 s, paper Sec. 5).
+#   sample_period [s], lag_pole [1/s], command_delay_samples [samples]: the predictive law's
+#     model of the robot (visual period; pole a of each axis' lag a/(s + a), paper Fig. 6: 6.5;
+#     samples from the image a command answers to the start of its execution, Sec. 5: one, at
+#     most 10). By default the plant the trajectory library records (`plant:` in
+#     trajectories.yaml, written by `experiment train`); a value set here overrides it and the
+#     nodelet warns, naming both.
 # Z_T: T lies this far in front of the square, on its normal [m] (scenario: 24.7 cm).
 target_distance: 0.247
-# Pole a of the robot's lag a/(s + a) per axis, for predicting commanded motion not yet seen in
-# the image [1/s] (paper Fig. 6: 6.5).
-lag_pole: 6.5
-# Visual samples from the image a command answers to the start of its execution, for the same
-# prediction [samples] (paper Sec. 5: one; at most 10). The scenario's timing.command_delay_samples.
-command_delay_samples: 1
 # true: an image's age is the arrival time less its header.stamp, in visual periods (rounded, at
 # most 10), and the predictive law plans over it, so that an image that arrives late is acted on
 # as late; false: every image is taken as fresh (a camera whose stamps are on another clock).

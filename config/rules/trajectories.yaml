@@ -13,6 +13,13 @@ provenance:
   scenario: scenario_paper.yaml
   date: 2026-12-16
 sample_period: 0.16
+plant:
+  visual_period_s: 0.16
+  command_delay_samples: 1
+  lag_pole_per_s: 6.5
+  rotation_lag_pole_per_s: 6.5
+  max_translation_m: 0.011
+  max_rotation_rad: 0.08726646259971647
 trajectory_count: 4
 trajectories:
   - delta_f3_at_d: 318.7306631466254

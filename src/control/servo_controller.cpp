@@ -126,6 +126,20 @@ double closingForDeltaF3(const io::RuleTable& range, double f3_at_d, double delt
   return closingForAreaChange(invertRangeTable(range), range.table.evaluate(f3_at_d), delta_f3);
 }
 
+ServoParameters withPlantModel(ServoParameters p, const Plant& model)
+{
+  p.sample_period = model.visual_period;
+  p.command_delay_samples = model.command_delay_samples;
+  p.lag_pole = model.lag_pole;
+  return p;
+}
+
+ServoParameters withNetworksLearntOn(ServoParameters p, const Plant& learnt)
+{
+  p.network_latency_samples = learnt.command_delay_samples;
+  return p;
+}
+
 ServoParameters learningTrialParameters(ServoParameters p, const io::RuleTable& range,
                                         const learning::DesiredTrajectory& trajectory)
 {

@@ -22,6 +22,15 @@ void ServoTables::validate() const
   estimation::checkRangeTable(range, paths.range_table.empty() ? "the range table" : paths.range_table);
 }
 
+Plant recordedPlant(const ServoTables& tables)
+{
+  if (tables.trajectories.plant)
+    return *tables.trajectories.plant;
+  Plant paper;
+  paper.visual_period = tables.trajectories.library.samplePeriod();
+  return paper;
+}
+
 std::shared_ptr<const ServoTables> loadServoTables(const ServoTablePaths& paths)
 {
   auto tables = std::make_shared<const ServoTables>(ServoTables{ learning::loadFmfnnSet(paths.fmfnn),
@@ -36,7 +45,7 @@ std::shared_ptr<const ServoTables> makeServoTables(learning::FmfnnSet networks, 
 {
   auto tables = std::make_shared<const ServoTables>(
       ServoTables{ learning::FmfnnSetFile{ "fmfnn", io::Provenance(), std::move(networks) },
-                   learning::TrajectoryLibraryFile{ "trajectories", io::Provenance(), std::move(library) },
+                   learning::TrajectoryLibraryFile{ "trajectories", io::Provenance(), std::move(library), std::nullopt },
                    std::move(range), ServoTablePaths() });
   tables->validate();
   return tables;

@@ -1,5 +1,6 @@
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -30,17 +31,61 @@ DesiredTrajectory readTrajectory(const io::YamlField& entry)
   return trajectory;
 }
 
+Plant readPlant(const io::YamlField& field, double sample_period)
+{
+  field.allowOnlyKeys({ "visual_period_s", "command_delay_samples", "lag_pole_per_s", "rotation_lag_pole_per_s",
+                        "max_translation_m", "max_rotation_rad" });
+  Plant p;
+  p.visual_period = field.child("visual_period_s").asDouble();
+  p.command_delay_samples = field.child("command_delay_samples").asInt();
+  p.lag_pole = field.child("lag_pole_per_s").asDouble();
+  p.rotation_lag_pole = field.child("rotation_lag_pole_per_s").asDouble();
+  p.max_translation = field.child("max_translation_m").asDouble();
+  p.max_rotation = field.child("max_rotation_rad").asDouble();
+  // findPlantProblem() says "field: message": the error names the field in the file.
+  const std::string problem = findPlantProblem(p);
+  if (!problem.empty())
+  {
+    const std::size_t colon = problem.find(": ");
+    field.child(problem.substr(0, colon)).fail(problem.substr(colon + 2));
+  }
+  if (p.visual_period != sample_period)
+    field.child("visual_period_s").fail("is not the library's sample_period, " + std::to_string(sample_period) + " s");
+  return p;
+}
+
+void emitPlant(YAML::Emitter& out, const Plant& p)
+{
+  out << YAML::BeginMap;
+  out << YAML::Key << "visual_period_s" << YAML::Value;
+  io::emitDouble(out, p.visual_period);
+  out << YAML::Key << "command_delay_samples" << YAML::Value << p.command_delay_samples;
+  out << YAML::Key << "lag_pole_per_s" << YAML::Value;
+  io::emitDouble(out, p.lag_pole);
+  out << YAML::Key << "rotation_lag_pole_per_s" << YAML::Value;
+  io::emitDouble(out, p.rotation_lag_pole);
+  out << YAML::Key << "max_translation_m" << YAML::Value;
+  io::emitDouble(out, p.max_translation);
+  out << YAML::Key << "max_rotation_rad" << YAML::Value;
+  io::emitDouble(out, p.max_rotation);
+  out << YAML::EndMap;
+}
+
 TrajectoryLibraryFile readLibrary(const io::YamlField& root)
 {
   // The version decides what the other fields mean, so it is checked first.
   io::checkSchemaVersion(root, kTrajectoryLibrarySchemaVersion);
-  root.allowOnlyKeys({ "schema_version", "name", "provenance", "sample_period", "trajectory_count", "trajectories" });
+  root.allowOnlyKeys(
+      { "schema_version", "name", "provenance", "sample_period", "plant", "trajectory_count", "trajectories" });
   std::string name = file_support::readName(root);
   io::Provenance provenance = io::readProvenance(root.child("provenance"));
   const io::YamlField period_field = root.child("sample_period");
   const double sample_period = period_field.asDouble();
   if (!(sample_period > 0.0))
     period_field.fail("a sampling period must be > 0 [s]");
+  std::optional<Plant> plant;
+  if (root.has("plant"))
+    plant = readPlant(root.child("plant"), sample_period);
 
   const io::YamlField list = file_support::readCountedSequence(root, "trajectory_count", "trajectories");
   std::vector<DesiredTrajectory> trajectories;
@@ -53,7 +98,7 @@ TrajectoryLibraryFile readLibrary(const io::YamlField& root)
   if (const auto problem = findClassKeyProblem(keys))
     file_support::failAt(list, "", { problem->field + ".delta_f3_at_d", problem->message });
   return TrajectoryLibraryFile{ std::move(name), std::move(provenance),
-                                TrajectoryLibrary(sample_period, std::move(trajectories)) };
+                                TrajectoryLibrary(sample_period, std::move(trajectories)), plant };
 }
 
 }  // namespace
@@ -82,6 +127,16 @@ std::string formatTrajectoryLibrary(const TrajectoryLibraryFile& file)
   io::emitProvenance(out, file.provenance);
   out << YAML::Key << "sample_period" << YAML::Value;
   io::emitDouble(out, library.samplePeriod());
+  if (file.plant)
+  {
+    const std::string problem = findPlantProblem(*file.plant);
+    if (!problem.empty())
+      throw std::invalid_argument("trajectory library: plant." + problem);
+    if (file.plant->visual_period != library.samplePeriod())
+      throw std::invalid_argument("trajectory library: plant.visual_period_s is not the sample_period");
+    out << YAML::Key << "plant" << YAML::Value;
+    emitPlant(out, *file.plant);
+  }
   out << YAML::Key << "trajectory_count" << YAML::Value << library.size();
   out << YAML::Key << "trajectories" << YAML::Value << YAML::BeginSeq;
   for (const DesiredTrajectory& trajectory : library.trajectories())

@@ -106,10 +106,25 @@ std::unique_ptr<control::ServoSession> RosServoController::makeSession(const con
   // speed, where an approach at full speed has to begin braking, as in the experiments).
   control::ServoParameters p = tunable;
   p.f3_at_d = pnh_.param("f3_at_d", library.fullSpeedF3AtD());
-  p.sample_period = pnh_.param("sample_period", library.samplePeriod());
   p.target_distance = pnh_.param("target_distance", p.target_distance);
-  p.lag_pole = pnh_.param("lag_pole", p.lag_pole);
-  p.command_delay_samples = pnh_.param("command_delay_samples", p.command_delay_samples);
+  // The robot model is the plant the tables were learnt on; a parameter set on the server
+  // overrides it, and says so.
+  const Plant learnt = control::recordedPlant(*tables);
+  Plant model = learnt;
+  model.visual_period = pnh_.param("sample_period", model.visual_period);
+  model.lag_pole = pnh_.param("lag_pole", model.lag_pole);
+  model.command_delay_samples = pnh_.param("command_delay_samples", model.command_delay_samples);
+  if (model != learnt)
+  {
+    std::string differences;
+    for (const std::string& d : plantDifferences(model, learnt))
+      differences += (differences.empty() ? "" : ", ") + d;
+    ROS_WARN_NAMED(name_, "robot model from the parameters, not from the plant %s records (%s): %s",
+                   paths.trajectory_library.c_str(),
+                   tables->trajectories.plant ? "recorded" : "none recorded: the paper's",
+                   differences.c_str());
+  }
+  p = control::withNetworksLearntOn(control::withPlantModel(p, model), learnt);
   p.pitch_and_roll_actuated = pnh_.param("pitch_and_roll_actuated", p.pitch_and_roll_actuated);
   p.law = ros_parameters::parsed(pnh_, "law", control::toString(control::kDefaultLaw), control::parseControlLaw);
 

@@ -8,7 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "fuzzy_visual_servo/common/camera_increment.h"
+#include "fuzzy_visual_servo/common/plant.h"
 #include "fuzzy_visual_servo/io/yaml_io.h"
 
 namespace fuzzy_visual_servo
@@ -327,6 +327,18 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source)
 
   validateScenario(s);
   return s;
+}
+
+Plant Scenario::plant() const
+{
+  Plant p;
+  p.visual_period = timing.visual_period;
+  p.command_delay_samples = timing.command_delay_samples;
+  p.lag_pole = motion.lag_pole;
+  p.rotation_lag_pole = motion.rotation_lag_pole;
+  p.max_translation = motion.max_translation_per_sample;
+  p.max_rotation = motion.max_rotation_per_sample;
+  return p;
 }
 
 Scenario loadScenario(const std::string& path)

@@ -48,7 +48,7 @@ const char* const kUsage =
     "                            [--ibvs-gain L] [--pbvs-gain L] [--adaptive-gain L0,LINF,SLOPE] [--max-samples N]\n"
     "                            [LEARNT] [COMMON]\n"
     "COMMON: [--out DIR] [--scenario FILE] [--urdf FILE] [--rules-dir DIR] [--bag OUT.bag [--force]] [--full-frame]\n"
-    "LEARNT: [--fmfnn FILE] [--trajectories FILE] [--laws-dir DIR]\n"
+    "LEARNT: [--fmfnn FILE] [--trajectories FILE] [--laws-dir DIR] [--plant-model tables|scenario]\n"
     "train records the linear moves L1..L4 -> T (one D, that of L1), trains one FMFNN per class for N trials\n"
     "  (default 10, at most 1000; Eq. 11 on the firing rules, d = 1 by default), each followed by a run with learning frozen,\n"
     "  and writes fmfnn.yaml and trajectories.yaml into --tables-out (default the output folder).\n"
@@ -81,6 +81,10 @@ const char* const kUsage =
     "  runs.csv (one line per run); progress on stderr. The same seed gives the same files byte for byte.\n"
     "--law paper|predictive: the control law, law_<L>.yaml in --laws-dir (default the package's config/;\n"
     "  default law predictive).\n"
+    "--plant-model tables|scenario: the predictive law's model of the robot (visual period, command delay, lag\n"
+    "  pole): the plant the trajectory library records (default; the paper's for a library that records none),\n"
+    "  or the scenario's, i.e. the law told the simulated plant. A scenario whose plant is not the tables' is\n"
+    "  named once on stderr with the fields that differ.\n"
     "--network learned|initial|constant:MM: the learnt tables, Eq. (3)'s rules before learning, or every weight\n"
     "  commanding MM millimetres.\n"
     "Output: --out DIR (default a new runs/<subcommand>-<n>) gets summary.json and CSV time series\n"
@@ -96,7 +100,7 @@ const char* const kUsage =
 
 const std::set<std::string> kCommon = { "--out", "--scenario", "--urdf", "--rules-dir", "--bag" };
 // The servo's law files, for servo, track and ablation.
-const std::set<std::string> kLaw = { "--laws-dir" };
+const std::set<std::string> kLaw = { "--laws-dir", "--plant-model" };
 
 std::set<std::string> with(std::set<std::string> a, const std::set<std::string>& b)
 {
@@ -262,6 +266,7 @@ struct LearntTables
   fvs::learning::FmfnnSetFile file;
   fvs::learning::TrajectoryLibraryFile library;
   double f3_at_d;
+  fvs::Plant plant;  ///< the plant the tables were learnt on (control::recordedPlant())
 };
 
 LearntTables loadLearntTables(const fvs::tools::Options& o)
@@ -271,13 +276,41 @@ LearntTables loadLearntTables(const fvs::tools::Options& o)
       { o.path("--fmfnn", kInputDefaults.at("--fmfnn")), o.path("--trajectories", kInputDefaults.at("--trajectories")),
         fvs::estimation::EstimatorTablePaths::inDirectory(o.path("--rules-dir", "config/rules")).range });
   return LearntTables{ tables->paths.fmfnn, tables->paths.trajectory_library, tables->fmfnn, tables->trajectories,
-                       tables->trajectories.library.fullSpeedF3AtD() };
+                       tables->trajectories.library.fullSpeedF3AtD(), fvs::control::recordedPlant(*tables) };
+}
+
+/// The plant the predictive law models where it is not the scenario's own (--plant-model
+/// tables, the default): the tables'. None with --plant-model scenario. Where the scenario's
+/// plant is not the tables', says so once on stderr.
+std::optional<fvs::Plant> plantModel(const fvs::tools::Options& o, const ex::ExperimentRig& rig,
+                                     const LearntTables& learnt)
+{
+  const std::string choice = o.get("--plant-model", "tables");
+  if (choice != "tables" && choice != "scenario")
+    throw fvs::tools::UsageError("--plant-model: '" + choice + "' is neither tables nor scenario");
+  const fvs::Plant simulated = rig.scenario().plant();
+  static bool told = false;
+  const std::vector<std::string> differences = fvs::plantDifferences(simulated, learnt.plant);
+  if (!differences.empty() && !told)
+  {
+    told = true;
+    std::string list;
+    for (const std::string& d : differences)
+      list += (list.empty() ? "" : ", ") + d;
+    std::fprintf(stderr, "experiment: the scenario's plant is not the one %s %s (scenario vs tables: %s); the law "
+                 "models %s\n", learnt.library_path.c_str(),
+                 learnt.library.plant ? "records" : "was made on (none recorded: the paper's)", list.c_str(),
+                 choice == "tables" ? "the tables' (--plant-model scenario: the scenario's)" : "the scenario's");
+  }
+  if (choice == "scenario")
+    return std::nullopt;
+  return learnt.plant;
 }
 
 /// The scenario's servo parameters with a law file's: law_<name>.yaml in --laws-dir (default the
 /// package's config/).
 fvs::control::ServoParameters lawParameters(const fvs::tools::Options& o, const ex::ExperimentRig& rig,
-                                            double f3_at_d, const std::string& name)
+                                            const LearntTables& learnt, const std::string& name)
 {
   try
   {
@@ -287,8 +320,10 @@ fvs::control::ServoParameters lawParameters(const fvs::tools::Options& o, const 
   {
     throw fvs::tools::UsageError(std::string("--law: ") + e.what());
   }
-  return fvs::control::applyLawFile(o.path("--laws-dir", "config") + "/law_" + name + ".yaml",
-                                    rig.servoParameters(f3_at_d));
+  const fvs::control::ServoParameters law = fvs::control::applyLawFile(
+      o.path("--laws-dir", "config") + "/law_" + name + ".yaml", rig.servoParameters(learnt.f3_at_d));
+  const std::optional<fvs::Plant> model = plantModel(o, rig, learnt);
+  return fvs::control::withNetworksLearntOn(model ? fvs::control::withPlantModel(law, *model) : law, learnt.plant);
 }
 
 std::string defaultLaw()
@@ -449,7 +484,7 @@ struct ServoSetup
 ServoSetup makeServoSetup(const fvs::tools::Options& o)
 {
   ServoSetup s{ makeRig(o), loadLearntTables(o), o.get("--law", defaultLaw()), {}, parseNetwork(o.get("--network", "learned")) };
-  s.parameters = lawParameters(o, *s.setup.rig, s.learnt.f3_at_d, s.law);
+  s.parameters = lawParameters(o, *s.setup.rig, s.learnt, s.law);
   return s;
 }
 
@@ -509,7 +544,9 @@ int train(const fvs::tools::Options& o)
   library_provenance.parameters["starts"] = "trial_starts";
   // Closed-loop retraining and the nodelet's learning trials servo from them.
   fvs::learning::recordStarts(classes.starts, &library_provenance);
-  const fvs::learning::TrajectoryLibraryFile library_file{ "approach_l1_to_l4", library_provenance, library };
+  // The plant the classes were recorded and the networks learnt on: the simulator's.
+  const fvs::learning::TrajectoryLibraryFile library_file{ "approach_l1_to_l4", library_provenance, library,
+                                                           rig.scenario().plant() };
   fvs::learning::recordTraining(options.layout, options.slope, options.learning, options.trials, &provenance);
   provenance.parameters["hold_samples"] = std::to_string(options.hold_samples);
   std::vector<const std::vector<ex::ServoSample>*> trials;
@@ -725,7 +762,7 @@ int ablation(const fvs::tools::Options& o)
     rig.placeCamera(start);
   std::vector<fvs::control::ServoParameters> laws;
   for (const char* law : { "paper", "predictive" })
-    laws.push_back(lawParameters(o, rig, learnt.f3_at_d, law));
+    laws.push_back(lawParameters(o, rig, learnt, law));
   const std::vector<ex::AblationRun> rows =
       ex::runAblation(rig, laws, networks, starts, learnt.file, learnt.library.library);
   const ex::RunSettings settings = { { "scenario", setup.scenario_file },
@@ -751,8 +788,8 @@ const char* const kAllControllers = "fuzzy-predictive,fuzzy-paper,ibvs,ibvs-adap
 std::vector<ex::ComparedController> parseControllers(const fvs::tools::Options& o, const ex::ExperimentRig& rig,
                                                      const LearntTables& learnt)
 {
-  const fvs::control::ServoParameters paper = lawParameters(o, rig, learnt.f3_at_d, "paper");
-  const fvs::control::ServoParameters predictive = lawParameters(o, rig, learnt.f3_at_d, "predictive");
+  const fvs::control::ServoParameters paper = lawParameters(o, rig, learnt, "paper");
+  const fvs::control::ServoParameters predictive = lawParameters(o, rig, learnt, "predictive");
   std::vector<ex::ComparedController> controllers;
   std::set<std::string> seen;
   for (const std::string& name : splitList(o.get("--controllers", kAllControllers)))

@@ -23,6 +23,7 @@
 #include "fuzzy_visual_servo/experiments/report.h"
 #include "fuzzy_visual_servo/experiments/tracking.h"
 #include "fuzzy_visual_servo/experiments/training.h"
+#include "fuzzy_visual_servo/io/yaml_io.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "../support/run_command.h"
@@ -683,6 +684,40 @@ TEST_F(ExperimentOutputs, AnArrivalTheGroundTruthContradictsFailsTheRun)
   EXPECT_NE(r.output.find("a false arrival"), std::string::npos) << r.output;
   // The shipped scenario still exits 0.
   EXPECT_EQ(servo(" --out " + (dir_ / "p").string()).status, 0);
+}
+
+TEST_F(ExperimentOutputs, ThePlantTheLawModelsIsTheTablesUnlessToldAndAMismatchIsNamed)
+{
+  // Issue 22, "the plant as data": the tables record the plant they were learnt on (the shipped
+  // ones the paper's, one sample of command delay), and the law models it; on a scenario with
+  // two samples the tool names the difference once, and --plant-model scenario models the
+  // scenario's plant instead, which changes the run.
+  const fs::path scenario = dir_ / "delay2.yaml";
+  {
+    std::ofstream(scenario) << "extends: " << kSource << "/config/scenario_paper.yaml\ntiming:\n  command_delay_samples: 2\n";
+  }
+  const auto run = [&](const std::string& model, const fs::path& out) {
+    return test_support::runCommand(std::string(EXPERIMENT_TOOL) + " servo --start 0.13,0.585,0.108 --fmfnn " + kRules +
+                                    "fmfnn.yaml --scenario " + scenario.string() + " --urdf " + kSource +
+                                    "/urdf/scara.urdf --rules-dir " + kRules + " --laws-dir " + kSource +
+                                    "/config --trajectories " + kRules + "trajectories.yaml --out " + out.string() + model);
+  };
+  const test_support::CommandResult tables = run("", dir_ / "tables");
+  EXPECT_NE(tables.output.find("command_delay_samples 2 vs 1"), std::string::npos) << tables.output;
+  EXPECT_NE(tables.output.find("the law models the tables'"), std::string::npos) << tables.output;
+  const std::string::size_type first = tables.output.find("plant is not the one");
+  ASSERT_NE(first, std::string::npos) << tables.output;
+  EXPECT_EQ(tables.output.find("plant is not the one", first + 1), std::string::npos) << "said once";
+  const test_support::CommandResult scenario_model = run(" --plant-model scenario", dir_ / "scenario");
+  EXPECT_NE(scenario_model.output.find("the law models the scenario's"), std::string::npos) << scenario_model.output;
+  ASSERT_TRUE(fs::exists(dir_ / "tables" / "summary.json"));
+  ASSERT_TRUE(fs::exists(dir_ / "scenario" / "summary.json"));
+  EXPECT_NE(io::readTextFile((dir_ / "tables" / "summary.json").string()),
+            io::readTextFile((dir_ / "scenario" / "summary.json").string()))
+      << "the model the law is given must change its run";
+  EXPECT_EQ(run(" --plant-model truth", dir_ / "bad").status, 2);
+  // On the tables' own plant nothing is said.
+  EXPECT_EQ(servo(" --out " + (dir_ / "paper").string()).output.find("plant is not"), std::string::npos);
 }
 
 TEST_F(ExperimentOutputs, AHugeStartHeadingIsBoundedWork)

@@ -126,7 +126,7 @@ protected:
     io::Provenance library_provenance = provenance;
     library_provenance.setParameter("acceleration", 0.1);
     library = std::make_unique<TrajectoryLibraryFile>(
-        TrajectoryLibraryFile{ "approach_l1_to_l3", library_provenance, TrajectoryLibrary(0.16, trajectories) });
+        TrajectoryLibraryFile{ "approach_l1_to_l3", library_provenance, TrajectoryLibrary(0.16, trajectories), std::nullopt });
 
     io::Provenance set_provenance = provenance;
     LearningParameters learning;
@@ -192,6 +192,58 @@ TEST_F(LearningFilesTest, SavedLibraryLoadsBackBitForBit)
   }
   EXPECT_TRUE(loaded.library.trajectory(1).distance_to_target.empty());
   EXPECT_EQ(loaded.library.samplePeriod(), 0.16);
+}
+
+TEST_F(LearningFilesTest, TheRecordedPlantLoadsBackAndIsValidated)
+{
+  // Issue 22: the tables record the plant they were learnt on.
+  TrajectoryLibraryFile with_plant = *library;
+  Plant plant;
+  plant.visual_period = 0.16;
+  plant.command_delay_samples = 2;
+  plant.lag_pole = 3.25;
+  plant.rotation_lag_pole = 13.0;
+  plant.max_translation = 0.0055;
+  plant.max_rotation = 0.04;
+  with_plant.plant = plant;
+  const std::string file = path("library_with_plant.yaml");
+  saveTrajectoryLibrary(with_plant, file);
+  const TrajectoryLibraryFile loaded = loadTrajectoryLibrary(file);
+  ASSERT_TRUE(loaded.plant);
+  EXPECT_EQ(*loaded.plant, plant);
+  EXPECT_EQ(loaded, with_plant);
+  EXPECT_TRUE(plantDifferences(*loaded.plant, plant).empty());
+
+  const std::string text = io::readTextFile(file);
+  expectLibraryRejected(edited(text, "command_delay_samples: 2", "command_delay_samples: 11"),
+                        "plant.command_delay_samples");
+  expectLibraryRejected(edited(text, "command_delay_samples: 2", "command_delay_samples: -1"),
+                        "plant.command_delay_samples");
+  expectLibraryRejected(edited(text, "lag_pole_per_s: 3.25", "lag_pole_per_s: 0"), "plant.lag_pole_per_s");
+  expectLibraryRejected(edited(text, "max_rotation_rad: 0.04", "max_rotation_rad: .nan"), "plant.max_rotation_rad");
+  expectLibraryRejected(edited(text, "visual_period_s: 0.16", "visual_period_s: 0.08"), "plant.visual_period_s");
+  expectLibraryRejected(edited(text, "  lag_pole_per_s: 3.25\n", ""), "plant.lag_pole_per_s");
+  expectLibraryRejected(edited(text, "  lag_pole_per_s: 3.25", "  lag_pole_per_s: 3.25\n  lag_pole: 3"), "plant.lag_pole");
+
+  // Nothing is written for a plant that could not be read back.
+  with_plant.plant->command_delay_samples = 11;
+  EXPECT_THROW(saveTrajectoryLibrary(with_plant, file), std::invalid_argument);
+  EXPECT_EQ(*loadTrajectoryLibrary(file).plant, plant);
+}
+
+TEST(PlantRecord, DifferencesNameEachFieldWithBothValues)
+{
+  Plant a, b;
+  EXPECT_TRUE(plantDifferences(a, b).empty());
+  b.command_delay_samples = 2;
+  b.lag_pole = 3.0;
+  const std::vector<std::string> d = plantDifferences(a, b);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0], "command_delay_samples 1 vs 2");
+  EXPECT_EQ(d[1], "lag_pole_per_s 6.5 vs 3");
+  EXPECT_EQ(findPlantProblem(a), "");
+  b.visual_period = 0.0;
+  EXPECT_EQ(findPlantProblem(b).rfind("visual_period_s:", 0), 0u) << findPlantProblem(b);
 }
 
 TEST_F(LearningFilesTest, SavedFmfnnSetLoadsBackBitForBit)

@@ -166,8 +166,6 @@ TEST(ParameterDefaults, ServoControllerAgreesEverywhere)
                     { "target_position_gain", p.target_position_gain },
                     { "target_velocity_gain", p.target_velocity_gain } },
                   { { "target_distance", p.target_distance },
-                    { "lag_pole", p.lag_pole },
-                    { "command_delay_samples", double(p.command_delay_samples) },
                     { "image_age_from_stamp", 1.0 },
                     { "stale_timeout", 2.0 },
                     { "pitch_and_roll_actuated", p.pitch_and_roll_actuated },

@@ -20,10 +20,6 @@ struct CameraIncrement
   bool allFinite() const { return translation.allFinite() && rotation.allFinite(); }
 };
 
-/// The longest command delay, from the image a command answers to the start of its execution,
-/// that a scenario may give the simulated robot and the predictive law models [visual samples].
-constexpr int kMaxCommandDelaySamples = 10;
-
 }  // namespace fuzzy_visual_servo
 
 #endif  // FUZZY_VISUAL_SERVO_COMMON_CAMERA_INCREMENT_H

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "fuzzy_visual_servo/common/camera_increment.h"
+#include "fuzzy_visual_servo/common/plant.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_estimate.h"
 #include "fuzzy_visual_servo/features/quad_features.h"
 #include "fuzzy_visual_servo/io/rule_table_file.h"
@@ -146,6 +147,14 @@ double closingForDeltaF3(const io::RuleTable& range, double f3_at_d, double delt
 /// full speed this is the paper's "maximum velocity unless F3 < F3^D".
 ServoParameters learningTrialParameters(ServoParameters servo, const io::RuleTable& range,
                                         const learning::DesiredTrajectory& trajectory);
+
+/// `servo` with the predictive law's model of `model`: its visual period (sample_period), command
+/// delay and lag pole (the law models one pole, the translations', for every axis).
+ServoParameters withPlantModel(ServoParameters servo, const Plant& model);
+
+/// `servo` for networks learnt on `learnt`: Psi is evaluated on the area that plant would have
+/// shown (network_latency_samples = its command delay).
+ServoParameters withNetworksLearntOn(ServoParameters servo, const Plant& learnt);
 
 /// The two-phase visual servo of paper §4 (Fig. 1) on the fuzzy estimates:
 ///

@@ -38,6 +38,11 @@ struct ServoTables
   void validate() const;
 };
 
+/// The plant the tables were learnt on, as the trajectory library records it; for a library made
+/// before the tables recorded their plant, the paper's (§5: one sample of command delay, the
+/// 6.5/(s + 6.5) lag, 11 mm and g_beta_m per sample) at the library's sample period.
+Plant recordedPlant(const ServoTables& tables);
+
 /// Loads and validates all three; nothing is returned unless all are good.
 /// @throws as the loaders (naming the file and field) and ServoTables::validate().
 std::shared_ptr<const ServoTables> loadServoTables(const ServoTablePaths& paths);

@@ -1,8 +1,10 @@
 #ifndef FUZZY_VISUAL_SERVO_LEARNING_TRAJECTORY_LIBRARY_FILE_H
 #define FUZZY_VISUAL_SERVO_LEARNING_TRAJECTORY_LIBRARY_FILE_H
 
+#include <optional>
 #include <string>
 
+#include "fuzzy_visual_servo/common/plant.h"
 #include "fuzzy_visual_servo/io/provenance.h"
 #include "fuzzy_visual_servo/learning/desired_trajectory.h"
 
@@ -17,6 +19,13 @@ namespace learning
 ///     name: approach_l1_to_l4
 ///     provenance: {tool: ..., parameters: {...}, scenario: ..., date: ...}
 ///     sample_period: 0.16                  # [s]
+///     plant:                               # optional: the plant the trajectories were recorded on
+///       visual_period_s: 0.16              # = sample_period
+///       command_delay_samples: 1
+///       lag_pole_per_s: 6.5
+///       rotation_lag_pole_per_s: 6.5
+///       max_translation_m: 0.011
+///       max_rotation_rad: 0.0873
 ///     trajectory_count: 2
 ///     trajectories:
 ///       - delta_f3_at_d: 823.4             # [px²/sample], strictly increasing down the list
@@ -34,10 +43,13 @@ struct TrajectoryLibraryFile
   std::string name;  ///< identifier, [A-Za-z_][A-Za-z0-9_]*
   io::Provenance provenance;
   TrajectoryLibrary library;
+  /// The plant the trajectories were recorded (and the networks learnt) on; none in files made
+  /// before the tables recorded it. Its visual period is the library's sample period.
+  std::optional<Plant> plant;
 
   bool operator==(const TrajectoryLibraryFile& other) const
   {
-    return name == other.name && provenance == other.provenance && library == other.library;
+    return name == other.name && provenance == other.provenance && library == other.library && plant == other.plant;
   }
   bool operator!=(const TrajectoryLibraryFile& other) const { return !(*this == other); }
 };

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "fuzzy_visual_servo/common/camera_intrinsics.h"
+#include "fuzzy_visual_servo/common/plant.h"
 #include "fuzzy_visual_servo/sim/camera_renderer.h"
 #include "fuzzy_visual_servo/sim/scara_model.h"
 
@@ -154,6 +155,10 @@ struct Scenario
   TrackingConfig tracking;
   /// The `benchmark:` block, optional in files; `experiment benchmark` refuses a scenario without.
   std::optional<BenchmarkEnvelope> benchmark;
+
+  /// The plant this scenario simulates: its visual period, command delay, lag poles and
+  /// per-sample limits.
+  Plant plant() const;
 };
 
 /// Reads and validates a scenario file. A file may begin with `extends: OTHER.yaml` (a path
