@@ -111,6 +111,7 @@ add_library(${PROJECT_NAME}_core
   src/learning/fmfnn_trainer.cpp
   src/learning/learning_file_support.cpp
   src/learning/online_learning.cpp
+  src/learning/plant_identification.cpp
   src/learning/retraining.cpp
   src/learning/trajectory_library_file.cpp
   src/sim/bullet_free_camera.cpp
@@ -255,7 +256,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_estimation_sim calibrate)
 
   # Core tests on the shipped tables and scenario (FVS_SOURCE_DIR, test/support/paper_rig.h).
-  foreach(t control camera_faults feature_tracker free_camera)
+  foreach(t control camera_faults feature_tracker free_camera plant_identification)
     catkin_add_gtest(test_${t} test/core/test_${t}.cpp)
     target_link_libraries(test_${t} ${PROJECT_NAME}_core gtest_main)
     target_compile_definitions(test_${t} PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

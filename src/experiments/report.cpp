@@ -175,6 +175,17 @@ std::string trainingSummaryJson(const TrainingResult& result, const std::vector<
   out << YAML::BeginMap;
   settingsBlock(out, "train", settings);
   optionalCount(out, "trials_to_converge", result.trials_to_converge);
+  if (result.plant)
+  {
+    key(out, "plant") << YAML::BeginMap;
+    number(out, "visual_period_s", result.plant->visual_period);
+    count(out, "command_delay_samples", static_cast<std::size_t>(result.plant->command_delay_samples));
+    number(out, "lag_pole_per_s", result.plant->lag_pole);
+    number(out, "gain", result.plant->gain);
+    number(out, "residual", result.plant->residual);
+    count(out, "transitions", result.plant->transitions);
+    out << YAML::EndMap;
+  }
   const std::size_t trials = result.classes.empty() ? 0 : result.classes.front().trials.size();
   std::vector<double> overall;
   for (std::size_t t = 0; t < trials; ++t)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -310,7 +311,7 @@ TrainingResult trainNetworks(ExperimentRig& rig, const learning::TrajectoryLibra
   if (options.trials == 0)
     throw std::invalid_argument("trainNetworks: trials: must be at least 1");
   options.learning.validate();
-  TrainingResult result{ learning::initialFmfnnSet(library, options.layout, options.slope), {}, 0 };
+  TrainingResult result{ learning::initialFmfnnSet(library, options.layout, options.slope), {}, 0, std::nullopt };
   bool all_converged = true;
   for (std::size_t c = 0; c < library.size(); ++c)
   {
@@ -330,6 +331,33 @@ TrainingResult trainNetworks(ExperimentRig& rig, const learning::TrajectoryLibra
   if (!all_converged)
     result.trials_to_converge = 0;
   return result;
+}
+
+std::vector<learning::IdentificationRun> recordIdentificationMoves(ExperimentRig& rig, std::size_t samples,
+                                                                   unsigned seed)
+{
+  const sim::Scenario& scenario = rig.scenario();
+  std::mt19937 random(seed);
+  const double per_sample = scenario.timing.visual_period;
+  std::vector<learning::IdentificationRun> runs;
+  for (std::size_t start : { 0, 2 })
+  {
+    rig.placeCamera(scenario.points.learning_starts.at(start), 0.0);
+    learning::IdentificationRun run;
+    for (std::size_t k = 0; k < samples; ++k)
+    {
+      const Observation o = rig.observe();
+      learning::IdentificationSample s;
+      s.distance = o.delivered && o.estimate.valid ? o.estimate.z : std::numeric_limits<double>::quiet_NaN();
+      CameraIncrement c;
+      c.translation.z() = per_sample * (0.00625 + ((random() & 1u) ? 0.025 : -0.025));
+      rig.simulator().command(c);
+      s.command = c.translation.z();
+      run.push_back(s);
+    }
+    runs.push_back(std::move(run));
+  }
+  return runs;
 }
 
 }  // namespace experiments

@@ -51,7 +51,9 @@ const char* const kUsage =
     "LEARNT: [--fmfnn FILE] [--trajectories FILE] [--laws-dir DIR] [--plant-model tables|scenario]\n"
     "train records the linear moves L1..L4 -> T (one D, that of L1), trains one FMFNN per class for N trials\n"
     "  (default 10, at most 1000; Eq. 11 on the firing rules, d = 1 by default), each followed by a run with learning frozen,\n"
-    "  and writes fmfnn.yaml and trajectories.yaml into --tables-out (default the output folder).\n"
+    "  and writes fmfnn.yaml and trajectories.yaml into --tables-out (default the output folder). It identifies\n"
+    "  the plant's command delay and lag pole from identification moves (seeded commands along the line of\n"
+    "  sight against the estimated distances), which trajectories.yaml's plant: and summary.json's plant record.\n"
     "  Deterministic: the same options give byte-identical tables.\n"
     "learning-rules trains with each --config (default: Eq. 11 as printed and the variants of docs/experiments.md)\n"
     "  side by side and writes one table; no tables are written.\n"
@@ -525,7 +527,7 @@ int train(const fvs::tools::Options& o)
 
   const RecordedClasses classes = recordClasses(rig, true);
   const fvs::learning::TrajectoryLibrary& library = classes.library;
-  const ex::TrainingResult result =
+  ex::TrainingResult result =
       ex::trainNetworks(rig, library, classes.starts, options, [&](const ex::TrialResult& t) {
         const double f3_at_t = library.trajectory(t.trajectory_class).f3_at_t;
         std::printf("train: class %zu trial %zu: rms_f3_error %.1f px^2, final_f3_error %.1f px^2 (%.3f %% of F3^T); "
@@ -544,9 +546,20 @@ int train(const fvs::tools::Options& o)
   library_provenance.parameters["starts"] = "trial_starts";
   // Closed-loop retraining and the nodelet's learning trials servo from them.
   fvs::learning::recordStarts(classes.starts, &library_provenance);
-  // The plant the classes were recorded and the networks learnt on: the simulator's.
-  const fvs::learning::TrajectoryLibraryFile library_file{ "approach_l1_to_l4", library_provenance, library,
-                                                           rig.scenario().plant() };
+  // The plant the classes were recorded and the networks learnt on, as the identification moves
+  // show it: the command delay and the lag from the commands against the estimated distances,
+  // never the simulator's truth. The per-sample limits and the rotations' pole are not
+  // identified: the robot's specification (here the scenario's).
+  const double period = rig.scenario().timing.visual_period;
+  result.plant = fvs::learning::identifyPlant(
+      ex::recordIdentificationMoves(rig, static_cast<std::size_t>(std::lround(40 * 0.16 / period)), 7), period,
+      "experiment train's identification moves");
+  fvs::Plant plant = rig.scenario().plant();
+  plant.command_delay_samples = result.plant->command_delay_samples;
+  plant.lag_pole = fvs::learning::recordedPole(result.plant->lag_pole);
+  std::printf("train: plant identified from the identification moves: %s; the tables record delay %d, lag pole %g 1/s\n",
+              fvs::learning::describeIdentification(*result.plant).c_str(), plant.command_delay_samples, plant.lag_pole);
+  const fvs::learning::TrajectoryLibraryFile library_file{ "approach_l1_to_l4", library_provenance, library, plant };
   fvs::learning::recordTraining(options.layout, options.slope, options.learning, options.trials, &provenance);
   provenance.parameters["hold_samples"] = std::to_string(options.hold_samples);
   std::vector<const std::vector<ex::ServoSample>*> trials;

@@ -720,6 +720,33 @@ TEST_F(ExperimentOutputs, ThePlantTheLawModelsIsTheTablesUnlessToldAndAMismatchI
   EXPECT_EQ(servo(" --out " + (dir_ / "paper").string()).output.find("plant is not"), std::string::npos);
 }
 
+TEST_F(ExperimentOutputs, TrainRecordsThePlantItIdentifiesNotTheScenarios)
+{
+  // Issue 22: train identifies the command delay and the lag from its identification moves (the
+  // commands against the estimated distances) and the tables record what it found; on a plant
+  // with two samples of delay and a 13/(s + 13) lag, not the paper's one and 6.5.
+  const fs::path scenario = dir_ / "other_plant.yaml";
+  {
+    std::ofstream(scenario) << "extends: " << kSource << "/config/scenario_paper.yaml\ntiming:\n  command_delay_samples: 2\n"
+                            << "motion:\n  lag_pole: 13\n  rotation_lag_pole: 13\n";
+  }
+  const test_support::CommandResult r = test_support::runCommand(
+      std::string(EXPERIMENT_TOOL) + " train --trials 1 --scenario " + scenario.string() + " --urdf " + kSource +
+      "/urdf/scara.urdf --rules-dir " + kRules + " --out " + (dir_ / "t").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("plant identified from the identification moves: command delay 2"), std::string::npos)
+      << r.output;
+  const learning::TrajectoryLibraryFile library = learning::loadTrajectoryLibrary((dir_ / "t" / "trajectories.yaml").string());
+  ASSERT_TRUE(library.plant);
+  EXPECT_EQ(library.plant->command_delay_samples, 2);
+  EXPECT_EQ(library.plant->lag_pole, 13.0) << "within 10 %, recorded to two digits";
+  const YAML::Node summary = YAML::LoadFile((dir_ / "t" / "summary.json").string());
+  EXPECT_EQ(summary["plant"]["command_delay_samples"].as<int>(), 2);
+  EXPECT_NEAR(summary["plant"]["lag_pole_per_s"].as<double>(), 13.0, 1.3);
+  EXPECT_EQ(summary["plant"]["visual_period_s"].as<double>(), 0.16);
+  EXPECT_LT(summary["plant"]["residual"].as<double>(), 0.3);
+}
+
 TEST_F(ExperimentOutputs, AHugeStartHeadingIsBoundedWork)
 {
   // Issue 26: `--start x,y,z,1e300` (and +-1e17) never returned. The heading is reduced like any

@@ -15,6 +15,7 @@
 #include "fuzzy_visual_servo/learning/fmfnn.h"
 #include "fuzzy_visual_servo/learning/fmfnn_trainer.h"
 #include "fuzzy_visual_servo/learning/online_learning.h"
+#include "fuzzy_visual_servo/learning/plant_identification.h"
 
 namespace fuzzy_visual_servo
 {
@@ -141,7 +142,20 @@ struct TrainingResult
   learning::FmfnnSet networks;       ///< the learnt G_i, keyed like the library
   std::vector<ClassTraining> classes;
   std::size_t trials_to_converge = 0;  ///< the largest of the classes'; 0 when one has not converged
+  /// The plant identified from the identification moves (recordIdentificationMoves()), where the
+  /// caller identified it; in summary.json as `plant`.
+  std::optional<learning::PlantIdentification> plant;
 };
+
+/// The identification moves of `experiment train` (issue 22, "the plant identified from the
+/// recording"): from rest at L1 and L3, `samples` commands along the line of sight, each +-25 mm/s
+/// about +6 mm/s over the visual period (signs seeded by `seed`), the gaze held, recorded as a
+/// bag holds them (PoseEstimate.z, CameraMotion.translation.z), nothing of the ground truth. The
+/// servo's own trials do not serve: over an approach from far with the gaze turning, the fuzzy
+/// distance estimate's error changes enough to bend the fitted lag by 20 %, where on these
+/// moves it is found within 1 %.
+std::vector<learning::IdentificationRun> recordIdentificationMoves(ExperimentRig& rig, std::size_t samples,
+                                                                   unsigned seed);
 
 /// Why Eq. (11) must charge an error to the command of some samples back (docs/paper_notes.md):
 /// runs class c's trial with `network` frozen twice, the second time with `change` [m] added to
