@@ -197,7 +197,7 @@ TEST_F(RetrainBagTest, ReferenceTrajectoriesMessageIsLosslessWithStarts)
   EXPECT_EQ(back.source, "lib.yaml");
 
   // From a library file whose provenance records the starts of its moves.
-  learning::TrajectoryLibraryFile file{ "lib", {}, *library };
+  learning::TrajectoryLibraryFile file{ "lib", {}, *library, std::nullopt };
   learning::recordStarts({ Eigen::Vector3d(0.19, 0.558, 0.108), Eigen::Vector3d(1.0 / 3.0, 0.5, 0.1) },
                          &file.provenance);
   const ReferenceTrajectories msg = toMsg(file, "config/rules/trajectories.yaml", std_msgs::Header());
@@ -723,7 +723,7 @@ TEST_F(RetrainBagTest, RetrainToolRefusesABagWithoutReferenceTrajectories)
   expectToolRefuses(openLoopArguments(no_reference), { "reference_trajectories", "--trajectories FILE" });
   // With the library as a file it retrains.
   const std::string library_file = (dir / "trajectories.yaml").string();
-  learning::saveTrajectoryLibrary({ "lib", io::Provenance{ "test", {}, "synthetic", "2026-01-01" }, *library },
+  learning::saveTrajectoryLibrary({ "lib", io::Provenance{ "test", {}, "synthetic", "2026-01-01" }, *library, std::nullopt },
                                   library_file);
   const CommandResult r = retrain(openLoopArguments(no_reference) + " --trajectories " + library_file);
   ASSERT_EQ(r.status, 0) << r.output;
