@@ -360,6 +360,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/demo_servo_split.test DEPENDENCIES test_servo_demo)
   # ... and on the six-DOF free camera (issue 12): the simulator nodelet in free-camera mode.
   add_rostest(test/ros/demo_servo_free_camera.test DEPENDENCIES test_servo_demo)
+  # ... and through another camera than the tables' (issue 23): f = 6 mm, tables of 7.5 mm.
+  add_rostest(test/ros/demo_servo_other_camera.test DEPENDENCIES test_servo_demo)
   # ... and across two hosts: two network namespaces joined by a veth pair, the simulator on one,
   # extractor, estimator and controller on the other (test/ros/two_hosts.sh; needs root).
   catkin_run_tests_target(twohosts demo_servo_two_hosts twohosts-demo_servo_two_hosts.xml

@@ -6,12 +6,15 @@
   <arg name="bond" default="true" doc="false in rostests: Debian's nodelet aborts at teardown with bond"/>
   <arg name="camera" default="camera" doc="namespace of image_raw and camera_info"/>
   <arg name="params" default="$(find fuzzy_visual_servo)/config/feature_extractor.yaml"/>
+  <arg name="rules_dir" default="$(find fuzzy_visual_servo)/config/rules"
+       doc="folder of the estimator's range.yaml: the camera the tables were calibrated with, in whose pixels the features are measured"/>
   <arg name="bond_flag" value="$(eval '' if str(arg('bond')).lower() == 'true' else '--no-bond')"/>
   <arg name="command" value="$(eval 'standalone' if arg('manager') == '' else 'load')"/>
 
   <node pkg="nodelet" type="nodelet" name="feature_extractor"
         args="$(arg command) fuzzy_visual_servo/FeatureExtractor $(arg manager) $(arg bond_flag)">
     <rosparam command="load" file="$(arg params)"/>
+    <param name="range_table" value="$(arg rules_dir)/range.yaml"/>
     <remap from="camera/image_raw" to="$(arg camera)/image_raw"/>
     <remap from="camera/camera_info" to="$(arg camera)/camera_info"/>
   </node>

@@ -15,6 +15,7 @@
   <include file="$(find fuzzy_visual_servo)/launch/feature_extractor.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="bond" value="$(arg bond)"/>
+    <arg name="rules_dir" value="$(arg rules_dir)"/>
   </include>
   <include file="$(find fuzzy_visual_servo)/launch/fuzzy_estimator.launch">
     <arg name="manager" value="$(arg manager)"/>

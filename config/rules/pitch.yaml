@@ -7,6 +7,12 @@ provenance:
     angle_frames: 16.0
     beta_max: 0.436332312998582
     beta_step: 0.0872664625997165
+    camera_cx: 319.5
+    camera_cy: 239.5
+    camera_fx: 749.9999999999999
+    camera_fy: 750.0
+    camera_height: 480.0
+    camera_width: 640.0
     range_far: 0.38
     range_frames: 8.0
     range_near: 0.14

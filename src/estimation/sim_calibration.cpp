@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "fuzzy_visual_servo/estimation/square_pnp.h"
 
@@ -112,7 +113,10 @@ AccuracyReport measureAccuracy(sim::ScaraSimulator& simulator, const std::shared
 {
   const sim::Scenario& scenario = simulator.scenario();
   const CameraIntrinsics& k = simulator.intrinsics();
-  const features::FeatureExtractor extractor(detector, k);
+  // In the pixels of the camera the tables were calibrated with, as the pipeline measures them.
+  if (!tables)
+    throw std::invalid_argument("measureAccuracy: no tables");
+  const features::FeatureExtractor extractor(detector, k, calibratedCamera(tables->range, "the range table"));
   EstimatorParameters parameters;
   const FuzzyPoseEstimator estimator(tables, parameters);
   parameters.perspective_size_correction = false;

@@ -34,7 +34,9 @@ ExperimentRig::ExperimentRig(const sim::Scenario& scenario, const std::string& u
                              std::shared_ptr<const estimation::EstimatorTables> tables,
                              const features::QuadDetectorConfig& detector)
   : simulator_(scenario, urdf_path)
-  , tracker_(detector, simulator_.intrinsics())
+  , tracker_(detector, simulator_.intrinsics(), true,
+             tables ? std::optional<CameraIntrinsics>(estimation::calibratedCamera(tables->range, "the range table"))
+                    : std::nullopt)
   , estimator_(std::move(tables), estimation::EstimatorParameters())
 {
 }

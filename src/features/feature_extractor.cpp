@@ -1,15 +1,56 @@
 #include "fuzzy_visual_servo/features/feature_extractor.h"
 
+#include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace fuzzy_visual_servo
 {
 namespace features
 {
-FeatureExtractor::FeatureExtractor(const QuadDetectorConfig& config, const CameraIntrinsics& intrinsics)
-  : detector_(config), intrinsics_(intrinsics)
+namespace
 {
-  checkIntrinsics(intrinsics_, "FeatureExtractor");
+std::string describe(const CameraIntrinsics& k)
+{
+  char text[160];
+  std::snprintf(text, sizeof text, "fx %.6g, fy %.6g, cx %.6g, cy %.6g px, %d x %d", k.fx, k.fy, k.cx, k.cy, k.width,
+                k.height);
+  return text;
+}
+}  // namespace
+
+QuadCorners toReferencePixels(const QuadCorners& corners, const CameraIntrinsics& camera,
+                              const CameraIntrinsics& reference)
+{
+  QuadCorners out = corners;
+  for (Eigen::Vector2d& c : out)
+    c = Eigen::Vector2d(reference.cx + reference.fx * (c.x() - camera.cx) / camera.fx,
+                        reference.cy + reference.fy * (c.y() - camera.cy) / camera.fy);
+  return out;
+}
+
+FeatureExtractor::FeatureExtractor(const QuadDetectorConfig& config, const CameraIntrinsics& camera,
+                                   const std::optional<CameraIntrinsics>& reference)
+  : detector_(config), camera_(camera)
+{
+  checkIntrinsics(camera_, "FeatureExtractor: camera");
+  if (reference && *reference != camera)
+  {
+    checkIntrinsics(*reference, "FeatureExtractor: the tables' camera");
+    const double scale = std::sqrt(camera.fx * camera.fy / (reference->fx * reference->fy));
+    if (!(scale >= kMinReferenceScale))
+      throw std::invalid_argument("the camera (" + describe(camera) + ") images the square " + std::to_string(scale) +
+                                  " times the size the tables' camera (" + describe(*reference) +
+                                  ") did, below " + std::to_string(kMinReferenceScale) +
+                                  ": too coarse for the tables' areas; calibrate and train for this camera");
+    reference_ = reference;
+  }
+}
+
+QuadFeatures FeatureExtractor::featuresOf(const QuadCorners& detected) const
+{
+  return reference_ ? computeImageFeatures(toReferencePixels(detected, camera_, *reference_), *reference_)
+                    : computeImageFeatures(detected, camera_);
 }
 
 QuadFeatures FeatureExtractor::extract(const cv::Mat& image) const
@@ -18,18 +59,19 @@ QuadFeatures FeatureExtractor::extract(const cv::Mat& image) const
   {
     const QuadDetection detection = detector_.detect(image);
     if (!detection.ok())
-      return invalidFeatures(detection.reason, intrinsics_);
-    return computeImageFeatures(detection.corners, intrinsics_);
+      return invalidFeatures(detection.reason, intrinsics());
+    return featuresOf(detection.corners);
   }
   catch (const cv::Exception& e)
   {
     // Nothing an image holds may end the caller: it is an image without the square.
-    return invalidFeatures(std::string("detector_error: ") + e.what(), intrinsics_);
+    return invalidFeatures(std::string("detector_error: ") + e.what(), intrinsics());
   }
 }
 
-FeatureTracker::FeatureTracker(const QuadDetectorConfig& config, const CameraIntrinsics& intrinsics, bool enabled)
-  : extractor_(config, intrinsics), enabled_(enabled)
+FeatureTracker::FeatureTracker(const QuadDetectorConfig& config, const CameraIntrinsics& camera, bool enabled,
+                               const std::optional<CameraIntrinsics>& reference)
+  : extractor_(config, camera, reference), enabled_(enabled)
 {
 }
 
@@ -79,7 +121,7 @@ QuadFeatures FeatureTracker::extract(const cv::Mat& image, std::optional<double>
       track_.reset();
       return invalidFeatures(detection.reason, extractor_.intrinsics());
     }
-    QuadFeatures features = computeImageFeatures(detection.corners, extractor_.intrinsics());
+    QuadFeatures features = extractor_.featuresOf(detection.corners);
     if (features.valid)
       track_ = Track{ detection.corners, detection.threshold };
     else

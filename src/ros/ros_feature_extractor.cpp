@@ -8,8 +8,10 @@
 #include <sensor_msgs/image_encodings.h>
 
 #include "fuzzy_visual_servo/ImageFeatures.h"
+#include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 #include "fuzzy_visual_servo/features/feature_extractor.h"
 #include "fuzzy_visual_servo/features/feature_overlay.h"
+#include "fuzzy_visual_servo/io/rule_table_file.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 
 namespace fuzzy_visual_servo
@@ -17,6 +19,19 @@ namespace fuzzy_visual_servo
 RosFeatureExtractor::RosFeatureExtractor(ros::NodeHandle nh, ros::NodeHandle pnh)
   : nh_(std::move(nh)), pnh_(std::move(pnh)), name_(pnh_.getNamespace())
 {
+  // ~range_table: the camera the tables were calibrated with, in whose pixels the features are
+  // measured (docs/paper_notes.md, "Tables that travel between cameras").
+  if (pnh_.getParam("range_table", reference_source_) && !reference_source_.empty())
+  {
+    reference_ = estimation::calibratedCamera(io::loadRuleTable(reference_source_), reference_source_);
+  }
+  else
+  {
+    reference_source_.clear();
+    ROS_WARN_NAMED(name_, "%s not set: the features are measured in each camera's own pixels, which the shipped tables "
+                          "(made for one camera) do not fit unless it is theirs",
+                   pnh_.resolveName("range_table").c_str());
+  }
   it_ = std::make_unique<image_transport::ImageTransport>(nh_);
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<FeatureExtractorConfig>>(pnh_);
   reconfigure_->setCallback([this](FeatureExtractorConfig& c, uint32_t) {
@@ -117,12 +132,36 @@ void RosFeatureExtractor::process(const sensor_msgs::ImageConstPtr& image, const
     std::lock_guard<std::mutex> lock(tracker_mutex_);
     if (!tracker_ || config != tracker_config_ || intrinsics != tracker_intrinsics_)
     {
-      tracker_ = std::make_unique<features::FeatureTracker>(config, intrinsics, track);
+      const bool new_camera = !tracker_ || intrinsics != tracker_intrinsics_;
       tracker_config_ = config;
       tracker_intrinsics_ = intrinsics;
+      try
+      {
+        tracker_ = std::make_unique<features::FeatureTracker>(config, intrinsics, track, reference_);
+        refused_.clear();
+        if (new_camera && reference_ && *reference_ != intrinsics)
+          ROS_INFO_NAMED(name_, "camera_info of %s (fx %.6g, fy %.6g, cx %.6g, cy %.6g px) is not the camera of %s "
+                         "(fx %.6g, fy %.6g, cx %.6g, cy %.6g px): its features are measured in that camera's pixels",
+                         camera_sub_.getInfoTopic().c_str(), intrinsics.fx, intrinsics.fy, intrinsics.cx, intrinsics.cy,
+                         reference_source_.c_str(), reference_->fx, reference_->fy, reference_->cx, reference_->cy);
+      }
+      catch (const std::invalid_argument& e)
+      {
+        tracker_.reset();
+        refused_ = std::string("camera_refused: ") + camera_sub_.getInfoTopic() + " with " + reference_source_ + ": " +
+                   e.what();
+        ROS_ERROR_NAMED(name_, "%s", refused_.c_str());
+      }
     }
-    tracker_->setEnabled(track);
-    result = tracker_->extract(cv_image->image, image->header.stamp.toSec());
+    if (tracker_)
+    {
+      tracker_->setEnabled(track);
+      result = tracker_->extract(cv_image->image, image->header.stamp.toSec());
+    }
+    else
+    {
+      result = features::invalidFeatures(refused_, intrinsics);
+    }
   }
   if (features_pub_.getNumSubscribers() > 0)
     features_pub_.publish(toMsg(result, image->header));
@@ -132,7 +171,13 @@ void RosFeatureExtractor::process(const sensor_msgs::ImageConstPtr& image, const
   {
     try
     {
-      debug_pub_.publish(cv_bridge::CvImage(image->header, "bgr8", features::drawFeatureOverlay(cv_image->image, result))
+      // Drawn on this camera's image: the features' corners back from the tables' pixels.
+      const bool rescaled = result.valid && reference_ && *reference_ != intrinsics;
+      const features::QuadFeatures drawn =
+          rescaled ? features::computeImageFeatures(features::toReferencePixels(result.corners, *reference_, intrinsics),
+                                                    intrinsics)
+                   : result;
+      debug_pub_.publish(cv_bridge::CvImage(image->header, "bgr8", features::drawFeatureOverlay(cv_image->image, drawn))
                              .toImageMsg());
     }
     catch (const std::exception& e)

@@ -81,6 +81,8 @@ int main(int argc, char** argv)
   provenance.setParameter("range_frames", s.range.frames);
 
   fvs::sim::ScaraSimulator simulator(fvs::sim::loadScenario(scenario_file), urdf_file);
+  // The camera the tables hold for: the pipeline measures other cameras' features in its pixels.
+  fvs::estimation::recordCamera(simulator.intrinsics(), &provenance);
   const fvs::estimation::EstimatorTables tables = fvs::estimation::calibrateInSimulator(simulator, s, provenance);
   for (const auto& [file, table] : { std::make_pair("yaw", &tables.yaw), std::make_pair("pitch", &tables.pitch),
                                      std::make_pair("range", &tables.range) })

@@ -23,6 +23,7 @@
 #include "fuzzy_visual_servo/experiments/report.h"
 #include "fuzzy_visual_servo/experiments/tracking.h"
 #include "fuzzy_visual_servo/experiments/training.h"
+#include "fuzzy_visual_servo/io/rule_table_file.h"
 #include "fuzzy_visual_servo/io/yaml_io.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
@@ -745,6 +746,52 @@ TEST_F(ExperimentOutputs, TrainRecordsThePlantItIdentifiesNotTheScenarios)
   EXPECT_NEAR(summary["plant"]["lag_pole_per_s"].as<double>(), 13.0, 1.3);
   EXPECT_EQ(summary["plant"]["visual_period_s"].as<double>(), 0.16);
   EXPECT_LT(summary["plant"]["residual"].as<double>(), 0.3);
+}
+
+TEST_F(ExperimentOutputs, OneSetOfTablesServesFourCamerasOrRefusesOneTooCoarse)
+{
+  // Issue 23: with the shipped tables (the paper's camera, 750 px), f = 6 mm reported ARRIVED
+  // 49 mm from T, f = 10 mm 82 mm, fy != fx 8 mm. The features are measured in the tables'
+  // camera's pixels: each arrives (exit 0: ARRIVED, and the ground truth within 0.5 mm).
+  const auto servo_with = [&](const std::string& name, const std::string& camera, const std::string& rules) {
+    const fs::path scenario = dir_ / (name + ".yaml");
+    {
+      std::ofstream(scenario) << "extends: " << kSource << "/config/scenario_paper.yaml\ncamera:\n" << camera;
+    }
+    return test_support::runCommand(std::string(EXPERIMENT_TOOL) + " servo --start 0.13,0.585,0.108 --fmfnn " + kRules +
+                                    "fmfnn.yaml --scenario " + scenario.string() + " --urdf " + kSource +
+                                    "/urdf/scara.urdf --rules-dir " + rules + " --laws-dir " + kSource +
+                                    "/config --trajectories " + kRules + "trajectories.yaml --out " +
+                                    (dir_ / ("o_" + name)).string());
+  };
+  const std::vector<std::pair<std::string, std::string>> cameras = {
+    { "f6", "  focal_length: 0.006\n" },
+    { "f10", "  focal_length: 0.010\n" },
+    { "fy800", "  sensor_height: 0.0045\n" },
+    { "hd", "  width: 1280\n  height: 720\n  sensor_width: 0.0128\n  sensor_height: 0.0072\n" },
+  };
+  for (const auto& [name, camera] : cameras)
+  {
+    const test_support::CommandResult r = servo_with(name, camera, kRules);
+    EXPECT_EQ(r.status, 0) << name << "\n" << r.output;
+    EXPECT_NE(r.output.find("arrived after"), std::string::npos) << name << "\n" << r.output;
+  }
+  const test_support::CommandResult coarse = servo_with("f35", "  focal_length: 0.0035\n", kRules);
+  EXPECT_EQ(coarse.status, 1) << coarse.output;
+  EXPECT_NE(coarse.output.find("too coarse for the tables"), std::string::npos) << coarse.output;
+  EXPECT_NE(coarse.output.find("fx 350"), std::string::npos) << coarse.output;
+
+  // The metric can fail: tables that claim to have been calibrated with a 600 px camera, on the
+  // f = 6 mm camera, are not rescaled for, and the servo does not arrive where it says.
+  const fs::path lying = dir_ / "lying_rules";
+  fs::create_directories(lying);
+  for (const char* table : { "yaw.yaml", "pitch.yaml" })
+    fs::copy_file(kRules + table, lying / table);
+  io::RuleTable range = io::loadRuleTable(kRules + "range.yaml");
+  range.provenance.setParameter("camera_fx", 600.0);
+  range.provenance.setParameter("camera_fy", 600.0);
+  io::saveRuleTable(range, (lying / "range.yaml").string());
+  EXPECT_NE(servo_with("f6_lying", "  focal_length: 0.006\n", lying.string() + "/").status, 0);
 }
 
 TEST_F(ExperimentOutputs, AHugeStartHeadingIsBoundedWork)

@@ -297,3 +297,73 @@ TEST_F(InvalidImageTest, SmallSpeckBesideTheSquareIsIgnored)
 }
 
 }  // namespace
+
+TEST_F(FeaturesTest, AnotherCameraMeasuredInTheReferenceCamerasPixelsGivesTheReferenceFeatures)
+{
+  // Issue 23: the same view through cameras of 600 and 1000 px, fx != fy and an off-centre
+  // principal point, measured in the pixels of the paper's camera (the tables'), gives the
+  // features the paper's camera measures, within the detector's subpixel noise scaled by the
+  // cameras' resolution; and the features record the reference intrinsics.
+  const auto other = [](double fx, double fy, double cx, double cy, int w, int h) {
+    fvs::CameraIntrinsics k;
+    k.fx = fx;
+    k.fy = fy;
+    k.cx = cx;
+    k.cy = cy;
+    k.width = w;
+    k.height = h;
+    return k;
+  };
+  for (const fvs::CameraIntrinsics& camera : { other(600, 600, 319.5, 239.5, 640, 480), other(1000, 1000, 639.5, 359.5, 1280, 720),
+                                               other(750, 800, 300.0, 260.0, 640, 480) })
+  {
+    const FeatureExtractor rescaled(fvs::features::QuadDetectorConfig(), camera, k_);
+    for (int i = 0; i < 20; ++i)
+    {
+      SquarePose pose = randomPose();
+      pose.centre *= 1.25;  // farther, so that the 1000 px camera sees the square whole too
+      const QuadFeatures reference = extract(pose);
+      const QuadFeatures f = rescaled.extract(renderSquare(pose, camera));
+      ASSERT_TRUE(reference.valid && f.valid) << reference.reason << f.reason;
+      EXPECT_EQ(f.fx, k_.fx);
+      EXPECT_EQ(f.cy, k_.cy);
+      EXPECT_NEAR(f.f1, reference.f1, 0.15) << "fx " << camera.fx << " pose " << i;
+      EXPECT_NEAR(f.f2, reference.f2, 0.15) << "fx " << camera.fx << " pose " << i;
+      EXPECT_NEAR(f.f3, reference.f3, 0.01 * reference.f3) << "fx " << camera.fx << " pose " << i;
+      EXPECT_NEAR(f.f6, reference.f6, 0.2 * kDeg);
+      EXPECT_NEAR(f.f4_inverse, reference.f4_inverse, 0.02);
+    }
+  }
+  // The metric can fail: the same corners measured in the camera's own pixels differ.
+  const fvs::CameraIntrinsics wide = other(600, 600, 319.5, 239.5, 640, 480);
+  const SquarePose pose = randomPose();
+  const QuadFeatures own = FeatureExtractor(fvs::features::QuadDetectorConfig(), wide).extract(renderSquare(pose, wide));
+  EXPECT_GT(std::abs(own.f3 - extract(pose).f3), 0.2 * extract(pose).f3);
+}
+
+TEST_F(FeaturesTest, ACameraTooCoarseForTheTablesIsRefusedNamingBoth)
+{
+  fvs::CameraIntrinsics coarse = k_;
+  coarse.fx = coarse.fy = 350.0;
+  try
+  {
+    FeatureExtractor(fvs::features::QuadDetectorConfig(), coarse, k_);
+    ADD_FAILURE() << "a camera of 350 px accepted for tables of 750 px";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("fx 350"), std::string::npos) << m;
+    EXPECT_NE(m.find("fx 750"), std::string::npos) << m;
+    EXPECT_NE(m.find("too coarse"), std::string::npos) << m;
+  }
+  coarse.fx = coarse.fy = 380.0;  // just above half
+  EXPECT_NO_THROW(FeatureExtractor(fvs::features::QuadDetectorConfig(), coarse, k_));
+  // Corners there and back are where they were.
+  const fvs::features::QuadCorners c = { Eigen::Vector2d(10, 20), Eigen::Vector2d(300, 25), Eigen::Vector2d(12, 400),
+                                         Eigen::Vector2d(610, 470) };
+  const fvs::features::QuadCorners back =
+      fvs::features::toReferencePixels(fvs::features::toReferencePixels(c, coarse, k_), k_, coarse);
+  for (std::size_t i = 0; i < 4; ++i)
+    EXPECT_LT((back[i] - c[i]).norm(), 1e-9);
+}

@@ -1,8 +1,8 @@
 // The pipeline ScaraSim -> FeatureExtractor -> FuzzyEstimator on a camera with fx != fy and an
-// off-centre principal point (test/ros/scenario_anisotropic_camera.yaml): the estimate, which
-// takes k_s f from the intrinsics the features carry, matches the simulator's ground truth, and
-// the same corners read with the paper's one focal length and a centred principal point do not
-// (so the check can fail).
+// off-centre principal point (test/ros/scenario_anisotropic_camera.yaml): the FeatureExtractor
+// measures the features in the pixels of the camera the tables were calibrated with (issue 23),
+// the estimate matches the simulator's ground truth, and the corners of this camera's image
+// taken for that camera's pixels do not (so the check can fail).
 #include <cmath>
 #include <map>
 #include <vector>
@@ -19,6 +19,7 @@
 #include "fuzzy_visual_servo/ResetCamera.h"
 #include "fuzzy_visual_servo/SetObjectMotion.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
+#include "fuzzy_visual_servo/features/feature_extractor.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 #include "fuzzy_visual_servo/ros/spin_until.h"
 #include "fuzzy_visual_servo/sim/scenario.h"
@@ -144,18 +145,14 @@ protected:
   std::map<ros::Time, geometry_msgs::PoseStamped::ConstPtr> cameras_, objects_;
 };
 
-TEST_F(AnisotropicCamera, EstimatesMatchTheTruthWithTheCamerasOwnIntrinsics)
+TEST_F(AnisotropicCamera, EstimatesMatchTheTruthMeasuredInTheTablesCamera)
 {
   const fvs::CameraIntrinsics k = scenario_.camera.intrinsics();
   ASSERT_GT(std::abs(k.fx - k.fy), 50.0) << "the scenario's camera should have fx != fy";
   ASSERT_GT(std::abs(k.cx - 0.5 * (k.width - 1)), 10.0) << "and its principal point off centre";
-  ASSERT_NEAR(k.fx * k.fy, 750.0 * 750.0, 1e-6) << "the range table's fx fy";
-
-  // What a pipeline that assumed the paper's camera would make of the same corners.
-  fvs::CameraIntrinsics paper = k;
-  paper.fx = paper.fy = 750.0;
-  paper.cx = 0.5 * (k.width - 1);
-  paper.cy = 0.5 * (k.height - 1);
+  // The tables' camera (the paper's), in whose pixels the FeatureExtractor measures the features.
+  const fvs::CameraIntrinsics paper = fvs::estimation::calibratedCamera(tables_->range, "range.yaml");
+  ASSERT_NE(paper, k);
   const fvs::estimation::FuzzyPoseEstimator estimator(tables_, fvs::estimation::EstimatorParameters());
 
   const Eigen::Vector3d t = scenario_.points.target;
@@ -174,15 +171,18 @@ TEST_F(AnisotropicCamera, EstimatesMatchTheTruthWithTheCamerasOwnIntrinsics)
     Eigen::Isometry3d camera, object;
     look(views[i], &features, &estimate, &camera, &object);
     ASSERT_TRUE(estimate && estimate->valid) << (estimate ? estimate->reason : "no estimate");
-    // The features carry the camera_info's intrinsics.
-    EXPECT_EQ(features->fx, k.fx);
-    EXPECT_EQ(features->fy, k.fy);
-    EXPECT_EQ(features->cx, k.cx);
-    EXPECT_EQ(features->cy, k.cy);
+    // The features are measured in the tables' camera's pixels, and say so.
+    EXPECT_EQ(features->fx, paper.fx);
+    EXPECT_EQ(features->fy, paper.fy);
+    EXPECT_EQ(features->cx, paper.cx);
+    EXPECT_EQ(features->cy, paper.cy);
     const Errors errors = errorsOf(fvs::fromMsg(*estimate), camera, object);
-    fvs::features::QuadFeatures corners = fvs::fromMsg(*features);
+    // What a pipeline that took this camera's pixels for the tables' camera's would make of the
+    // corners it found in the image.
+    const fvs::features::QuadCorners in_image =
+        fvs::features::toReferencePixels(fvs::fromMsg(*features).corners, paper, k);
     const Errors paper_errors =
-        errorsOf(estimator.estimate(fvs::features::computeImageFeatures(corners.corners, paper)), camera, object);
+        errorsOf(estimator.estimate(fvs::features::computeImageFeatures(in_image, paper)), camera, object);
     EXPECT_LT(errors.position, 1.0e-3);
     EXPECT_LT(errors.yaw, 0.01);
     EXPECT_LT(errors.pitch, 0.01);

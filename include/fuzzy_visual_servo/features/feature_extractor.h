@@ -11,22 +11,46 @@ namespace fuzzy_visual_servo
 {
 namespace features
 {
+/// The smallest ratio sqrt(fx fy) / sqrt(fx_ref fy_ref) of a camera to the tables' reference
+/// camera that FeatureExtractor serves: below it the square covers less than a quarter of the
+/// pixels it covered when the tables were calibrated, coarser than their area resolution.
+constexpr double kMinReferenceScale = 0.5;
+
+/// The corners of `camera`'s image as `reference` would have imaged the same rays (the same
+/// normalised image coordinates (u - cx) / fx, (v - cy) / fy), in its pixels.
+QuadCorners toReferencePixels(const QuadCorners& corners, const CameraIntrinsics& camera,
+                              const CameraIntrinsics& reference);
+
 /// Detection followed by computeImageFeatures(); invalid detections carry the detector's reason.
+///
+/// With a reference camera (the one the rule tables and learned trajectories were made with,
+/// estimation::calibratedCamera()), the features are measured in its pixels: the corners found
+/// in this camera's image are mapped to the reference camera's pixels through the normalised
+/// image plane (toReferencePixels()) before Eq. (1), and the features record the reference
+/// intrinsics. Everything downstream (the estimator's F3 -> Z rules, the trajectories F3^R, the
+/// FMFNN keys) then sees the camera the tables were made for (docs/paper_notes.md, "Tables that
+/// travel between cameras").
 class FeatureExtractor
 {
 public:
-  /// @throws std::invalid_argument for intrinsics that are not finite with fx, fy > 0.
-  FeatureExtractor(const QuadDetectorConfig& config, const CameraIntrinsics& intrinsics);
-
+  /// @param reference the tables' camera; none (or the camera itself): the camera's own pixels
+  /// @throws std::invalid_argument for intrinsics that are not finite with fx, fy > 0, and for
+  ///         a camera coarser than kMinReferenceScale of the reference, naming both.
+  FeatureExtractor(const QuadDetectorConfig& config, const CameraIntrinsics& camera,
+                   const std::optional<CameraIntrinsics>& reference = std::nullopt);
   /// Never throws for any image: what is no view of the square is valid == false with a reason.
   QuadFeatures extract(const cv::Mat& image) const;
-
+  /// Eq. (1) of corners detected in this camera's image, in the features' pixels.
+  QuadFeatures featuresOf(const QuadCorners& detected) const;
   const QuadDetector& detector() const { return detector_; }
-  const CameraIntrinsics& intrinsics() const { return intrinsics_; }
-
+  /// The intrinsics the features are measured in: the reference camera's where one is set.
+  const CameraIntrinsics& intrinsics() const { return reference_ ? *reference_ : camera_; }
+  /// The camera whose images are searched.
+  const CameraIntrinsics& camera() const { return camera_; }
 private:
   QuadDetector detector_;
-  CameraIntrinsics intrinsics_;
+  CameraIntrinsics camera_;
+  std::optional<CameraIntrinsics> reference_;  ///< none when it is the camera itself
 };
 
 /// FeatureExtractor with the square's region of interest tracked from frame to frame: after a
@@ -39,7 +63,8 @@ class FeatureTracker
 public:
   /// @param enabled false: every image is searched whole (FeatureExtractor::extract)
   /// @throws std::invalid_argument as FeatureExtractor.
-  FeatureTracker(const QuadDetectorConfig& config, const CameraIntrinsics& intrinsics, bool enabled = true);
+  FeatureTracker(const QuadDetectorConfig& config, const CameraIntrinsics& camera, bool enabled = true,
+                 const std::optional<CameraIntrinsics>& reference = std::nullopt);
 
   /// Never throws for any image (as FeatureExtractor::extract). With the image's time [s], the
   /// track is dropped first when the images are not consecutive: the time went back (or stood

@@ -3,6 +3,8 @@
 
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <string>
 
 #include <dynamic_reconfigure/server.h>
 #include <image_transport/image_transport.h>
@@ -50,6 +52,12 @@ private:
   std::unique_ptr<features::FeatureTracker> tracker_;
   features::QuadDetectorConfig tracker_config_;
   CameraIntrinsics tracker_intrinsics_;
+  /// The camera the rule tables were calibrated with (~range_table's), in whose pixels the
+  /// features are measured; none without ~range_table: the camera's own pixels.
+  std::optional<CameraIntrinsics> reference_;
+  std::string reference_source_;
+  /// Why the camera of tracker_intrinsics_ was refused (too coarse for the tables); empty when served.
+  std::string refused_;
   image_transport::CameraSubscriber camera_sub_;
   ros::Publisher features_pub_;
   image_transport::Publisher debug_pub_;
