@@ -11,5 +11,8 @@ timeout: 48.0
 settle_samples: 6
 # [s] of wall time any wait may take (services, a run) before the supervisor gives up.
 wall_timeout: 300.0
+# [s] of wall time without a new servo_state during a run after which the run ends as stalled
+# (the simulator or a component gone), instead of waiting out wall_timeout.
+stall_timeout: 15.0
 # true: the simulator stays paused after the last run, the robot where it ended; false unpauses it.
 pause_when_done: true

@@ -118,8 +118,10 @@ RosServoRun RosServoRunner::servoFrom(const sim::CameraPose& start_pose)
   // trial ends so).
   std::vector<ServoState::ConstPtr> run;
   std::size_t arrived_samples = 0;
-  bool stopped = false;
+  bool stopped = false, stalled = false;
+  ros::WallTime last_progress = ros::WallTime::now();
   const auto finished = [&] {
+    const std::size_t before = run.size();
     for (const ServoState::ConstPtr& m : states_)
       if (m->header.stamp > run_start && run.size() < options_.max_samples &&
           arrived_samples <= options_.settle_samples && !stopped)
@@ -129,12 +131,23 @@ RosServoRun RosServoRunner::servoFrom(const sim::CameraPose& start_pose)
         stopped = m->phase == ServoState::IDLE;
       }
     states_.clear();
-    return run.size() >= options_.max_samples || arrived_samples > options_.settle_samples || stopped;
+    const ros::WallTime now = ros::WallTime::now();
+    if (run.size() > before)
+      last_progress = now;
+    stalled = !run.empty() && (now - last_progress).toSec() > options_.stall_timeout;
+    return run.size() >= options_.max_samples || arrived_samples > options_.settle_samples || stopped || stalled;
   };
   const bool complete = spinUntil(finished, options_.wall_timeout);
   // Nothing idle after the run: the robot rests where it ended, and a recording ends with it.
   if (!pause())
     r.failure = "pause_physics failed after the run";
+  if (stalled)
+  {
+    r.failure = "the pipeline stalled: no servo_state for " + std::to_string(options_.stall_timeout) +
+                " s of wall time after " + std::to_string(run.size()) +
+                " samples of the trial (is the simulator, or a component of the pipeline, still running?)";
+    return r;
+  }
   if (!complete && run.empty())
   {
     r.failure = "no servo_state of the trial within " + std::to_string(options_.wall_timeout) + " s of wall time";

@@ -94,6 +94,7 @@ private:
     o.max_samples = std::size_t(std::max(1.0, pnh.param("timeout", double(defaults.max_samples) * period) / period));
     o.settle_samples = std::size_t(std::max(0, pnh.param("settle_samples", int(defaults.settle_samples))));
     o.wall_timeout = pnh.param("wall_timeout", o.wall_timeout);
+    o.stall_timeout = pnh.param("stall_timeout", o.stall_timeout);
     o.start_delay = pnh.param("start_delay", o.start_delay);
     return o;
   }

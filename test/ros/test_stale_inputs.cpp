@@ -66,6 +66,40 @@ TEST(StaleInputs, AnEstimatorThatDisappearsMidServoStopsTheRobotAndSaysLost)
   EXPECT_LT((last - before).norm(), 1e-5) << "the camera still moves with the estimator gone";
 }
 
+TEST(StaleInputs, ASimulatorThatDisappearsMidServoEndsTheRunAsStalledNotAfterTheWallTimeout)
+{
+  // Issue 26, item 5: after SIGKILL of the simulator the demo's supervisor waited its 300 s wall
+  // timeout with nothing logged. The runner ends a run that gets no servo_state for
+  // stall_timeout of wall time, saying so. (After the test above, the estimator is gone too: the
+  // images are answered LOST, which is still an answer per image.)
+  ros::NodeHandle nh, pnh("~");
+  const fvs::sim::Scenario scenario = fvs::sim::loadScenario(pnh.param<std::string>("scenario_file", ""));
+  fvs::RosServoOptions options;
+  options.wall_timeout = 120.0;
+  options.stall_timeout = 5.0;
+  options.max_samples = 300;
+  fvs::RosServoRunner runner(nh, scenario, options);
+  ASSERT_EQ(runner.waitForPipeline(), "");
+  std::atomic<std::size_t> answered{ 0 };
+  ros::Subscriber states = nh.subscribe<fvs::ServoState>("servo_state", 100,
+                                                         [&](const fvs::ServoState::ConstPtr&) { ++answered; });
+  auto unload = std::async(std::launch::async, [&] {
+    if (!fvs::spinUntil([&] { return answered >= 4; }, 60.0))
+      return std::string("the servo never answered 4 images");
+    nodelet::NodeletUnload srv;
+    srv.request.name = "/scara_sim";
+    if (!ros::service::call("/manager/unload_nodelet", srv) || !srv.response.success)
+      return std::string("the manager did not unload /scara_sim");
+    return std::string();
+  });
+  const ros::WallTime began = ros::WallTime::now();
+  const fvs::RosServoRun run = runner.servoFrom(scenario.points.test_starts.at(0));
+  const double took = (ros::WallTime::now() - began).toSec();
+  ASSERT_EQ(unload.get(), "");
+  EXPECT_NE(run.failure.find("stalled"), std::string::npos) << run.failure;
+  EXPECT_LT(took, 60.0) << "the run waited for the wall timeout";
+}
+
 }  // namespace
 
 int main(int argc, char** argv)

@@ -22,6 +22,9 @@ struct RosServoOptions
   std::size_t max_samples = 300;                ///< give up after this many visual samples
   std::size_t settle_samples = 6;               ///< recorded after the first ARRIVED
   double wall_timeout = 300.0;                  ///< [s] of wall time for each wait, should the pipeline stall
+  /// [s] of wall time without a new servo_state during a run after which it ends as stalled (a
+  /// simulator or component gone), instead of waiting out wall_timeout
+  double stall_timeout = 15.0;
   /// [s] of wall time between the services' appearance and the simulator's first unpause, e.g.
   /// for a recorder started beside the pipeline to connect to its topics
   double start_delay = 0.0;
