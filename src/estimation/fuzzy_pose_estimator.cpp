@@ -101,9 +101,11 @@ CameraIntrinsics calibratedCamera(const io::RuleTable& range, const std::string&
   std::size_t present = 0;
   for (const char* key : kCameraKeys)
     present += p.count(key);
-  CameraIntrinsics k;
+  // Made before the tables recorded their camera: the paper's, as scenario_paper.yaml computes it
+  // (f = 7.5 mm on a 6.4 x 4.8 mm sensor at 640 x 480), so that the two compare equal.
+  CameraIntrinsics k = CameraIntrinsics::fromSensor(7.5e-3, 6.4e-3, 4.8e-3, 640, 480);
   if (present == 0)
-    return k;  // made before the tables recorded their camera: the paper's
+    return k;
   double values[6] = {};
   for (std::size_t i = 0; i < 6; ++i)
   {

@@ -50,7 +50,8 @@ void checkRangeTable(const io::RuleTable& range, const std::string& source);
 
 /// The camera a range table was calibrated with: its provenance's camera_fx, camera_fy,
 /// camera_cx, camera_cy [px], camera_width, camera_height [px] (recordCamera()); for a table made
-/// before tables recorded it, the paper's (CameraIntrinsics(): 750 px, 640 x 480). The F3 -> Z
+/// before tables recorded it, the paper's (f = 7.5 mm on a 6.4 x 4.8 mm sensor, 640 x 480: 750 px,
+/// as config/scenario_paper.yaml computes it). The F3 -> Z
 /// rules hold for images in its pixels, so the pipeline measures the features in them
 /// (features::FeatureExtractor's reference camera).
 /// @throws std::invalid_argument "<source>: provenance.parameters.camera_fx: ..." for a partial or
