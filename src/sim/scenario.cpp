@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -96,9 +97,33 @@ public:
     throw std::invalid_argument(source_ + ": field '" + field + "' " + what);
   }
 
+  /// Refuses a key of the file (after `extends`) that no read above asked for: a typo such as
+  /// `focal_lenght`, or a field this build does not have, would otherwise be ignored without a
+  /// word and the run made with the default.
+  void refuseUnknownFields() const { refuseUnknown(root_, ""); }
+
 private:
+  void refuseUnknown(const YAML::Node& node, const std::string& prefix) const
+  {
+    for (const auto& item : node)
+    {
+      const std::string field = (prefix.empty() ? "" : prefix + ".") + item.first.as<std::string>();
+      if (asked_.count(field) == 0)
+        fail(field, "is not a scenario field (a typo? docs/file_formats.md lists them)");
+      if (item.second.IsMap() && prefixes_.count(field) > 0)
+        refuseUnknown(item.second, field);
+    }
+  }
+
   YAML::Node find(const std::string& field) const
   {
+    // Every field asked for, and each mapping on its way, is known (refuseUnknownFields()).
+    asked_.insert(field);
+    for (std::size_t dot = field.find('.'); dot != std::string::npos; dot = field.find('.', dot + 1))
+    {
+      asked_.insert(field.substr(0, dot));
+      prefixes_.insert(field.substr(0, dot));
+    }
     // Copies, never assignments: assigning a yaml-cpp node writes through to the tree.
     std::vector<YAML::Node> chain{ root_ };
     std::stringstream path(field);
@@ -140,6 +165,7 @@ private:
 
   YAML::Node root_;
   std::string source_;
+  mutable std::set<std::string> asked_, prefixes_;
 };
 
 constexpr int kMaxExtends = 8;
@@ -325,6 +351,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source)
     s.benchmark = e;
   }
 
+  r.refuseUnknownFields();
   validateScenario(s);
   return s;
 }

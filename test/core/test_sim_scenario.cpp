@@ -111,6 +111,12 @@ TEST_F(ScenarioTest, BadFieldsAreRejectedNamingTheFileAndField)
     { "points.learning_starts", [](YAML::Node& r) { r["points"]["learning_starts"].remove(0); } },
     { "points.test_starts[1]", [](YAML::Node& r) { r["points"]["test_starts"][1][2] = "high"; } },
     { "tracking", [](YAML::Node& r) { r.remove("tracking"); } },
+    // Issue 23: a key the package does not know was ignored without a word.
+    { "camera.focal_lenght", [](YAML::Node& r) { r["camera"]["focal_lenght"] = 0.006; } },
+    { "camera.distortion", [](YAML::Node& r) { r["camera"]["distortion"] = YAML::Load("[-0.3, 0, 0, 0, 0]"); } },
+    { "render.exposure_time", [](YAML::Node& r) { r["render"]["exposure_time"] = 0.015; } },
+    { "benchmark.yaw_range", [](YAML::Node& r) { r["benchmark"]["yaw_range"] = YAML::Load("[-0.1, 0.1]"); } },
+    { "lens", [](YAML::Node& r) { r["lens"] = "wide"; } },
   };
   for (const Case& c : cases)
   {
