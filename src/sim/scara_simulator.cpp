@@ -104,7 +104,11 @@ void ScaraSimulator::reset(const CameraPose& requested)
   else
   {
     JointVector q;
-    if (pose.pitch != 0.0 || pose.roll != 0.0 || !model_.inverse(pose, q_to_, &q))
+    if (pose.pitch != 0.0 || pose.roll != 0.0)
+      throw std::invalid_argument("ScaraSimulator::reset: camera pose " + describePose(pose) +
+                                  ": the SCARA has no pitch or roll axis (its camera's line of sight stays "
+                                  "horizontal); give pitch and roll 0, or use robot.kind free_camera");
+    if (!pose.allFinite() || !model_.inverse(pose, q_to_, &q))
       throw std::invalid_argument("ScaraSimulator::reset: camera pose " + describePose(pose) + " is out of reach");
     bullet_->setJointState(q, JointVector::Zero());
     q_from_ = q_to_ = q;

@@ -383,6 +383,19 @@ TEST_F(ScaraSimulatorTest, ResetToAHugeHeadingIsTheResetToItsReducedHeading)
 TEST_F(ScaraSimulatorTest, RejectsUnreachablePosesAndBadScenarios)
 {
   EXPECT_THROW(sim_->reset(Eigen::Vector3d(2.0, 0.0, 0.1), 0.0), std::invalid_argument);
+  // Issue 24: a pitch on the SCARA was answered "out of reach".
+  CameraPose pitched = CameraPose::heading(scenario_.start.position, 0.0);
+  pitched.pitch = 0.1;
+  try
+  {
+    sim_->reset(pitched);
+    ADD_FAILURE() << "a pitch accepted on the SCARA";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("no pitch or roll axis"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("out of reach"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(sim_->startLinearMove(Eigen::Vector3d(0.2, 0.5, -1.0)), std::invalid_argument);
   Scenario bad = scenario_;
   bad.timing.visual_period = 0.15;
