@@ -1,8 +1,8 @@
 // One default per parameter: the core struct the parameter sets (ServoParameters,
 // QuadDetectorConfig, EstimatorParameters, RenderSettings, OnlineLearning::Options), the
-// dynamic_reconfigure .cfg, the nodelet's config/*.yaml and the README's parameter table say the
-// same, for every parameter the .cfg declares and for the start-up parameters that have a
-// default in the core.
+// dynamic_reconfigure .cfg, the nodelet's config/*.yaml and the parameter table of
+// docs/nodelets.md (the reference the README links) say the same, for every parameter the .cfg
+// declares and for the start-up parameters that have a default in the core.
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -63,11 +63,12 @@ std::optional<double> yamlValue(const std::string& file, const std::string& name
   return node.as<double>();
 }
 
-/// The default column of `name`'s row in the README's parameter table of `section` (the text
-/// from "### <section>" to the next heading); nullopt when there is none or it is no number.
+/// The default column of `name`'s row in the parameter table of `section` in the nodelet
+/// reference the README links (docs/nodelets.md; the text from "### <section>" to the next
+/// heading); nullopt when there is none or it is no number.
 std::optional<double> readmeValue(const std::string& section, const std::string& name)
 {
-  std::ifstream file(kSource + "/README.md");
+  std::ifstream file(kSource + "/docs/nodelets.md");
   std::string line;
   bool inside = false;
   while (std::getline(file, line))
@@ -118,7 +119,7 @@ std::vector<std::string> disagreements(const std::string& section, const std::st
       say(name, "config/" + yaml + " (vs " + against + ")", in_yaml, value);
     const std::optional<double> in_readme = readmeValue(section, name);
     if (!in_readme || !(std::abs(*in_readme - value) <= 5e-4 * std::abs(value)))
-      say(name, std::string("README (vs ") + against + ")", in_readme, value);
+      say(name, std::string("docs/nodelets.md (vs ") + against + ")", in_readme, value);
   };
   for (const auto& [name, value] : cfg)
   {
@@ -213,7 +214,7 @@ TEST(ParameterDefaults, TheCheckSeesADisagreement)
   const std::vector<std::string> everywhere = disagreements(section, "servo_controller.yaml", other, {});
   ASSERT_EQ(everywhere.size(), 2u) << lines(everywhere);
   EXPECT_NE(everywhere[0].find("servo_controller.yaml"), std::string::npos) << everywhere[0];
-  EXPECT_NE(everywhere[1].find("README"), std::string::npos) << everywhere[1];
+  EXPECT_NE(everywhere[1].find("docs/nodelets.md"), std::string::npos) << everywhere[1];
   EXPECT_FALSE(readmeValue(section, "no_such_parameter"));
   EXPECT_FALSE(readmeValue("fuzzy_visual_servo/NoSuchNodelet", "kp"));
 }
