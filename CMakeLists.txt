@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS
-  cv_bridge dynamic_reconfigure geometry_msgs image_transport message_generation nodelet pluginlib rosbag roscpp
+  cv_bridge dynamic_reconfigure geometry_msgs image_geometry image_transport message_generation nodelet pluginlib rosbag roscpp
   rosgraph_msgs roslib roslz4 sensor_msgs std_msgs std_srvs tf2_eigen tf2_ros visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
@@ -158,6 +158,7 @@ target_compile_options(${PROJECT_NAME}_baselines PRIVATE ${FVS_WARNINGS})
 add_library(${PROJECT_NAME}_ros
   src/ros/bag_io.cpp
   src/ros/experiment_bag.cpp
+  src/ros/camera_input.cpp
   src/ros/message_conversions.cpp
   src/ros/ros_feature_extractor.cpp
   src/ros/ros_fuzzy_estimator.cpp

@@ -28,6 +28,7 @@
   <depend>geometry_msgs</depend>
   <depend>image_transport</depend>
   <depend>cv_bridge</depend>
+  <depend>image_geometry</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>

@@ -16,6 +16,7 @@
   <arg name="scenario" default="$(eval find('fuzzy_visual_servo') + ('/config/scenario_free_camera.yaml' if arg('robot') == 'free_camera' else '/config/scenario_paper.yaml'))"/>
   <arg name="law" default="predictive"
        doc="control law of the servo controller, config/law_LAW.yaml: paper or predictive"/>
+  <arg name="image" default="camera/image_raw" doc="the FeatureExtractor's image topic (e.g. camera/image_rect of image_proc); its camera_info is the one beside it"/>
   <arg name="start_count" default="4" doc="servo from the first this many test starts A_i"/>
   <arg name="summary_file" default="" doc="also write the summary table here (make demo reads its verdict)"/>
   <arg name="record" default="" doc="also record the runs into this bag with record.launch (absolute path): what retrain needs"/>
@@ -42,6 +43,7 @@
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="start_paused" value="true"/>
     <arg name="law" value="$(arg law)"/>
+    <arg name="image" value="$(arg image)"/>
   </include>
   <include file="$(find fuzzy_visual_servo)/launch/servo_markers.launch">
     <arg name="manager" value="$(arg manager)"/>

@@ -1,10 +1,15 @@
 <launch>
   <!-- Loads the FeatureExtractor nodelet into an existing manager, or runs it standalone when no
        manager is given.
-       camera/image_raw + camera/camera_info -> features, features/debug_image -->
+       image + its camera_info (image_transport's CameraSubscriber: the camera_info beside the image,
+       e.g. camera/camera_info for camera/image_raw) -> features, features/debug_image -->
   <arg name="manager" default="" doc="name of the nodelet manager to load into; empty: a standalone nodelet in its own process"/>
   <arg name="bond" default="true" doc="false in rostests: Debian's nodelet aborts at teardown with bond"/>
-  <arg name="camera" default="camera" doc="namespace of image_raw and camera_info"/>
+  <arg name="camera" default="camera" doc="namespace of image_raw and camera_info (the default image)"/>
+  <arg name="image" default="$(arg camera)/image_raw"
+       doc="the image topic, e.g. camera/image_rect of image_proc; its camera_info is the one beside it"/>
+  <arg name="image_is_rectified" default="false"
+       doc="true: the image is rectified (the features with camera_info's P); a topic named image_rect* is taken as rectified anyway"/>
   <arg name="params" default="$(find fuzzy_visual_servo)/config/feature_extractor.yaml"/>
   <arg name="rules_dir" default="$(find fuzzy_visual_servo)/config/rules"
        doc="folder of the estimator's range.yaml: the camera the tables were calibrated with, in whose pixels the features are measured"/>
@@ -15,7 +20,7 @@
         args="$(arg command) fuzzy_visual_servo/FeatureExtractor $(arg manager) $(arg bond_flag)">
     <rosparam command="load" file="$(arg params)"/>
     <param name="range_table" value="$(arg rules_dir)/range.yaml"/>
-    <remap from="camera/image_raw" to="$(arg camera)/image_raw"/>
-    <remap from="camera/camera_info" to="$(arg camera)/camera_info"/>
+    <param name="image_is_rectified" value="$(arg image_is_rectified)"/>
+    <remap from="image" to="$(arg image)"/>
   </node>
 </launch>

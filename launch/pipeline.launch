@@ -15,6 +15,7 @@
   <arg name="real_time_factor" default="0.0" doc="simulated seconds per wall second; 0 = as fast as possible"/>
   <arg name="start_paused" default="false" doc="true: the simulation waits for unpause_physics"/>
   <arg name="law" default="predictive" doc="control law, config/law_LAW.yaml: paper or predictive"/>
+  <arg name="image" default="camera/image_raw" doc="the FeatureExtractor's image topic (e.g. camera/image_rect of image_proc); its camera_info is the one beside it"/>
 
   <include file="$(find fuzzy_visual_servo)/launch/sim.launch">
     <arg name="manager" value="$(arg manager)"/>
@@ -32,5 +33,6 @@
     <arg name="learned_dir" value="$(arg learned_dir)"/>
     <arg name="law" value="$(arg law)"/>
     <arg name="pitch_and_roll_actuated" value="$(eval arg('robot') == 'free_camera')"/>
+    <arg name="image" value="$(arg image)"/>
   </include>
 </launch>

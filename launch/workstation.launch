@@ -10,12 +10,14 @@
   <arg name="rules_dir" default="$(find fuzzy_visual_servo)/config/rules" doc="folder of the estimator's tables"/>
   <arg name="learned_dir" default="$(arg rules_dir)" doc="folder of fmfnn.yaml and trajectories.yaml"/>
   <arg name="law" default="predictive" doc="control law, config/law_LAW.yaml: paper or predictive"/>
+  <arg name="image" default="camera/image_raw" doc="the FeatureExtractor's image topic (e.g. camera/image_rect of image_proc); its camera_info is the one beside it"/>
   <arg name="pitch_and_roll_actuated" default="false" doc="true where the robot executes pitch and roll (the free camera)"/>
 
   <include file="$(find fuzzy_visual_servo)/launch/feature_extractor.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="bond" value="$(arg bond)"/>
     <arg name="rules_dir" value="$(arg rules_dir)"/>
+    <arg name="image" value="$(arg image)"/>
   </include>
   <include file="$(find fuzzy_visual_servo)/launch/fuzzy_estimator.launch">
     <arg name="manager" value="$(arg manager)"/>

@@ -47,8 +47,9 @@ FeatureExtractor::FeatureExtractor(const QuadDetectorConfig& config, const Camer
   }
 }
 
-QuadFeatures FeatureExtractor::featuresOf(const QuadCorners& detected) const
+QuadFeatures FeatureExtractor::featuresOf(const QuadCorners& found) const
 {
+  const QuadCorners detected = lens_ ? lens_(found) : found;
   return reference_ ? computeImageFeatures(toReferencePixels(detected, camera_, *reference_), *reference_)
                     : computeImageFeatures(detected, camera_);
 }

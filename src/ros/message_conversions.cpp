@@ -221,9 +221,8 @@ CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info)
   k.fy = info.K[4];
   k.cx = info.K[2];
   k.cy = info.K[5];
-  k.width = int(info.width);
-  k.height = int(std::min<std::uint32_t>(info.height, 1u << 30));
   k.width = int(std::min<std::uint32_t>(info.width, 1u << 30));
+  k.height = int(std::min<std::uint32_t>(info.height, 1u << 30));
   checkIntrinsics(k, "camera_info: K");
   return k;
 }

@@ -12,6 +12,7 @@
 #include "fuzzy_visual_servo/features/feature_extractor.h"
 #include "fuzzy_visual_servo/features/feature_overlay.h"
 #include "fuzzy_visual_servo/io/rule_table_file.h"
+#include "fuzzy_visual_servo/ros/camera_input.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 
 namespace fuzzy_visual_servo
@@ -32,6 +33,7 @@ RosFeatureExtractor::RosFeatureExtractor(ros::NodeHandle nh, ros::NodeHandle pnh
                           "(made for one camera) do not fit unless it is theirs",
                    pnh_.resolveName("range_table").c_str());
   }
+  image_is_rectified_ = pnh_.param("image_is_rectified", false);
   it_ = std::make_unique<image_transport::ImageTransport>(nh_);
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<FeatureExtractorConfig>>(pnh_);
   reconfigure_->setCallback([this](FeatureExtractorConfig& c, uint32_t) {
@@ -68,7 +70,7 @@ void RosFeatureExtractor::connectCb()
   if (features_pub_.getNumSubscribers() == 0 && debug_pub_.getNumSubscribers() == 0)
     camera_sub_.shutdown();
   else if (!camera_sub_)
-    camera_sub_ = it_->subscribeCamera("camera/image_raw", 2,
+    camera_sub_ = it_->subscribeCamera("image", 2,
                                        [this](const sensor_msgs::ImageConstPtr& image,
                                               const sensor_msgs::CameraInfoConstPtr& info) { imageCb(image, info); });
 }
@@ -93,6 +95,16 @@ std::string imageProblem(const sensor_msgs::Image& m)
 }
 }  // namespace
 
+namespace
+{
+/// The same camera for the tracker: K, D, P and the distortion model unchanged.
+bool sameCamera(const sensor_msgs::CameraInfo& a, const sensor_msgs::CameraInfo& b)
+{
+  return a.K == b.K && a.D == b.D && a.P == b.P && a.distortion_model == b.distortion_model && a.width == b.width &&
+         a.height == b.height;
+}
+}  // namespace
+
 void RosFeatureExtractor::imageCb(const sensor_msgs::ImageConstPtr& image, const sensor_msgs::CameraInfoConstPtr& info)
 {
   // Whatever the image or its camera_info hold, the answer is a features message: valid, or
@@ -114,7 +126,7 @@ void RosFeatureExtractor::imageCb(const sensor_msgs::ImageConstPtr& image, const
 
 void RosFeatureExtractor::process(const sensor_msgs::ImageConstPtr& image, const sensor_msgs::CameraInfoConstPtr& info)
 {
-  const CameraIntrinsics intrinsics = intrinsicsFromCameraInfo(*info);
+  const bool rectified = image_is_rectified_ || topicIsRectified(camera_sub_.getTopic());
   const std::string problem = imageProblem(*image);
   if (!problem.empty())
     throw std::invalid_argument(problem);
@@ -130,26 +142,37 @@ void RosFeatureExtractor::process(const sensor_msgs::ImageConstPtr& image, const
   features::QuadFeatures result;
   {
     std::lock_guard<std::mutex> lock(tracker_mutex_);
-    if (!tracker_ || config != tracker_config_ || intrinsics != tracker_intrinsics_)
+    const bool new_camera = !camera_input_ || !sameCamera(*info, tracker_info_);
+    if (new_camera)
     {
-      const bool new_camera = !tracker_ || intrinsics != tracker_intrinsics_;
+      // A camera_info that is no camera throws here: answered as a bad image (imageCb), and
+      // read again with the next one.
+      camera_input_ = cameraInput(*info, rectified);
+      tracker_info_ = *info;
+      ROS_INFO_NAMED(name_, "%s (%s): %s", camera_sub_.getTopic().c_str(), camera_sub_.getInfoTopic().c_str(),
+                     camera_input_->mode.c_str());
+    }
+    if (new_camera || (!tracker_ && refused_.empty()) || (tracker_ && config != tracker_config_))
+    {
       tracker_config_ = config;
-      tracker_intrinsics_ = intrinsics;
+      tracker_intrinsics_ = camera_input_->intrinsics;
       try
       {
-        tracker_ = std::make_unique<features::FeatureTracker>(config, intrinsics, track, reference_);
+        tracker_ = std::make_unique<features::FeatureTracker>(config, tracker_intrinsics_, track, reference_);
+        tracker_->setLens(camera_input_->lens);
         refused_.clear();
-        if (new_camera && reference_ && *reference_ != intrinsics)
+        const CameraIntrinsics& k = tracker_intrinsics_;
+        if (new_camera && reference_ && *reference_ != k)
           ROS_INFO_NAMED(name_, "camera_info of %s (fx %.6g, fy %.6g, cx %.6g, cy %.6g px) is not the camera of %s "
                          "(fx %.6g, fy %.6g, cx %.6g, cy %.6g px): its features are measured in that camera's pixels",
-                         camera_sub_.getInfoTopic().c_str(), intrinsics.fx, intrinsics.fy, intrinsics.cx, intrinsics.cy,
-                         reference_source_.c_str(), reference_->fx, reference_->fy, reference_->cx, reference_->cy);
+                         camera_sub_.getInfoTopic().c_str(), k.fx, k.fy, k.cx, k.cy, reference_source_.c_str(),
+                         reference_->fx, reference_->fy, reference_->cx, reference_->cy);
       }
       catch (const std::invalid_argument& e)
       {
         tracker_.reset();
-        refused_ = std::string("camera_refused: ") + camera_sub_.getInfoTopic() + " with " + reference_source_ + ": " +
-                   e.what();
+        refused_ = std::string("camera_refused: ") + camera_sub_.getInfoTopic() +
+                   (reference_source_.empty() ? "" : " with " + reference_source_) + ": " + e.what();
         ROS_ERROR_NAMED(name_, "%s", refused_.c_str());
       }
     }
@@ -160,7 +183,7 @@ void RosFeatureExtractor::process(const sensor_msgs::ImageConstPtr& image, const
     }
     else
     {
-      result = features::invalidFeatures(refused_, intrinsics);
+      result = features::invalidFeatures(refused_, reference_ ? *reference_ : CameraIntrinsics());
     }
   }
   if (features_pub_.getNumSubscribers() > 0)
@@ -172,10 +195,15 @@ void RosFeatureExtractor::process(const sensor_msgs::ImageConstPtr& image, const
     try
     {
       // Drawn on this camera's image: the features' corners back from the tables' pixels.
-      const bool rescaled = result.valid && reference_ && *reference_ != intrinsics;
+      CameraIntrinsics pinhole;
+      {
+        std::lock_guard<std::mutex> lock(tracker_mutex_);
+        pinhole = tracker_intrinsics_;
+      }
+      const bool rescaled = result.valid && reference_ && *reference_ != pinhole;
       const features::QuadFeatures drawn =
-          rescaled ? features::computeImageFeatures(features::toReferencePixels(result.corners, *reference_, intrinsics),
-                                                    intrinsics)
+          rescaled ? features::computeImageFeatures(features::toReferencePixels(result.corners, *reference_, pinhole),
+                                                    pinhole)
                    : result;
       debug_pub_.publish(cv_bridge::CvImage(image->header, "bgr8", features::drawFeatureOverlay(cv_image->image, drawn))
                              .toImageMsg());

@@ -1,13 +1,19 @@
 // The FeatureExtractor nodelet, loaded in a manager, turns a rendered image into the features
 // message the core computes for it.
 #include <atomic>
+#include <cmath>
+#include <string>
+#include <vector>
 
 #include <cv_bridge/cv_bridge.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 #include <gtest/gtest.h>
 #include <image_transport/image_transport.h>
 #include <ros/ros.h>
 
 #include "fuzzy_visual_servo/ImageFeatures.h"
+#include "fuzzy_visual_servo/features/feature_extractor.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 #include "../core/render_support.h"
 
@@ -15,11 +21,12 @@ namespace fvs = fuzzy_visual_servo;
 
 namespace
 {
-fvs::ImageFeatures::ConstPtr publishUntilAnswered(ros::NodeHandle& nh, const cv::Mat& image,
-                                                 const fvs::CameraIntrinsics& k)
+fvs::ImageFeatures::ConstPtr publishInfoUntilAnswered(ros::NodeHandle& nh, const cv::Mat& image,
+                                                     const sensor_msgs::CameraInfo& camera_info,
+                                                     const std::string& topic = "camera/image_raw")
 {
   image_transport::ImageTransport it(nh);
-  image_transport::CameraPublisher pub = it.advertiseCamera("camera/image_raw", 1);
+  image_transport::CameraPublisher pub = it.advertiseCamera(topic, 1);
   fvs::ImageFeatures::ConstPtr received;
   ros::Subscriber sub = nh.subscribe<fvs::ImageFeatures>(
       "features", 1, [&received](const fvs::ImageFeatures::ConstPtr& m) { received = m; });
@@ -29,13 +36,73 @@ fvs::ImageFeatures::ConstPtr publishUntilAnswered(ros::NodeHandle& nh, const cv:
     std_msgs::Header header;
     header.stamp = ros::Time::now();
     header.frame_id = "camera_optical_frame";
-    sensor_msgs::CameraInfo info = fvs::cameraInfoFromIntrinsics(k);
+    sensor_msgs::CameraInfo info = camera_info;
     info.header = header;
     pub.publish(*cv_bridge::CvImage(header, "mono8", image).toImageMsg(), info);
     ros::WallDuration(0.1).sleep();
     ros::spinOnce();
   }
   return received;
+}
+
+fvs::ImageFeatures::ConstPtr publishUntilAnswered(ros::NodeHandle& nh, const cv::Mat& image,
+                                                 const fvs::CameraIntrinsics& k)
+{
+  return publishInfoUntilAnswered(nh, image, fvs::cameraInfoFromIntrinsics(k));
+}
+
+/// The shipped tables' camera (the paper's), in whose pixels the nodelet measures the features.
+fvs::CameraIntrinsics papersCamera()
+{
+  return fvs::CameraIntrinsics::fromSensor(7.5e-3, 6.4e-3, 4.8e-3, 640, 480);
+}
+
+/// A camera_info with K = (800, 790, 330, 250), D != 0 (plumb_bob) and P = the paper's camera:
+/// a raw camera whose rectified image (image_proc's image_rect) is the paper's pinhole.
+sensor_msgs::CameraInfo distortedCameraInfo()
+{
+  const fvs::CameraIntrinsics p = papersCamera();
+  sensor_msgs::CameraInfo info = fvs::cameraInfoFromIntrinsics(p);
+  info.K = { 800.0, 0.0, 330.0, 0.0, 790.0, 250.0, 0.0, 0.0, 1.0 };
+  info.D = { -0.3, 0.1, 0.001, -0.001, 0.0 };
+  return info;
+}
+
+/// The image of `ideal` (rendered with P, the rectified pinhole) as the raw camera of `info` sees
+/// it: each raw pixel takes the value of the ideal image where undistortion sends it.
+cv::Mat distort(const cv::Mat& ideal, const sensor_msgs::CameraInfo& info)
+{
+  const cv::Matx33d k(info.K[0], info.K[1], info.K[2], info.K[3], info.K[4], info.K[5], info.K[6], info.K[7], info.K[8]);
+  const cv::Matx34d p(info.P[0], info.P[1], info.P[2], info.P[3], info.P[4], info.P[5], info.P[6], info.P[7], info.P[8],
+                      info.P[9], info.P[10], info.P[11]);
+  std::vector<cv::Point2f> raw;
+  for (int v = 0; v < ideal.rows; ++v)
+    for (int u = 0; u < ideal.cols; ++u)
+      raw.emplace_back(float(u), float(v));
+  std::vector<cv::Point2f> rectified;
+  cv::undistortPoints(raw, rectified, k, info.D, cv::noArray(), p);
+  cv::Mat map_x(ideal.size(), CV_32FC1), map_y(ideal.size(), CV_32FC1);
+  for (int v = 0; v < ideal.rows; ++v)
+    for (int u = 0; u < ideal.cols; ++u)
+    {
+      map_x.at<float>(v, u) = rectified[std::size_t(v) * ideal.cols + u].x;
+      map_y.at<float>(v, u) = rectified[std::size_t(v) * ideal.cols + u].y;
+    }
+  cv::Mat out;
+  cv::remap(ideal, out, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  return out;
+}
+
+void expectSameFeatures(const fvs::ImageFeatures& got, const fvs::features::QuadFeatures& want, double px)
+{
+  ASSERT_TRUE(got.valid) << got.reason;
+  ASSERT_TRUE(want.valid) << want.reason;
+  EXPECT_EQ(got.fx, want.fx);
+  EXPECT_EQ(got.fy, want.fy);
+  EXPECT_NEAR(got.f1, want.f1, px);
+  EXPECT_NEAR(got.f2, want.f2, px);
+  EXPECT_NEAR(got.f3, want.f3, 0.005 * want.f3);
+  EXPECT_NEAR(got.f6, want.f6, 0.2 * M_PI / 180.0);
 }
 }  // namespace
 
@@ -67,6 +134,52 @@ TEST(FeatureExtractorNodelet, ReportsDarkImageAsInvalid)
   ASSERT_TRUE(msg);
   EXPECT_FALSE(msg->valid);
   EXPECT_EQ(msg->reason.rfind("no_blob", 0), 0u) << msg->reason;
+}
+
+TEST(FeatureExtractorNodelet, ARectifiedImageIsReadWithPNotK)
+{
+  // Issue 23: K = (800, 790, 330, 250), P = (750, 750, 319.5, 239.5), D != 0; the features of
+  // image_proc's image_rect must be those of P's pinhole (before: fx = 800 from K).
+  ros::NodeHandle nh("rect");
+  fvs::test::SquarePose pose;
+  pose.centre = Eigen::Vector3d(0.03, -0.02, 0.28);
+  pose.yaw = 0.15;
+  pose.roll = 0.1;
+  const fvs::CameraIntrinsics p = papersCamera();
+  const cv::Mat rectified = fvs::test::renderSquare(pose, p);
+  const auto msg = publishInfoUntilAnswered(nh, rectified, distortedCameraInfo(), "image_rect");
+  ASSERT_TRUE(msg) << "no features from /rect/image_rect";
+  expectSameFeatures(*msg, fvs::features::FeatureExtractor(fvs::features::QuadDetectorConfig(), p).extract(rectified),
+                     0.05);
+}
+
+TEST(FeatureExtractorNodelet, ARawImageWithDistortionHasItsCornersUndistorted)
+{
+  // The same view through the raw lens (k1 = -0.3): the corners found in the distorted image,
+  // undistorted with K and D into P, give P's features within the resampling's noise; read as
+  // an undistorted image they are far off (the metric can fail).
+  ros::NodeHandle nh("distorted");
+  fvs::test::SquarePose pose;
+  pose.centre = Eigen::Vector3d(0.05, 0.03, 0.26);
+  pose.yaw = -0.1;
+  const fvs::CameraIntrinsics p = papersCamera();
+  const cv::Mat ideal = fvs::test::renderSquare(pose, p);
+  const sensor_msgs::CameraInfo info = distortedCameraInfo();
+  const cv::Mat raw = distort(ideal, info);
+  const auto msg = publishInfoUntilAnswered(nh, raw, info, "image_raw");
+  ASSERT_TRUE(msg) << "no features from /distorted/image_raw";
+  const fvs::features::QuadFeatures want =
+      fvs::features::FeatureExtractor(fvs::features::QuadDetectorConfig(), p).extract(ideal);
+  expectSameFeatures(*msg, want, 0.3);
+  fvs::CameraIntrinsics k = p;
+  k.fx = info.K[0];
+  k.fy = info.K[4];
+  k.cx = info.K[2];
+  k.cy = info.K[5];
+  const fvs::features::QuadFeatures ignored =
+      fvs::features::FeatureExtractor(fvs::features::QuadDetectorConfig(), k, p).extract(raw);
+  ASSERT_TRUE(ignored.valid);
+  EXPECT_GT(std::abs(ignored.f3 - want.f3), 0.02 * want.f3) << "the distortion did not matter";
 }
 
 int main(int argc, char** argv)

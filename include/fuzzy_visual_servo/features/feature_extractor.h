@@ -1,7 +1,9 @@
 #ifndef FUZZY_VISUAL_SERVO_FEATURES_FEATURE_EXTRACTOR_H
 #define FUZZY_VISUAL_SERVO_FEATURES_FEATURE_EXTRACTOR_H
 
+#include <functional>
 #include <optional>
+#include <utility>
 
 #include "fuzzy_visual_servo/common/camera_intrinsics.h"
 #include "fuzzy_visual_servo/features/quad_detector.h"
@@ -45,12 +47,20 @@ public:
   const QuadDetector& detector() const { return detector_; }
   /// The intrinsics the features are measured in: the reference camera's where one is set.
   const CameraIntrinsics& intrinsics() const { return reference_ ? *reference_ : camera_; }
-  /// The camera whose images are searched.
+  /// The camera whose images are searched: the pinhole its (undistorted) corners are in.
   const CameraIntrinsics& camera() const { return camera_; }
+
+  /// A lens that is no pinhole: maps the corners found in the image to the pixels of camera()
+  /// (e.g. image_geometry's rectifyPoint: cv::undistortPoints with K and D into P), before
+  /// anything else; none (the default) for an image that is already undistorted.
+  using CornerMap = std::function<QuadCorners(const QuadCorners&)>;
+  void setLens(CornerMap lens) { lens_ = std::move(lens); }
+
 private:
   QuadDetector detector_;
   CameraIntrinsics camera_;
   std::optional<CameraIntrinsics> reference_;  ///< none when it is the camera itself
+  CornerMap lens_;
 };
 
 /// FeatureExtractor with the square's region of interest tracked from frame to frame: after a
@@ -89,6 +99,8 @@ public:
   bool enabled() const { return enabled_; }
   void setEnabled(bool enabled);
   const FeatureExtractor& extractor() const { return extractor_; }
+  /// FeatureExtractor::setLens(); the track is kept in the image's own (distorted) pixels.
+  void setLens(FeatureExtractor::CornerMap lens) { extractor_.setLens(std::move(lens)); }
 
 private:
   struct Track

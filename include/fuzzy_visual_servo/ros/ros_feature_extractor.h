@@ -9,7 +9,9 @@
 #include <dynamic_reconfigure/server.h>
 #include <image_transport/image_transport.h>
 #include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
 
+#include "fuzzy_visual_servo/ros/camera_input.h"
 #include "fuzzy_visual_servo/ros/reconfigure.h"
 #include "fuzzy_visual_servo/FeatureExtractorConfig.h"
 #include "fuzzy_visual_servo/features/feature_extractor.h"
@@ -52,6 +54,11 @@ private:
   std::unique_ptr<features::FeatureTracker> tracker_;
   features::QuadDetectorConfig tracker_config_;
   CameraIntrinsics tracker_intrinsics_;
+  /// The camera_info the tracker was made for (K, D, P, distortion model) and whether the image
+  /// is rectified: a change of either makes a new one.
+  sensor_msgs::CameraInfo tracker_info_;
+  std::optional<CameraInput> camera_input_;  ///< how tracker_info_ is read
+  bool image_is_rectified_ = false;          ///< ~image_is_rectified
   /// The camera the rule tables were calibrated with (~range_table's), in whose pixels the
   /// features are measured; none without ~range_table: the camera's own pixels.
   std::optional<CameraIntrinsics> reference_;

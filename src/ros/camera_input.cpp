@@ -1,0 +1,85 @@
+#include "fuzzy_visual_servo/ros/camera_input.h"
+
+#include <algorithm>
+#include <memory>
+#include <stdexcept>
+
+#include <image_geometry/pinhole_camera_model.h>
+
+#include "fuzzy_visual_servo/ros/message_conversions.h"
+
+namespace fuzzy_visual_servo
+{
+namespace
+{
+CameraIntrinsics fromProjection(const sensor_msgs::CameraInfo& info)
+{
+  CameraIntrinsics k;
+  k.fx = info.P[0];
+  k.fy = info.P[5];
+  k.cx = info.P[2];
+  k.cy = info.P[6];
+  k.width = int(std::min<std::uint32_t>(info.width, 1u << 30));
+  k.height = int(std::min<std::uint32_t>(info.height, 1u << 30));
+  checkIntrinsics(k, "camera_info: P");
+  return k;
+}
+
+bool distorted(const sensor_msgs::CameraInfo& info)
+{
+  return std::any_of(info.D.begin(), info.D.end(), [](double d) { return d != 0.0; });
+}
+}  // namespace
+
+bool topicIsRectified(const std::string& resolved_topic)
+{
+  const std::string last = resolved_topic.substr(resolved_topic.find_last_of('/') + 1);
+  return last.rfind("image_rect", 0) == 0;
+}
+
+CameraInput cameraInput(const sensor_msgs::CameraInfo& given, bool rectified)
+{
+  // A camera_info without P (all zeros, as some drivers send it) projects with K.
+  sensor_msgs::CameraInfo info = given;
+  if (info.P[0] == 0.0 && info.P[5] == 0.0)
+    info.P = { info.K[0], info.K[1], info.K[2], 0.0, info.K[3], info.K[4], info.K[5], 0.0, info.K[6], info.K[7], info.K[8], 0.0 };
+  CameraInput in;
+  if (rectified)
+  {
+    in.intrinsics = fromProjection(info);
+    in.mode = "rectified image: the features with P";
+    return in;
+  }
+  if (!distorted(info))
+  {
+    in.intrinsics = intrinsicsFromCameraInfo(info);
+    in.mode = "raw image without distortion (D zero): the features with K";
+    return in;
+  }
+  auto model = std::make_shared<image_geometry::PinholeCameraModel>();
+  try
+  {
+    if (!model->fromCameraInfo(info))
+      throw std::invalid_argument("camera_info: not a calibrated camera");
+  }
+  catch (const image_geometry::Exception& e)
+  {
+    throw std::invalid_argument(std::string("camera_info: D (") + info.distortion_model + "): " + e.what());
+  }
+  intrinsicsFromCameraInfo(info);  // K must be a camera too
+  in.intrinsics = fromProjection(info);
+  in.lens = [model](const features::QuadCorners& raw) {
+    features::QuadCorners out = raw;
+    for (Eigen::Vector2d& c : out)
+    {
+      const cv::Point2d rectified = model->rectifyPoint(cv::Point2d(c.x(), c.y()));
+      c = Eigen::Vector2d(rectified.x, rectified.y);
+    }
+    return out;
+  };
+  in.mode = "raw image with distortion (" + info.distortion_model +
+            "): its four corners undistorted with K and D into P, the features with P";
+  return in;
+}
+
+}  // namespace fuzzy_visual_servo
