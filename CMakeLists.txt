@@ -363,6 +363,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/demo_servo_free_camera.test DEPENDENCIES test_servo_demo)
   # ... and through another camera than the tables' (issue 23): f = 6 mm, tables of 7.5 mm.
   add_rostest(test/ros/demo_servo_other_camera.test DEPENDENCIES test_servo_demo)
+  # ... and with the loop closed through geometry_msgs/TwistStamped (issue 24).
+  add_rostest(test/ros/demo_servo_twist.test DEPENDENCIES test_servo_demo)
   # ... and across two hosts: two network namespaces joined by a veth pair, the simulator on one,
   # extractor, estimator and controller on the other (test/ros/two_hosts.sh; needs root).
   catkin_run_tests_target(twohosts demo_servo_two_hosts twohosts-demo_servo_two_hosts.xml

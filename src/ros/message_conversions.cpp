@@ -117,6 +117,27 @@ CameraMotion toMsg(const CameraIncrement& c, const std_msgs::Header& header)
   return msg;
 }
 
+geometry_msgs::TwistStamped toTwistMsg(const CameraIncrement& c, const std_msgs::Header& header, double period)
+{
+  geometry_msgs::TwistStamped m;
+  m.header = header;
+  m.twist.linear.x = c.translation.x() / period;
+  m.twist.linear.y = c.translation.y() / period;
+  m.twist.linear.z = c.translation.z() / period;
+  m.twist.angular.x = c.rotation.x() / period;
+  m.twist.angular.y = c.rotation.y() / period;
+  m.twist.angular.z = c.rotation.z() / period;
+  return m;
+}
+
+CameraIncrement fromTwistMsg(const geometry_msgs::TwistStamped& m, double period)
+{
+  CameraIncrement c;
+  c.translation = Eigen::Vector3d(m.twist.linear.x, m.twist.linear.y, m.twist.linear.z) * period;
+  c.rotation = Eigen::Vector3d(m.twist.angular.x, m.twist.angular.y, m.twist.angular.z) * period;
+  return c;
+}
+
 CameraIncrement fromMsg(const CameraMotion& msg)
 {
   CameraIncrement c;

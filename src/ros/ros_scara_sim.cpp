@@ -55,8 +55,20 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
   camera_truth_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("ground_truth/camera_pose", 100);
   object_truth_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("ground_truth/object_pose", 100);
   latency_pub_ = pnh_.advertise<std_msgs::Float64>("image_to_motion_latency", 1000);
-  motion_sub_ =
-      nh_.subscribe<CameraMotion>("camera_motion", 10, [this](const CameraMotion::ConstPtr& m) { motionCb(*m); });
+  // The robot driver's command: fuzzy_visual_servo/CameraMotion increments (camera_motion), or the
+  // standard velocity command geometry_msgs/TwistStamped (camera_twist) held over the visual period.
+  const std::string interface = pnh_.param<std::string>("command_interface", "camera_motion");
+  if (interface == "camera_motion")
+    motion_sub_ = nh_.subscribe<CameraMotion>("camera_motion", 10,
+                                              [this](const CameraMotion::ConstPtr& m) { command(fromMsg(*m), m->header); });
+  else if (interface == "camera_twist")
+    motion_sub_ = nh_.subscribe<geometry_msgs::TwistStamped>(
+        "camera_twist", 10, [this](const geometry_msgs::TwistStamped::ConstPtr& m) {
+          command(fromTwistMsg(*m, sim_->scenario().timing.visual_period), m->header);
+        });
+  else
+    throw std::invalid_argument(pnh_.resolveName("command_interface") + ": '" + interface +
+                                "' is neither camera_motion nor camera_twist");
   reset_srv_ = nh_.advertiseService<ResetCamera::Request, ResetCamera::Response>(
       "reset", [this](ResetCamera::Request& req, ResetCamera::Response& res) { return resetCb(req, res); });
   move_srv_ = nh_.advertiseService<LinearMove::Request, LinearMove::Response>(
@@ -254,31 +266,30 @@ bool RosScaraSim::awaitCommand(const ros::Time& image_stamp)
   return wait == sim::CommandLockstep::Wait::Answered;
 }
 
-void RosScaraSim::motionCb(const CameraMotion& m)
+void RosScaraSim::command(const CameraIncrement& increment, const std_msgs::Header& header)
 {
-  const CameraIncrement increment = fromMsg(m);
   bool accepted;
   sim::CommandStatistics stats;
   {
     std::lock_guard<std::mutex> lock(sim_mutex_);
     // The answer to an image of before the last reset belongs to a run that is over (a zero
     // stamp, a motion not answering an image, is executed).
-    if (!m.header.stamp.isZero() && m.header.stamp < epoch_)
+    if (!header.stamp.isZero() && header.stamp < epoch_)
     {
-      ROS_DEBUG_NAMED(name_, "camera_motion of t = %.3f s answers an image of before the reset, ignored",
-                      m.header.stamp.toSec());
+      ROS_DEBUG_NAMED(name_, "command of t = %.3f s answers an image of before the reset, ignored",
+                      header.stamp.toSec());
       return;
     }
     accepted = sim_->command(increment);
     stats = sim_->commandStatistics();
   }
   if (!accepted)
-    ROS_WARN_THROTTLE_NAMED(2.0, name_, "camera_motion with NaN/inf refused, robot held still (%zu so far)",
+    ROS_WARN_THROTTLE_NAMED(2.0, name_, "a command with NaN/inf refused, robot held still (%zu so far)",
                             stats.rejected_non_finite);
   if (stats.unactuated > 0)
     ROS_WARN_ONCE_NAMED(name_, "camera_motion rotation about camera x (pitch) and z (roll) cannot be executed by the "
                                "SCARA and is ignored; only translations and the rotation about y are actuable");
-  lockstep_.answered(static_cast<std::int64_t>(m.header.stamp.toNSec()));
+  lockstep_.answered(static_cast<std::int64_t>(header.stamp.toNSec()));
 }
 
 bool RosScaraSim::resetCb(ResetCamera::Request& req, ResetCamera::Response& res)

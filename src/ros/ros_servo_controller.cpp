@@ -57,6 +57,7 @@ RosServoController::RosServoController(ros::NodeHandle nh, ros::NodeHandle pnh)
   });
 
   motion_pub_ = nh_.advertise<CameraMotion>("camera_motion", 10);
+  twist_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("camera_twist", 10);
   state_pub_ = nh_.advertise<ServoState>("servo_state", 10);
   sample_pub_ = nh_.advertise<FeatureTrajectorySample>("trajectory_samples", 100);
   // Latched, so that a bag recorded at any time holds the desired trajectories retraining needs.
@@ -339,6 +340,13 @@ void RosServoController::watchInputs()
   }
 }
 
+void RosServoController::publishCommand(const CameraIncrement& increment, const std_msgs::Header& header)
+{
+  motion_pub_.publish(toMsg(increment, header));
+  if (twist_pub_.getNumSubscribers() > 0)
+    twist_pub_.publish(toTwistMsg(increment, header, session_->parameters().sample_period));
+}
+
 void RosServoController::answer(const ImageFeatures& features, const PoseEstimate& estimate)
 {
   const std_msgs::Header& header = features.header;
@@ -355,10 +363,10 @@ void RosServoController::answer(const ImageFeatures& features, const PoseEstimat
   {
     // The image is still answered, with no motion, so that the robot stops rather than waits.
     ROS_ERROR_THROTTLE_NAMED(5.0, name_, "image of t = %.3f s not servoed: %s", header.stamp.toSec(), e.what());
-    motion_pub_.publish(toMsg(CameraIncrement(), header));
+    publishCommand(CameraIncrement(), header);
     return;
   }
-  motion_pub_.publish(toMsg(out.command.increment, header));
+  publishCommand(out.command.increment, header);
   if (out.trajectory_sample)
     sample_pub_.publish(toMsg(*out.trajectory_sample, header));
   state_pub_.publish(toMsg(out.command.status, out.trial, out.f3_reference, header));

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <geometry_msgs/Pose.h>
+#include <geometry_msgs/TwistStamped.h>
 #include <sensor_msgs/CameraInfo.h>
 
 #include "fuzzy_visual_servo/CameraMotion.h"
@@ -37,6 +38,15 @@ estimation::FuzzyEstimate fromMsg(const PoseEstimate& msg);
 
 CameraMotion toMsg(const CameraIncrement& increment, const std_msgs::Header& header);
 CameraIncrement fromMsg(const CameraMotion& msg);
+
+/// The increment of one visual sample as the standard velocity command of MoveIt Servo and the
+/// robot drivers' twist controllers: the velocity that covers it over `sample_period` [s], in the
+/// camera optical frame, stamped with the image it answers (to be executed from the sample the
+/// command delay gives, as camera_motion is).
+geometry_msgs::TwistStamped toTwistMsg(const CameraIncrement& increment, const std_msgs::Header& header,
+                                       double sample_period);
+/// The increment a twist holds over `sample_period` [s].
+CameraIncrement fromTwistMsg(const geometry_msgs::TwistStamped& msg, double sample_period);
 
 /// ServoState of a controller status; trial and f3_reference are what the nodelet adds to it.
 ServoState toMsg(const control::ServoStatus& status, std::size_t trial, double f3_reference,

@@ -56,7 +56,9 @@ private:
   void publishImage(const cv::Mat& image, const ros::Time& stamp);
   /// @return whether the image was answered
   bool awaitCommand(const ros::Time& image_stamp);
-  void motionCb(const CameraMotion& motion);
+  /// One command of the robot driver (camera_motion or camera_twist), answering the image of
+  /// header.stamp.
+  void command(const CameraIncrement& increment, const std_msgs::Header& header);
   bool resetCb(ResetCamera::Request& req, ResetCamera::Response& res);
   bool moveCb(LinearMove::Request& req, LinearMove::Response& res);
   bool objectCb(SetObjectMotion::Request& req, SetObjectMotion::Response& res);

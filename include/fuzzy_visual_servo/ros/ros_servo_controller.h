@@ -67,7 +67,9 @@ private:
   /// What reconfigure_ reports is what is in effect: a refused configuration is written back.
   ReconfigureInEffect<ServoControllerConfig> in_effect_{ name_ };
   std::unique_ptr<dynamic_reconfigure::Server<ServoControllerConfig>> reconfigure_;
-  ros::Publisher motion_pub_, state_pub_, sample_pub_, reference_pub_;
+  ros::Publisher motion_pub_, twist_pub_, state_pub_, sample_pub_, reference_pub_;
+  /// Publishes the command on camera_motion and, as geometry_msgs/TwistStamped, on camera_twist.
+  void publishCommand(const CameraIncrement& increment, const std_msgs::Header& header);
   ros::Subscriber features_sub_, estimate_sub_;
   ros::ServiceServer start_srv_, stop_srv_, save_srv_;
   /// ~reload_tables, served on its own thread: reading the files never delays an image.
