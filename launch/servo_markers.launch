@@ -1,6 +1,6 @@
 <launch>
   <!-- Loads the ServoMarkers nodelet into an existing manager, or runs it standalone when no
-       manager is given. servo_state + estimate + TF -> servo_markers, TF object_estimate -->
+       manager is given. servo_state + camera_info + TF -> servo_markers (object_estimate is the FuzzyEstimator's TF) -->
   <arg name="manager" default="" doc="name of the nodelet manager to load into; empty: a standalone nodelet"/>
   <arg name="bond" default="true" doc="false in rostests: Debian's nodelet aborts at teardown with bond"/>
   <arg name="params" default="$(find fuzzy_visual_servo)/config/servo_markers.yaml"/>

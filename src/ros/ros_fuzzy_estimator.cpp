@@ -1,5 +1,8 @@
 #include "fuzzy_visual_servo/ros/ros_fuzzy_estimator.h"
 
+#include <geometry_msgs/PoseStamped.h>
+#include <tf2_eigen/tf2_eigen.h>
+
 #include <utility>
 
 #include <std_srvs/Trigger.h>
@@ -24,6 +27,9 @@ RosFuzzyEstimator::RosFuzzyEstimator(ros::NodeHandle nh, ros::NodeHandle pnh)
     });
   });
   estimate_pub_ = nh_.advertise<PoseEstimate>("estimate", 10);
+  // The estimate in the standard types too: the square's pose in the camera's optical frame.
+  pose_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("estimate_pose", 10);
+  estimate_frame_ = pnh_.param<std::string>("estimate_frame", "object_estimate");
   features_sub_ =
       nh_.subscribe<ImageFeatures>("features", 10, [this](const ImageFeatures::ConstPtr& m) { featuresCb(*m); });
   reload_srv_ = std::make_unique<OffPathTriggerService>(pnh_, "reload_tables", [this](std::string* m) { return reload(m); });
@@ -78,6 +84,23 @@ void RosFuzzyEstimator::featuresCb(const ImageFeatures& msg)
     ROS_ERROR_THROTTLE_NAMED(5.0, name_, "features at t = %.3f s: %s", msg.header.stamp.toSec(), e.what());
   }
   estimate_pub_.publish(toMsg(estimate, msg.header));
+  if (!estimate.valid)
+    return;
+  const Eigen::Isometry3d square = estimation::objectPoseInCamera(estimate);
+  if (pose_pub_.getNumSubscribers() > 0)
+  {
+    geometry_msgs::PoseStamped pose;
+    pose.header = msg.header;
+    pose.pose = tf2::toMsg(square);
+    pose_pub_.publish(pose);
+  }
+  if (!estimate_frame_.empty() && !msg.header.frame_id.empty())
+  {
+    geometry_msgs::TransformStamped t = tf2::eigenToTransform(square);
+    t.header = msg.header;
+    t.child_frame_id = estimate_frame_;
+    broadcaster_.sendTransform(t);
+  }
 }
 
 }  // namespace fuzzy_visual_servo

@@ -32,19 +32,7 @@ RosServoMarkers::RosServoMarkers(ros::NodeHandle nh, ros::NodeHandle pnh)
   listener_ = std::make_unique<tf2_ros::TransformListener>(buffer_);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("servo_markers", 2);
   state_sub_ = nh_.subscribe<ServoState>("servo_state", 10, [this](const ServoState::ConstPtr& m) { stateCb(*m); });
-  estimate_sub_ =
-      nh_.subscribe<PoseEstimate>("estimate", 10, [this](const PoseEstimate::ConstPtr& m) { estimateCb(*m); });
-}
-
-void RosServoMarkers::estimateCb(const PoseEstimate& msg)
-{
-  if (!msg.valid)
-    return;
-  geometry_msgs::TransformStamped t = tf2::eigenToTransform(estimation::objectPoseInCamera(fromMsg(msg)));
-  t.header.stamp = msg.header.stamp;
-  t.header.frame_id = msg.header.frame_id.empty() ? camera_frame_ : msg.header.frame_id;
-  t.child_frame_id = "object_estimate";
-  broadcaster_.sendTransform(t);
+  // The estimated square's frame (object_estimate) is the FuzzyEstimator's TF (issue 24).
 }
 
 void RosServoMarkers::stateCb(const ServoState& state)

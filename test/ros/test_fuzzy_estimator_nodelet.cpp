@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <geometry_msgs/PoseStamped.h>
 #include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 
 #include "fuzzy_visual_servo/ImageFeatures.h"
 #include "fuzzy_visual_servo/PoseEstimate.h"
@@ -69,6 +72,40 @@ TEST_F(FuzzyEstimatorNodelet, EstimatesWhatTheCoreEstimates)
   EXPECT_DOUBLE_EQ(msg->z, expected.z);
   EXPECT_NEAR(msg->beta, pose_.yaw, 0.5 * M_PI / 180);
   EXPECT_NEAR(msg->z, pose_.centre.z(), 0.01 * pose_.centre.z());
+}
+
+TEST_F(FuzzyEstimatorNodelet, TheEstimateIsAlsoAPoseStampedAndATfFrame)
+{
+  // Issue 24: the estimate in the standard types, geometry_msgs/PoseStamped on estimate_pose and
+  // the TF frame object_estimate under the features' frame, both the core's
+  // objectPoseInCamera() of the estimate.
+  geometry_msgs::PoseStamped::ConstPtr pose;
+  ros::Subscriber pose_sub = nh_.subscribe<geometry_msgs::PoseStamped>(
+      "estimate_pose", 1, [&pose](const geometry_msgs::PoseStamped::ConstPtr& m) { pose = m; });
+  tf2_ros::Buffer buffer;
+  tf2_ros::TransformListener listener(buffer);
+  features_.valid = true;
+  std_msgs::Header header;
+  header.frame_id = "camera_optical_frame";
+  fvs::PoseEstimate::ConstPtr estimate;
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(20.0);
+  while ((!pose || !buffer.canTransform("camera_optical_frame", "object_estimate", ros::Time())) &&
+         ros::WallTime::now() < deadline)
+  {
+    header.stamp = ros::Time::now();
+    pub_.publish(fvs::toMsg(features_, header));
+    ros::WallDuration(0.05).sleep();
+    ros::spinOnce();
+  }
+  ASSERT_TRUE(pose) << "nothing on estimate_pose";
+  EXPECT_EQ(pose->header.frame_id, "camera_optical_frame");
+  ASSERT_TRUE(last_ && last_->valid);
+  const Eigen::Isometry3d expected = fvs::estimation::objectPoseInCamera(fvs::fromMsg(*last_));
+  EXPECT_NEAR(pose->pose.position.z, expected.translation().z(), 1e-9);
+  EXPECT_NEAR(pose->pose.position.z, pose_.centre.z(), 0.01 * pose_.centre.z());
+  EXPECT_NEAR(pose->pose.position.x, pose_.centre.x(), 0.003);
+  const geometry_msgs::TransformStamped tf = buffer.lookupTransform("camera_optical_frame", "object_estimate", ros::Time());
+  EXPECT_NEAR(tf.transform.translation.z, pose_.centre.z(), 0.01 * pose_.centre.z());
 }
 
 TEST_F(FuzzyEstimatorNodelet, BadReloadKeepsTheOldTablesAndSaysWhy)

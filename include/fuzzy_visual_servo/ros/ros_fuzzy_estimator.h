@@ -7,6 +7,7 @@
 
 #include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
+#include <tf2_ros/transform_broadcaster.h>
 
 #include "fuzzy_visual_servo/ros/reconfigure.h"
 #include "fuzzy_visual_servo/FuzzyEstimatorConfig.h"
@@ -39,7 +40,9 @@ private:
   /// What reconfigure_ reports is what is in effect: a refused configuration is written back.
   ReconfigureInEffect<FuzzyEstimatorConfig> in_effect_{ name_ };
   std::unique_ptr<dynamic_reconfigure::Server<FuzzyEstimatorConfig>> reconfigure_;
-  ros::Publisher estimate_pub_;
+  ros::Publisher estimate_pub_, pose_pub_;
+  tf2_ros::TransformBroadcaster broadcaster_;
+  std::string estimate_frame_;  ///< ~estimate_frame: the TF child frame of the estimated square; empty: no TF
   ros::Subscriber features_sub_;
   /// ~reload_tables, served on its own thread: reading the files never delays an image.
   std::unique_ptr<OffPathTriggerService> reload_srv_;

@@ -10,23 +10,20 @@
 #include <Eigen/Core>
 #include <ros/ros.h>
 #include <tf2_ros/buffer.h>
-#include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <visualization_msgs/Marker.h>
 
-#include "fuzzy_visual_servo/PoseEstimate.h"
 #include "fuzzy_visual_servo/ServoState.h"
 
 namespace fuzzy_visual_servo
 {
 /// What a person looks at in rviz while the servo runs (or a bag plays): servo_markers with the
 /// target T, the point D, the desired line D->T, the camera's path so far, the square's face and
-/// the phase; and the estimator's view of the square as the TF frame object_estimate, beside the
-/// simulator's object; and the camera's view frustum (its image's corners at frustum_depth along
+/// the phase; labels of the simulator's object and of the FuzzyEstimator's TF frame
+/// object_estimate; and the camera's view frustum (its image's corners at frustum_depth along
 /// the rays camera_info gives), which for the free camera, a body without a robot model, is
-/// what shows it in rviz. Needs only servo_state, estimate, camera_info and TF, so it works from
-/// a bag too.
+/// what shows it in rviz. Needs only servo_state, camera_info and TF, so it works from a bag too.
 /// Parameters: config/servo_markers.yaml.
 class RosServoMarkers
 {
@@ -34,7 +31,6 @@ public:
   RosServoMarkers(ros::NodeHandle nh, ros::NodeHandle pnh);
 
 private:
-  void estimateCb(const PoseEstimate& msg);
   void stateCb(const ServoState& state);
   visualization_msgs::Marker marker(const std::string& ns, int type, const std::string& frame,
                                     const ros::Time& stamp) const;
@@ -50,9 +46,8 @@ private:
   ros::Subscriber info_sub_;
   tf2_ros::Buffer buffer_;
   std::unique_ptr<tf2_ros::TransformListener> listener_;
-  tf2_ros::TransformBroadcaster broadcaster_;
   ros::Publisher markers_pub_;
-  ros::Subscriber state_sub_, estimate_sub_;
+  ros::Subscriber state_sub_;
   std::vector<Eigen::Vector3d> path_;
   std::optional<Eigen::Vector3d> d_;
   std::uint8_t last_phase_ = ServoState::IDLE;
