@@ -398,26 +398,7 @@ void writeBag(const Outputs& out, const fvs::learning::TrajectoryLibraryFile& li
 
 fvs::learning::LearningParameters learningOptions(const fvs::tools::Options& o)
 {
-  fvs::learning::LearningParameters p;
-  try
-  {
-    p.rule = fvs::learning::parseLearningRule(o.get("--rule", "paper_sign"));
-  }
-  catch (const std::invalid_argument& e)
-  {
-    throw fvs::tools::UsageError(std::string("--rule: ") + e.what());
-  }
-  p.eta = o.number("--eta", p.eta);
-  p.credit_delay = o.count("--credit-delay", p.credit_delay);
-  try
-  {
-    p.validate();
-  }
-  catch (const std::invalid_argument& e)
-  {
-    throw fvs::tools::UsageError(e.what());
-  }
-  return p;
+  return fvs::tools::learningParametersFrom(o, fvs::learning::LearningParameters());
 }
 
 /// The desired trajectories of the scenario's learning starts, one D (that of L1).

@@ -112,29 +112,7 @@ fvs::ReferenceLibrary chooseLibrary(const fvs::tools::Options& o, const fvs::bag
 
 fvs::learning::LearningParameters learningParameters(const fvs::tools::Options& o, const fvs::io::Provenance& recorded)
 {
-  fvs::learning::LearningParameters p = fvs::learning::recordedLearningParameters(recorded, {});
-  if (o.has("--rule"))
-  {
-    try
-    {
-      p.rule = fvs::learning::parseLearningRule(o.get("--rule", ""));
-    }
-    catch (const std::invalid_argument& e)
-    {
-      throw fvs::tools::UsageError(std::string("--rule: ") + e.what());
-    }
-  }
-  p.eta = o.number("--eta", p.eta);
-  p.credit_delay = o.count("--credit-delay", p.credit_delay);
-  try
-  {
-    p.validate();
-  }
-  catch (const std::invalid_argument& e)
-  {
-    throw fvs::tools::UsageError(e.what());
-  }
-  return p;
+  return fvs::tools::learningParametersFrom(o, fvs::learning::recordedLearningParameters(recorded, {}));
 }
 
 fvs::learning::FmfnnSetFile retrainOpenLoop(const Inputs& in, const fvs::learning::LearningParameters& learning)

@@ -18,6 +18,8 @@
 #include <Eigen/Core>
 #include <ros/package.h>
 
+#include "fuzzy_visual_servo/learning/fmfnn_trainer.h"
+
 namespace fuzzy_visual_servo
 {
 namespace tools
@@ -197,6 +199,33 @@ inline std::string provenanceDate(const Options& o)
   if (!parsed || text != round_trip)
     throw UsageError("--date: '" + text + "' is no calendar day YYYY-MM-DD");
   return text;
+}
+
+/// Eq. (11)'s learning parameters from `--rule`, `--eta` and `--credit-delay` over `defaults`
+/// (what a table records, or the trainer's own), validated; every error a usage error naming
+/// the option (`experiment train`, `retrain`).
+inline learning::LearningParameters learningParametersFrom(const Options& o, learning::LearningParameters p)
+{
+  try
+  {
+    if (o.has("--rule"))
+      p.rule = learning::parseLearningRule(o.get("--rule", ""));
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw UsageError(std::string("--rule: ") + e.what());
+  }
+  p.eta = o.number("--eta", p.eta);
+  p.credit_delay = o.count("--credit-delay", p.credit_delay);
+  try
+  {
+    p.validate();
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw UsageError(e.what());
+  }
+  return p;
 }
 
 /// The last path component.
