@@ -135,7 +135,7 @@ test-sanitize: sanitize-configure
 # seeds made afresh from the shipped files; fails on any crash, sanitizer report, leak, timeout
 # (-timeout) or out-of-memory, whose reproducer is left in $(FUZZ_DIR)/artifacts/<target>/.
 FUZZ_SECONDS ?= 30
-FUZZ_TARGETS ?= rule_table fmfnn trajectory_library bag quad_detector
+FUZZ_TARGETS ?= rule_table fmfnn trajectory_library bag quad_detector scenario
 FUZZ_DIR     := $(WS_SAN)/fuzz
 FUZZ_BIN     := $(WS_SAN)/devel/lib/fuzzy_visual_servo
 FUZZ_FLAGS   := -timeout=25 -rss_limit_mb=2048 -print_final_stats=1 $(FUZZ_EXTRA)
@@ -147,6 +147,7 @@ FUZZ_DICT_rule_table := fuzz/yaml.dict
 FUZZ_DICT_fmfnn := fuzz/yaml.dict
 FUZZ_DICT_trajectory_library := fuzz/yaml.dict
 FUZZ_DICT_bag := fuzz/bag.dict
+FUZZ_DICT_scenario := fuzz/yaml.dict
 
 fuzz: sanitize-configure
 	@echo "building the fuzz targets (log: $(WS_SAN)/build.log)"
@@ -155,8 +156,8 @@ fuzz: sanitize-configure
 	@rm -rf $(FUZZ_DIR)/seeds $(FUZZ_DIR)/logs $(FUZZ_DIR)/artifacts $(FUZZ_DIR)/tmp && \
 	  mkdir -p $(FUZZ_DIR)/logs $(FUZZ_DIR)/tmp $(WS_SAN)/ros_home
 	@for t in $(FUZZ_TARGETS); do mkdir -p $(FUZZ_DIR)/seeds/$$t $(FUZZ_DIR)/corpus/$$t $(FUZZ_DIR)/artifacts/$$t; done
-	@for t in $(filter rule_table fmfnn trajectory_library,$(FUZZ_TARGETS)); do \
-	  for f in $(YAML_SEEDS); do cp $$f $(FUZZ_DIR)/seeds/$$t/$$(echo $$f | tr / _); done; done
+	@for t in $(filter rule_table fmfnn trajectory_library scenario,$(FUZZ_TARGETS)); do \
+	  for f in $(YAML_SEEDS) test/ros/scenario_*.yaml; do cp $$f $(FUZZ_DIR)/seeds/$$t/$$(echo $$f | tr / _); done; done
 	@if [ -d $(FUZZ_DIR)/seeds/bag ]; then cp test/data/*.bag $(FUZZ_DIR)/seeds/bag/; fi
 	@mkdir -p $(FUZZ_DIR)/seeds/bag $(FUZZ_DIR)/seeds/quad_detector && $(FUZZ_ENV) $(FUZZ_BIN)/fuzz_make_seeds \
 	  --images $(FUZZ_DIR)/seeds/quad_detector --bags $(FUZZ_DIR)/seeds/bag --trajectories config/rules/trajectories.yaml

@@ -12,7 +12,7 @@ target_compile_options(${PROJECT_NAME}_ros PRIVATE -fsanitize=fuzzer-no-link)
 
 # Not installed: test programs of this source tree, like the gtests.
 #catkin_lint: ignore uninstalled_target
-foreach(target rule_table fmfnn trajectory_library quad_detector bag)
+foreach(target rule_table fmfnn trajectory_library quad_detector bag scenario)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} ${PROJECT_NAME}_core)
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer ${FVS_WARNINGS})
