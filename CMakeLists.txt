@@ -157,8 +157,8 @@ target_compile_options(${PROJECT_NAME}_baselines PRIVATE ${FVS_WARNINGS})
 # --- ROS glue: message conversions, bags, the ROS objects the nodelets are --------------------
 add_library(${PROJECT_NAME}_ros
   src/ros/bag_io.cpp
-  src/ros/experiment_bag.cpp
   src/ros/camera_input.cpp
+  src/ros/experiment_bag.cpp
   src/ros/message_conversions.cpp
   src/ros/ros_feature_extractor.cpp
   src/ros/ros_fuzzy_estimator.cpp
