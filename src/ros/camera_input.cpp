@@ -12,19 +12,6 @@ namespace fuzzy_visual_servo
 {
 namespace
 {
-CameraIntrinsics fromProjection(const sensor_msgs::CameraInfo& info)
-{
-  CameraIntrinsics k;
-  k.fx = info.P[0];
-  k.fy = info.P[5];
-  k.cx = info.P[2];
-  k.cy = info.P[6];
-  k.width = int(std::min<std::uint32_t>(info.width, 1u << 30));
-  k.height = int(std::min<std::uint32_t>(info.height, 1u << 30));
-  checkIntrinsics(k, "camera_info: P");
-  return k;
-}
-
 bool distorted(const sensor_msgs::CameraInfo& info)
 {
   return std::any_of(info.D.begin(), info.D.end(), [](double d) { return d != 0.0; });
@@ -46,7 +33,7 @@ CameraInput cameraInput(const sensor_msgs::CameraInfo& given, bool rectified)
   CameraInput in;
   if (rectified)
   {
-    in.intrinsics = fromProjection(info);
+    in.intrinsics = intrinsicsFromProjection(info);
     in.mode = "rectified image: the features with P";
     return in;
   }
@@ -67,7 +54,7 @@ CameraInput cameraInput(const sensor_msgs::CameraInfo& given, bool rectified)
     throw std::invalid_argument(std::string("camera_info: D (") + info.distortion_model + "): " + e.what());
   }
   intrinsicsFromCameraInfo(info);  // K must be a camera too
-  in.intrinsics = fromProjection(info);
+  in.intrinsics = intrinsicsFromProjection(info);
   in.lens = [model](const features::QuadCorners& raw) {
     features::QuadCorners out = raw;
     for (Eigen::Vector2d& c : out)

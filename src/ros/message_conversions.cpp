@@ -235,17 +235,32 @@ FeatureTrajectorySample toMsg(const learning::TrajectorySample& s, const std_msg
   return msg;
 }
 
-CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info)
+namespace
+{
+/// fx, fy, cx, cy at these indices of one of a CameraInfo's matrices, with its image size.
+CameraIntrinsics intrinsicsOf(const sensor_msgs::CameraInfo& info, double fx, double fy, double cx, double cy,
+                              const char* matrix)
 {
   CameraIntrinsics k;
-  k.fx = info.K[0];
-  k.fy = info.K[4];
-  k.cx = info.K[2];
-  k.cy = info.K[5];
+  k.fx = fx;
+  k.fy = fy;
+  k.cx = cx;
+  k.cy = cy;
   k.width = int(std::min<std::uint32_t>(info.width, 1u << 30));
   k.height = int(std::min<std::uint32_t>(info.height, 1u << 30));
-  checkIntrinsics(k, "camera_info: K");
+  checkIntrinsics(k, std::string("camera_info: ") + matrix);
   return k;
+}
+}  // namespace
+
+CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info)
+{
+  return intrinsicsOf(info, info.K[0], info.K[4], info.K[2], info.K[5], "K");
+}
+
+CameraIntrinsics intrinsicsFromProjection(const sensor_msgs::CameraInfo& info)
+{
+  return intrinsicsOf(info, info.P[0], info.P[5], info.P[2], info.P[6], "P");
 }
 
 sim::CameraPose cameraPoseFromMsg(const geometry_msgs::Pose& pose)

@@ -155,13 +155,12 @@ void RosFeatureExtractor::process(const sensor_msgs::ImageConstPtr& image, const
     if (new_camera || (!tracker_ && refused_.empty()) || (tracker_ && config != tracker_config_))
     {
       tracker_config_ = config;
-      tracker_intrinsics_ = camera_input_->intrinsics;
+      const CameraIntrinsics& k = camera_input_->intrinsics;
       try
       {
-        tracker_ = std::make_unique<features::FeatureTracker>(config, tracker_intrinsics_, track, reference_);
+        tracker_ = std::make_unique<features::FeatureTracker>(config, k, track, reference_);
         tracker_->setLens(camera_input_->lens);
         refused_.clear();
-        const CameraIntrinsics& k = tracker_intrinsics_;
         if (new_camera && reference_ && *reference_ != k)
           ROS_INFO_NAMED(name_, "camera_info of %s (fx %.6g, fy %.6g, cx %.6g, cy %.6g px) is not the camera of %s "
                          "(fx %.6g, fy %.6g, cx %.6g, cy %.6g px): its features are measured in that camera's pixels",
@@ -198,7 +197,7 @@ void RosFeatureExtractor::process(const sensor_msgs::ImageConstPtr& image, const
       CameraIntrinsics pinhole;
       {
         std::lock_guard<std::mutex> lock(tracker_mutex_);
-        pinhole = tracker_intrinsics_;
+        pinhole = camera_input_->intrinsics;  // the image was answered, so it was read
       }
       const bool rescaled = result.valid && reference_ && *reference_ != pinhole;
       const features::QuadFeatures drawn =

@@ -47,12 +47,9 @@ public:
   const QuadDetector& detector() const { return detector_; }
   /// The intrinsics the features are measured in: the reference camera's where one is set.
   const CameraIntrinsics& intrinsics() const { return reference_ ? *reference_ : camera_; }
-  /// The camera whose images are searched: the pinhole its (undistorted) corners are in.
-  const CameraIntrinsics& camera() const { return camera_; }
-
-  /// A lens that is no pinhole: maps the corners found in the image to the pixels of camera()
-  /// (e.g. image_geometry's rectifyPoint: cv::undistortPoints with K and D into P), before
-  /// anything else; none (the default) for an image that is already undistorted.
+  /// A lens that is no pinhole: maps the corners found in the image to the pixels of the pinhole
+  /// `camera` given to the constructor (e.g. image_geometry's rectifyPoint: cv::undistortPoints
+  /// with K and D into P), before anything else; none (the default) for an undistorted image.
   using CornerMap = std::function<QuadCorners(const QuadCorners&)>;
   void setLens(CornerMap lens) { lens_ = std::move(lens); }
 

@@ -77,6 +77,9 @@ learning::TrajectorySample fromMsg(const FeatureTrajectorySample_<Allocator>& ms
 /// Intrinsics from the K matrix and size of a CameraInfo.
 /// @throws std::invalid_argument "camera_info: K: <field> ..." (checkIntrinsics()).
 CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info);
+/// The same from its projection matrix P (the rectified image's pinhole).
+/// @throws std::invalid_argument "camera_info: P: <field> ..." (checkIntrinsics()).
+CameraIntrinsics intrinsicsFromProjection(const sensor_msgs::CameraInfo& info);
 
 /// The camera pose (optical centre, heading and pitch of the line of sight, roll about it) of a
 /// ground_truth/camera_pose message, whose orientation is that of camera_optical_frame (z along

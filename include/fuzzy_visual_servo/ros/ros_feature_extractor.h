@@ -53,7 +53,6 @@ private:
   std::mutex tracker_mutex_;
   std::unique_ptr<features::FeatureTracker> tracker_;
   features::QuadDetectorConfig tracker_config_;
-  CameraIntrinsics tracker_intrinsics_;
   /// The camera_info the tracker was made for (K, D, P, distortion model) and whether the image
   /// is rectified: a change of either makes a new one.
   sensor_msgs::CameraInfo tracker_info_;
@@ -63,7 +62,7 @@ private:
   /// features are measured; none without ~range_table: the camera's own pixels.
   std::optional<CameraIntrinsics> reference_;
   std::string reference_source_;
-  /// Why the camera of tracker_intrinsics_ was refused (too coarse for the tables); empty when served.
+  /// Why the camera of tracker_info_ was refused (too coarse for the tables); empty when served.
   std::string refused_;
   image_transport::CameraSubscriber camera_sub_;
   ros::Publisher features_pub_;
