@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <initializer_list>
 #include <stdexcept>
 
@@ -137,6 +138,7 @@ ServoParameters withPlantModel(ServoParameters p, const Plant& model)
 ServoParameters withNetworksLearntOn(ServoParameters p, const Plant& learnt)
 {
   p.network_latency_samples = learnt.command_delay_samples;
+  p.network_lag_pole = learnt.lag_pole;
   return p;
 }
 
@@ -214,6 +216,7 @@ void ServoController::setParameters(const ServoParameters& p)
   positive(p.position_tolerance, "position_tolerance");
   positive(p.angle_tolerance, "angle_tolerance");
   positive(p.lag_pole, "lag_pole");
+  positive(p.network_lag_pole, "network_lag_pole");
   positive(p.sample_period, "sample_period");
   for (const auto& [value, name] : { std::pair<int, const char*>{ p.command_delay_samples, "command_delay_samples" },
                                      { p.network_latency_samples, "network_latency_samples" } })
@@ -232,6 +235,10 @@ void ServoController::setParameters(const ServoParameters& p)
   class_steps_.clear();
   for (double key : networks_.deltaF3Keys())
     class_steps_.push_back(std::min(p.approach_step, closingAt(key)));
+  learnt_motion_.assign(class_steps_.size(), LearntMotion());
+  if (predicts() && p.credit_learnt_motion)
+    for (std::size_t k = 0; k < class_steps_.size(); ++k)
+      learnMotionUnderWay(k);
 }
 
 void ServoController::start()
@@ -257,6 +264,7 @@ void ServoController::begin(bool trial)
   samples_since_previous_ = 1;
   expected_target_.reset();
   target_motion_.setZero();
+  since_arrival_.clear();
   status_.delta_f3 = 0.0;
   status_.bracket = networks_.bracket(0.0);
   enter(ServoPhase::AToD);
@@ -515,12 +523,15 @@ CameraIncrement ServoController::approachAlongLineOfSight(const Geometry& g) con
   return c;
 }
 
-CameraIncrement ServoController::approachAlongLine(const Geometry& g, const Eigen::Vector3d& u, double step) const
+CameraIncrement ServoController::approachAlongLine(const Geometry& g, const Eigen::Vector3d& u, double step,
+                                                   std::optional<double> under_way) const
 {
   // Eq. (20): Psi along the unit vector u. The predictive law takes back what is already under
-  // way across the line (for the paper's law nothing is pending).
+  // way across the line, and along it what exceeds the motion credited as under way (by
+  // default all of it is credited; for the paper's law nothing is pending).
   CameraIncrement c;
-  c.translation = step * u - across(g.pending, u);
+  const double along = under_way ? *under_way : g.pending.dot(u);
+  c.translation = (step + along) * u - g.pending;
   c.rotation.y() = gazeRotation(g, c.translation, parameters_.kp);
   c.rotation.x() = pitchRotation(g, c.translation, parameters_.kp);
   return c;
@@ -541,12 +552,90 @@ CameraIncrement ServoController::trackTarget(const Geometry& g, double step) con
   return c;
 }
 
+double ServoController::blendedOverClasses(const std::function<double(std::size_t)>& of_class) const
+{
+  const learning::ClassBracket& b = status_.bracket;
+  const double lower = of_class(b.lower);
+  return b.upper_weight == 0.0 ? lower : (1.0 - b.upper_weight) * lower + b.upper_weight * of_class(b.upper);
+}
+
 double ServoController::arrivalStep() const
 {
   // Each class's speed at D, closingForDeltaF3() of its key, blended as Eq. (12) blends the networks.
-  const learning::ClassBracket& b = status_.bracket;
-  const double lower = class_steps_[b.lower];
-  return b.upper_weight == 0.0 ? lower : (1.0 - b.upper_weight) * lower + b.upper_weight * class_steps_[b.upper];
+  return blendedOverClasses([&](std::size_t k) { return class_steps_[k]; });
+}
+
+double ServoController::learntMotionUnderWay(double distance_to_target) const
+{
+  return blendedOverClasses([&](std::size_t k) {
+    const LearntMotion& m = learnt_motion_[k];
+    if (m.distance.empty() || distance_to_target <= 0.0)
+      return 0.0;  // past T the networks' plant was at rest
+    if (distance_to_target >= m.distance.front())
+      return m.under_way.front();  // before D: at the class's speed at D
+    if (distance_to_target <= m.distance.back())  // from where its run came to rest, down to T
+      return m.distance.back() > 0.0 ? m.under_way.back() * distance_to_target / m.distance.back() : 0.0;
+    // distance decreases along the run
+    const auto it = std::lower_bound(m.distance.begin(), m.distance.end(), distance_to_target, std::greater<double>());
+    const std::size_t i = static_cast<std::size_t>(it - m.distance.begin());
+    const double w = (m.distance[i - 1] - distance_to_target) / (m.distance[i - 1] - m.distance[i]);
+    return (1.0 - w) * m.under_way[i - 1] + w * m.under_way[i];
+  });
+}
+
+void ServoController::learnMotionUnderWay(std::size_t k)
+{
+  // The networks of class k on their own plant (network_lag_pole, network_latency_samples) in
+  // one dimension along the L path, by the law's own conventions: from rest far enough before
+  // D for the class's speed there (arrivalStep()'s) to have settled, then Psi from D on, until
+  // the run comes to rest or turns back. At each image: the distance to T and the motion then
+  // under way at the start of its command.
+  LearntMotion m;
+  const double keep = std::exp(-parameters_.network_lag_pole * parameters_.sample_period);
+  const std::size_t latency = static_cast<std::size_t>(parameters_.network_latency_samples);
+  const double key = networks_.deltaF3Keys()[k];
+  const double speed = class_steps_[k];
+  // Samples for a started motion to fall below 1e-4 of itself, within [1, 1000].
+  const double settle = keep <= 0.0   ? 1.0
+                        : keep >= 1.0 ? 1000.0
+                                      : std::clamp(std::ceil(std::log(1e-4) / std::log(keep)), 1.0, 1000.0);
+  double distance = distance_at_d_ - parameters_.target_distance + speed * (settle + latency + 1);
+  double under_way = 0.0;  // started, not executed
+  std::deque<std::pair<std::size_t, double>> issued;  // (start sample, step)
+  constexpr std::size_t kMaxSamples = 4000;
+  for (std::size_t n = 0; n < kMaxSamples; ++n)
+  {
+    double at_start = under_way;
+    for (std::size_t j = 1; j <= latency; ++j)
+    {
+      at_start *= keep;
+      for (const auto& [start, step] : issued)
+        if (start == n + j)
+          at_start += step;
+    }
+    const double f3 = area_at_distance_.evaluate(parameters_.target_distance + distance);
+    double step = speed;
+    if (f3 >= parameters_.f3_at_d)
+    {
+      if (!m.distance.empty() && !(distance < m.distance.back()))
+        break;  // turned back or at rest
+      m.distance.push_back(distance);
+      m.under_way.push_back(at_start);
+      step = std::clamp(networks_.step(f3, key), -parameters_.max_translation, parameters_.max_translation);
+    }
+    if (latency == 0)
+      under_way += step;
+    else
+      issued.emplace_back(n + latency, step);
+    distance -= (1.0 - keep) * under_way;
+    under_way *= keep;
+    while (!issued.empty() && issued.front().first == n + 1)
+    {
+      under_way += issued.front().second;
+      issued.pop_front();
+    }
+  }
+  learnt_motion_[k] = std::move(m);
 }
 
 double ServoController::equivalentArea(const estimation::FuzzyEstimate& e, double distance_to_target) const
@@ -627,6 +716,50 @@ ServoCommand ServoController::update(const features::QuadFeatures& f, const esti
   return act();
 }
 
+bool ServoController::withinTolerances(const estimation::FuzzyEstimate& e, double distance_to_target,
+                                       double scale) const
+{
+  const double angle = scale * parameters_.angle_tolerance;
+  // Where pitch and roll are actuated, they must have arrived too.
+  const bool level = !parameters_.pitch_and_roll_actuated ||
+                     (std::abs(e.alpha) < angle && std::abs(e.g_alpha) < angle && std::abs(e.gamma) < angle);
+  return level && distance_to_target < scale * parameters_.position_tolerance && std::abs(e.beta) < angle &&
+         std::abs(e.g_beta) < angle;
+}
+
+bool ServoController::contradictsArrival(const estimation::FuzzyEstimate& e)
+{
+  // ARRIVED holds while the images agree with it: the mean of the estimates of the last
+  // kArrivalWindow images since it (T as a vector, the signed angles; the camera is at rest,
+  // so their frames agree) within the tolerances. One image's quantisation or noise does not
+  // take it back; a camera that goes on moving does.
+  since_arrival_.push_back({ geometry_.target_now, e.beta, e.g_beta, e.alpha, e.g_alpha, e.gamma });
+  if (since_arrival_.size() > kArrivalWindow)
+    since_arrival_.pop_front();
+  if (since_arrival_.size() < kArrivalWindow)
+    return false;
+  ArrivalView mean;
+  for (const ArrivalView& v : since_arrival_)
+  {
+    mean.target += v.target / double(kArrivalWindow);
+    mean.beta += v.beta / double(kArrivalWindow);
+    mean.g_beta += v.g_beta / double(kArrivalWindow);
+    mean.alpha += v.alpha / double(kArrivalWindow);
+    mean.g_alpha += v.g_alpha / double(kArrivalWindow);
+    mean.gamma += v.gamma / double(kArrivalWindow);
+  }
+  estimation::FuzzyEstimate averaged = e;
+  averaged.beta = mean.beta;
+  averaged.g_beta = mean.g_beta;
+  averaged.alpha = mean.alpha;
+  averaged.g_alpha = mean.g_alpha;
+  averaged.gamma = mean.gamma;
+  const bool contradicted = !withinTolerances(averaged, mean.target.norm(), kArrivalContradiction);
+  if (contradicted)
+    since_arrival_.clear();
+  return contradicted;
+}
+
 bool ServoController::needsTrialStep() const
 {
   return observed_ == Observed::Moving && trial_ && status_.phase == ServoPhase::DToT;
@@ -651,6 +784,15 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
     // The distance to T counts negative past T, as the area then exceeds F3^T on the L path;
     // with a latency longer than the networks', where the camera will be that much later.
     status_.f3_equivalent = equivalentArea(e, geometry_.network_distance);
+  }
+  if (predicts() && status_.phase == ServoPhase::Arrived && seen && !parameters_.track && contradictsArrival(e))
+  {
+    // The predictive law arrives when its model says the motion has run out. Images that go on
+    // moving away contradict the model (a robot slower than it, a nudge): the servo takes up
+    // D->T again rather than report a place it has left. The paper's law arrives on two images
+    // within the tolerances with its motion still under way, as the paper's does, and keeps it.
+    previous_distance_.reset();
+    enter(ServoPhase::DToT);
   }
   const bool resting = status_.phase == ServoPhase::Idle || status_.phase == ServoPhase::Arrived;
   if (resting || !seen)
@@ -692,13 +834,9 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
                                           std::abs(left.pitch) < 0.5 * parameters_.angle_tolerance &&
                                           std::abs(left.roll) < 0.5 * parameters_.angle_tolerance
                                     : was_within;
-    // Where pitch and roll are actuated, they must have arrived too.
-    const bool level = !parameters_.pitch_and_roll_actuated ||
-                       (std::abs(e.alpha) < parameters_.angle_tolerance &&
-                        std::abs(e.g_alpha) < parameters_.angle_tolerance && std::abs(e.gamma) < parameters_.angle_tolerance);
-    if (settled && level && distance < parameters_.position_tolerance &&
-        std::abs(e.beta) < parameters_.angle_tolerance && std::abs(e.g_beta) < parameters_.angle_tolerance)
+    if (settled && withinTolerances(e, distance))
     {
+      since_arrival_.clear();
       enter(ServoPhase::Arrived);
       observed_ = Observed::Arrived;
       return status_;
@@ -806,8 +944,21 @@ ServoCommand ServoController::finish(std::optional<double> trial_step)
         networkStep(leads ? equivalentArea(e, (g.target_now + trackingLead(g) * target_motion_).norm() *
                                                   (g.before_target ? 1.0 : -1.0))
                           : status_.f3_equivalent);
+    std::optional<double> under_way;
+    if (predicts() && parameters_.credit_learnt_motion)
+    {
+      // Within a few arrival tolerances of T the estimate's noise is as large as the distance:
+      // crediting the networks' plant's motion there would chase it, one sample at a time, and
+      // never settle; there the model's motion is credited and the networks' step finishes.
+      const Eigen::Vector3d u = towardSquareThroughTarget(g);
+      const double fade = std::clamp((std::abs(g.network_distance) - 2.0 * parameters_.position_tolerance) /
+                                         (2.0 * parameters_.position_tolerance),
+                                     0.0, 1.0);
+      const double model = g.pending.dot(u);
+      under_way = model + fade * (learntMotionUnderWay(g.network_distance) - model);
+    }
     c = parameters_.track ? trackTarget(g, status_.approach_step)
-                          : approachAlongLine(g, towardSquareThroughTarget(g), status_.approach_step);
+                          : approachAlongLine(g, towardSquareThroughTarget(g), status_.approach_step, under_way);
   }
   status_.pitch_increment = c.rotation.x();
   // gamma: the square's roll seen from the camera, less the roll still under way.

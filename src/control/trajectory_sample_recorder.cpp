@@ -15,14 +15,20 @@ TrajectorySampleRecorder::Record TrajectorySampleRecorder::observe(const ServoSt
     previous_area_ = status.f3_equivalent;
   if (status.phase == ServoPhase::DToT && !in_d_to_t_)
   {
-    // D: the delta F3 identified here picks the desired trajectory F3^R of this approach.
     in_d_to_t_ = true;
-    crossed_ = false;
-    const learning::ClassBracket b = library_->bracket(status.delta_f3);
-    trajectory_class_ = b.upper_weight >= 0.5 ? b.upper : b.lower;
+    // An arrival the images took back resumes the same approach, on its clock since D.
+    if (!arrived_)
+    {
+      // D: the delta F3 identified here picks the desired trajectory F3^R of this approach.
+      crossed_ = false;
+      const learning::ClassBracket b = library_->bracket(status.delta_f3);
+      trajectory_class_ = b.upper_weight >= 0.5 ? b.upper : b.lower;
+    }
   }
   else if (status.phase != ServoPhase::DToT && status.phase != ServoPhase::Lost)
     in_d_to_t_ = false;
+  if (status.phase != ServoPhase::Lost)
+    arrived_ = status.phase == ServoPhase::Arrived;
 
   Record r;
   if (!in_d_to_t_)

@@ -101,9 +101,8 @@ ComparisonRun runFuzzy(ExperimentRig& rig, const ComparedController& controller,
   run.final_yaw_error = wrapAngle(last.camera.yaw - last.desired.yaw);
   run.final_angle_error = angleError(last.camera, last.desired);
   run.saturated_commands = servo.saturated_commands;
-  run.reported_arrival = std::any_of(servo.samples.begin(), servo.samples.end(), [](const ServoSample& s) {
-    return s.status.phase == control::ServoPhase::Arrived;
-  });
+  // What the servo reports at the end: an arrival it took back is not one.
+  run.reported_arrival = last.status.phase == control::ServoPhase::Arrived;
   return run;
 }
 

@@ -8,6 +8,8 @@
 #include <tuple>
 #include <utility>
 
+#include "fuzzy_visual_servo/control/settled_arrival.h"
+
 namespace fuzzy_visual_servo
 {
 namespace experiments
@@ -204,9 +206,12 @@ ServoMetrics servoMetrics(const std::vector<ServoSample>& samples, const Eigen::
     throw std::invalid_argument("servoMetrics: the servo never reached D->T (F3 stayed below F3^D)");
   const auto d = first_dt + std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(command_delay_samples),
                                                      samples.end() - 1 - first_dt);
-  const auto arrival = std::find_if(first_dt, samples.end(), [](const ServoSample& s) {
-    return s.status.phase == control::ServoPhase::Arrived;
-  });
+  // Arrived: the run ends in ARRIVED; from the first sample of that last stretch (an arrival
+  // the images took back does not count).
+  const auto arrived_at_end = [](const ServoSample& s) { return s.status.phase == control::ServoPhase::Arrived; };
+  const auto last_other = std::find_if_not(samples.rbegin(), samples.rend(), arrived_at_end);
+  const auto arrival = samples.back().status.phase != control::ServoPhase::Arrived ? samples.end()
+                                                                                   : last_other.base();
 
   ServoMetrics m;
   m.a = a;
@@ -300,14 +305,14 @@ ServoRun recordServo(ServoRunner& runner, const sim::CameraPose& start_pose, con
   run.start_pitch = start_pose.pitch;
   run.start_roll = start_pose.roll;
   runner.begin(start_pose);
-  std::size_t settling = 0;
+  control::SettledArrival settled(options.settle_samples);
   while (run.samples.size() < options.max_samples)
   {
     run.samples.push_back(runner.step());
     const ServoSample& s = run.samples.back();
     if (s.index == 1 && !s.features_valid && !runner.rig().faults().settings().any())
       throw std::invalid_argument("start " + describePose(start_pose) + ": the target is not detected in the first image");
-    if (s.status.phase == control::ServoPhase::Arrived && settling++ >= options.settle_samples &&
+    if (settled.add(s.status.phase == control::ServoPhase::Arrived) &&
         (!options.library || referenceEnded(run.samples, *options.library)))
       break;
   }

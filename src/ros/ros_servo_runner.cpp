@@ -9,6 +9,7 @@
 #include <std_srvs/Trigger.h>
 
 #include "fuzzy_visual_servo/ResetCamera.h"
+#include "fuzzy_visual_servo/control/settled_arrival.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 #include "fuzzy_visual_servo/ros/spin_until.h"
 #include "fuzzy_visual_servo/sim/target_object.h"
@@ -117,17 +118,16 @@ RosServoRun RosServoRunner::servoFrom(const sim::CameraPose& start_pose)
   // Until ARRIVED plus settle_samples, max_samples, or the controller's stop (IDLE: a learning
   // trial ends so).
   std::vector<ServoState::ConstPtr> run;
-  std::size_t arrived_samples = 0;
+  control::SettledArrival settled(options_.settle_samples);
   bool stopped = false, stalled = false;
   ros::WallTime last_progress = ros::WallTime::now();
   const auto finished = [&] {
     const std::size_t before = run.size();
     for (const ServoState::ConstPtr& m : states_)
-      if (m->header.stamp > run_start && run.size() < options_.max_samples &&
-          arrived_samples <= options_.settle_samples && !stopped)
+      if (m->header.stamp > run_start && run.size() < options_.max_samples && !settled.settled() && !stopped)
       {
         run.push_back(m);
-        arrived_samples += m->phase == ServoState::ARRIVED ? 1 : 0;
+        settled.add(m->phase == ServoState::ARRIVED);
         stopped = m->phase == ServoState::IDLE;
       }
     states_.clear();
@@ -135,7 +135,7 @@ RosServoRun RosServoRunner::servoFrom(const sim::CameraPose& start_pose)
     if (run.size() > before)
       last_progress = now;
     stalled = !run.empty() && (now - last_progress).toSec() > options_.stall_timeout;
-    return run.size() >= options_.max_samples || arrived_samples > options_.settle_samples || stopped || stalled;
+    return run.size() >= options_.max_samples || settled.settled() || stopped || stalled;
   };
   const bool complete = spinUntil(finished, options_.wall_timeout);
   // Nothing idle after the run: the robot rests where it ended, and a recording ends with it.

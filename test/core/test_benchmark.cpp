@@ -212,6 +212,14 @@ protected:
   {
     sim::Scenario scenario = sim::loadScenario(kSource + "/config/scenario_paper.yaml");
     scenario.timing.command_delay_samples = delay;
+    return runOn(scenario, late, count, network, adjust);
+  }
+
+  /// The same on `scenario`'s plant.
+  BenchmarkStatistics runOn(const sim::Scenario& scenario, int late, std::size_t count,
+                            const std::string& network = "learned",
+                            const std::function<void(control::ServoParameters&)>& adjust = nullptr) const
+  {
     auto rig = test_support::makeRig(scenario);
     control::ServoParameters law = control::applyLawFile(kSource + "/config/law_predictive.yaml",
                                                          rig->servoParameters(library->fullSpeedF3AtD()));
@@ -258,22 +266,51 @@ TEST_F(PlantLatency, APlantWithAnotherCommandDelayArrivesWithTheShippedTablesWhe
 TEST_F(PlantLatency, ALawToldTheWrongDelayFailsOnThatPlant)
 {
   // The metric can fail: two samples of command delay, the law told one (and not reading the
-  // images' age, which is 0 here) fails most starts; told two, it arrives.
+  // images' age, which is 0 here) flies past T by millimetres and takes longer (its arrivals,
+  // revoked while the images disagree, come late); told two, it stops within the tolerance.
   const BenchmarkStatistics wrong =
       run(2, 0, 10, "learned", [](control::ServoParameters& p) { p.command_delay_samples = 1; });
-  EXPECT_LE(wrong.successes, 7u);
-  EXPECT_GE(run(2, 0, 10).successes, 9u);
+  const BenchmarkStatistics told = run(2, 0, 10);
+  EXPECT_GE(told.successes, 9u);
+  EXPECT_LE(told.overshoot_max, 1e-3);
+  EXPECT_GT(wrong.overshoot_max, 3e-3);
+  EXPECT_GT(wrong.samples_median, told.samples_median + 3.0);
+}
+
+TEST_F(PlantLatency, ARobotWithAnotherLagArrivesWithTheShippedTablesAndModel)
+{
+  // Issue 22's mismatch goal: the lag pole halved or doubled, the law modelling the tables'
+  // plant (6.5/s, not told). With the shipped tables this was 51 and 60 of 100: crediting the
+  // motion under way as the networks' plant had it (credit_learnt_motion) lets the servo close
+  // the last millimetres from rest; without it (its ablation) a slow robot overshoots and comes
+  // to rest where the networks' step vanishes, millimetres before T.
+  sim::Scenario slow = sim::loadScenario(kSource + "/config/scenario_paper.yaml");
+  slow.motion.lag_pole = slow.motion.rotation_lag_pole = 3.25;
+  sim::Scenario fast = slow;
+  fast.motion.lag_pole = fast.motion.rotation_lag_pole = 13.0;
+  const auto tables_model = [](control::ServoParameters& p) { p.lag_pole = 6.5; };
+  EXPECT_GE(runOn(slow, 0, 10, "learned", tables_model).successes, 9u);
+  EXPECT_GE(runOn(fast, 0, 10, "learned", tables_model).successes, 9u);
+  const BenchmarkStatistics ablated = runOn(slow, 0, 10, "learned", [&](control::ServoParameters& p) {
+    tables_model(p);
+    p.credit_learnt_motion = false;
+  });
+  EXPECT_LE(ablated.successes, 7u);
+  // The credit does not replace the networks: with every weight 11 mm it flies into the square.
+  EXPECT_EQ(runOn(slow, 0, 4, "constant:11", tables_model).successes, 0u);
 }
 
 TEST_F(PlantLatency, TheLearntNetworksAndTheirHorizonAreWhatServesAtAnotherLatency)
 {
   // Ablation of what the latency model adds: Psi evaluated on the image's own area instead of
   // the area the networks' one-sample plant would have shown (network_latency_samples = the
-  // plant's latency) fails on a two-sample plant; with the horizon but every weight 11 mm
+  // plant's latency) overshoots T on a two-sample plant and arrives later; with the horizon but every weight 11 mm
   // instead of the learnt networks the camera flies into the square. The networks serve.
   const BenchmarkStatistics no_horizon =
       run(2, 0, 10, "learned", [](control::ServoParameters& p) { p.network_latency_samples = 2; });
-  EXPECT_LE(no_horizon.successes, 7u);
+  const BenchmarkStatistics horizon = run(2, 0, 10);
+  EXPECT_GT(no_horizon.overshoot_max, 3.0 * horizon.overshoot_max);
+  EXPECT_GT(no_horizon.samples_median, horizon.samples_median);
   EXPECT_EQ(run(2, 0, 4, "constant:11").successes, 0u);
 }
 

@@ -31,6 +31,16 @@ fvs::learning::FmfnnSet networks()
   return fvs::learning::FmfnnSet({ 500.0 }, { fvs::learning::Fmfnn::initial(f3_d, f3_t, 0.011, {}) });
 }
 
+/// Feeds the same image until ARRIVED, at most 20 times; the phase reached.
+ServoPhase updateUntilArrived(ServoController& c, const fvs::features::QuadFeatures& f,
+                              const fvs::estimation::FuzzyEstimate& e)
+{
+  ServoPhase phase = c.phase();
+  for (int i = 0; i < 20 && phase != ServoPhase::Arrived; ++i)
+    phase = c.update(f, e).status.phase;
+  return phase;
+}
+
 class ControlTest : public ::testing::Test
 {
 protected:
@@ -125,10 +135,7 @@ TEST_F(ControlTest, AtTheTargetItArrivesAndStops)
 {
   controller_.start();
   auto [f, e] = view(kTarget, 0.0, 0.0);
-  ServoPhase phase = ServoPhase::Idle;
-  for (int i = 0; i < 20 && phase != ServoPhase::Arrived; ++i)
-    phase = controller_.update(f, e).status.phase;
-  EXPECT_EQ(phase, ServoPhase::Arrived);
+  EXPECT_EQ(updateUntilArrived(controller_, f, e), ServoPhase::Arrived);
   EXPECT_EQ(controller_.update(f, e).increment.translation.norm(), 0.0);
 }
 
@@ -143,14 +150,59 @@ TEST_F(ControlTest, TheStepIsTheNetworksAloneWithNoCapAtT)
     p.law = law;
     ServoController constant(fvs::learning::constantFmfnnSet(networks(), 0.011), rangeTable(), p);
     ServoController learnt(networks(), rangeTable(), p);
+    p.credit_learnt_motion = false;
+    ServoController uncredited(networks(), rangeTable(), p);
     auto [f, e] = view(kTarget + 0.002, 0.0, 0.0);
     constant.start();
     learnt.start();
+    uncredited.start();
     const auto c = constant.update(f, e);
     EXPECT_EQ(c.status.phase, ServoPhase::DToT);
     EXPECT_NEAR(c.increment.translation.z(), 0.011, 1e-12) << fvs::control::toString(law);
-    EXPECT_NEAR(learnt.update(f, e).increment.translation.z(), networks().step(f.f3, 0.0), 1e-9)
+    // At rest the predictive law adds the motion the networks' plant had under way 2 mm before
+    // T (for these untrained networks, which overshoot on their plant, more than 2 mm); the
+    // paper's law, and the predictive law without that credit, command the network's step.
+    const double step = learnt.update(f, e).increment.translation.z();
+    if (law == fvs::control::ControlLaw::Paper)
+      EXPECT_NEAR(step, networks().step(f.f3, 0.0), 1e-9);
+    else
+      EXPECT_GT(step, networks().step(f.f3, 0.0) + 1e-3);
+    EXPECT_NEAR(uncredited.update(f, e).increment.translation.z(), networks().step(f.f3, 0.0), 1e-9)
         << fvs::control::toString(law);
+  }
+}
+
+TEST_F(ControlTest, AnArrivalTheImagesContradictIsTakenBack)
+{
+  // The predictive law's ARRIVED holds while the mean of the last three images since it is
+  // within 1.5 times the tolerances: one image off T is noise; images that stay off mean the camera moved
+  // on (a robot slower than the model): D->T again, and it commands a motion. The paper's law
+  // keeps the paper's arrival.
+  for (const fvs::control::ControlLaw law : { fvs::control::ControlLaw::Paper, fvs::control::ControlLaw::Predictive })
+  {
+    SCOPED_TRACE(fvs::control::toString(law));
+    fvs::control::ServoParameters p = parameters();
+    p.law = law;
+    ServoController c(networks(), rangeTable(), p);
+    c.start();
+    auto [at_f, at_e] = view(kTarget, 0.0, 0.0);
+    ASSERT_EQ(updateUntilArrived(c, at_f, at_e), ServoPhase::Arrived);
+    auto [off_f, off_e] = view(kTarget + 0.0009, 0.0, 0.0);  // three times the 0.3 mm tolerance
+    EXPECT_EQ(c.update(off_f, off_e).status.phase, ServoPhase::Arrived) << "one image off";
+    EXPECT_EQ(c.update(at_f, at_e).status.phase, ServoPhase::Arrived) << "back within";
+    EXPECT_EQ(c.update(at_f, at_e).status.phase, ServoPhase::Arrived) << "a mean of 0.3 mm over three";
+    EXPECT_EQ(c.update(off_f, off_e).status.phase, ServoPhase::Arrived);
+    const auto last = c.update(off_f, off_e);
+    if (law == fvs::control::ControlLaw::Paper)
+    {
+      EXPECT_EQ(last.status.phase, ServoPhase::Arrived);
+      EXPECT_EQ(last.increment.translation.norm(), 0.0);
+    }
+    else
+    {
+      EXPECT_EQ(last.status.phase, ServoPhase::DToT) << "a mean of 0.6 mm over three";
+      EXPECT_GT(last.increment.translation.z(), 0.0);
+    }
   }
 }
 
@@ -257,8 +309,13 @@ TEST_F(ControlTest, PitchOfEquationTwentyThreeIsComputedButNotCommandedOnTheScar
 {
   auto [f, e] = view(kTarget + 0.01, 0.0, 0.0);
   e.g_alpha = 0.02;  // the square's centre below the optical axis
-  controller_.start();
-  const auto scara = controller_.update(f, e);
+  // The translation is the network's step alone here: these untrained networks' credited
+  // motion reaches the 11 mm limit, past T, where Eq. (23) turns the other way.
+  fvs::control::ServoParameters network_only = parameters();
+  network_only.credit_learnt_motion = false;
+  ServoController controller(networks(), rangeTable(), network_only);
+  controller.start();
+  const auto scara = controller.update(f, e);
   ASSERT_EQ(scara.status.phase, ServoPhase::DToT);
   // Eq. (23): turn the line of sight down toward it, a negative rotation about camera x.
   EXPECT_LT(scara.status.pitch_increment, 0.0);
@@ -354,6 +411,18 @@ TEST(TrajectorySampleRecorder, RecordsBeginWhereTheNetworksAreaCrossesFThreeDAnd
   ASSERT_TRUE(after_gap.sample);
   EXPECT_EQ(after_gap.sample->t, 2u);
   EXPECT_NEAR(after_gap.sample->f3_reference, t.referenceSinceCrossing(2.25), 1e-9);
+  // ARRIVED records nothing; an arrival the images take back resumes the same approach on its
+  // clock since D (not a second D at t = 0, which the retraining would refuse).
+  EXPECT_FALSE(recorder.observe(status(ServoPhase::Arrived, 11300.0), 1.80, 1).sample);
+  const auto resumed = recorder.observe(status(ServoPhase::DToT, 11250.0), 1.96, 1);
+  ASSERT_TRUE(resumed.sample);
+  EXPECT_EQ(resumed.sample->t, 4u);
+  // A new servo (A->D first) finds a new D.
+  recorder.observe(status(ServoPhase::AToD, 9000.0), 2.12, 2);
+  recorder.observe(status(ServoPhase::DToT, 9700.0), 2.28, 2);
+  const auto again = recorder.observe(status(ServoPhase::DToT, 10100.0), 2.44, 2);
+  ASSERT_TRUE(again.sample);
+  EXPECT_EQ(again.sample->t, 0u);
 }
 
 TEST(ControlLaw, NamesParseBackAndOthersAreRefused)

@@ -290,22 +290,22 @@ TEST_F(FreeCameraServo, TheLearntNetworksAreWhatApproachesOnTheFreeCameraToo)
 TEST_F(FreeCameraServo, PendingPitchAndRollAreWhatLevelThePredictiveLaw)
 {
   // Ablation of the predictive law's model of the pitch and roll under way: taking them as
-  // executed at once, it declares arrival while the pitch still moves, and ends 0.17-0.93 deg
-  // off (measured) where the model ends within 0.05 deg, from every start.
+  // executed at once, it declares arrival while the pitch still moves. Before an arrival the
+  // images contradict was taken back, it ended 0.17-0.93 deg off (measured); now the images
+  // take those arrivals back, and it arrives for good later than the model does, from every
+  // start (measured: 29-43 samples against 21-34).
   const std::vector<sim::CameraPose> starts = experiments::testStarts(rig->scenario());
   control::ServoParameters without = law("predictive");
   without.model_pending_pitch_and_roll = false;
-  double ablated_sum = 0.0;
   for (std::size_t i = 0; i < starts.size(); ++i)
   {
     SCOPED_TRACE("start A" + std::to_string(i + 1));
     const experiments::ServoMetrics modelled = servo(starts[i], law("predictive")).metrics;
     const experiments::ServoMetrics ablated = servo(starts[i], without).metrics;
     EXPECT_LT(modelled.finalAngleError(), 0.3 * kDegree);
-    EXPECT_GT(ablated.finalAngleError(), 3.0 * modelled.finalAngleError());
-    ablated_sum += ablated.finalAngleError();
+    ASSERT_TRUE(modelled.arrived && ablated.arrived);
+    EXPECT_GT(ablated.samples_to_arrive, modelled.samples_to_arrive);
   }
-  EXPECT_GT(ablated_sum / double(starts.size()), 0.3 * kDegree) << "the ablation no longer misses the goal";
 }
 
 TEST_F(FreeCameraServo, PredictiveLawLevelsSoonerThanThePapers)

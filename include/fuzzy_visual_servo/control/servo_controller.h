@@ -4,6 +4,7 @@
 #include <memory>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -91,6 +92,18 @@ struct ServoParameters
   /// that many samples before the command starts (docs/paper_notes.md, "A law that follows the
   /// plant"); [0, kMaxCommandDelaySamples] [samples].
   int network_latency_samples = 1;
+  /// The lag pole of the plant the networks were learnt on (the tables' plant:, the shipped
+  /// ones' 6.5) [1/s]: with it and network_latency_samples the predictive law runs the networks
+  /// on their own plant once, along the L path, for the motion that plant has under way at
+  /// each distance to T (the "learnt motion", see credit_learnt_motion).
+  double network_lag_pole = 6.5;
+  /// The predictive law credits the motion under way along the line to T as the networks'
+  /// plant had it under way at that distance, instead of as the model says it is: the networks
+  /// learnt their steps with that motion in flight, so a robot with less under way (at rest
+  /// after an overshoot, a slower lag) still closes to T instead of resting where the networks'
+  /// step vanishes, a few mm before it (docs/paper_notes.md, "The motion the networks learnt
+  /// with"). Off only for its ablation; not a ROS parameter.
+  bool credit_learnt_motion = true;
   /// The predictive law's model of the pitch and roll still under way, where they are actuated
   /// (docs/paper_notes.md, Eq. 23). Off only for its ablation: the model then takes them as
   /// executed at once, as it did before the free camera (the pitch rang and ended 0.85-0.93 deg
@@ -101,6 +114,13 @@ struct ServoParameters
 /// The largest age of an image the model looks back over [samples]; an older image is taken
 /// as this old.
 constexpr std::size_t kMaxImageAgeSamples = 10;
+/// The images after an arrival whose mean estimate must stay within the tolerances for the
+/// arrival to hold (ServoController leaves ARRIVED for D->T otherwise).
+constexpr std::size_t kArrivalWindow = 3;
+/// ... within this many times the tolerances: the margin between arriving and leaving, so that
+/// the estimate's scatter at rest (about 0.1 mm with the paper's image noise) does not take back
+/// an arrival it made (hysteresis).
+constexpr double kArrivalContradiction = 1.5;
 
 /// What the controller knows after a sample, for ServoState and the experiments.
 struct ServoStatus
@@ -326,13 +346,27 @@ private:
   double trackingLead(const Geometry& g) const;
   bool predicts() const { return parameters_.law == ControlLaw::Predictive; }
   void identifyApproach(double distance_to_target);
-  bool atRest(double distance_to_target) const;
+  /// Whether the images since ARRIVED, this one included, contradict it.
+  bool contradictsArrival(const estimation::FuzzyEstimate& e);
+  /// The estimate within `scale` times the arrival tolerances (distance, yaw and gaze; pitch
+  /// and roll where actuated).
+  bool withinTolerances(const estimation::FuzzyEstimate& e, double distance_to_target, double scale = 1.0) const;
   CameraIncrement approachAlongLineOfSight(const Geometry& g) const;
-  CameraIncrement approachAlongLine(const Geometry& g, const Eigen::Vector3d& direction, double step) const;
+  /// `under_way`: the motion along `direction` credited as under way (the model's when unset).
+  CameraIncrement approachAlongLine(const Geometry& g, const Eigen::Vector3d& direction, double step,
+                                    std::optional<double> under_way = std::nullopt) const;
   CameraIncrement trackTarget(const Geometry& g, double step) const;
   double equivalentArea(const estimation::FuzzyEstimate& e, double distance_to_target) const;
   double networkStep(double f3);
   double arrivalStep() const;
+  /// A quantity of each class, blended over the two classes Eq. (12) brackets as it blends the networks.
+  double blendedOverClasses(const std::function<double(std::size_t)>& of_class) const;
+  /// The motion along the line to T the networks' plant had under way at the start of a
+  /// command answering an image this far from T [m], blended over the classes as Eq. (12)
+  /// blends the networks.
+  double learntMotionUnderWay(double distance_to_target) const;
+  /// Runs the networks of class `k` on their own plant along the L path (see learnt_motion_).
+  void learnMotionUnderWay(std::size_t k);
   double closingAt(double delta_f3) const;
   Eigen::Vector3d towardSquareThroughTarget(const Geometry& g) const;
   void estimateTargetMotion(Geometry& g);
@@ -355,7 +389,23 @@ private:
   double distance_at_d_ = 0.0;  ///< Z at F3^D on the L path, from the range table [m]
   std::optional<double> previous_distance_;  ///< estimated distance to T at the last image seen [m]
   std::size_t samples_since_previous_ = 1;   ///< visual samples from that image to the next one
+  /// What an image since ARRIVED estimates: T in its camera frame [m], the angles [rad].
+  struct ArrivalView
+  {
+    Eigen::Vector3d target = Eigen::Vector3d::Zero();
+    double beta = 0.0, g_beta = 0.0, alpha = 0.0, g_alpha = 0.0, gamma = 0.0;
+  };
+  std::deque<ArrivalView> since_arrival_;  ///< the last kArrivalWindow of them
   std::vector<double> class_steps_;  ///< per class, the closing distance per sample it passed D with [m]
+  /// Per class, the networks run on their own plant along the L path from D (the predictive
+  /// law): the distance to T at each image [m] (decreasing) and the motion along the path then
+  /// under way at the start of its command [m].
+  struct LearntMotion
+  {
+    std::vector<double> distance;
+    std::vector<double> under_way;
+  };
+  std::vector<LearntMotion> learnt_motion_;
   std::uint64_t sample_ = 0;  ///< visual samples since begin()
   /// The started motion at each of the last samples, the newest (sample_) last.
   std::deque<StartedMotion> history_ = std::deque<StartedMotion>(1);  ///< never empty

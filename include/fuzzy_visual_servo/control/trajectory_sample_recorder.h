@@ -47,6 +47,7 @@ public:
   {
     in_d_to_t_ = false;
     crossed_ = false;
+    arrived_ = false;
     previous_area_.reset();
   }
 
@@ -55,6 +56,7 @@ private:
   double period_;
   bool in_d_to_t_ = false;
   bool crossed_ = false;
+  bool arrived_ = false;  ///< the last phase but Lost was ARRIVED
   double time_at_crossing_ = 0.0;  ///< of the first image past the crossing [s]
   double crossing_offset_ = 0.0;   ///< samples from the crossing to that image, in [0, 1)
   std::optional<double> previous_area_;  ///< network-input area of the last status seen [px^2]
