@@ -9,9 +9,10 @@
 // features, estimate, camera_motion, servo_state, trajectory_samples (D->T only, numbered as the
 // ServoController numbers them), the latched reference_trajectories, and the simulator's
 // ground_truth/camera_pose and ground_truth/object_pose at each image. Deterministic: the same
-// tables and scenario give a byte-identical bag. Regenerate from the repository root with
-//
-//     .ws/devel/lib/fuzzy_visual_servo/make_retrain_playback_bag --out-dir test/data --force
+// tables and scenario give a byte-identical bag. Regenerate it from the repository root as
+// docs/record_retrain.md (section 4) says: with --rules-dir test/data/retrain_playback into a
+// temporary folder, then copy the bag; --out-dir test/data --force writes a new snapshot of
+// config/rules/ beside it.
 #include <filesystem>
 #include <iostream>
 
