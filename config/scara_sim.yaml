@@ -21,11 +21,14 @@ start_paused: false
 drop_probability: 0.0
 # Every image is published this many visual samples late, with its own stamp [samples].
 delay_samples: 0
+# Every image a further random 0..jitter_ms late, with its own stamp; published in the visual
+# sample it arrives in [ms].
+jitter_ms: 0.0
 # Chance the previous image (same stamp and pixels) is published again instead of the new one [1].
 repeat_probability: 0.0
 # The square is hidden from this image on, counted from 1 after a reset; 0 = never [images].
 occlusion_start: 0
 # ... for this many images; -1 = for good [images].
 occlusion_samples: 1
-# Seed of the drop and repeat draws.
+# Seed of the drop, repeat and jitter draws.
 fault_seed: 1

@@ -139,7 +139,10 @@ SessionSample ServoSession::update(const features::QuadFeatures& features, const
   }
   controller_.skipSamples(out.missed_samples);
   last_time_ = time;
-  const double age = std::isfinite(now) ? std::round((now - time) / parameters_.sample_period) : 0.0;
+  // The whole visual samples the image missed: a command computed within the sample its image
+  // was taken in still starts on schedule, and one a sample late starts a sample late (1e-6
+  // absorbs the rounding of K T / T).
+  const double age = std::isfinite(now) ? std::floor((now - time) / parameters_.sample_period + 1e-6) : 0.0;
   const ServoStatus& observed = controller_.observe(
       features, estimate, static_cast<std::size_t>(std::clamp(age, 0.0, static_cast<double>(kMaxImageAgeSamples))));
   std::optional<learning::TrajectorySample> learnt;

@@ -39,6 +39,7 @@ ExperimentRig::ExperimentRig(const sim::Scenario& scenario, const std::string& u
                     : std::nullopt)
   , estimator_(std::move(tables), estimation::EstimatorParameters())
 {
+  faults_.setVisualPeriod(scenario.timing.visual_period);
 }
 
 double ExperimentRig::targetDistance() const

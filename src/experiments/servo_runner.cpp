@@ -64,7 +64,9 @@ ServoSample ServoRunner::step()
   if (o.delivered)
   {
     const auto start = std::chrono::steady_clock::now();
-    out = session_.update(o.features, o.estimate, o.sample.time, s.time);
+    // The image reaches the servo its delivery delay after its exposure (a delay or jitter
+    // fault), within this sample or at its start.
+    out = session_.update(o.features, o.estimate, o.sample.time, o.sample.time + o.sample.delivery_delay);
     s.compute_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   }
   else

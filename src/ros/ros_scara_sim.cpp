@@ -134,19 +134,21 @@ void RosScaraSim::configure(const ScaraSimConfig& c)
   sim::FaultSettings faults;
   faults.drop_probability = c.drop_probability;
   faults.delay_samples = c.delay_samples;
+  faults.jitter_ms = c.jitter_ms;
   faults.repeat_probability = c.repeat_probability;
   faults.occlusion_start = c.occlusion_start;
   faults.occlusion_samples = c.occlusion_samples;
   faults.seed = static_cast<std::uint64_t>(c.fault_seed);
+  faults_.setVisualPeriod(sim_->scenario().timing.visual_period);
   faults_.setSettings(faults);  // first: it refuses (throws) before anything has changed
   sim::RenderSettings render = sim_->renderer().settings();
   render.noise_sigma = c.noise_sigma;
   render.blur_sigma = c.blur_sigma;
   sim_->renderer().setSettings(render);
   if (faults.any())
-    ROS_WARN_NAMED(name_, "camera faults on: drop %.2f, delay %d, repeat %.2f, occlusion %d from image %d",
-                   faults.drop_probability, faults.delay_samples, faults.repeat_probability, faults.occlusion_samples,
-                   faults.occlusion_start);
+    ROS_WARN_NAMED(name_, "camera faults on: drop %.2f, delay %d, jitter %.1f ms, repeat %.2f, occlusion %d from image %d",
+                   faults.drop_probability, faults.delay_samples, faults.jitter_ms, faults.repeat_probability,
+                   faults.occlusion_samples, faults.occlusion_start);
   real_time_factor_ = c.real_time_factor;
   command_timeout_ = c.command_timeout;
 }

@@ -1,6 +1,8 @@
 #include "fuzzy_visual_servo/sim/camera_faults.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -52,6 +54,7 @@ void validateFaultSettings(const FaultSettings& s, const std::string& what)
   requireRange(s.drop_probability, 0.0, 0.9, what, "drop_probability");
   requireRange(s.repeat_probability, 0.0, 0.9, what, "repeat_probability");
   requireRange(s.delay_samples, 0, 10, what, "delay_samples [visual samples]");
+  requireRange(s.jitter_ms, 0.0, 2000.0, what, "jitter_ms [ms]");
   requireRange(s.occlusion_start, 0, 1e6, what, "occlusion_start [visual samples]");
   if (s.occlusion_start > 0 && s.occlusion_samples != -1)
     requireRange(s.occlusion_samples, 1, 10000, what, "occlusion_samples [visual samples] (-1 = for good)");
@@ -62,7 +65,7 @@ FaultSettings parseFaultSpec(const std::string& spec, RenderSettings* render)
   FaultSettings s;
   RenderSettings r = render ? *render : RenderSettings();
   if (spec.empty())
-    throw std::invalid_argument("fault '': empty, expected key=value,... (drop, delay, repeat, occlude, noise, blur, seed)");
+    throw std::invalid_argument("fault '': empty, expected key=value,... (drop, delay, jitter, repeat, occlude, noise, blur, seed)");
   std::istringstream in(spec);
   std::string item;
   std::set<std::string> seen;
@@ -70,7 +73,7 @@ FaultSettings parseFaultSpec(const std::string& spec, RenderSettings* render)
   {
     const std::size_t eq = item.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw std::invalid_argument("fault '" + item + "': expected key=value (drop, delay, repeat, occlude, noise, blur, seed)");
+      throw std::invalid_argument("fault '" + item + "': expected key=value (drop, delay, jitter, repeat, occlude, noise, blur, seed)");
     const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
     // Issue 26: "drop=0.1,drop=0.2" was the last one's without a word.
     if (!seen.insert(key).second)
@@ -81,6 +84,8 @@ FaultSettings parseFaultSpec(const std::string& spec, RenderSettings* render)
       s.repeat_probability = parseNumber(key, value);
     else if (key == "delay")
       s.delay_samples = parseCount(key, value);
+    else if (key == "jitter")
+      s.jitter_ms = parseNumber(key, value);
     else if (key == "seed")
     {
       const double seed = parseNumber(key, value);
@@ -114,7 +119,7 @@ FaultSettings parseFaultSpec(const std::string& spec, RenderSettings* render)
       }
     }
     else
-      throw std::invalid_argument("fault '" + key + "': unknown (drop, delay, repeat, occlude, noise, blur, seed)");
+      throw std::invalid_argument("fault '" + key + "': unknown (drop, delay, jitter, repeat, occlude, noise, blur, seed)");
   }
   validateFaultSettings(s, "fault '" + spec + "'");
   if (render)
@@ -134,9 +139,18 @@ void CameraFaults::setSettings(const FaultSettings& settings)
   reset();
 }
 
+void CameraFaults::setVisualPeriod(double seconds)
+{
+  if (!(seconds > 0.0) || !std::isfinite(seconds))
+    throw std::invalid_argument("camera faults: visual period " + std::to_string(seconds) +
+                                " s: must be positive and finite");
+  visual_period_ = seconds;
+}
+
 void CameraFaults::reset()
 {
   random_.seed(settings_.seed);
+  jitter_random_.seed(settings_.seed ^ 0x9e3779b97f4a7c15ULL);
   in_flight_.clear();
   last_sent_.reset();
   d_exposure_.reset();
@@ -176,20 +190,46 @@ std::optional<VisualSample> CameraFaults::deliver(VisualSample exposure)
   const bool repeat = uniform(random_) < settings_.repeat_probability;
   if (drop)
     ++counts_.dropped;
-  else if (repeat && last_sent_)
-  {
-    ++counts_.repeated;
-    in_flight_.emplace_back(number, *last_sent_);
-  }
   else
   {
-    last_sent_ = exposure;
-    in_flight_.emplace_back(number, std::move(exposure));
+    // Late by the delay's whole samples and the jitter's draw; within the sample it arrives in
+    // when that is under a period (a whole multiple counts as that many samples: 1e-9 absorbs
+    // the rounding of K T / T).
+    double late = settings_.delay_samples * visual_period_;
+    if (settings_.jitter_ms > 0.0)
+      late += std::uniform_real_distribution<double>(0.0, 1e-3 * settings_.jitter_ms)(jitter_random_);
+    InFlight f;
+    f.number = number;
+    f.due = number + static_cast<std::size_t>(std::floor(late / visual_period_ + 1e-9));
+    f.arrival = exposure.time + late;
+    if (repeat && last_sent_)
+    {
+      ++counts_.repeated;
+      f.image = *last_sent_;
+    }
+    else
+    {
+      last_sent_ = exposure;
+      f.image = std::move(exposure);
+    }
+    in_flight_.push_back(std::move(f));
   }
-  if (in_flight_.empty() || in_flight_.front().first + static_cast<std::size_t>(settings_.delay_samples) > number)
+  // In the order put on the link (one that arrives before an earlier one waits for it); of
+  // those due by now, the servo takes the newest.
+  std::optional<InFlight> due;
+  double arrival = -std::numeric_limits<double>::infinity();
+  while (!in_flight_.empty() && in_flight_.front().due <= number)
+  {
+    if (due)
+      ++counts_.overtaken;
+    due = std::move(in_flight_.front());
+    in_flight_.pop_front();
+    arrival = std::max(arrival, due->arrival);
+  }
+  if (!due)
     return std::nullopt;
-  VisualSample out = std::move(in_flight_.front().second);
-  in_flight_.pop_front();
+  VisualSample out = std::move(due->image);
+  out.delivery_delay = arrival - out.time;
   ++counts_.delivered;
   return out;
 }

@@ -231,6 +231,7 @@ protected:
                              options.comparison);
     sim::FaultSettings faults;
     faults.delay_samples = late;
+    faults.jitter_ms = jitter_ms;
     rig->setFaults(faults);
     BenchmarkStarts starts;
     if (count == 0)
@@ -242,6 +243,7 @@ protected:
 
   std::optional<learning::FmfnnSetFile> learned;
   std::optional<learning::TrajectoryLibrary> library;
+  double jitter_ms = 0.0;  ///< the runs' jitter fault [ms]
 };
 
 TEST_F(PlantLatency, ImagesThatArriveLateAreActedOnAsLateAndTheServoArrives)
@@ -252,6 +254,25 @@ TEST_F(PlantLatency, ImagesThatArriveLateAreActedOnAsLateAndTheServoArrives)
   EXPECT_GE(late.successes, 9u);
   EXPECT_EQ(late.false_arrivals, 0u);
   EXPECT_GE(run(1, 2, 0).successes, 4u) << "two samples late, A1..A4";
+}
+
+TEST_F(PlantLatency, JitterWithinASampleChangesNothingAndWholeSamplesLateAreActedOnAsLate)
+{
+  // Issue 22's jitter=MS: each image a random 0..MS ms late, stamped with its exposure. An image
+  // that arrives within its own sample has its command start on schedule: the age, rounded
+  // down, is 0, and the runs are those without jitter (rounded to the nearest, as before, an
+  // image 80-160 ms late was taken a whole sample late: median 26 samples against 21 over 100
+  // seeded starts, measured). Up to 1.5 samples late, the late ones are acted on as late.
+  const BenchmarkStatistics on_time = run(1, 0, 10);
+  jitter_ms = 160.0;
+  const BenchmarkStatistics within = run(1, 0, 10);
+  EXPECT_EQ(within.successes, on_time.successes);
+  EXPECT_EQ(within.samples_median, on_time.samples_median);
+  EXPECT_EQ(within.final_error_max, on_time.final_error_max);
+  jitter_ms = 240.0;
+  const BenchmarkStatistics beyond = run(1, 0, 10);
+  EXPECT_GE(beyond.successes, 9u);
+  EXPECT_EQ(beyond.false_arrivals, 0u);
 }
 
 TEST_F(PlantLatency, APlantWithAnotherCommandDelayArrivesWithTheShippedTablesWhenTheLawKnowsIt)

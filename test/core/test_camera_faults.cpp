@@ -124,6 +124,65 @@ TEST(CameraFaults, ADelayedImageArrivesExactlyKSamplesLateWithItsOwnStamp)
   }
 }
 
+TEST(CameraFaults, AJitteredImageArrivesInTheSampleItsLatenessReachesWithItsOwnStamp)
+{
+  // Periods of 1 s (the exposures' times are 1, 2, ...): jitter up to 1.5 samples.
+  sim::FaultSettings s;
+  s.jitter_ms = 1500.0;
+  s.seed = 3;
+  sim::CameraFaults faults(s);
+  faults.setVisualPeriod(1.0);
+  const int n = 2000;
+  const auto out = stream(faults, n);
+  double last_stamp = 0.0, largest = 0.0;
+  std::size_t late = 0;
+  for (int i = 0; i < n; ++i)
+  {
+    if (!out[i])
+      continue;
+    const double arrival = out[i]->time + out[i]->delivery_delay;
+    // Delivered in the sample it arrives in, never before its exposure, newer than the last.
+    EXPECT_GE(out[i]->delivery_delay, 0.0) << i;
+    EXPECT_LE(i + 1, arrival + 1e-9) << i;
+    EXPECT_LT(arrival, i + 2) << i;
+    EXPECT_GT(out[i]->time, last_stamp) << i;
+    EXPECT_EQ(out[i]->image.at<unsigned char>(0, 0), static_cast<int>(out[i]->time) % 256);
+    last_stamp = out[i]->time;
+    largest = std::max(largest, out[i]->delivery_delay);
+    late += out[i]->time < i + 1 ? 1 : 0;
+  }
+  EXPECT_LE(largest, 1.5 + 1e-9);
+  EXPECT_GT(largest, 1.4);
+  EXPECT_GT(late, 0u);
+  EXPECT_GT(faults.counts().overtaken, 0u);
+  // Every exposure delivered or overtaken, but the last two or fewer, still on the link.
+  const std::size_t accounted = faults.counts().delivered + faults.counts().overtaken;
+  EXPECT_LE(accounted, static_cast<std::size_t>(n));
+  EXPECT_GE(accounted + 2, static_cast<std::size_t>(n));
+
+  // Under one period every image arrives in its own sample, and the drops are the drops of the
+  // same seed without jitter (the jitter draws from a stream of its own).
+  s.jitter_ms = 900.0;
+  s.drop_probability = 0.3;
+  sim::CameraFaults jittered(s);
+  jittered.setVisualPeriod(1.0);
+  s.jitter_ms = 0.0;
+  sim::CameraFaults plain(s);
+  plain.setVisualPeriod(1.0);
+  const auto a = stream(jittered, 500), b = stream(plain, 500);
+  for (int i = 0; i < 500; ++i)
+  {
+    ASSERT_EQ(static_cast<bool>(a[i]), static_cast<bool>(b[i])) << i;
+    if (!a[i])
+      continue;
+    EXPECT_EQ(a[i]->time, i + 1);
+    EXPECT_GE(a[i]->delivery_delay, 0.0);
+    EXPECT_LE(a[i]->delivery_delay, 0.9 + 1e-9);
+    EXPECT_EQ(b[i]->delivery_delay, 0.0);
+  }
+  EXPECT_THROW(faults.setVisualPeriod(0.0), std::invalid_argument);
+}
+
 TEST(CameraFaults, ARepeatedFrameIsThePreviousOneStampAndPixels)
 {
   sim::FaultSettings s;
@@ -175,10 +234,11 @@ TEST(CameraFaults, AnOcclusionHidesExactlyItsSamplesFromItsStartOrFromD)
 TEST(CameraFaults, SpecsParseAndBadOnesAreRefusedNamingTheKey)
 {
   sim::RenderSettings render;
-  const sim::FaultSettings s = sim::parseFaultSpec("drop=0.1,delay=2,repeat=0.05,occlude=3@D+4,noise=10,blur=1.5,seed=9",
-                                                   &render);
+  const sim::FaultSettings s = sim::parseFaultSpec(
+      "drop=0.1,delay=2,jitter=40,repeat=0.05,occlude=3@D+4,noise=10,blur=1.5,seed=9", &render);
   EXPECT_DOUBLE_EQ(s.drop_probability, 0.1);
   EXPECT_EQ(s.delay_samples, 2);
+  EXPECT_DOUBLE_EQ(s.jitter_ms, 40.0);
   EXPECT_DOUBLE_EQ(s.repeat_probability, 0.05);
   EXPECT_EQ(s.occlusion_samples, 3);
   EXPECT_EQ(s.occlusion_start, 4);
@@ -191,7 +251,8 @@ TEST(CameraFaults, SpecsParseAndBadOnesAreRefusedNamingTheKey)
 
   const std::vector<std::pair<std::string, std::string>> bad = {
     { "drop=1.5", "drop_probability" }, { "drop=nan", "drop" },      { "delay=-1", "delay_samples" },
-    { "delay=0.5", "delay" },           { "repeat=x", "repeat" },    { "occlude=0", "occlusion_samples" },
+    { "delay=0.5", "delay" },           { "repeat=x", "repeat" },    { "jitter=-1", "jitter_ms" },
+    { "jitter=x", "jitter" },           { "jitter=2001", "jitter_ms" }, { "occlude=0", "occlusion_samples" },
     { "occlude=3@0", "occlude" },       { "noise=60", "noise" },     { "blur=-1", "blur" },
     { "speed=3", "unknown" },           { "drop", "key=value" },     { "seed=-2", "seed" },
     { "drop=0.1,drop=0.2", "twice" },   { "", "empty" },             { "noise=3,delay=1,noise=4", "twice" },

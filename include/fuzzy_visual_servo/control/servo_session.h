@@ -112,7 +112,8 @@ public:
   /// for those without an image the robot executed no new command. An image not newer than the
   /// last by half a sample period is a repeated frame and gives no motion (SessionSample::stale).
   /// `now` [s], when known (finite), is when the image reached the servo: the image is then
-  /// (now - time) / sample_period samples old, rounded, at most kMaxImageAgeSamples, and the
+  /// (now - time) / sample_period samples old, rounded down (the whole samples it missed), at
+  /// most kMaxImageAgeSamples, and the
   /// predictive law plans over that age too (ServoController::observe()).
   SessionSample update(const features::QuadFeatures& features, const estimation::FuzzyEstimate& estimate,
                        double time, double now = std::numeric_limits<double>::quiet_NaN());

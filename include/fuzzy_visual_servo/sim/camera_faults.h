@@ -27,11 +27,16 @@ struct FaultSettings
   int occlusion_start = 0;
   int occlusion_samples = 0;        ///< exposures it stays hidden [1, 10000], -1 = for good
   bool occlusion_from_d = false;    ///< occlusion_start counts from D (headless runs only: ScaraSim does not see the phase)
-  std::uint64_t seed = 1;           ///< of the drop and repeat draws
+  /// Every image late by a further uniform random 0..jitter_ms, its stamp still its exposure's
+  /// (issue 22): it reaches the servo within its sample when the lateness is under one visual
+  /// period, whole samples later otherwise; [0, 2000] [ms].
+  double jitter_ms = 0.0;
+  std::uint64_t seed = 1;           ///< of the drop and repeat draws (and, from their own stream, the jitter's)
 
   bool any() const
   {
-    return drop_probability > 0.0 || delay_samples > 0 || repeat_probability > 0.0 || occlusion_start > 0;
+    return drop_probability > 0.0 || delay_samples > 0 || repeat_probability > 0.0 || occlusion_start > 0 ||
+           jitter_ms > 0.0;
   }
 };
 
@@ -39,7 +44,7 @@ struct FaultSettings
 void validateFaultSettings(const FaultSettings& settings, const std::string& what);
 
 /// Camera faults and render settings from "key=value,..." (the `experiment servo --fault`
-/// syntax): drop=P, delay=K, repeat=P, occlude=N[@S | @D+S] (N samples from exposure S, or S
+/// syntax): drop=P, delay=K, jitter=MS, repeat=P, occlude=N[@S | @D+S] (N samples from exposure S, or S
 /// samples after D; N = "forever" for good; S defaults to 1), noise=SIGMA, blur=SIGMA, seed=N.
 /// `render` is changed only for noise and blur.
 /// @throws std::invalid_argument naming the key for an unknown key, a malformed or out-of-range value.
@@ -53,6 +58,8 @@ struct FaultCounts
   std::size_t dropped = 0;
   std::size_t repeated = 0;
   std::size_t occluded = 0;   ///< exposures with the square hidden
+  /// Images a later one overtook on the link (jitter): delivered together, only the newest is kept.
+  std::size_t overtaken = 0;
 };
 
 /// Applies FaultSettings to the stream of exposures. Per exposure: occludesNext() before it is
@@ -62,6 +69,10 @@ class CameraFaults
 {
 public:
   explicit CameraFaults(const FaultSettings& settings = FaultSettings());
+
+  /// The visual period the exposures come at [s] (the jitter's unit of lateness; default 0.16).
+  /// @throws std::invalid_argument unless positive and finite.
+  void setVisualPeriod(double seconds);
 
   /// @throws std::invalid_argument (validateFaultSettings); nothing changed then.
   void setSettings(const FaultSettings& settings);
@@ -84,7 +95,17 @@ public:
 private:
   FaultSettings settings_;
   std::mt19937_64 random_;
-  std::deque<std::pair<std::size_t, VisualSample>> in_flight_;  ///< (exposure number, image) awaiting delivery
+  std::mt19937_64 jitter_random_;  ///< its own stream: the drop and repeat draws stay as without jitter
+  double visual_period_ = 0.16;    ///< [s]
+  /// An image on the link: the exposure it was put there at, when it reaches the servo.
+  struct InFlight
+  {
+    std::size_t number = 0;  ///< of the exposure at which the camera put it on the link
+    std::size_t due = 0;     ///< the exposure within whose sample it arrives
+    double arrival = 0.0;    ///< sim time it arrives [s]
+    VisualSample image;
+  };
+  std::deque<InFlight> in_flight_;  ///< in the order put on the link
   std::optional<VisualSample> last_sent_;  ///< the frame the camera last put on the link
   std::optional<std::size_t> d_exposure_;
   FaultCounts counts_;

@@ -32,6 +32,9 @@ struct VisualSample
   cv::Mat image;      ///< mono8, intrinsics().width x height
   double time = 0.0;  ///< sim time of the exposure [s]
   CameraPose camera;  ///< camera pose at the exposure (ground truth)
+  /// From the exposure to the image's delivery by the camera [s]: 0 from the simulator;
+  /// CameraFaults sets it (a delay, jitter, a repeated frame's age).
+  double delivery_delay = 0.0;
 };
 
 /// A linear move as planned (paper Fig. 6). Times are sim times [s]; positions in the robot
