@@ -731,8 +731,8 @@ bool ServoController::contradictsArrival(const estimation::FuzzyEstimate& e)
 {
   // ARRIVED holds while the images agree with it: the mean of the estimates of the last
   // kArrivalWindow images since it (T as a vector, the signed angles; the camera is at rest,
-  // so their frames agree) within the tolerances. One image's quantisation or noise does not
-  // take it back; a camera that goes on moving does.
+  // so their frames agree) within kArrivalContradiction times the tolerances. One image's
+  // quantisation or noise does not take it back; a camera that goes on moving does.
   since_arrival_.push_back({ geometry_.target_now, e.beta, e.g_beta, e.alpha, e.g_alpha, e.gamma });
   if (since_arrival_.size() > kArrivalWindow)
     since_arrival_.pop_front();

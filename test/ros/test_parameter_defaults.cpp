@@ -23,6 +23,7 @@
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 #include "fuzzy_visual_servo/features/quad_detector.h"
 #include "fuzzy_visual_servo/learning/online_learning.h"
+#include "fuzzy_visual_servo/sim/camera_faults.h"
 #include "fuzzy_visual_servo/sim/camera_renderer.h"
 
 namespace fvs = fuzzy_visual_servo;
@@ -196,9 +197,21 @@ TEST(ParameterDefaults, FuzzyEstimatorAgreesEverywhere)
 
 TEST(ParameterDefaults, ScaraSimAgreesEverywhere)
 {
+  // The render settings and every camera fault (issue 25: occlusion_samples was 0 in the core
+  // struct and 1 in the cfg, unnoticed while only noise and blur were compared).
   const fvs::sim::RenderSettings r;
+  const fvs::sim::FaultSettings f;
   EXPECT_AGREEMENT("fuzzy_visual_servo/ScaraSim", "scara_sim.yaml", cfgDefaults<fvs::ScaraSimConfig>(),
-                  { { "noise_sigma", r.noise_sigma }, { "blur_sigma", r.blur_sigma } }, { { "start_paused", 0.0 } });
+                  { { "noise_sigma", r.noise_sigma },
+                    { "blur_sigma", r.blur_sigma },
+                    { "drop_probability", f.drop_probability },
+                    { "delay_samples", static_cast<double>(f.delay_samples) },
+                    { "jitter_ms", f.jitter_ms },
+                    { "repeat_probability", f.repeat_probability },
+                    { "occlusion_start", static_cast<double>(f.occlusion_start) },
+                    { "occlusion_samples", static_cast<double>(f.occlusion_samples) },
+                    { "fault_seed", static_cast<double>(f.seed) } },
+                  { { "start_paused", 0.0 } });
 }
 
 TEST(ParameterDefaults, TheCheckSeesADisagreement)

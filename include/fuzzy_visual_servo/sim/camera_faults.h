@@ -25,7 +25,7 @@ struct FaultSettings
   /// First exposure with the square hidden, counted from 1 after a reset, or (occlusion_from_d)
   /// after the image on which the servo entered D->T; 0 = no occlusion.
   int occlusion_start = 0;
-  int occlusion_samples = 0;        ///< exposures it stays hidden [1, 10000], -1 = for good
+  int occlusion_samples = 1;        ///< exposures it stays hidden [1, 10000], -1 = for good (cfg/ScaraSim.cfg's default too)
   bool occlusion_from_d = false;    ///< occlusion_start counts from D (headless runs only: ScaraSim does not see the phase)
   /// Every image late by a further uniform random 0..jitter_ms, its stamp still its exposure's
   /// (issue 22): it reaches the servo within its sample when the lateness is under one visual
