@@ -199,7 +199,6 @@ std::optional<VisualSample> CameraFaults::deliver(VisualSample exposure)
     if (settings_.jitter_ms > 0.0)
       late += std::uniform_real_distribution<double>(0.0, 1e-3 * settings_.jitter_ms)(jitter_random_);
     InFlight f;
-    f.number = number;
     f.due = number + static_cast<std::size_t>(std::floor(late / visual_period_ + 1e-9));
     f.arrival = exposure.time + late;
     if (repeat && last_sent_)

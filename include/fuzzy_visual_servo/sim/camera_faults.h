@@ -97,10 +97,9 @@ private:
   std::mt19937_64 random_;
   std::mt19937_64 jitter_random_;  ///< its own stream: the drop and repeat draws stay as without jitter
   double visual_period_ = 0.16;    ///< [s]
-  /// An image on the link: the exposure it was put there at, when it reaches the servo.
+  /// An image on the link and when it reaches the servo.
   struct InFlight
   {
-    std::size_t number = 0;  ///< of the exposure at which the camera put it on the link
     std::size_t due = 0;     ///< the exposure within whose sample it arrives
     double arrival = 0.0;    ///< sim time it arrives [s]
     VisualSample image;
