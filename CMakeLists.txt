@@ -149,6 +149,7 @@ add_library(${PROJECT_NAME}_baselines
   src/baselines/visp_baseline.cpp
   src/experiments/benchmark.cpp
   src/experiments/comparison.cpp
+  src/experiments/plant_grid.cpp
 )
 target_include_directories(${PROJECT_NAME}_baselines SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_baselines PUBLIC ${PROJECT_NAME}_core PRIVATE ${VISP_LIBRARIES})

@@ -48,7 +48,7 @@ learn_class: -1
 learning_hold_samples: 15
 # Not set here, so that they follow what fmfnn_file records (retrain's defaults too); set them to
 # override: learning_rule (printed | paper_sign | membership_weighted), eta (learning rate
-# [m/px^2]), credit_delay (samples back the error of Eq. (11) is charged, 0..8).
+# [m/px^2]), credit_delay (samples back the error of Eq. (11) is charged, 0..16).
 # Where ~save_tables writes the learnt set (atomically; never fmfnn_file itself). Empty: set it
 # before calling ~save_tables.
 learned_fmfnn_file: ""

@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 
-#include "report_support.h"
+#include "benchmark_support.h"
 
 namespace fuzzy_visual_servo
 {
@@ -40,30 +41,19 @@ double nearestRank(std::vector<double> values, double p)
   return values[std::min(values.size(), std::max<std::size_t>(rank, 1)) - 1];
 }
 
+/// Calls `draw` until `count` draws were accepted (`draw` returns whether its one was).
+/// @throws std::invalid_argument "<refused>" after kMaxRefusedInARow refusals in a row.
+void drawAccepted(std::size_t count, const std::function<bool()>& draw, const std::string& refused)
+{
+  for (std::size_t accepted = 0; accepted < count; ++accepted)
+    for (std::size_t refusals = 0; !draw(); ++refusals)
+      if (refusals + 1 == kMaxRefusedInARow)
+        throw std::invalid_argument(refused);
+}
+
 double largest(const std::vector<double>& values)
 {
   return values.empty() ? kNaN : *std::max_element(values.begin(), values.end());
-}
-
-void statisticsBlock(YAML::Emitter& out, const BenchmarkStatistics& s)
-{
-  count(out, "starts", s.starts);
-  count(out, "successes", s.successes);
-  number(out, "success_rate", s.success_rate);
-  number(out, "wilson_low", s.wilson.low);
-  number(out, "wilson_high", s.wilson.high);
-  count(out, "false_arrivals", s.false_arrivals);
-  number(out, "samples_median", s.samples_median);
-  number(out, "samples_p90", s.samples_p90);
-  number(out, "samples_max", s.samples_max);
-  number(out, "final_error_median_mm", s.final_error_median * kMillimetre);
-  number(out, "final_error_max_mm", s.final_error_max * kMillimetre);
-  number(out, "overshoot_max_mm", s.overshoot_max * kMillimetre);
-}
-
-std::string percent(double fraction)
-{
-  return fixed(100.0 * fraction, 1);
 }
 
 std::string tableRow(const std::string& label, const BenchmarkStatistics& s)
@@ -101,34 +91,32 @@ BenchmarkStarts drawBenchmarkStarts(ExperimentRig& rig, const sim::BenchmarkEnve
                                 std::to_string(kMaxBenchmarkStarts) + " one benchmark draws");
   std::mt19937_64 rng(seed);
   BenchmarkStarts starts;
-  while (starts.poses.size() < count)
-  {
-    for (std::size_t refused = 0;; ++refused)
-    {
-      if (refused == kMaxRefusedInARow)
-        throw std::invalid_argument(rig.scenario().source + ": benchmark: " + std::to_string(kMaxRefusedInARow) +
-                                    " draws in a row in the envelope were refused (out of reach or the square not "
-                                    "in view): it holds almost no start to servo from");
-      sim::CameraPose pose;
-      pose.position = Eigen::Vector3d(uniform(rng, envelope.x), uniform(rng, envelope.y), uniform(rng, envelope.z));
-      pose.yaw = uniform(rng, envelope.yaw);
-      pose.pitch = uniform(rng, envelope.pitch);
-      pose.roll = uniform(rng, envelope.roll);
-      try
-      {
-        rig.placeCamera(pose);
-        starts.poses.push_back(pose);
-        break;
-      }
-      catch (const StartRefused& e)
-      {
-        if (e.reason() == StartRefused::Reason::NotInView)
-          ++starts.redrawn_not_in_view;
-        else
-          ++starts.redrawn_out_of_reach;
-      }
-    }
-  }
+  drawAccepted(
+      count,
+      [&] {
+        sim::CameraPose pose;
+        pose.position = Eigen::Vector3d(uniform(rng, envelope.x), uniform(rng, envelope.y), uniform(rng, envelope.z));
+        pose.yaw = uniform(rng, envelope.yaw);
+        pose.pitch = uniform(rng, envelope.pitch);
+        pose.roll = uniform(rng, envelope.roll);
+        try
+        {
+          rig.placeCamera(pose);
+          starts.poses.push_back(pose);
+          return true;
+        }
+        catch (const StartRefused& e)
+        {
+          if (e.reason() == StartRefused::Reason::NotInView)
+            ++starts.redrawn_not_in_view;
+          else
+            ++starts.redrawn_out_of_reach;
+          return false;
+        }
+      },
+      rig.scenario().source + ": benchmark: " + std::to_string(kMaxRefusedInARow) +
+          " draws in a row in the envelope were refused (out of reach or the square not in view): it holds almost "
+          "no start to servo from");
   return starts;
 }
 
@@ -253,10 +241,7 @@ std::string benchmarkSummaryJson(const BenchmarkResult& result, std::uint64_t se
                                  const RunSettings& settings)
 {
   YAML::Emitter out;
-  configureForJson(out);
-  out << YAML::BeginMap;
-  settingsBlock(out, "benchmark", settings);
-  key(out, "seed") << static_cast<unsigned long long>(seed);
+  beginSeededSummary(out, "benchmark", settings, seed);
   count(out, "starts", result.starts.poses.size());
   count(out, "redrawn_not_in_view", result.starts.redrawn_not_in_view);
   count(out, "redrawn_out_of_reach", result.starts.redrawn_out_of_reach);
@@ -324,6 +309,174 @@ std::string formatBenchmarkCsv(const BenchmarkResult& result)
            toString(r.verdict) + "," + (r.samples > 0 ? std::to_string(r.samples) : std::string()) + "," +
            std::to_string(r.samples_run) + "," + cell(r.final_error * kMillimetre) + "," +
            cell(r.final_angle_error * kDegree) + "," + cell(r.overshoot * kMillimetre) + "\n";
+  return csv;
+}
+
+TrackingMotions drawTrackingMotions(ExperimentRig& rig, const TrackingOptions& base, const TrackingEnvelope& envelope,
+                                    std::size_t count, std::uint64_t seed)
+{
+  if (!(envelope.speed_min > 0.0) || !(envelope.speed_min <= envelope.speed_max) || !std::isfinite(envelope.speed_max))
+    throw std::invalid_argument("benchmark --track: speeds: need 0 < speed_min <= speed_max, finite");
+  if (!(envelope.duration > 0.0) || !std::isfinite(envelope.duration))
+    throw std::invalid_argument("benchmark --track: duration: must be finite > 0 [s]");
+  if (count > kMaxBenchmarkStarts)
+    throw std::invalid_argument("benchmark --track: " + std::to_string(count) + " motions, more than the " +
+                                std::to_string(kMaxBenchmarkStarts) + " one benchmark draws");
+  std::mt19937_64 rng(seed);
+  TrackingMotions drawn;
+  drawAccepted(
+      count,
+      [&] {
+        // Uniform on the sphere: z uniform in [-1, 1], the azimuth uniform.
+        const double z = uniform(rng, Eigen::Vector2d(-1.0, 1.0));
+        const double azimuth = uniform(rng, Eigen::Vector2d(-M_PI, M_PI));
+        const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+        const Eigen::Vector3d direction(r * std::cos(azimuth), r * std::sin(azimuth), z);
+        TrackingOptions motion = base;
+        motion.camera_start.reset();
+        motion.speed = uniform(rng, Eigen::Vector2d(envelope.speed_min, envelope.speed_max));
+        motion.object_end = motion.object_start + motion.speed * envelope.duration * direction;
+        try
+        {
+          // T relative to the square, where it starts and where it stops.
+          for (const Eigen::Vector3d& square : { motion.object_start, motion.object_end })
+          {
+            TrackingOptions at = motion;
+            at.object_start = square;
+            TrackingResult pose;
+            trackingStart(rig, at, &pose);
+            rig.placeCamera(pose.camera_start, pose.camera_start_yaw, [&](sim::ScaraSimulator& sim) {
+              sim.setObjectOrientation(motion.object_yaw, 0.0);
+              sim.setObjectCentre(square);
+            });
+          }
+          drawn.motions.push_back(motion);
+          return true;
+        }
+        catch (const StartRefused&)
+        {
+          ++drawn.redrawn;
+          return false;
+        }
+      },
+      rig.scenario().source + ": benchmark --track: " + std::to_string(kMaxRefusedInARow) +
+          " motions in a row were refused (T out of reach or the square not in view at their start or end)");
+  return drawn;
+}
+
+TrackingBenchmarkResult runTrackingBenchmark(TaughtControllers& controllers, const TrackingMotions& motions,
+                                             const TrackingEnvelope& envelope, const BenchmarkProgress& progress)
+{
+  TrackingBenchmarkResult result;
+  result.motions = motions;
+  result.envelope = envelope;
+  for (std::size_t i = 0; i < motions.motions.size(); ++i)
+  {
+    const TrackingOptions& m = motions.motions[i];
+    for (std::size_t c = 0; c < controllers.size(); ++c)
+    {
+      const TrackingResult tracked = controllers.track(c, m);
+      TrackingRun run;
+      run.motion_index = i;
+      run.controller = controllers.controller(c).name;
+      run.direction = (m.object_end - m.object_start).normalized();
+      run.speed = m.speed;
+      run.lost_samples = tracked.lost_samples;
+      run.tracked = tracked.lost_samples == 0 && tracked.steady_state_samples > 0;
+      run.steady_error = tracked.steady_state_error;
+      run.steady_error_y = tracked.steadyStateErrorY();
+      run.steady_error_max = tracked.steady_state_error_max;
+      result.runs.push_back(run);
+    }
+    if (progress)
+      progress(i + 1, motions.motions.size());
+  }
+  for (std::size_t c = 0; c < controllers.size(); ++c)
+  {
+    TrackingStatistics s;
+    s.controller = controllers.controller(c).name;
+    std::vector<double> y, e, worst;
+    for (const TrackingRun& r : result.runs)
+      if (r.controller == s.controller)
+      {
+        ++s.motions;
+        if (!r.tracked)
+          continue;
+        ++s.tracked;
+        y.push_back(r.steady_error_y);
+        e.push_back(r.steady_error);
+        worst.push_back(r.steady_error_max);
+      }
+    s.y_median = nearestRank(y, 0.5);
+    s.y_p90 = nearestRank(y, 0.9);
+    s.error_median = nearestRank(e, 0.5);
+    s.error_p90 = nearestRank(e, 0.9);
+    s.error_max = largest(worst);
+    result.controllers.push_back(s);
+  }
+  return result;
+}
+
+std::string trackingBenchmarkSummaryJson(const TrackingBenchmarkResult& result, std::uint64_t seed,
+                                         const RunSettings& settings)
+{
+  YAML::Emitter out;
+  beginSeededSummary(out, "benchmark --track", settings, seed);
+  count(out, "motions", result.motions.motions.size());
+  count(out, "redrawn", result.motions.redrawn);
+  number(out, "speed_min_mm_s", result.envelope.speed_min * kMillimetre);
+  number(out, "speed_max_mm_s", result.envelope.speed_max * kMillimetre);
+  number(out, "duration_s", result.envelope.duration);
+  key(out, "controllers") << YAML::BeginSeq;
+  for (const TrackingStatistics& s : result.controllers)
+  {
+    out << YAML::BeginMap;
+    key(out, "controller");
+    text(out, s.controller);
+    count(out, "motions", s.motions);
+    count(out, "tracked", s.tracked);
+    number(out, "steady_error_y_median_mm", s.y_median * kMillimetre);
+    number(out, "steady_error_y_p90_mm", s.y_p90 * kMillimetre);
+    number(out, "steady_error_median_mm", s.error_median * kMillimetre);
+    number(out, "steady_error_p90_mm", s.error_p90 * kMillimetre);
+    number(out, "steady_error_max_mm", s.error_max * kMillimetre);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  key(out, "runs");
+  text(out, "runs.csv");
+  out << YAML::EndMap;
+  return io::emittedText(out);
+}
+
+std::string trackingBenchmarkMarkdown(const TrackingBenchmarkResult& result, std::uint64_t seed)
+{
+  std::ostringstream s;
+  s << result.motions.motions.size() << " seeded motions of the square (seed " << seed << "; "
+    << result.motions.redrawn << " redrawn with T out of reach or the square out of view), each in a direction "
+    << "uniform on the sphere at " << fixed(result.envelope.speed_min * kMillimetre, 1) << "–"
+    << fixed(result.envelope.speed_max * kMillimetre, 1) << " mm/s for " << fixed(result.envelope.duration, 1)
+    << " s, the camera starting at rest at T. Steady state: the second half of the motion; errors over the "
+       "motions tracked (the square seen in every image).\n\n";
+  s << "| controller | tracked | along camera Y, median [mm] | p90 [mm] | 3-D, median [mm] | p90 [mm] | largest [mm] |\n"
+       "|---|---|---|---|---|---|---|\n";
+  for (const TrackingStatistics& c : result.controllers)
+    s << "| " << c.controller << " | " << c.tracked << " / " << c.motions << " | " << fixed(c.y_median * kMillimetre, 3)
+      << " | " << fixed(c.y_p90 * kMillimetre, 3) << " | " << fixed(c.error_median * kMillimetre, 3) << " | "
+      << fixed(c.error_p90 * kMillimetre, 3) << " | " << fixed(c.error_max * kMillimetre, 3) << " |\n";
+  return s.str();
+}
+
+std::string formatTrackingBenchmarkCsv(const TrackingBenchmarkResult& result)
+{
+  std::string csv = "motion,controller,direction_x,direction_y,direction_z,speed_mm_s,tracked,steady_error_mm,"
+                    "steady_error_y_mm,steady_error_max_mm,lost_samples\n";
+  for (const TrackingRun& r : result.runs)
+    csv += std::to_string(r.motion_index + 1) + "," + r.controller + "," + cell(r.direction.x()) + "," +
+           cell(r.direction.y()) + "," + cell(r.direction.z()) + "," + cell(r.speed * kMillimetre) + "," +
+           (r.tracked ? "true" : "false") + "," + cell(r.steady_error * kMillimetre) + "," +
+           cell(r.steady_error_y * kMillimetre) + "," + cell(r.steady_error_max * kMillimetre) + "," +
+           std::to_string(r.lost_samples) + "\n";
   return csv;
 }
 

@@ -240,6 +240,32 @@ ComparisonRun TaughtControllers::run(std::size_t c, const sim::CameraPose& start
   return run;
 }
 
+TrackingResult TaughtControllers::track(std::size_t c, const TrackingOptions& options)
+{
+  const ComparedController& controller = controllers_.at(c);
+  if (controller.fuzzy)
+    return runTracking(rig_, networks_, library_, *controller.fuzzy, options);
+  trackingSamples(rig_, options);
+  TrackingResult result;
+  trackingStart(rig_, options, &result);
+  rig_.placeCamera(result.camera_start, result.camera_start_yaw, [&](sim::ScaraSimulator& sim) {
+    sim.setObjectOrientation(options.object_yaw, 0.0);
+    sim.setObjectMotion(options.object_start, options.object_end, options.speed);
+  });
+  TrackingMeasure measure(rig_.simulator().time(), result.motion_duration,
+                          static_cast<double>(options.extra_samples) * rig_.scenario().timing.visual_period);
+  while (measure.running(rig_.simulator().time()))
+  {
+    const Observation o = rig_.observe();
+    if (o.delivered)
+      rig_.simulator().command(taught_[c]->update(o.features, o.estimate, trueCorners(rig_)));
+    measure.add(rig_.simulator().time(), rig_.simulator().cameraPose().position, rig_.desiredCameraPose().position,
+                rig_.simulator().cameraOpticalPose().linear(), o.delivered && o.features.valid);
+  }
+  measure.finish(&result);
+  return result;
+}
+
 std::vector<ComparisonRun> runComparison(ExperimentRig& rig, const std::vector<ComparedController>& controllers,
                                          const std::vector<sim::CameraPose>& starts,
                                          const learning::FmfnnSet& networks, const learning::TrajectoryLibrary& library,

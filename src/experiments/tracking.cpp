@@ -19,9 +19,40 @@ TrackingOptions TrackingOptions::fromScenario(const sim::Scenario& scenario)
   return o;
 }
 
-TrackingResult runTracking(ExperimentRig& rig, const learning::FmfnnSet& networks,
-                           const learning::TrajectoryLibrary& library, control::ServoParameters parameters,
-                           const TrackingOptions& options)
+TrackingMeasure::TrackingMeasure(double start_time, double duration, double recorded_after)
+  : start_time_(start_time), duration_(duration), recorded_after_(recorded_after)
+{
+}
+
+void TrackingMeasure::add(double time, const Eigen::Vector3d& camera, const Eigen::Vector3d& desired,
+                          const Eigen::Matrix3d& camera_optical_rotation, bool features_valid)
+{
+  if (!features_valid)
+    ++lost_;
+  const double since_start = time - start_time_;
+  if (since_start >= 0.5 * duration_ && since_start <= duration_)
+  {
+    const double e = (camera - desired).norm();
+    sum_ += e;
+    axes_ += (camera_optical_rotation.transpose() * (camera - desired)).cwiseAbs();
+    max_ = std::max(max_, e);
+    ++samples_;
+  }
+}
+
+void TrackingMeasure::finish(TrackingResult* result) const
+{
+  result->lost_samples = lost_;
+  result->steady_state_samples = samples_;
+  result->steady_state_error_max = max_;
+  if (samples_ > 0)
+  {
+    result->steady_state_error = sum_ / static_cast<double>(samples_);
+    result->steady_state_error_axes = axes_ / static_cast<double>(samples_);
+  }
+}
+
+std::size_t trackingSamples(const ExperimentRig& rig, const TrackingOptions& options)
 {
   if (!(options.speed > 0.0) || !std::isfinite(options.speed))
     throw std::invalid_argument("tracking: speed: must be positive and finite");
@@ -36,58 +67,56 @@ TrackingResult runTracking(ExperimentRig& rig, const learning::FmfnnSet& network
     throw std::invalid_argument("tracking: speed " + std::to_string(options.speed) + " m/s is more than the robot's " +
                                 std::to_string(fastest) + " m/s (motion.max_translation_per_sample per visual period)");
   const double period = rig.scenario().timing.visual_period;
-  TrackingResult result;
-  result.motion_duration = (options.object_end - options.object_start).norm() / options.speed;
-  const double samples = (result.motion_duration / period) + static_cast<double>(options.extra_samples);
+  const double duration = (options.object_end - options.object_start).norm() / options.speed;
+  const double samples = (duration / period) + static_cast<double>(options.extra_samples);
   if (!(samples <= static_cast<double>(options.max_samples)))
     throw std::invalid_argument("tracking: the square's motion would take " + std::to_string(samples) +
                                 " visual samples, more than the " + std::to_string(options.max_samples) +
                                 " allowed (path too long or speed too low)");
-  parameters.track = true;
-  ServoRunner runner(rig, networks, library, parameters);
+  return static_cast<std::size_t>(std::ceil(samples));
+}
+
+void trackingStart(const ExperimentRig& rig, const TrackingOptions& options, TrackingResult* result)
+{
   // The object's z axis, into the face, is robot +X turned by the yaw; T is Z_T in front.
   const Eigen::Vector3d into_face(std::cos(options.object_yaw), std::sin(options.object_yaw), 0.0);
+  result->motion_duration = (options.object_end - options.object_start).norm() / options.speed;
   if (options.camera_start)
   {
-    result.camera_start = *options.camera_start;
-    const Eigen::Vector3d to_square = options.object_start - result.camera_start;
-    result.camera_start_yaw = std::atan2(to_square.y(), to_square.x());
+    result->camera_start = *options.camera_start;
+    const Eigen::Vector3d to_square = options.object_start - result->camera_start;
+    result->camera_start_yaw = std::atan2(to_square.y(), to_square.x());
   }
   else
   {
-    result.camera_start = options.object_start - rig.targetDistance() * into_face;
-    result.camera_start_yaw = options.object_yaw;
+    result->camera_start = options.object_start - rig.targetDistance() * into_face;
+    result->camera_start_yaw = options.object_yaw;
   }
+}
+
+TrackingResult runTracking(ExperimentRig& rig, const learning::FmfnnSet& networks,
+                           const learning::TrajectoryLibrary& library, control::ServoParameters parameters,
+                           const TrackingOptions& options)
+{
+  trackingSamples(rig, options);
+  const double period = rig.scenario().timing.visual_period;
+  TrackingResult result;
+  trackingStart(rig, options, &result);
+  parameters.track = true;
+  ServoRunner runner(rig, networks, library, parameters);
   runner.begin(result.camera_start, result.camera_start_yaw, [&](sim::ScaraSimulator& sim) {
     sim.setObjectOrientation(options.object_yaw, 0.0);
     sim.setObjectMotion(options.object_start, options.object_end, options.speed);
   });
-  const double start_time = rig.simulator().time();
-  const double end_time = start_time + result.motion_duration + static_cast<double>(options.extra_samples) * period;
-
-  double sum = 0.0;
-  Eigen::Vector3d axes = Eigen::Vector3d::Zero();
-  while (rig.simulator().time() < end_time)
+  TrackingMeasure measure(rig.simulator().time(), result.motion_duration,
+                          static_cast<double>(options.extra_samples) * period);
+  while (measure.running(rig.simulator().time()))
   {
     result.samples.push_back(runner.step());
     const ServoSample& s = result.samples.back();
-    if (!s.features_valid)
-      ++result.lost_samples;
-    const double since_start = s.time - start_time;
-    if (since_start >= 0.5 * result.motion_duration && since_start <= result.motion_duration)
-    {
-      const double e = s.positionError();
-      sum += e;
-      axes += (s.camera_optical.linear().transpose() * (s.camera.position - s.desired.position)).cwiseAbs();
-      result.steady_state_error_max = std::max(result.steady_state_error_max, e);
-      ++result.steady_state_samples;
-    }
+    measure.add(s.time, s.camera.position, s.desired.position, s.camera_optical.linear(), s.features_valid);
   }
-  if (result.steady_state_samples > 0)
-  {
-    result.steady_state_error = sum / static_cast<double>(result.steady_state_samples);
-    result.steady_state_error_axes = axes / static_cast<double>(result.steady_state_samples);
-  }
+  measure.finish(&result);
   return result;
 }
 

@@ -13,6 +13,9 @@ namespace experiments
 {
 namespace
 {
+/// Images a linear move takes before D at least, so that its delta F3 there is measured in motion.
+constexpr std::size_t kImagesBeforeD = 3;
+
 std::string describe(const Eigen::Vector3d& p)
 {
   return describePose(p, 0.0);
@@ -60,6 +63,17 @@ std::vector<LinearMoveRecording> recordLinearMoves(ExperimentRig& rig, const std
   for (std::size_t k = 1; k < first.time.size(); ++k)
     if (std::abs(first.time[k] - t_d) <= std::abs(first.time[d] - t_d))
       d = k;
+  // On a robot slower than its plan (a small lag pole) the camera is still far back when the plan
+  // decelerates, and a start close to T may lie past that D: D then moves on along L_1's images
+  // to the first one that every move reaches only after kImagesBeforeD images of its own.
+  const auto passedByAll = [&](double f3_at_d) {
+    return std::all_of(recordings.begin(), recordings.end(), [&](const LinearMoveRecording& r) {
+      const auto reached = std::find_if(r.f3.begin(), r.f3.end(), [&](double f3) { return f3 >= f3_at_d; });
+      return reached - r.f3.begin() >= static_cast<std::ptrdiff_t>(kImagesBeforeD);
+    });
+  };
+  while (d + 2 < first.f3.size() && !passedByAll(first.f3[d]))
+    ++d;
   const double f3_at_d = first.f3[d];
   for (LinearMoveRecording& r : recordings)
   {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace fuzzy_visual_servo
 {
@@ -169,6 +170,25 @@ double recordedPole(double pole)
     return pole;
   const double unit = std::pow(10.0, std::floor(std::log10(pole)) - 1.0);
   return std::round(pole / unit) * unit;
+}
+
+LearningParameters learningParametersFor(int command_delay_samples, double lag_pole, double visual_period,
+                                         LearningParameters base)
+{
+  if (command_delay_samples < 0)
+    throw std::invalid_argument("learningParametersFor: command_delay_samples: " +
+                                std::to_string(command_delay_samples) + " is negative");
+  if (!std::isfinite(lag_pole) || !(lag_pole > 0.0))
+    throw std::invalid_argument("learningParametersFor: lag_pole: must be finite > 0 [1/s]");
+  if (!std::isfinite(visual_period) || !(visual_period > 0.0))
+    throw std::invalid_argument("learningParametersFor: visual_period: must be finite > 0 [s]");
+  const double centre = command_delay_samples + 1.0 + 1.0 / (lag_pole * visual_period);
+  base.credit_delay = static_cast<std::size_t>(
+      std::min(std::round(centre), static_cast<double>(LearningParameters::kMaxCreditDelay)));
+  const double d = static_cast<double>(std::max<std::size_t>(base.credit_delay, 1));
+  base.eta = std::min(CreditAnchor::eta * ((visual_period / CreditAnchor::visual_period) * (CreditAnchor::credit_delay / d)),
+                      LearningParameters::kMaxEta);
+  return base;
 }
 
 std::string describeIdentification(const PlantIdentification& p)

@@ -17,6 +17,7 @@
 #include "fuzzy_visual_servo/experiments/benchmark.h"
 #include "fuzzy_visual_servo/experiments/comparison.h"
 #include "fuzzy_visual_servo/experiments/ablation.h"
+#include "fuzzy_visual_servo/experiments/plant_grid.h"
 #include "fuzzy_visual_servo/experiments/report.h"
 #include "fuzzy_visual_servo/experiments/tracking.h"
 #include "fuzzy_visual_servo/experiments/training.h"
@@ -46,14 +47,18 @@ const char* const kUsage =
     "                          [--adaptive-gain L0,LINF,SLOPE] [--max-samples N] [LEARNT] [COMMON]\n"
     "       experiment benchmark [--starts N] [--seed S] [--controllers LIST] [--fault SPEC] [--network N]\n"
     "                            [--ibvs-gain L] [--pbvs-gain L] [--adaptive-gain L0,LINF,SLOPE] [--max-samples N]\n"
-    "                            [LEARNT] [COMMON]\n"
+    "                            [--track] [LEARNT] [COMMON]\n"
+    "       experiment plants [--periods LIST] [--delays LIST] [--lags LIST] [--starts N] [--seed S]\n"
+    "                         [--controllers LIST] [--trials N] [--max-samples N] [--laws-dir DIR] [COMMON]\n"
     "COMMON: [--out DIR] [--scenario FILE] [--urdf FILE] [--rules-dir DIR] [--bag OUT.bag [--force]] [--full-frame]\n"
     "LEARNT: [--fmfnn FILE] [--trajectories FILE] [--laws-dir DIR] [--plant-model tables|scenario]\n"
-    "train records the linear moves L1..L4 -> T (one D, that of L1), trains one FMFNN per class for N trials\n"
-    "  (default 10, at most 1000; Eq. 11 on the firing rules, d = 1 by default), each followed by a run with learning frozen,\n"
-    "  and writes fmfnn.yaml and trajectories.yaml into --tables-out (default the output folder). It identifies\n"
-    "  the plant's command delay and lag pole from identification moves (seeded commands along the line of\n"
-    "  sight against the estimated distances), which trajectories.yaml's plant: and summary.json's plant record.\n"
+    "train first identifies the plant's command delay and lag pole from identification moves (seeded commands\n"
+    "  along the line of sight against the estimated distances), which trajectories.yaml's plant: and\n"
+    "  summary.json's plant record, and derives Eq. (11)'s credit delay and eta from it (--credit-delay, --eta\n"
+    "  override). It records the linear moves L1..L4 -> T (one D: where L1 starts to decelerate, or the first\n"
+    "  image past it that every move reaches in motion), trains one FMFNN per class for N trials (default 10,\n"
+    "  at most 1000; Eq. 11 on the firing rules), each followed by a run with learning frozen, and writes\n"
+    "  fmfnn.yaml and trajectories.yaml into --tables-out (default the output folder).\n"
     "  Deterministic: the same options give byte-identical tables.\n"
     "learning-rules trains with each --config (default: Eq. 11 as printed and the variants of docs/experiments.md)\n"
     "  side by side and writes one table; no tables are written.\n"
@@ -82,6 +87,18 @@ const char* const kUsage =
     "  Writes summary.json (per controller: success rate with its 95 % Wilson interval, samples median / p90 /\n"
     "  max, final error, overshoot, and the same by thirds of distance to T), benchmark.md (printed too) and\n"
     "  runs.csv (one line per run); progress on stderr. The same seed gives the same files byte for byte.\n"
+    "  --track: instead, --starts N (default 50) seeded motions of the square from the scenario's tracking\n"
+    "  start, each in a direction uniform on the sphere at 1-5 mm/s for 12 s, the camera starting at rest at\n"
+    "  T; per controller (default fuzzy-predictive,fuzzy-paper,ibvs) the steady error's median and p90 along\n"
+    "  the camera's Y axis and in 3-D, over the second half of each motion.\n"
+    "plants trains and benchmarks every plant of a grid: visual period --periods (default 0.04,0.08,0.16 s) x\n"
+    "  command delay --delays (default 0,1,2,3 samples) x lag pole --lags (default 3,6.5,15 1/s, translations\n"
+    "  and rotations), each the --scenario with its per-sample limits scaled so that the speeds per second stay.\n"
+    "  Each plant: <name>.yaml (the scenario), <name>/train (train with its defaults, --trials N) and\n"
+    "  <name>/benchmark (--starts N seeded starts, default 30, of --controllers, default\n"
+    "  fuzzy-predictive,fuzzy-paper,ibvs). Writes plants.md (one row per plant, printed too) and summary.json;\n"
+    "  a plant whose training fails is a row saying why. Progress on stderr. A benchmark, not a test: about\n"
+    "  5 minutes on two cores for the default grid.\n"
     "--law paper|predictive: the control law, law_<L>.yaml in --laws-dir (default the package's config/;\n"
     "  default law predictive).\n"
     "--plant-model tables|scenario: the predictive law's model of the robot (visual period, command delay, lag\n"
@@ -104,6 +121,12 @@ const char* const kUsage =
 const std::set<std::string> kCommon = { "--out", "--scenario", "--urdf", "--rules-dir", "--bag" };
 // The servo's law files, for servo, track and ablation.
 const std::set<std::string> kLaw = { "--laws-dir", "--plant-model" };
+const std::set<std::string> kTrain = { "--trials", "--rule", "--eta", "--credit-delay", "--rules", "--hold",
+                                       "--date", "--tables-out" };
+const std::set<std::string> kLearnt = { "--fmfnn", "--trajectories" };
+const std::set<std::string> kBenchmark = { "--starts", "--seed", "--controllers", "--fault", "--network", "--ibvs-gain",
+                                           "--pbvs-gain", "--adaptive-gain", "--max-samples" };
+const std::set<std::string> kFlags = { "--force", "--full-frame" };
 
 std::set<std::string> with(std::set<std::string> a, const std::set<std::string>& b)
 {
@@ -397,11 +420,6 @@ void writeBag(const Outputs& out, const fvs::learning::TrajectoryLibraryFile& li
   std::printf("wrote %s\n", out.bag().c_str());
 }
 
-fvs::learning::LearningParameters learningOptions(const fvs::tools::Options& o)
-{
-  return fvs::tools::learningParametersFrom(o, fvs::learning::LearningParameters());
-}
-
 /// The desired trajectories of the scenario's learning starts, one D (that of L1).
 struct RecordedClasses
 {
@@ -433,13 +451,14 @@ RecordedClasses recordClasses(ex::ExperimentRig& rig, bool print)
   return { std::move(classes), std::move(library), std::move(starts) };
 }
 
-/// summary.json and a Markdown table into the output folder, the table also printed.
+/// summary.json and a Markdown table into the output folder, the table also printed unless not `print`.
 void writeSummaryAndTable(const Outputs& out, const std::string& summary, const std::string& table,
-                          const std::string& table_file)
+                          const std::string& table_file, bool print = true)
 {
   out.write("summary.json", summary);
   out.write(table_file, table);
-  std::printf("%swrote %s and %s\n", table.c_str(), (out.folder() / "summary.json").c_str(),
+  if (print)
+    std::printf("%swrote %s and %s\n", table.c_str(), (out.folder() / "summary.json").c_str(),
               (out.folder() / table_file).c_str());
 }
 
@@ -491,13 +510,23 @@ std::string percentList(const std::vector<double>& values)
   return s;
 }
 
-int train(const fvs::tools::Options& o)
+/// What one `train` found and wrote (`plants` reads it).
+struct TrainOutcome
+{
+  std::string fmfnn, trajectories;                 ///< the tables written
+  fvs::learning::PlantIdentification identified;
+  fvs::learning::LearningParameters learning;      ///< Eq. (11) as trained
+  std::size_t trials_to_converge = 0;              ///< 0: a class has not converged
+  double worst_final_rms_percent = 0.0;            ///< the classes' last frozen-run RMS, the worst [% of F3^T]
+};
+
+/// `train`: with `verbose`, every trial and class on stdout.
+TrainOutcome trainTables(const fvs::tools::Options& o, bool verbose)
 {
   ex::TrainingOptions options;
   options.trials = trialCount(o, options.trials);
   options.layout.rule_count = o.count("--rules", options.layout.rule_count, 3);
   options.hold_samples = o.count("--hold", options.hold_samples, 1);
-  options.learning = learningOptions(o);
   const std::string date = fvs::tools::provenanceDate(o);
   const Outputs out(o, "train", { "--scenario", "--urdf" }, false);
   const fs::path tables_out = o.has("--tables-out") ? fs::path(o.get("--tables-out", "")) : out.folder();
@@ -507,10 +536,34 @@ int train(const fvs::tools::Options& o)
   Setup setup = makeRig(o);
   ex::ExperimentRig& rig = *setup.rig;
 
-  const RecordedClasses classes = recordClasses(rig, true);
+  // The plant first, on a rig of its own (the training rig's images stay those of a run without
+  // it): the command delay and the lag from the identification moves' commands against the
+  // estimated distances, never the simulator's truth. Eq. (11)'s credit delay and rate follow from
+  // it unless --credit-delay or --eta give them. The per-sample limits and the rotations' pole are
+  // not identified: the robot's specification (here the scenario's).
+  const double period = rig.scenario().timing.visual_period;
+  const fvs::learning::PlantIdentification identified = fvs::learning::identifyPlant(
+      ex::recordIdentificationMoves(*makeRig(o).rig, static_cast<std::size_t>(std::lround(40 * 0.16 / period)), 7),
+      period, "experiment train's identification moves");
+  fvs::Plant plant = rig.scenario().plant();
+  plant.command_delay_samples = identified.command_delay_samples;
+  plant.lag_pole = fvs::learning::recordedPole(identified.lag_pole);
+  if (verbose)
+    std::printf("train: plant identified from the identification moves: %s; the tables record delay %d, lag pole %g 1/s\n",
+              fvs::learning::describeIdentification(identified).c_str(), plant.command_delay_samples, plant.lag_pole);
+  options.learning = fvs::tools::learningParametersFrom(
+      o, fvs::learning::learningParametersFor(plant.command_delay_samples, plant.lag_pole, period));
+  if (verbose)
+    std::printf("train: Eq. (11) with credit delay %zu sample(s) (%s) and eta %g m/px^2 (%s)\n",
+              options.learning.credit_delay, o.has("--credit-delay") ? "--credit-delay" : "from the plant",
+              options.learning.eta, o.has("--eta") ? "--eta" : "from the plant");
+
+  const RecordedClasses classes = recordClasses(rig, verbose);
   const fvs::learning::TrajectoryLibrary& library = classes.library;
   ex::TrainingResult result =
       ex::trainNetworks(rig, library, classes.starts, options, [&](const ex::TrialResult& t) {
+        if (!verbose)
+          return;
         const double f3_at_t = library.trajectory(t.trajectory_class).f3_at_t;
         std::printf("train: class %zu trial %zu: rms_f3_error %.1f px^2, final_f3_error %.1f px^2 (%.3f %% of F3^T); "
                     "frozen run after it: rms %.3f %% of F3^T\n",
@@ -528,19 +581,7 @@ int train(const fvs::tools::Options& o)
   library_provenance.parameters["starts"] = "trial_starts";
   // Closed-loop retraining and the nodelet's learning trials servo from them.
   fvs::learning::recordStarts(classes.starts, &library_provenance);
-  // The plant the classes were recorded and the networks learnt on, as the identification moves
-  // show it: the command delay and the lag from the commands against the estimated distances,
-  // never the simulator's truth. The per-sample limits and the rotations' pole are not
-  // identified: the robot's specification (here the scenario's).
-  const double period = rig.scenario().timing.visual_period;
-  result.plant = fvs::learning::identifyPlant(
-      ex::recordIdentificationMoves(rig, static_cast<std::size_t>(std::lround(40 * 0.16 / period)), 7), period,
-      "experiment train's identification moves");
-  fvs::Plant plant = rig.scenario().plant();
-  plant.command_delay_samples = result.plant->command_delay_samples;
-  plant.lag_pole = fvs::learning::recordedPole(result.plant->lag_pole);
-  std::printf("train: plant identified from the identification moves: %s; the tables record delay %d, lag pole %g 1/s\n",
-              fvs::learning::describeIdentification(*result.plant).c_str(), plant.command_delay_samples, plant.lag_pole);
+  result.plant = identified;
   const fvs::learning::TrajectoryLibraryFile library_file{ "approach_l1_to_l4", library_provenance, library, plant };
   fvs::learning::recordTraining(options.layout, options.slope, options.learning, options.trials, &provenance);
   provenance.parameters["hold_samples"] = std::to_string(options.hold_samples);
@@ -577,14 +618,28 @@ int train(const fvs::tools::Options& o)
                                      { "scenario", setup.scenario_file },
                                      { "tables_out", tables_out.string() } };
   out.write("summary.json", ex::trainingSummaryJson(result, classes.recordings, settings));
+  TrainOutcome outcome{ fmfnn_out, library_out, identified, options.learning, result.trials_to_converge, 0.0 };
   for (std::size_t c = 0; c < result.classes.size(); ++c)
-    std::printf("train: class %zu: frozen-run RMS [%% of F3^T] before and after each trial: %s; trials_to_converge %s\n",
-                c, percentList(ex::evaluationPercent(result.classes[c], library.trajectory(c).f3_at_t)).c_str(),
-                result.classes[c].trials_to_converge ? std::to_string(result.classes[c].trials_to_converge).c_str()
-                                                     : "never");
-  std::printf("train: trials_to_converge %s; wrote %s, %s and %s\n",
-              result.trials_to_converge ? std::to_string(result.trials_to_converge).c_str() : "never",
-              fmfnn_out.c_str(), library_out.c_str(), (out.folder() / "summary.json").c_str());
+  {
+    const std::vector<double> percent = ex::evaluationPercent(result.classes[c], library.trajectory(c).f3_at_t);
+    if (!percent.empty())
+      outcome.worst_final_rms_percent = std::max(outcome.worst_final_rms_percent, percent.back());
+    if (verbose)
+      std::printf("train: class %zu: frozen-run RMS [%% of F3^T] before and after each trial: %s; trials_to_converge %s\n",
+                  c, percentList(percent).c_str(),
+                  result.classes[c].trials_to_converge ? std::to_string(result.classes[c].trials_to_converge).c_str()
+                                                       : "never");
+  }
+  if (verbose)
+    std::printf("train: trials_to_converge %s; wrote %s, %s and %s\n",
+                result.trials_to_converge ? std::to_string(result.trials_to_converge).c_str() : "never",
+                fmfnn_out.c_str(), library_out.c_str(), (out.folder() / "summary.json").c_str());
+  return outcome;
+}
+
+int train(const fvs::tools::Options& o)
+{
+  trainTables(o, true);
   return 0;
 }
 
@@ -781,13 +836,13 @@ const char* const kAllControllers = "fuzzy-predictive,fuzzy-paper,ibvs,ibvs-adap
 
 /// --controllers (default kAllControllers), each once, the fuzzy laws with their law files.
 std::vector<ex::ComparedController> parseControllers(const fvs::tools::Options& o, const ex::ExperimentRig& rig,
-                                                     const LearntTables& learnt)
+                                                     const LearntTables& learnt, const char* fallback = kAllControllers)
 {
   const fvs::control::ServoParameters paper = lawParameters(o, rig, learnt, "paper");
   const fvs::control::ServoParameters predictive = lawParameters(o, rig, learnt, "predictive");
   std::vector<ex::ComparedController> controllers;
   std::set<std::string> seen;
-  for (const std::string& name : splitList(o.get("--controllers", kAllControllers)))
+  for (const std::string& name : splitList(o.get("--controllers", fallback)))
   {
     if (!seen.insert(name).second)
       throw fvs::tools::UsageError("--controllers: '" + name + "' is named twice");
@@ -872,14 +927,24 @@ int compare(const fvs::tools::Options& o)
   return all ? 0 : 1;
 }
 
-int benchmark(const fvs::tools::Options& o)
+/// --starts of a benchmark (default `fallback`, at most kMaxBenchmarkStarts), and no --bag.
+std::size_t benchmarkCount(const fvs::tools::Options& o, const Outputs& out, std::size_t fallback,
+                           const std::string& subcommand = "benchmark")
 {
-  const Outputs out(o, "benchmark", { "--scenario", "--urdf", "--fmfnn", "--trajectories" }, true);
   if (out.hasBag())
-    throw fvs::tools::UsageError("--bag: benchmark writes no bag");
-  const std::size_t count = o.count("--starts", 100, 1);
+    throw fvs::tools::UsageError("--bag: " + subcommand + " writes no bag");
+  const std::size_t count = o.count("--starts", fallback, 1);
   if (count > ex::kMaxBenchmarkStarts)
     throw fvs::tools::UsageError("--starts: at most " + std::to_string(ex::kMaxBenchmarkStarts));
+  return count;
+}
+
+/// `benchmark`: writes its files and returns what it measured; with `verbose`, progress on
+/// stderr and the table on stdout.
+ex::BenchmarkResult benchmarkTables(const fvs::tools::Options& o, bool verbose)
+{
+  const Outputs out(o, "benchmark", { "--scenario", "--urdf", "--fmfnn", "--trajectories" }, true);
+  const std::size_t count = benchmarkCount(o, out, 100);
   const std::uint64_t seed = o.count("--seed", 1);
   Setup setup = makeRig(o);
   ex::ExperimentRig& rig = *setup.rig;
@@ -899,7 +964,8 @@ int benchmark(const fvs::tools::Options& o)
   const ex::BenchmarkStarts starts = ex::drawBenchmarkStarts(rig, *rig.scenario().benchmark, count, seed);
   const ex::BenchmarkResult result =
       ex::runBenchmark(rig, taught, starts, options, [&](std::size_t done, std::size_t all) {
-        std::fprintf(stderr, "benchmark: start %zu of %zu done (%zu controllers)\n", done, all, controllers.size());
+        if (verbose)
+          std::fprintf(stderr, "benchmark: start %zu of %zu done (%zu controllers)\n", done, all, controllers.size());
       });
   ex::RunSettings settings = { { "scenario", setup.scenario_file },
                                { "fmfnn", learnt.fmfnn_path },
@@ -910,7 +976,157 @@ int benchmark(const fvs::tools::Options& o)
     settings["fault"] = o.get("--fault", "");
   out.write("runs.csv", ex::formatBenchmarkCsv(result));
   writeSummaryAndTable(out, ex::benchmarkSummaryJson(result, seed, options, settings),
-                       ex::benchmarkMarkdown(result, seed, options), "benchmark.md");
+                       ex::benchmarkMarkdown(result, seed, options), "benchmark.md", verbose);
+  return result;
+}
+
+/// `benchmark --track`: the controllers on seeded motions of the square.
+int trackingBenchmark(const fvs::tools::Options& o)
+{
+  const Outputs out(o, "benchmark", { "--scenario", "--urdf", "--fmfnn", "--trajectories" }, true);
+  if (o.has("--fault"))
+    throw fvs::tools::UsageError("--fault: not with --track (the tracking benchmark is on the plant as it is)");
+  const std::size_t count = benchmarkCount(o, out, 50);
+  const std::uint64_t seed = o.count("--seed", 1);
+  Setup setup = makeRig(o);
+  ex::ExperimentRig& rig = *setup.rig;
+  const LearntTables learnt = loadLearntTables(o);
+  const ex::NetworkChoice network = parseNetwork(o.get("--network", "learned"));
+  ex::ComparisonOptions comparison = comparisonOptions(o);
+  const std::vector<ex::ComparedController> controllers =
+      parseControllers(o, rig, learnt, "fuzzy-predictive,fuzzy-paper,ibvs");
+  out.claimInFolder({ "summary.json", "benchmark.md", "runs.csv" });
+  const fvs::learning::FmfnnSet networks = ex::chooseNetworks(network, learnt.file, learnt.library.library);
+  ex::TaughtControllers taught(rig, controllers, networks, learnt.library.library, comparison);
+  const ex::TrackingEnvelope envelope;
+  const ex::TrackingMotions motions =
+      ex::drawTrackingMotions(rig, ex::TrackingOptions::fromScenario(rig.scenario()), envelope, count, seed);
+  const ex::TrackingBenchmarkResult result =
+      ex::runTrackingBenchmark(taught, motions, envelope, [&](std::size_t done, std::size_t all) {
+        std::fprintf(stderr, "benchmark --track: motion %zu of %zu done (%zu controllers)\n", done, all,
+                     controllers.size());
+      });
+  const ex::RunSettings settings = { { "scenario", setup.scenario_file },
+                                     { "fmfnn", learnt.fmfnn_path },
+                                     { "trajectories", learnt.library_path },
+                                     { "network", network.name() },
+                                     { "controllers", controllerNames(controllers) } };
+  out.write("runs.csv", ex::formatTrackingBenchmarkCsv(result));
+  writeSummaryAndTable(out, ex::trackingBenchmarkSummaryJson(result, seed, settings),
+                       ex::trackingBenchmarkMarkdown(result, seed), "benchmark.md");
+  return 0;
+}
+
+int benchmark(const fvs::tools::Options& o)
+{
+  if (o.has("--track"))
+    return trackingBenchmark(o);
+  benchmarkTables(o, true);
+  return 0;
+}
+
+/// Options as a subcommand of this tool would parse them from `args`.
+fvs::tools::Options subcommandOptions(std::vector<std::string> args, const std::set<std::string>& valued)
+{
+  args.insert(args.begin(), "experiment");
+  std::vector<char*> argv;
+  for (std::string& a : args)
+    argv.push_back(a.data());
+  return fvs::tools::Options(static_cast<int>(argv.size()), argv.data(), valued, kFlags);
+}
+
+/// A list option of numbers, or the fallback.
+std::vector<double> numberList(const fvs::tools::Options& o, const std::string& key, const std::vector<double>& fallback)
+{
+  return o.has(key) ? fvs::tools::parseNumbers(key, o.get(key, "")) : fallback;
+}
+
+int plants(const fvs::tools::Options& o)
+{
+  const std::vector<double> periods = numberList(o, "--periods", { 0.04, 0.08, 0.16 });
+  std::vector<int> delays;
+  for (double d : numberList(o, "--delays", { 0, 1, 2, 3 }))
+  {
+    if (!(d >= 0.0) || d != std::floor(d) || d > fvs::kMaxCommandDelaySamples)
+      throw fvs::tools::UsageError("--delays: " + fvs::io::formatDouble(d) + " is no whole number of samples in [0, " +
+                                   std::to_string(fvs::kMaxCommandDelaySamples) + "]");
+    delays.push_back(static_cast<int>(d));
+  }
+  const std::vector<double> lags = numberList(o, "--lags", { 3.0, 6.5, 15.0 });
+  const Outputs out(o, "plants", { "--scenario", "--urdf" }, true);
+  const std::string base = fs::absolute(o.path("--scenario", "config/scenario_paper.yaml")).lexically_normal().string();
+  std::vector<fvs::Plant> grid;
+  try
+  {
+    grid = ex::plantGrid(fvs::sim::loadScenario(base).plant(), periods, delays, lags);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw fvs::tools::UsageError(std::string("--periods, --delays, --lags: ") + e.what());
+  }
+  const std::size_t starts = benchmarkCount(o, out, 30, "plants");
+  const std::string seed = std::to_string(o.count("--seed", 1));
+  const std::string controllers = o.get("--controllers", "fuzzy-predictive,fuzzy-paper,ibvs");
+  std::vector<std::string> claimed = { "summary.json", "plants.md" };
+  for (const fvs::Plant& p : grid)
+    claimed.push_back(ex::plantName(p) + ".yaml");
+  out.claimInFolder(claimed);
+  // What every plant's train and benchmark share with this run.
+  std::vector<std::string> common = { "--urdf", o.path("--urdf", "urdf/scara.urdf"), "--rules-dir",
+                                      o.path("--rules-dir", "config/rules") };
+  if (o.has("--full-frame"))
+    common.push_back("--full-frame");
+  std::vector<ex::PlantGridRow> rows;
+  for (std::size_t i = 0; i < grid.size(); ++i)
+  {
+    const std::string name = ex::plantName(grid[i]);
+    std::fprintf(stderr, "plants: plant %zu of %zu, %s: training, then %zu starts\n", i + 1, grid.size(), name.c_str(),
+                 starts);
+    out.write(name + ".yaml", ex::plantScenarioYaml(base, grid[i]));
+    const std::string scenario = (out.folder() / (name + ".yaml")).string();
+    ex::PlantGridRow row;
+    row.plant = grid[i];
+    try
+    {
+      std::vector<std::string> train_args = { "--scenario", scenario, "--out", (out.folder() / name / "train").string(),
+                                              "--date", "2026-01-01" };
+      if (o.has("--trials"))
+        train_args.insert(train_args.end(), { "--trials", o.get("--trials", "") });
+      train_args.insert(train_args.end(), common.begin(), common.end());
+      const TrainOutcome trained = trainTables(subcommandOptions(train_args, with(kCommon, kTrain)), false);
+      row.identified = trained.identified;
+      row.learning = trained.learning;
+      row.trials_to_converge = trained.trials_to_converge;
+      row.worst_final_rms_percent = trained.worst_final_rms_percent;
+      std::vector<std::string> benchmark_args = { "--scenario", scenario, "--out", (out.folder() / name / "benchmark").string(),
+                                                  "--fmfnn", trained.fmfnn, "--trajectories", trained.trajectories,
+                                                  "--starts", std::to_string(starts), "--seed", seed,
+                                                  "--controllers", controllers };
+      if (o.has("--max-samples"))
+        benchmark_args.insert(benchmark_args.end(), { "--max-samples", o.get("--max-samples", "") });
+      if (o.has("--laws-dir"))
+        benchmark_args.insert(benchmark_args.end(), { "--laws-dir", o.get("--laws-dir", "") });
+      benchmark_args.insert(benchmark_args.end(), common.begin(), common.end());
+      row.controllers = benchmarkTables(subcommandOptions(benchmark_args, with(with(with(kCommon, kLearnt), kLaw),
+                                                                               kBenchmark)),
+                                        false)
+                            .controllers;
+    }
+    catch (const fvs::tools::UsageError&)
+    {
+      throw;
+    }
+    catch (const std::exception& e)
+    {
+      // A plant training refuses (or whose tables do not load) is a row of the table, not the end of the grid.
+      row.failure = std::string(row.identified.transitions == 0 ? "training failed: " : "failed: ") + e.what();
+      std::fprintf(stderr, "plants: %s: %s\n", name.c_str(), row.failure.c_str());
+    }
+    rows.push_back(std::move(row));
+  }
+  const ex::RunSettings settings = { { "scenario", base }, { "controllers", controllers } };
+  writeSummaryAndTable(out, ex::plantGridSummaryJson(rows, starts, o.count("--seed", 1), settings),
+                       ex::plantGridMarkdown(rows, starts, o.count("--seed", 1)), "plants.md");
   return 0;
 }
 
@@ -970,18 +1186,17 @@ int main(int argc, char** argv)
       return 0;
     }
     if (argc < 2)
-      throw fvs::tools::UsageError("missing subcommand (train, learning-rules, servo, track, ablation, compare or benchmark)");
+      throw fvs::tools::UsageError("missing subcommand (train, learning-rules, servo, track, ablation, compare, benchmark or plants)");
     const std::string command = argv[1];
-    const std::set<std::string> learnt = { "--fmfnn", "--trajectories" };
-    const auto options = [&](const std::set<std::string>& valued) {
-      fvs::tools::Options o(argc - 1, argv + 1, valued, { "--force", "--full-frame" });
+    const std::set<std::string>& learnt = kLearnt;
+    const auto options = [&](const std::set<std::string>& valued, const std::set<std::string>& flags = kFlags) {
+      fvs::tools::Options o(argc - 1, argv + 1, valued, flags);
       if (!o.positional().empty())
         throw fvs::tools::UsageError("unexpected argument " + o.positional().front());
       return o;
     };
     if (command == "train")
-      return train(options(with(kCommon, { "--trials", "--rule", "--eta", "--credit-delay", "--rules", "--hold",
-                                           "--date", "--tables-out" })));
+      return train(options(with(kCommon, kTrain)));
     if (command == "learning-rules")
       return learningRules(options(with(kCommon, { "--trials", "--config" })));
     if (command == "servo")
@@ -992,13 +1207,14 @@ int main(int argc, char** argv)
       return compare(options(with(with(with(kCommon, learnt), kLaw),
                                    { "--start", "--controllers", "--ibvs-gain", "--pbvs-gain", "--adaptive-gain", "--max-samples" })));
     if (command == "benchmark")
-      return benchmark(options(with(with(with(kCommon, learnt), kLaw),
-                                     { "--starts", "--seed", "--controllers", "--fault", "--network", "--ibvs-gain",
-                                       "--pbvs-gain", "--adaptive-gain", "--max-samples" })));
+      return benchmark(options(with(with(with(kCommon, learnt), kLaw), kBenchmark), with(kFlags, { "--track" })));
+    if (command == "plants")
+      return plants(options(with(kCommon, { "--periods", "--delays", "--lags", "--starts", "--seed", "--controllers",
+                                            "--max-samples", "--trials", "--laws-dir" })));
     if (command == "track")
       return track(options(with(with(with(kCommon, learnt), kLaw),
                                  { "--from", "--to", "--speed", "--object-yaw", "--camera", "--law", "--network" })));
     throw fvs::tools::UsageError("unknown subcommand '" + command +
-                                 "' (train, learning-rules, servo, track, ablation, compare or benchmark)");
+                                 "' (train, learning-rules, servo, track, ablation, compare, benchmark or plants)");
   });
 }

@@ -12,9 +12,13 @@
 #include <iterator>
 #include <set>
 #include <string>
+#include <unistd.h>
+
+#include <yaml-cpp/yaml.h>
 
 #include "fuzzy_visual_servo/experiments/ablation.h"
 #include "fuzzy_visual_servo/experiments/benchmark.h"
+#include "fuzzy_visual_servo/experiments/plant_grid.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/control/law_file.h"
@@ -193,6 +197,141 @@ TEST_F(BenchmarkTool, ABadConfigurationFailsTheMetric)
   EXPECT_NE(twice.output.find("named twice"), std::string::npos) << twice.output;
   EXPECT_EQ(benchmark("many", "--starts 100001").status, 2);
   EXPECT_FALSE(fs::exists(path("twice")));
+}
+
+TEST(TrackingMotions, AreDrawnOnTheSphereInTheSpeedRangeAndDependOnlyOnTheSeed)
+{
+  auto rig = test_support::makePaperRig();
+  const TrackingOptions base = TrackingOptions::fromScenario(rig->scenario());
+  const TrackingEnvelope envelope;
+  const TrackingMotions a = drawTrackingMotions(*rig, base, envelope, 40, 3);
+  ASSERT_EQ(a.motions.size(), 40u);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  double above = 0.0;
+  for (const TrackingOptions& m : a.motions)
+  {
+    EXPECT_EQ(m.object_start, base.object_start);
+    EXPECT_FALSE(m.camera_start) << "the camera starts at T";
+    EXPECT_GE(m.speed, envelope.speed_min);
+    EXPECT_LE(m.speed, envelope.speed_max);
+    const Eigen::Vector3d path = m.object_end - m.object_start;
+    EXPECT_NEAR(path.norm(), m.speed * envelope.duration, 1e-12);
+    mean += path.normalized();
+    above += path.z() > 0.0 ? 1.0 : 0.0;
+  }
+  // Any direction: neither the line of sight's nor one hemisphere's.
+  EXPECT_LT((mean / 40.0).norm(), 0.35);
+  EXPECT_GT(above, 8.0);
+  EXPECT_LT(above, 32.0);
+  const TrackingMotions again = drawTrackingMotions(*rig, base, envelope, 40, 3);
+  const TrackingMotions other = drawTrackingMotions(*rig, base, envelope, 40, 4);
+  for (std::size_t i = 0; i < a.motions.size(); ++i)
+  {
+    EXPECT_EQ(again.motions[i].object_end, a.motions[i].object_end);
+    EXPECT_EQ(again.motions[i].speed, a.motions[i].speed);
+  }
+  EXPECT_NE(other.motions[0].object_end, a.motions[0].object_end);
+  TrackingEnvelope bad = envelope;
+  bad.speed_min = 0.0;
+  EXPECT_THROW(drawTrackingMotions(*rig, base, bad, 1, 1), std::invalid_argument);
+  bad = envelope;
+  bad.speed_max = 0.5 * bad.speed_min;
+  EXPECT_THROW(drawTrackingMotions(*rig, base, bad, 1, 1), std::invalid_argument);
+  bad = envelope;
+  bad.duration = std::nan("");
+  EXPECT_THROW(drawTrackingMotions(*rig, base, bad, 1, 1), std::invalid_argument);
+}
+
+TEST_F(BenchmarkTool, TrackingIsTheSameForOneSeedAndAMetricThatCanFail)
+{
+  // --track: seeded motions of the square; the same seed gives the same files, and a network
+  // of constant 11 mm steps (the ablation's) tracks far worse than the learnt one.
+  const std::string options = "--track --starts 3 --seed 2 --controllers fuzzy-predictive,ibvs";
+  ASSERT_EQ(benchmark("a", options).status, 0);
+  const test_support::CommandResult second = benchmark("b", options);
+  ASSERT_EQ(second.status, 0) << second.output;
+  EXPECT_NE(second.output.find("benchmark --track: motion 3 of 3 done"), std::string::npos) << second.output;
+  for (const char* file : { "summary.json", "benchmark.md", "runs.csv" })
+  {
+    EXPECT_FALSE(slurp(fs::path(path("a")) / file).empty()) << file;
+    EXPECT_EQ(slurp(fs::path(path("a")) / file), slurp(fs::path(path("b")) / file)) << file;
+  }
+  ASSERT_EQ(benchmark("bad", "--track --starts 3 --seed 2 --controllers fuzzy-predictive --network constant:11").status, 0);
+  const YAML::Node good = YAML::LoadFile(path("a") + "/summary.json");
+  const YAML::Node bad = YAML::LoadFile(path("bad") + "/summary.json");
+  ASSERT_EQ(good["controllers"][0]["controller"].as<std::string>(), "fuzzy-predictive");
+  EXPECT_EQ(good["controllers"][0]["tracked"].as<int>(), 3);
+  EXPECT_GT(bad["controllers"][0]["steady_error_median_mm"].as<double>(),
+            3.0 * good["controllers"][0]["steady_error_median_mm"].as<double>());
+  EXPECT_EQ(benchmark("fault", "--track --starts 2 --fault drop=0.1").status, 2);
+  EXPECT_FALSE(fs::exists(path("fault")));
+}
+
+TEST(PlantGrid, EachPlantKeepsTheSpeedsPerSecondAndItsScenarioLoadsBackAsThatPlant)
+{
+  const std::string base = kSource + "/config/scenario_paper.yaml";
+  const Plant paper = sim::loadScenario(base).plant();
+  const std::vector<Plant> grid = plantGrid(paper, { 0.04, 0.16 }, { 0, 3 }, { 3.0, 15.0 });
+  ASSERT_EQ(grid.size(), 8u);
+  std::set<std::string> names;
+  for (const Plant& p : grid)
+  {
+    names.insert(plantName(p));
+    EXPECT_NEAR(p.max_translation / p.visual_period, paper.max_translation / paper.visual_period, 1e-12);
+    EXPECT_NEAR(p.max_rotation / p.visual_period, paper.max_rotation / paper.visual_period, 1e-12);
+    EXPECT_EQ(p.rotation_lag_pole, p.lag_pole);
+    // The scenario written for it is that plant, every other field the base's.
+    const fs::path file = fs::temp_directory_path() / ("fvs_plant_" + std::to_string(::getpid()) + ".yaml");
+    std::ofstream(file) << plantScenarioYaml(base, p);
+    const sim::Scenario loaded = sim::loadScenario(file.string());
+    fs::remove(file);
+    EXPECT_EQ(loaded.plant(), p) << plantName(p) << "\n" << plantScenarioYaml(base, p);
+    EXPECT_EQ(loaded.points.target, sim::loadScenario(base).points.target);
+  }
+  EXPECT_EQ(names.size(), grid.size()) << "one folder per plant";
+  EXPECT_EQ(plantName(grid.front()), "T0.04_d0_a3");
+  EXPECT_EQ(grid.front().visual_period, 0.04) << "periods outermost";
+  EXPECT_EQ(grid[1].lag_pole, 15.0) << "lags innermost";
+  EXPECT_THROW(plantGrid(paper, {}, { 1 }, { 6.5 }), std::invalid_argument);
+  try
+  {
+    plantGrid(paper, { 0.16 }, { 1 }, { -2.0 });
+    ADD_FAILURE() << "a negative lag pole accepted";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("lag_pole"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(BenchmarkTool, PlantsTrainsAndBenchmarksEveryPlantOfItsGrid)
+{
+  // Two plants, two starts: the table has a row for each, with the plant identified from its
+  // own recording and Eq. (11)'s parameters derived from it.
+  const std::string command = std::string(EXPERIMENT_TOOL) + " plants --periods 0.16 --delays 1,2 --lags 6.5 --starts 2 "
+                              "--trials 2 --controllers fuzzy-predictive --full-frame --scenario " + kSource +
+                              "/config/scenario_paper.yaml --urdf " + kSource + "/urdf/scara.urdf --rules-dir " + kRules +
+                              " --laws-dir " + kSource + "/config --out " + path("grid");
+  const test_support::CommandResult r = test_support::runCommand(command);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("plants: plant 2 of 2, T0.16_d2_a6.5"), std::string::npos) << r.output;
+  const std::string table = slurp(fs::path(path("grid")) / "plants.md");
+  EXPECT_NE(table.find("| 0.16 | 1 | 6.5 | 1, 6.50 | 3, 1e-06 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| 0.16 | 2 | 6.5 | 2, "), std::string::npos) << table;
+  const YAML::Node summary = YAML::LoadFile(path("grid") + "/summary.json");
+  ASSERT_EQ(summary["plants"].size(), 2u);
+  EXPECT_EQ(summary["plants"][1]["identified"]["command_delay_samples"].as<int>(), 2);
+  EXPECT_EQ(summary["plants"][1]["credit_delay"].as<int>(), 4);
+  EXPECT_EQ(summary["plants"][0]["controllers"][0]["starts"].as<int>(), 2);
+  EXPECT_TRUE(fs::exists(fs::path(path("grid")) / "T0.16_d2_a6.5" / "train" / "fmfnn.yaml"));
+  EXPECT_TRUE(fs::exists(fs::path(path("grid")) / "T0.16_d2_a6.5" / "benchmark" / "runs.csv"));
+  // A plant no scenario can hold is refused before anything runs.
+  const test_support::CommandResult bad =
+      test_support::runCommand(std::string(EXPERIMENT_TOOL) + " plants --delays 1.5 --scenario " + kSource +
+                               "/config/scenario_paper.yaml --out " + path("bad"));
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--delays"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(path("bad")));
 }
 
 /// The predictive law with the shipped tables from `count` seeded starts of the paper's

@@ -62,12 +62,12 @@ std::string slurp(const fs::path& p)
   return s.str();
 }
 
-/// The documented options of the shipped tables (docs/experiments.md).
+/// The options of the shipped tables: `experiment train`'s defaults on the paper's plant, Eq. (11)'s
+/// d = 3 and eta = 1e-6 derived from its one sample of delay and 6.5/(s + 6.5) lag.
 TrainingOptions documentedTraining()
 {
   TrainingOptions o;
-  o.learning.credit_delay = 3;
-  o.learning.eta = 1e-6;
+  o.learning = learning::learningParametersFor(1, 6.5, 0.16);
   return o;
 }
 
@@ -477,7 +477,8 @@ TEST(ExperimentTool, TrainReproducesTheShippedTablesByteForByte)
   const std::string common = " --scenario " + kSource + "/config/scenario_paper.yaml --urdf " + kSource +
                              "/urdf/scara.urdf --rules-dir " + kRules;
   // --full-frame: the shipped tables were learnt with every image searched whole (README, Tools).
-  const std::string command = std::string(EXPERIMENT_TOOL) + " train --credit-delay 3 --eta 1e-6 --full-frame --date " + date +
+  // Nothing else: the credit delay and eta are derived from the plant train identifies.
+  const std::string command = std::string(EXPERIMENT_TOOL) + " train --full-frame --date " + date +
                               " --tables-out " + out.string() + " --out " + (out / "run").string() + common +
                               " > /dev/null";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;

@@ -104,6 +104,87 @@ TEST(PlantIdentification, ARecordingThatCannotIdentifyThePlantIsRefused)
   EXPECT_NEAR(p.gain, 1.3 * identifyPlant(recorded, 0.16, "recorded").gain, 1e-6);
 }
 
+TEST(LearningFollowsThePlant, ThePapersPlantGivesTheShippedTablesParametersExactly)
+{
+  // The shipped tables were learnt with d = 3 and eta = 1e-6 (docs/paper_notes.md, Eq. 11): on the
+  // paper's plant the derivation gives them to the bit, so that the default `experiment train`
+  // writes those tables.
+  const LearningParameters p = learningParametersFor(1, 6.5, 0.16);
+  EXPECT_EQ(p.credit_delay, 3u);
+  EXPECT_EQ(p.eta, 1.0e-6);
+  EXPECT_EQ(p.rule, LearningRule::PaperSign);
+  LearningParameters weighted;
+  weighted.rule = LearningRule::MembershipWeighted;
+  EXPECT_EQ(learningParametersFor(1, 6.5, 0.16, weighted).rule, LearningRule::MembershipWeighted) << "the rule is kept";
+}
+
+TEST(LearningFollowsThePlant, TheCreditDelayIsWhereACommandsMotionIsCentred)
+{
+  // d grows one for one with the command delay, and with the lag's time constant in samples.
+  for (int delay = 0; delay <= 3; ++delay)
+    for (double period : { 0.04, 0.08, 0.16 })
+      for (double lag : { 3.0, 6.5, 15.0 })
+      {
+        const LearningParameters p = learningParametersFor(delay, lag, period);
+        const std::string name = std::to_string(delay) + " " + std::to_string(period) + " " + std::to_string(lag);
+        EXPECT_EQ(static_cast<double>(p.credit_delay), std::round(delay + 1 + 1 / (lag * period))) << name;
+        EXPECT_EQ(learningParametersFor(delay + 1, lag, period).credit_delay, p.credit_delay + 1) << name;
+        EXPECT_GE(p.credit_delay, learningParametersFor(delay, 2 * lag, period).credit_delay) << name;
+        // eta per sample shrinks with the period and with the delay it is charged over.
+        EXPECT_NEAR(p.eta, 1e-6 * (period / 0.16) * (3.0 / static_cast<double>(p.credit_delay)), 1e-18) << name;
+        EXPECT_NO_THROW(p.validate()) << name;
+      }
+  // A robot whose lag is long against its period: d stays within what the trainer keeps.
+  EXPECT_EQ(learningParametersFor(3, 0.5, 0.04).credit_delay, LearningParameters::kMaxCreditDelay);
+}
+
+TEST(LearningFollowsThePlant, AnImpossiblePlantIsRefusedNamingTheField)
+{
+  const auto refused = [](int delay, double lag, double period, const std::string& field) {
+    try
+    {
+      learningParametersFor(delay, lag, period);
+      ADD_FAILURE() << "accepted " << field;
+    }
+    catch (const std::invalid_argument& e)
+    {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  refused(-1, 6.5, 0.16, "command_delay_samples");
+  refused(1, 0.0, 0.16, "lag_pole");
+  refused(1, std::nan(""), 0.16, "lag_pole");
+  refused(1, 6.5, -0.16, "visual_period");
+  refused(1, 6.5, std::numeric_limits<double>::infinity(), "visual_period");
+}
+
+TEST(LearningFollowsThePlant, ASlowerRobotIsTrainedAndEveryMovePassesDInMotion)
+{
+  // Issue 22: on a robot with the lag pole at 3 1/s the camera is still 6 cm back when L1's plan
+  // starts to decelerate, past L4's start; "sample 0 already reaches F3^D" refused training. D now
+  // moves on to the first image of L1 every move reaches only after three images of its own.
+  auto rig = test_support::makeRig(plant(0.16, 1, 3.0));
+  const std::vector<experiments::LinearMoveRecording> moves =
+      experiments::recordLinearMoves(*rig, rig->scenario().points.learning_starts);
+  ASSERT_EQ(moves.size(), 4u);
+  for (const experiments::LinearMoveRecording& m : moves)
+  {
+    EXPECT_GE(m.index_of_d, 3u);
+    EXPECT_GT(m.speed_at_d, 0.0);
+    EXPECT_EQ(m.trajectory.f3_at_d, moves.front().trajectory.f3_at_d) << "one D";
+  }
+  // On the paper's plant D stays the image nearest where L1 starts to decelerate.
+  auto paper = test_support::makeRig(plant(0.16, 1, 6.5));
+  const std::vector<experiments::LinearMoveRecording> paper_moves =
+      experiments::recordLinearMoves(*paper, paper->scenario().points.learning_starts);
+  const experiments::LinearMoveRecording& l1 = paper_moves.front();
+  std::size_t nearest = 0;
+  for (std::size_t k = 0; k < l1.time.size(); ++k)
+    if (std::abs(l1.time[k] - l1.move.deceleration_start_time) < std::abs(l1.time[nearest] - l1.move.deceleration_start_time))
+      nearest = k;
+  EXPECT_EQ(l1.index_of_d, nearest);
+}
+
 }  // namespace
 }  // namespace learning
 }  // namespace fuzzy_visual_servo

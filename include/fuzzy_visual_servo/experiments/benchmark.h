@@ -147,6 +147,84 @@ std::string benchmarkMarkdown(const BenchmarkResult& result, std::uint64_t seed,
 /// One line per run: start, controller, start pose, distance, verdict, samples, errors.
 std::string formatBenchmarkCsv(const BenchmarkResult& result);
 
+/// `experiment benchmark --track` (issue 22, "tracking in any direction"): seeded motions of the
+/// square, each from the scenario's tracking start in a direction drawn uniformly on the sphere
+/// at a speed drawn uniformly in [speed_min, speed_max], for `duration`, with the camera starting
+/// at rest at T relative to the square.
+struct TrackingEnvelope
+{
+  double speed_min = 0.001;  ///< [m/s]
+  double speed_max = 0.005;  ///< [m/s]
+  double duration = 12.0;    ///< how long the square moves [s]
+};
+
+/// The motions of a tracking benchmark and what it took to draw them.
+struct TrackingMotions
+{
+  std::vector<TrackingOptions> motions;
+  /// Draws refused: the camera out of reach or the square not in view at the motion's start or end.
+  std::size_t redrawn = 0;
+};
+
+/// `count` motions from `base` (its object start, yaw and extra samples) drawn from a
+/// std::mt19937_64 seeded with `seed`, as drawBenchmarkStarts() draws (the same on every
+/// platform). A motion whose start or end pose of T the rig refuses is drawn again and counted.
+/// @throws std::invalid_argument for an envelope that is not 0 < speed_min <= speed_max, a
+///         duration that is not > 0, a count above kMaxBenchmarkStarts, or 1000 refused draws in a row.
+TrackingMotions drawTrackingMotions(ExperimentRig& rig, const TrackingOptions& base, const TrackingEnvelope& envelope,
+                                    std::size_t count, std::uint64_t seed);
+
+/// One controller tracking one motion.
+struct TrackingRun
+{
+  std::size_t motion_index = 0;  ///< 0-based, in drawing order
+  std::string controller;
+  Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< of the square's motion, unit
+  double speed = 0.0;                                   ///< [m/s]
+  /// Seen in every image and with samples in the steady state (the second half of the motion).
+  bool tracked = false;
+  double steady_error = 0.0;    ///< mean camera-to-desired distance in the steady state [m]
+  double steady_error_y = 0.0;  ///< its mean along the camera's Y axis (TrackingResult::steadyStateErrorY()) [m]
+  double steady_error_max = 0.0;  ///< [m]
+  std::size_t lost_samples = 0;
+};
+
+/// One controller over every motion: the steady errors over the runs it tracked.
+struct TrackingStatistics
+{
+  std::string controller;
+  std::size_t motions = 0, tracked = 0;
+  double y_median = 0.0, y_p90 = 0.0;          ///< [m]; NaN with nothing tracked
+  double error_median = 0.0, error_p90 = 0.0;  ///< [m]
+  double error_max = 0.0;                      ///< the largest steady-state distance of any run [m]
+};
+
+struct TrackingBenchmarkResult
+{
+  TrackingMotions motions;
+  TrackingEnvelope envelope;
+  std::vector<TrackingRun> runs;  ///< motions outermost, controllers in the order given
+  std::vector<TrackingStatistics> controllers;
+};
+
+/// Every controller on every motion (TaughtControllers::track()).
+TrackingBenchmarkResult runTrackingBenchmark(TaughtControllers& controllers, const TrackingMotions& motions,
+                                             const TrackingEnvelope& envelope,
+                                             const BenchmarkProgress& progress = BenchmarkProgress());
+
+/// summary.json of a tracking benchmark: `settings`, `seed`, `motions`, `redrawn`, the envelope
+/// (`speed_min_mm_s`, `speed_max_mm_s`, `duration_s`) and a list `controllers`, each with
+/// `controller`, `motions`, `tracked`, `steady_error_y_median_mm`, `steady_error_y_p90_mm`,
+/// `steady_error_median_mm`, `steady_error_p90_mm`, `steady_error_max_mm`.
+std::string trackingBenchmarkSummaryJson(const TrackingBenchmarkResult& result, std::uint64_t seed,
+                                         const RunSettings& settings);
+
+/// The table of benchmark.md for --track: one row per controller.
+std::string trackingBenchmarkMarkdown(const TrackingBenchmarkResult& result, std::uint64_t seed);
+
+/// One line per run: motion, controller, direction, speed, tracked, steady errors, lost samples.
+std::string formatTrackingBenchmarkCsv(const TrackingBenchmarkResult& result);
+
 }  // namespace experiments
 }  // namespace fuzzy_visual_servo
 

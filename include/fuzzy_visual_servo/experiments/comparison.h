@@ -14,6 +14,7 @@
 #include "fuzzy_visual_servo/baselines/visp_baseline.h"
 #include "fuzzy_visual_servo/experiments/report.h"
 #include "fuzzy_visual_servo/experiments/servo_runner.h"
+#include "fuzzy_visual_servo/experiments/tracking.h"
 #include "fuzzy_visual_servo/learning/fmfnn.h"
 
 namespace fuzzy_visual_servo
@@ -107,6 +108,11 @@ public:
   /// Controller c from `start`, judged (judgeRun()).
   /// @throws std::invalid_argument for a start out of reach or without the square in view.
   ComparisonRun run(std::size_t c, const sim::CameraPose& start);
+  /// Controller c while the square moves (`options`), measured as runTracking() measures: the
+  /// fuzzy laws through runTracking() (track on), the baselines regulating to the image they were
+  /// taught at T. The baselines' runs keep no samples.
+  /// @throws std::invalid_argument as runTracking() does, or for a start the rig refuses.
+  TrackingResult track(std::size_t c, const TrackingOptions& options);
 
 private:
   ExperimentRig& rig_;

@@ -49,6 +49,39 @@ struct TrackingResult
   std::size_t lost_samples = 0;        ///< samples without valid features
 };
 
+/// The steady state of a tracking run: every sample in the second half of the square's motion,
+/// camera against where it should be (one measure for every controller, runTracking() and the
+/// baselines' tracking runs of `experiment benchmark --track`).
+class TrackingMeasure
+{
+public:
+  /// @param start_time when the square starts moving [s]; duration how long it moves [s];
+  ///        recorded_after how long the run goes on after the square has stopped [s]
+  TrackingMeasure(double start_time, double duration, double recorded_after);
+  /// Whether a run at `time` [s] has samples still to take.
+  bool running(double time) const { return time < start_time_ + duration_ + recorded_after_; }
+  /// One image's sample: time [s], the camera's and the desired pose, the camera's optical
+  /// frame (for the per-axis errors), and whether the square was seen.
+  void add(double time, const Eigen::Vector3d& camera, const Eigen::Vector3d& desired,
+           const Eigen::Matrix3d& camera_optical_rotation, bool features_valid);
+  /// The steady-state and lost-sample fields of `result`.
+  void finish(TrackingResult* result) const;
+
+private:
+  double start_time_, duration_, recorded_after_;
+  double sum_ = 0.0, max_ = 0.0;
+  Eigen::Vector3d axes_ = Eigen::Vector3d::Zero();
+  std::size_t samples_ = 0, lost_ = 0;
+};
+
+/// Where the camera starts a tracking run and with which heading: options.camera_start looking
+/// at the square's start, or T relative to the square's start (Z_T in front of its face).
+void trackingStart(const ExperimentRig& rig, const TrackingOptions& options, TrackingResult* result);
+
+/// Checks a tracking motion and returns how many visual samples it is recorded for.
+/// @throws std::invalid_argument as runTracking() does.
+std::size_t trackingSamples(const ExperimentRig& rig, const TrackingOptions& options);
+
 /// Tracks the square moving on a straight line: the camera starts at rest at camera_start
 /// looking at the square's start (or at T relative to it), the square starts moving with the
 /// first sample, and the servo goes to T and keeps T's relative pose (`parameters` with

@@ -50,7 +50,7 @@ LearningRule parseLearningRule(const std::string& text);
 struct LearningParameters
 {
   /// Largest credit_delay accepted [samples].
-  static constexpr std::size_t kMaxCreditDelay = 8;
+  static constexpr std::size_t kMaxCreditDelay = 16;
   /// Largest eta accepted [m/px²]: with it an error of 1 % of a 10⁴ px² area changes a weight by
   /// 1 cm in one sample, beyond any useful rate (docs/file_formats.md).
   static constexpr double kMaxEta = 1e-4;

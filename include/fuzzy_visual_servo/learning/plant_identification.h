@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "fuzzy_visual_servo/learning/fmfnn_trainer.h"
+
 namespace fuzzy_visual_servo
 {
 namespace learning
@@ -58,6 +60,30 @@ PlantIdentification identifyPlant(const std::vector<IdentificationRun>& runs, do
 /// The identified pole as the tables record it: to two significant digits, the precision the
 /// identification promises (10 %), so that recordings of one robot give one plant.
 double recordedPole(double identified_pole);
+
+/// Where learningParametersFor() is anchored: the rate and credit delay the shipped tables were
+/// learnt with on the paper's plant (visual period 0.16 s).
+struct CreditAnchor
+{
+  static constexpr double eta = 1.0e-6;         ///< [m/px^2]
+  static constexpr double visual_period = 0.16; ///< [s]
+  static constexpr double credit_delay = 3.0;   ///< [samples]
+};
+
+/// Eq. (11)'s credit delay d and rate eta for a plant (issue 22, "learning that follows the
+/// plant"), over `base` (whose rule is kept):
+/// - d: the image at which a command's motion is centred. A command answered to image t starts
+///   command_delay_samples later and is followed through a/(s + a) for one sample, so its motion
+///   is centred (command_delay_samples + 1/2) T + 1/a after t, and lies between images at the
+///   end of a sample: d = round(command_delay_samples + 1 + 1/(a T)), at most
+///   LearningParameters::kMaxCreditDelay. The paper's plant: round(1 + 1 + 0.96) = 3.
+/// - eta = CreditAnchor::eta (T / CreditAnchor::visual_period) (CreditAnchor::credit_delay / d),
+///   1e-6 m/px^2 on the paper's plant, at most LearningParameters::kMaxEta: the weights are steps per sample, so a rate per sample scales with
+///   T; the error reaches the rules d samples late, and an integrating correction of a process
+///   that answers late is stable only with a gain that falls as the delay grows.
+/// @throws std::invalid_argument for a negative delay, or a pole or period that is not finite > 0.
+LearningParameters learningParametersFor(int command_delay_samples, double lag_pole, double visual_period,
+                                         LearningParameters base = LearningParameters());
 
 /// "command delay 1 sample(s), lag pole 6.52 1/s (gain 0.998, residual 0.031 over 412 transitions)".
 std::string describeIdentification(const PlantIdentification& identified);
