@@ -63,7 +63,7 @@ catkin_package(
 
 set(FVS_WARNINGS -Wall -Wextra -Werror)
 # The include path every target shares holds no ROS: the ROS headers are added per target
-# (fvs_use_ros), so that the core cannot reach them; cmake/check_core_layer.cmake checks what it
+# (fvs_use_ros), so that the core cannot reach them; cmake/check_ros_free_layer.cmake checks what it
 # did include, since Debian installs ROS headers in /usr/include, which every compiler sees.
 include_directories(include)
 include_directories(SYSTEM ${BULLET_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS}
@@ -133,16 +133,21 @@ set_target_properties(${PROJECT_NAME}_core PROPERTIES INCLUDE_DIRECTORIES "${fvs
 target_link_libraries(${PROJECT_NAME}_core PUBLIC ${BULLET_LIBRARIES} ${OpenCV_LIBS} ${urdfdom_LIBRARIES}
   ${YAML_CPP_LIBRARIES})
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${FVS_WARNINGS})
-# After every build of the core: none of its objects included a ROS header (the compiler's
-# dependency files list what each one read).
+# After every build of a ROS-free library (the core here, the baselines below): none of its
+# objects included a ROS header (the compiler's dependency files list what each one read). It
+# fails closed; -Dfuzzy_visual_servo_SKIP_LAYER_CHECK=ON builds unchecked (cmake/check_ros_free_layer.cmake).
+option(${PROJECT_NAME}_SKIP_LAYER_CHECK "Build the ROS-free libraries without checking that they include no ROS header" OFF)
 set(FVS_ROS_PACKAGES ${catkin_FIND_COMPONENTS} ros rosconsole roscpp_serialization roscpp_traits rostime
   xmlrpcpp rosbag_storage class_loader message_filters tf2 tf2_msgs actionlib actionlib_msgs)
-add_custom_command(TARGET ${PROJECT_NAME}_core POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -DOBJECT_DIR=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/${PROJECT_NAME}_core.dir
-    "-DROS_PACKAGES=${FVS_ROS_PACKAGES}" -DPACKAGE_INCLUDE=${PROJECT_SOURCE_DIR}/include/${PROJECT_NAME}
-    -DDEVEL_INCLUDE=${CATKIN_DEVEL_PREFIX}/include -DLIBRARY=$<TARGET_FILE:${PROJECT_NAME}_core>
-    -P ${PROJECT_SOURCE_DIR}/cmake/check_core_layer.cmake
-  VERBATIM)
+function(fvs_check_ros_free target)
+  add_custom_command(TARGET ${target} POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -DNAME=${target} -DOBJECT_DIR=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/${target}.dir
+      "-DROS_PACKAGES=${FVS_ROS_PACKAGES}" -DPACKAGE_INCLUDE=${PROJECT_SOURCE_DIR}/include/${PROJECT_NAME}
+      -DDEVEL_INCLUDE=${CATKIN_DEVEL_PREFIX}/include -DLIBRARY=$<TARGET_FILE:${target}> -DSKIP=${${PROJECT_NAME}_SKIP_LAYER_CHECK}
+      -P ${PROJECT_SOURCE_DIR}/cmake/check_ros_free_layer.cmake
+    VERBATIM)
+endfunction()
+fvs_check_ros_free(${PROJECT_NAME}_core)
 
 # --- ROS-free baselines: ViSP's servos fed from the same pipeline, and `experiment compare` ---
 add_library(${PROJECT_NAME}_baselines
@@ -154,6 +159,7 @@ add_library(${PROJECT_NAME}_baselines
 target_include_directories(${PROJECT_NAME}_baselines SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_baselines PUBLIC ${PROJECT_NAME}_core PRIVATE ${VISP_LIBRARIES})
 target_compile_options(${PROJECT_NAME}_baselines PRIVATE ${FVS_WARNINGS})
+fvs_check_ros_free(${PROJECT_NAME}_baselines)
 
 # --- ROS glue: message conversions, bags, the ROS objects the nodelets are --------------------
 add_library(${PROJECT_NAME}_ros
@@ -282,6 +288,14 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_options(test_${t} PRIVATE ${FVS_WARNINGS})
     add_dependencies(test_${t} experiment)
   endforeach()
+
+  # The ROS-free libraries' layer check, failing and passing (issue 25).
+  catkin_add_gtest(test_layer_check test/core/test_layer_check.cpp)
+  target_link_libraries(test_layer_check gtest_main)
+  target_compile_definitions(test_layer_check PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FVS_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}" CMAKE_TOOL="${CMAKE_COMMAND}")
+  target_compile_options(test_layer_check PRIVATE ${FVS_WARNINGS})
+  add_dependencies(test_layer_check ${PROJECT_NAME}_baselines)
 
   # Every tool answers --help and refuses an unknown flag, without a master (issue 24).
   catkin_add_gtest(test_tool_usage test/core/test_tool_usage.cpp)
