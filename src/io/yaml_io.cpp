@@ -14,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -460,48 +461,79 @@ std::string readTextFile(const std::string& path, std::size_t max_bytes)
   return contents;
 }
 
+namespace
+{
+/// One file of an atomic write: its contents in a flushed temporary file beside it, renamed over
+/// it by commit(); removed unless committed.
+class StagedFile
+{
+public:
+  StagedFile(const std::string& path, const std::string& contents) : path_(path)
+  {
+    try
+    {
+      requireOutputPath(path);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw std::runtime_error(e.what());
+    }
+    const std::filesystem::path target(path);
+    directory_ = target.has_parent_path() ? target.parent_path().string() : std::string(".");
+    std::string temporary = (target.parent_path() / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
+    const int fd = ::mkstemp(temporary.data());
+    if (fd < 0)
+      throw std::runtime_error(systemError(path, "cannot create a temporary file in " + directory_));
+    guard_ = std::make_unique<TemporaryFile>(temporary);
+    temporary_ = temporary;
+    struct stat existing;
+    const mode_t mode = ::stat(path.c_str(), &existing) == 0 ? (existing.st_mode & 07777) : 0644;
+    const bool written = ::fchmod(fd, mode) == 0 && writeAll(fd, contents) && ::fsync(fd) == 0;
+    const int write_errno = errno;
+    if (::close(fd) != 0 && written)
+      throw std::runtime_error(systemError(path, "cannot close temporary file " + temporary));
+    if (!written)
+    {
+      errno = write_errno;
+      throw std::runtime_error(systemError(path, "cannot write temporary file " + temporary));
+    }
+  }
+
+  void commit()
+  {
+    if (::rename(temporary_.c_str(), path_.c_str()) != 0)
+      throw std::runtime_error(systemError(path_, "cannot rename " + temporary_ + " over it"));
+    guard_->commit();
+    // Makes the rename itself durable. The new file is already in place, so a failure here is
+    // not reported: the caller could do nothing about it and the content is correct.
+    const int dir_fd = ::open(directory_.c_str(), O_RDONLY | O_DIRECTORY);
+    if (dir_fd >= 0)
+    {
+      ::fsync(dir_fd);
+      ::close(dir_fd);
+    }
+  }
+
+private:
+  std::string path_, directory_, temporary_;
+  std::unique_ptr<TemporaryFile> guard_;
+};
+}  // namespace
+
 void writeFileAtomically(const std::string& path, const std::string& contents)
 {
-  try
-  {
-    requireOutputPath(path);
-  }
-  catch (const std::invalid_argument& e)
-  {
-    throw std::runtime_error(e.what());
-  }
-  const std::filesystem::path target(path);
-  const std::string directory = target.has_parent_path() ? target.parent_path().string() : std::string(".");
-  std::string temporary = (target.parent_path() / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
+  StagedFile(path, contents).commit();
+}
 
-  const int fd = ::mkstemp(temporary.data());
-  if (fd < 0)
-    throw std::runtime_error(systemError(path, "cannot create a temporary file in " + directory));
-  TemporaryFile guard(temporary);
-
-  struct stat existing;
-  const mode_t mode = ::stat(path.c_str(), &existing) == 0 ? (existing.st_mode & 07777) : 0644;
-  const bool written = ::fchmod(fd, mode) == 0 && writeAll(fd, contents) && ::fsync(fd) == 0;
-  const int write_errno = errno;
-  if (::close(fd) != 0 && written)
-    throw std::runtime_error(systemError(path, "cannot close temporary file " + temporary));
-  if (!written)
-  {
-    errno = write_errno;
-    throw std::runtime_error(systemError(path, "cannot write temporary file " + temporary));
-  }
-  if (::rename(temporary.c_str(), path.c_str()) != 0)
-    throw std::runtime_error(systemError(path, "cannot rename " + temporary + " over it"));
-  guard.commit();
-
-  // Makes the rename itself durable. The new file is already in place, so a failure here is not
-  // reported: the caller could do nothing about it and the content is correct.
-  const int dir_fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY);
-  if (dir_fd >= 0)
-  {
-    ::fsync(dir_fd);
-    ::close(dir_fd);
-  }
+void writeFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files)
+{
+  // Every file written and flushed before any is replaced: a full disk or a refused path leaves
+  // them all as they were.
+  std::vector<std::unique_ptr<StagedFile>> staged;
+  for (const auto& [path, contents] : files)
+    staged.push_back(std::make_unique<StagedFile>(path, contents));
+  for (auto& file : staged)
+    file->commit();
 }
 
 }  // namespace io

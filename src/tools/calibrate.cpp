@@ -1,10 +1,15 @@
 // calibrate: the paper's calibration sweeps (§2, §4) in the headless simulator; writes the
 // estimator's rule tables (yaw, pitch, range) as YAML, and optionally as fuzzylite FLL.
 #include <iostream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "fuzzy_visual_servo/estimation/sim_calibration.h"
 #include "fuzzy_visual_servo/io/fll_export.h"
 #include "fuzzy_visual_servo/io/output_path.h"
+#include "fuzzy_visual_servo/io/rule_table_file.h"
+#include "fuzzy_visual_servo/io/yaml_io.h"
 #include "tool_support.h"
 
 namespace fvs = fuzzy_visual_servo;
@@ -84,16 +89,22 @@ int main(int argc, char** argv)
   // The camera the tables hold for: the pipeline measures other cameras' features in its pixels.
   fvs::estimation::recordCamera(simulator.intrinsics(), &provenance);
   const fvs::estimation::EstimatorTables tables = fvs::estimation::calibrateInSimulator(simulator, s, provenance);
-  for (const auto& [file, table] : { std::make_pair("yaw", &tables.yaw), std::make_pair("pitch", &tables.pitch),
-                                     std::make_pair("range", &tables.range) })
+  // The three tables belong together (one camera, one calibration): all are written, or none is
+  // replaced (a full disk leaves the old set whole).
+  std::vector<std::pair<std::string, std::string>> files;
+  const std::vector<std::pair<const char*, const fvs::io::RuleTable*>> named = {
+    { "yaw", &tables.yaw }, { "pitch", &tables.pitch }, { "range", &tables.range }
+  };
+  for (const auto& [file, table] : named)
   {
-    const std::string path = out_dir + "/" + file + ".yaml";
-    fvs::io::saveRuleTable(*table, path);
-    std::cout << "calibrate: wrote " << path << " (" << table->table.size() << " rules, " << table->input.name
-              << " -> " << table->output.name << ")\n";
+    files.emplace_back(out_dir + "/" + file + ".yaml", fvs::io::formatRuleTable(*table));
     if (o.has("--fll"))
-      fvs::io::exportRuleTableFll(*table, out_dir + "/" + file + ".fll");
+      files.emplace_back(out_dir + "/" + file + ".fll", fvs::io::formatRuleTableFll(*table));
   }
+  fvs::io::writeFilesAtomically(files);
+  for (const auto& [file, table] : named)
+    std::cout << "calibrate: wrote " << out_dir << "/" << file << ".yaml (" << table->table.size() << " rules, "
+              << table->input.name << " -> " << table->output.name << ")\n";
   return 0;
   });
 }

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include "fuzzy_visual_servo/estimation/sim_calibration.h"
 
 namespace fvs = fuzzy_visual_servo;
@@ -34,6 +36,37 @@ TEST(EstimationInSimulator, CalibrateToolReproducesShippedTablesByteForByte)
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   for (const char* file : { "yaw.yaml", "pitch.yaml", "range.yaml", "yaw.fll", "pitch.fll", "range.fll" })
     EXPECT_EQ(slurp(out / file), slurp(fs::path(kSource) / "config/rules" / file)) << file;
+  fs::remove_all(out);
+}
+
+TEST(EstimationInSimulator, ACalibrationThatCannotWriteItsTablesReplacesNoneOfThem)
+{
+  // Issue 26, a full disk: the three tables belong together, so when the third cannot be written
+  // none of the old set is replaced; a message names the file, the exit status is 1, and no
+  // temporary file stays behind.
+  const fs::path out = fs::temp_directory_path() / ("fvs_calibrate_full_" + std::to_string(::getpid()));
+  fs::create_directories(out);
+  for (const char* file : { "yaw.yaml", "pitch.yaml", "range.yaml" })
+    fs::copy_file(fs::path(kSource) / "config/rules" / file, out / file);
+  const std::string command = "bash -c \"trap '' XFSZ; ulimit -f 2; exec " + std::string(CALIBRATE_TOOL) +
+                              " --out-dir " + out.string() + " --date 2020-01-01 --scenario " + kSource +
+                              "/config/scenario_paper.yaml --urdf " + kSource + "/urdf/scara.urdf\" 2>&1";
+  std::string output;
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe))
+    output += buffer;
+  const int status = pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status)) << output;
+  EXPECT_EQ(WEXITSTATUS(status), 1) << output;
+  EXPECT_NE(output.find("range.yaml: cannot write temporary file"), std::string::npos) << output;
+  for (const char* file : { "yaw.yaml", "pitch.yaml", "range.yaml" })
+    EXPECT_EQ(slurp(out / file), slurp(fs::path(kSource) / "config/rules" / file)) << file;
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(out))
+    entries += e.is_regular_file() ? 1 : 0;
+  EXPECT_EQ(entries, 3u) << "no temporary file left";
   fs::remove_all(out);
 }
 

@@ -292,6 +292,25 @@ TEST_F(YamlIoTest, AtomicWriteOverADirectoryFailsAndLeavesItUntouched)
   EXPECT_EQ(entries(), std::vector<std::string>{ "occupied" });
 }
 
+TEST_F(YamlIoTest, ASetOfFilesIsWrittenWholeOrNotAtAll)
+{
+  writePlain(path("yaw.yaml"), "old yaw\n");
+  writePlain(path("range.yaml"), "old range\n");
+  fs::create_directory(path("pitch.yaml"));  // refused: not a regular file
+  // The last one refused: the first is not replaced either, and no temporary file stays.
+  EXPECT_THROW(writeFilesAtomically({ { path("yaw.yaml"), "new yaw\n" }, { path("range.yaml"), "new range\n" },
+                                      { path("pitch.yaml"), "new pitch\n" } }),
+               std::runtime_error);
+  EXPECT_EQ(readTextFile(path("yaw.yaml")), "old yaw\n");
+  EXPECT_EQ(readTextFile(path("range.yaml")), "old range\n");
+  EXPECT_EQ(entries(), (std::vector<std::string>{ "pitch.yaml", "range.yaml", "yaw.yaml" }));
+  fs::remove(path("pitch.yaml"));
+  writeFilesAtomically({ { path("yaw.yaml"), "new yaw\n" }, { path("pitch.yaml"), "new pitch\n" } });
+  EXPECT_EQ(readTextFile(path("yaw.yaml")), "new yaw\n");
+  EXPECT_EQ(readTextFile(path("pitch.yaml")), "new pitch\n");
+  EXPECT_EQ(entries(), (std::vector<std::string>{ "pitch.yaml", "range.yaml", "yaw.yaml" }));
+}
+
 TEST_F(YamlIoTest, AtomicWriteIntoAMissingDirectoryFailsNamingTheFile)
 {
   const std::string file = path("no/such/dir/data.yaml");

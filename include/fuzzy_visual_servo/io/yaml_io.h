@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -126,6 +127,12 @@ std::string readTextFile(const std::string& path, std::size_t max_bytes = kMaxTe
 /// a symbolic link, a FIFO or a device at path is refused (requireOutputPath()).
 /// @throws std::runtime_error naming path and the failing step.
 void writeFileAtomically(const std::string& path, const std::string& contents);
+
+/// Writes a set of files that belong together (e.g. the estimator's three rule tables), each
+/// as writeFileAtomically() does, but all temporary files first: when one cannot be written
+/// (a full disk, a refused path) none is replaced. The renames follow one by one.
+/// @throws std::runtime_error naming the file and the failing step.
+void writeFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files);
 
 }  // namespace io
 }  // namespace fuzzy_visual_servo
