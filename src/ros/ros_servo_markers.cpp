@@ -46,11 +46,18 @@ void RosServoMarkers::stateCb(const ServoState& state)
     const ros::Time at = buffer_.canTransform(world_frame_, camera_frame_, state.header.stamp) ? state.header.stamp
                                                                                              : ros::Time();
     camera = tf2::transformToEigen(buffer_.lookupTransform(world_frame_, camera_frame_, at)).translation();
+    camera_in_tf_ = true;
   }
   catch (const tf2::TransformException& e)
   {
-    ROS_WARN_THROTTLE_NAMED(5.0, name_, "servo_markers: no %s -> %s at the state's stamp: %s", world_frame_.c_str(),
-                          camera_frame_.c_str(), e.what());
+    // At start-up the first states can come before the robot's transforms do ("two or more
+    // unconnected trees"): nothing is wrong yet. A chain that was there and is gone is.
+    if (camera_in_tf_)
+      ROS_WARN_THROTTLE_NAMED(5.0, name_, "servo_markers: no %s -> %s at the state's stamp: %s", world_frame_.c_str(),
+                              camera_frame_.c_str(), e.what());
+    else
+      ROS_DEBUG_THROTTLE_NAMED(5.0, name_, "servo_markers: waiting for %s -> %s in TF: %s", world_frame_.c_str(),
+                               camera_frame_.c_str(), e.what());
   }
   // A new trial starts a new path and forgets D.
   if (state.phase == ServoState::A_TO_D && last_phase_ != ServoState::A_TO_D && last_phase_ != ServoState::LOST)

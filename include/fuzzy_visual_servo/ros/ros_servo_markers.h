@@ -51,6 +51,9 @@ private:
   std::vector<Eigen::Vector3d> path_;
   std::optional<Eigen::Vector3d> d_;
   std::uint8_t last_phase_ = ServoState::IDLE;
+  /// Whether world -> camera has been in TF yet: until then (the robot's transforms still on
+  /// their way at start-up) a missing chain is waited for quietly, afterwards it is warned of.
+  bool camera_in_tf_ = false;
 };
 
 }  // namespace fuzzy_visual_servo
