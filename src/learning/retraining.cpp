@@ -95,6 +95,17 @@ std::string RecordedSegment::describe() const
   return d;
 }
 
+void refuseRepeatedSegments(const std::vector<RecordedSegment>& segments)
+{
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    for (std::size_t j = i + 1; j < segments.size(); ++j)
+      if (!segments[i].samples.empty() && segments[i].samples == segments[j].samples)
+        throw std::invalid_argument(segments[j].describe() + ": the same " +
+                                    std::to_string(segments[j].samples.size()) + " samples as " +
+                                    segments[i].describe() +
+                                    " (the same run recorded or given twice); each run is learnt from once");
+}
+
 std::vector<RecordedSegment> splitIntoSegments(const std::vector<TrajectorySample>& samples, const std::string& source)
 {
   std::vector<RecordedSegment> segments;

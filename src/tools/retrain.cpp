@@ -303,6 +303,7 @@ int main(int argc, char** argv)
     requirements.trajectory_samples = open_loop;
     requirements.reference_trajectories = !open_loop && !o.has("--trajectories");
     fvs::bag_io::RetrainingInput recording = fvs::bag_io::readRetrainingBags(bags, requirements);
+    fvs::learning::refuseRepeatedSegments(recording.segments);
     fvs::ReferenceLibrary reference = chooseLibrary(o, recording);
     const std::string library_source =
         o.has("--trajectories") ? reference.source : recording.library_bag + ", topic reference_trajectories";

@@ -150,6 +150,34 @@ TEST_F(RetrainingTest, SegmentsOfSeveralBagsWithTheSameTrialNumberAreSeparateTri
   expectSameWeights(retrainOpenLoop(*initial, *library, segments, learning).networks, online);
 }
 
+TEST_F(RetrainingTest, TheSameRunGivenTwiceIsRefusedNamingBoth)
+{
+  // Issue 26, row 10: a copy of a bag under another name trained twice. Two different trials
+  // pass; the same samples from a second source are refused.
+  FmfnnSet online = *initial;
+  std::vector<RecordedSegment> segments = segmentsOf(trainOnline(0, 2, &online));
+  ASSERT_EQ(segments.size(), 2u);
+  EXPECT_NO_THROW(refuseRepeatedSegments(segments));
+  RecordedSegment copy = segments[0];
+  copy.source = "copy.bag, topic trajectory_samples";
+  segments.push_back(copy);
+  try
+  {
+    refuseRepeatedSegments(segments);
+    ADD_FAILURE() << "the same run twice accepted";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("copy.bag, topic trajectory_samples, trial"), std::string::npos) << m;
+    EXPECT_NE(m.find("as run.bag, topic trajectory_samples, trial"), std::string::npos) << m;
+    EXPECT_NE(m.find("given twice"), std::string::npos) << m;
+  }
+  // One sample that differs (another image's noise) is another run.
+  segments.back().samples.back().f3 += 1e-9;
+  EXPECT_NO_THROW(refuseRepeatedSegments(segments));
+}
+
 TEST_F(RetrainingTest, ClassesWithoutSegmentsKeepTheirNetworks)
 {
   FmfnnSet online = *initial;

@@ -148,6 +148,16 @@ protected:
     EXPECT_FALSE(fs::exists(out)) << "wrote " << out << " although it failed";
   }
 
+  /// Another run of the same trials: every area a little off, as another run's image noise
+  /// leaves it (the same records twice are refused as the same run).
+  std::vector<learning::TrajectorySample> anotherRun() const
+  {
+    std::vector<learning::TrajectorySample> other = records;
+    for (learning::TrajectorySample& r : other)
+      r.f3 += 0.5;
+    return other;
+  }
+
   fs::path dir;
   std::unique_ptr<learning::TrajectoryLibrary> library;
   learning::LearningParameters learning;
@@ -379,7 +389,7 @@ TEST_F(RetrainBagTest, RetrainToolOutputIsByteIdenticalForTheSameInputs)
 TEST_F(RetrainBagTest, RetrainToolFromSeveralBagsLearnsFromEachInTurn)
 {
   const std::string second = (dir / "second.bag").string();
-  writeRecording(second, *library, records);
+  writeRecording(second, *library, anotherRun());
   ASSERT_EQ(retrain("--bag " + bag + " --bag " + second + " --table " + table + " --out " + out).status, 0);
   const bag_io::RetrainingInput input = read({ bag, second });
   EXPECT_EQ(learning::loadFmfnnSet(out).set,
@@ -814,10 +824,21 @@ TEST_F(RetrainBagTest, RetrainToolRefusesClosedLoopOptionsInOpenLoop)
   expectToolRefuses(openLoopArguments(bag) + " --mode sideways", { "--mode", "sideways" });
 }
 
+TEST_F(RetrainBagTest, RetrainToolRefusesTheSameRunInACopyOfItsBag)
+{
+  // Issue 26, row 10: a copy of the bag under another name passed the same-file check and
+  // trained the same run twice. Its samples name it: refused, naming both, nothing written.
+  const std::string copy = (dir / "copy.bag").string();
+  writeRecording(copy, *library, records);
+  expectToolRefuses("--bag " + bag + " --bag " + copy + " --table " + table + " --out " + out,
+                    { copy + ", topic trajectory_samples, trial 0, class 0: the same",
+                      "as " + bag + ", topic trajectory_samples, trial 0, class 0", "given twice" });
+}
+
 TEST_F(RetrainBagTest, RetrainLaunchRunsTheToolOnTheBagsGiven)
 {
   const std::string second = (dir / "second.bag").string();
-  writeRecording(second, *library, records);
+  writeRecording(second, *library, anotherRun());
   const CommandResult args = runCommand("roslaunch --args retrain fuzzy_visual_servo retrain.launch bag:=\"" + bag + " " +
                                  second + "\" table:=" + table + " out:=" + out + " args:=\"--date 2026-02-03\"");
   ASSERT_EQ(args.status, 0) << args.output;

@@ -32,6 +32,12 @@ struct RecordedSegment
   std::string describe() const;
 };
 
+/// Refuses a recording given twice by content (issue 26, row 10: a copy of a bag under another
+/// name trained twice): two segments whose samples are all equal (a real run never repeats
+/// another sample for sample, image noise alone differs).
+/// @throws std::invalid_argument naming both segments (RecordedSegment::describe()).
+void refuseRepeatedSegments(const std::vector<RecordedSegment>& segments);
+
 /// Cuts recorded samples into segments, keeping their order: a new segment begins wherever the
 /// trial or the class changes, so a trial number that comes back after another trial (a
 /// controller restarted during the recording) is a segment of its own.
