@@ -44,6 +44,9 @@ struct UsageError : std::runtime_error
 class Options
 {
 public:
+  /// The options that may be given more than once, each time adding to a list.
+  inline static const std::set<std::string> kRepeatable = { "--start", "--bag", "--config" };
+
   Options(int argc, char** argv, const std::set<std::string>& valued, const std::set<std::string>& flags = {})
   {
     for (int i = 1; i < argc; ++i)
@@ -57,6 +60,11 @@ public:
       {
         if (i + 1 >= argc)
           throw UsageError(a + " needs a value");
+        // Issue 26, row 11: an option given twice was the last one, without a word. Only the
+        // options that list things (kRepeatable) may be given more than once.
+        if (values_.count(a) && !kRepeatable.count(a))
+          throw UsageError(a + ": given twice ('" + values_[a].back() + "' and '" + argv[i + 1] +
+                           "'); give it once");
         values_[a].push_back(argv[++i]);
       }
       else
