@@ -42,9 +42,14 @@ double nearestRank(std::vector<double> values, double p)
 }
 
 /// Calls `draw` until `count` draws were accepted (`draw` returns whether its one was).
-/// @throws std::invalid_argument "<refused>" after kMaxRefusedInARow refusals in a row.
-void drawAccepted(std::size_t count, const std::function<bool()>& draw, const std::string& refused)
+/// @throws std::invalid_argument "<what>: N <noun>, more than ..." for a count above
+///         kMaxBenchmarkStarts (before any draw), "<refused>" after kMaxRefusedInARow refusals in a row.
+void drawAccepted(std::size_t count, const std::string& what, const std::string& noun,
+                  const std::function<bool()>& draw, const std::string& refused)
 {
+  if (count > kMaxBenchmarkStarts)
+    throw std::invalid_argument(what + ": " + std::to_string(count) + " " + noun + ", more than the " +
+                                std::to_string(kMaxBenchmarkStarts) + " one benchmark draws");
   for (std::size_t accepted = 0; accepted < count; ++accepted)
     for (std::size_t refusals = 0; !draw(); ++refusals)
       if (refusals + 1 == kMaxRefusedInARow)
@@ -86,13 +91,10 @@ WilsonInterval wilsonInterval(std::size_t successes, std::size_t trials, double 
 BenchmarkStarts drawBenchmarkStarts(ExperimentRig& rig, const sim::BenchmarkEnvelope& envelope, std::size_t count,
                                     std::uint64_t seed)
 {
-  if (count > kMaxBenchmarkStarts)
-    throw std::invalid_argument("benchmark: " + std::to_string(count) + " starts, more than the " +
-                                std::to_string(kMaxBenchmarkStarts) + " one benchmark draws");
   std::mt19937_64 rng(seed);
   BenchmarkStarts starts;
   drawAccepted(
-      count,
+      count, "benchmark", "starts",
       [&] {
         sim::CameraPose pose;
         pose.position = Eigen::Vector3d(uniform(rng, envelope.x), uniform(rng, envelope.y), uniform(rng, envelope.z));
@@ -251,10 +253,7 @@ std::string benchmarkSummaryJson(const BenchmarkResult& result, std::uint64_t se
   key(out, "controllers") << YAML::BeginSeq;
   for (const ControllerBenchmark& c : result.controllers)
   {
-    out << YAML::BeginMap;
-    key(out, "controller");
-    text(out, c.controller);
-    statisticsBlock(out, c.all);
+    beginControllerBlock(out, c);
     key(out, "by_distance") << YAML::BeginSeq;
     for (const BenchmarkStatistics& third : c.thirds)
     {
@@ -319,13 +318,10 @@ TrackingMotions drawTrackingMotions(ExperimentRig& rig, const TrackingOptions& b
     throw std::invalid_argument("benchmark --track: speeds: need 0 < speed_min <= speed_max, finite");
   if (!(envelope.duration > 0.0) || !std::isfinite(envelope.duration))
     throw std::invalid_argument("benchmark --track: duration: must be finite > 0 [s]");
-  if (count > kMaxBenchmarkStarts)
-    throw std::invalid_argument("benchmark --track: " + std::to_string(count) + " motions, more than the " +
-                                std::to_string(kMaxBenchmarkStarts) + " one benchmark draws");
   std::mt19937_64 rng(seed);
   TrackingMotions drawn;
   drawAccepted(
-      count,
+      count, "benchmark --track", "motions",
       [&] {
         // Uniform on the sphere: z uniform in [-1, 1], the azimuth uniform.
         const double z = uniform(rng, Eigen::Vector2d(-1.0, 1.0));

@@ -34,6 +34,16 @@ inline void statisticsBlock(YAML::Emitter& out, const BenchmarkStatistics& s)
   number(out, "overshoot_max_mm", s.overshoot_max * kMillimetre);
 }
 
+/// One controller's map in a summary.json, opened: `controller` and its statistics over every
+/// start; the caller adds what else it has and closes it.
+inline void beginControllerBlock(YAML::Emitter& out, const ControllerBenchmark& c)
+{
+  out << YAML::BeginMap;
+  key(out, "controller");
+  text(out, c.controller);
+  statisticsBlock(out, c.all);
+}
+
 /// The start of a seeded run's summary.json: a JSON map with `experiment`, `settings` and `seed`.
 inline void beginSeededSummary(YAML::Emitter& out, const char* experiment, const RunSettings& settings,
                                std::uint64_t seed)

@@ -245,7 +245,7 @@ TrackingResult TaughtControllers::track(std::size_t c, const TrackingOptions& op
   const ComparedController& controller = controllers_.at(c);
   if (controller.fuzzy)
     return runTracking(rig_, networks_, library_, *controller.fuzzy, options);
-  trackingSamples(rig_, options);
+  checkTrackingMotion(rig_, options);
   TrackingResult result;
   trackingStart(rig_, options, &result);
   rig_.placeCamera(result.camera_start, result.camera_start_yaw, [&](sim::ScaraSimulator& sim) {

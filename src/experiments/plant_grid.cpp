@@ -177,10 +177,7 @@ std::string plantGridSummaryJson(const std::vector<PlantGridRow>& rows, std::siz
     key(out, "controllers") << YAML::BeginSeq;
     for (const ControllerBenchmark& c : r.controllers)
     {
-      out << YAML::BeginMap;
-      key(out, "controller");
-      text(out, c.controller);
-      statisticsBlock(out, c.all);
+      beginControllerBlock(out, c);
       out << YAML::EndMap;
     }
     out << YAML::EndSeq << YAML::EndMap;

@@ -52,7 +52,7 @@ void TrackingMeasure::finish(TrackingResult* result) const
   }
 }
 
-std::size_t trackingSamples(const ExperimentRig& rig, const TrackingOptions& options)
+void checkTrackingMotion(const ExperimentRig& rig, const TrackingOptions& options)
 {
   if (!(options.speed > 0.0) || !std::isfinite(options.speed))
     throw std::invalid_argument("tracking: speed: must be positive and finite");
@@ -73,7 +73,6 @@ std::size_t trackingSamples(const ExperimentRig& rig, const TrackingOptions& opt
     throw std::invalid_argument("tracking: the square's motion would take " + std::to_string(samples) +
                                 " visual samples, more than the " + std::to_string(options.max_samples) +
                                 " allowed (path too long or speed too low)");
-  return static_cast<std::size_t>(std::ceil(samples));
 }
 
 void trackingStart(const ExperimentRig& rig, const TrackingOptions& options, TrackingResult* result)
@@ -98,7 +97,7 @@ TrackingResult runTracking(ExperimentRig& rig, const learning::FmfnnSet& network
                            const learning::TrajectoryLibrary& library, control::ServoParameters parameters,
                            const TrackingOptions& options)
 {
-  trackingSamples(rig, options);
+  checkTrackingMotion(rig, options);
   const double period = rig.scenario().timing.visual_period;
   TrackingResult result;
   trackingStart(rig, options, &result);

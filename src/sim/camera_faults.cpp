@@ -197,7 +197,7 @@ std::optional<VisualSample> CameraFaults::deliver(VisualSample exposure)
     // the rounding of K T / T).
     double late = settings_.delay_samples * visual_period_;
     if (settings_.jitter_ms > 0.0)
-      late += std::uniform_real_distribution<double>(0.0, 1e-3 * settings_.jitter_ms)(jitter_random_);
+      late += 1e-3 * settings_.jitter_ms * uniform(jitter_random_);
     InFlight f;
     f.due = number + static_cast<std::size_t>(std::floor(late / visual_period_ + 1e-9));
     f.arrival = exposure.time + late;

@@ -78,9 +78,9 @@ private:
 /// at the square's start, or T relative to the square's start (Z_T in front of its face).
 void trackingStart(const ExperimentRig& rig, const TrackingOptions& options, TrackingResult* result);
 
-/// Checks a tracking motion and returns how many visual samples it is recorded for.
+/// Checks a tracking motion: finite, a motion the robot can follow, and within max_samples.
 /// @throws std::invalid_argument as runTracking() does.
-std::size_t trackingSamples(const ExperimentRig& rig, const TrackingOptions& options);
+void checkTrackingMotion(const ExperimentRig& rig, const TrackingOptions& options);
 
 /// Tracks the square moving on a straight line: the camera starts at rest at camera_start
 /// looking at the square's start (or at T relative to it), the square starts moving with the
