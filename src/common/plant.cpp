@@ -1,5 +1,6 @@
 #include "fuzzy_visual_servo/common/plant.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -63,6 +64,11 @@ std::string describePlant(const Plant& p)
   return "visual period " + text(p.visual_period) + " s, command delay " + std::to_string(p.command_delay_samples) +
          " sample(s), lag poles " + text(p.lag_pole) + " / " + text(p.rotation_lag_pole) + " 1/s, at most " +
          text(p.max_translation) + " m and " + text(p.max_rotation) + " rad per sample";
+}
+
+int networkCommandDelay(const Plant& plant)
+{
+  return std::min(plant.command_delay_samples, kNetworkCommandDelaySamples);
 }
 
 }  // namespace fuzzy_visual_servo

@@ -137,7 +137,7 @@ ServoParameters withPlantModel(ServoParameters p, const Plant& model)
 
 ServoParameters withNetworksLearntOn(ServoParameters p, const Plant& learnt)
 {
-  p.network_latency_samples = learnt.command_delay_samples;
+  p.network_latency_samples = networkCommandDelay(learnt);
   p.network_lag_pole = learnt.lag_pole;
   return p;
 }
@@ -146,6 +146,12 @@ ServoParameters learningTrialParameters(ServoParameters p, const io::RuleTable& 
                                         const learning::DesiredTrajectory& trajectory)
 {
   p.law = ControlLaw::Paper;
+  if (p.predictive_trials && p.command_delay_samples > kNetworkCommandDelaySamples)
+  {
+    p.law = ControlLaw::Predictive;
+    p.network_latency_samples = kNetworkCommandDelaySamples;
+    p.network_lag_pole = p.lag_pole;
+  }
   p.predict_target_motion = false;
   p.f3_at_d = trajectory.f3_at_d;
   p.approach_step = std::min(p.max_translation, closingForDeltaF3(range, trajectory.f3_at_d, trajectory.delta_f3_at_d));
@@ -381,6 +387,11 @@ ServoController::Geometry ServoController::predictedGeometry(const estimation::F
   g.turn_next = f.turn_next;
   g.latency = f.latency;
   g.network_distance = networkDistance(object, target, f);
+  // How much larger the square shows at the networks' horizon than in the image: by the range
+  // table, at the depth scaled as the distance to the square's centre.
+  const double depth_ratio = turned(object - f.move_network, f.turn_network).norm() / object.norm();
+  g.area_growth_at_horizon =
+      area_at_distance_.evaluate(e.z * depth_ratio) / area_at_distance_.evaluate(e.z);
   const StartedMotion& m = f.pending;
   g.object = turned(object - g.move, g.turn);
   g.target = turned(target - g.move, g.turn);
@@ -784,6 +795,7 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
     // The distance to T counts negative past T, as the area then exceeds F3^T on the L path;
     // with a latency longer than the networks', where the camera will be that much later.
     status_.f3_equivalent = equivalentArea(e, geometry_.network_distance);
+    status_.f3_at_horizon = f.f3 * geometry_.area_growth_at_horizon;
   }
   if (predicts() && status_.phase == ServoPhase::Arrived && seen && !parameters_.track && contradictsArrival(e))
   {
@@ -821,7 +833,10 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
   previous_distance_ = distance;
   samples_since_previous_ = 1;
 
-  if (status_.phase == ServoPhase::AToD && f.f3 >= parameters_.f3_at_d)
+  // D: where the area crosses F3^D; with a latency longer than the networks', where the area
+  // predicted at their horizon does, so that their first step starts where their plant's would
+  // have (the same on the paper's plant: the horizon is the image).
+  if (status_.phase == ServoPhase::AToD && status_.f3_at_horizon >= parameters_.f3_at_d)
     enter(ServoPhase::DToT);
   if (status_.phase == ServoPhase::DToT && !trial_ && !parameters_.track)
   {

@@ -150,8 +150,12 @@ SessionSample ServoSession::update(const features::QuadFeatures& features, const
   {
     if (controller_.needsTrialStep())
     {
-      // The trial's step for the area measured, with the class chosen by the delta F3 at D.
-      learnt = learning_->step(features.f3, observed.delta_f3);
+      // The trial's step for the area measured, with the class chosen by the delta F3 at D. A
+      // trial that predicts a late plant's delay (learningTrialParameters()) learns on the areas
+      // the networks' plant would have shown instead, those at the networks' horizon: error,
+      // credit and step alike, so that it is the paper's trial on that plant.
+      const bool predicted = controller_.parameters().law == ControlLaw::Predictive;
+      learnt = learning_->step(predicted ? observed.f3_at_horizon : features.f3, observed.delta_f3);
       out.command = controller_.act(learnt->commanded_dx3);
     }
     else

@@ -133,7 +133,8 @@ control::ServoParameters ExperimentRig::servoParameters(double f3_at_d) const
   p.command_delay_samples = s.timing.command_delay_samples;
   p.pitch_and_roll_actuated = s.robot.kind == sim::RobotKind::FreeCamera;
   p.sample_period = s.timing.visual_period;
-  return p;
+  p.predictive_trials = predictive_trials_;
+  return plant_model_ ? control::withPlantModel(p, *plant_model_) : p;
 }
 
 }  // namespace experiments

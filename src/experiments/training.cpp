@@ -205,15 +205,27 @@ std::vector<Eigen::Vector3d> trainingStarts(ExperimentRig& rig, const learning::
     double distance = d_at_d + static_cast<double>(options.run_up_samples) * parameters.approach_step;
     double best_error = std::numeric_limits<double>::infinity();
     double best = distance;
+    // A trial that predicts a late plant's delay enters D where the area at the networks'
+    // horizon crosses F3^D: the camera reaches that place `ahead` samples later (the D->T steps
+    // start later still, so those samples are A->D's motion).
+    const std::size_t ahead =
+        parameters.law == control::ControlLaw::Predictive
+            ? static_cast<std::size_t>(parameters.command_delay_samples - parameters.network_latency_samples)
+            : 0;
     for (std::size_t i = 0; i < options.iterations; ++i)
     {
       runner.begin(target + distance * back, 0.0);
       std::optional<double> reached;
+      std::optional<std::size_t> since_d;
       for (std::size_t k = 0; k < options.max_samples && !reached; ++k)
       {
         const ServoSample s = runner.step();
-        if (s.status.phase == control::ServoPhase::DToT)
-          reached = (s.camera.position - target).norm();
+        if (s.status.phase == control::ServoPhase::DToT || since_d)
+        {
+          if (since_d.value_or(0) == ahead)
+            reached = (s.camera.position - target).norm();
+          since_d = since_d.value_or(0) + 1;
+        }
       }
       if (!reached)
         throw std::runtime_error("trainingStarts: class " + std::to_string(c) + ": from " +

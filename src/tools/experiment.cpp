@@ -37,7 +37,8 @@ namespace
 {
 const char* const kUsage =
     "usage: experiment train [--trials N] [--rule printed|paper_sign|membership_weighted] [--eta X]\n"
-    "                        [--credit-delay D] [--rules Q] [--hold N] [--date YYYY-MM-DD] [--tables-out DIR] [COMMON]\n"
+    "                        [--credit-delay D] [--rules Q] [--hold N] [--date YYYY-MM-DD] [--tables-out DIR]\n"
+    "                        [--paper-trials] [COMMON]\n"
     "       experiment learning-rules [--trials N] [--config RULE:ETA:D]... [COMMON]\n"
     "       experiment servo [--start x,y,z[,yaw]]... [--law L] [--network N] [--fault SPEC] [LEARNT] [COMMON]\n"
     "       experiment track [--from x,y,z] [--to x,y,z] [--speed V] [--object-yaw RAD] [--camera x,y,z]\n"
@@ -49,7 +50,8 @@ const char* const kUsage =
     "                            [--ibvs-gain L] [--pbvs-gain L] [--adaptive-gain L0,LINF,SLOPE] [--max-samples N]\n"
     "                            [--track] [LEARNT] [COMMON]\n"
     "       experiment plants [--periods LIST] [--delays LIST] [--lags LIST] [--starts N] [--seed S]\n"
-    "                         [--controllers LIST] [--trials N] [--max-samples N] [--laws-dir DIR] [COMMON]\n"
+    "                         [--controllers LIST] [--trials N] [--max-samples N] [--laws-dir DIR] [--paper-trials]\n"
+    "                         [COMMON]\n"
     "COMMON: [--out DIR] [--scenario FILE] [--urdf FILE] [--rules-dir DIR] [--bag OUT.bag [--force]] [--full-frame]\n"
     "LEARNT: [--fmfnn FILE] [--trajectories FILE] [--laws-dir DIR] [--plant-model tables|scenario]\n"
     "train first identifies the plant's command delay and lag pole from identification moves (seeded commands\n"
@@ -58,7 +60,10 @@ const char* const kUsage =
     "  override). It records the linear moves L1..L4 -> T (one D: where L1 starts to decelerate, or the first\n"
     "  image past it that every move reaches in motion), trains one FMFNN per class for N trials (default 10,\n"
     "  at most 1000; Eq. 11 on the firing rules), each followed by a run with learning frozen, and writes\n"
-    "  fmfnn.yaml and trajectories.yaml into --tables-out (default the output folder).\n"
+    "  fmfnn.yaml and trajectories.yaml into --tables-out (default the output folder). On a plant with more\n"
+    "  than one sample of command delay the trials predict the rest away, so that the networks learn as on the\n"
+    "  paper's delay (docs/paper_notes.md, \"Trials that predict the delay\"); --paper-trials runs the paper's\n"
+    "  law there instead (its ablation: the trials ring about T and do not converge).\n"
     "  Deterministic: the same options give byte-identical tables.\n"
     "learning-rules trains with each --config (default: Eq. 11 as printed and the variants of docs/experiments.md)\n"
     "  side by side and writes one table; no tables are written.\n"
@@ -127,6 +132,8 @@ const std::set<std::string> kLearnt = { "--fmfnn", "--trajectories" };
 const std::set<std::string> kBenchmark = { "--starts", "--seed", "--controllers", "--fault", "--network", "--ibvs-gain",
                                            "--pbvs-gain", "--adaptive-gain", "--max-samples" };
 const std::set<std::string> kFlags = { "--force", "--full-frame" };
+// train's and plants' ablation of the trials that predict a late plant's delay.
+const std::set<std::string> kTrainFlags = { "--force", "--full-frame", "--paper-trials" };
 
 std::set<std::string> with(std::set<std::string> a, const std::set<std::string>& b)
 {
@@ -548,11 +555,26 @@ TrainOutcome trainTables(const fvs::tools::Options& o, bool verbose)
   fvs::Plant plant = rig.scenario().plant();
   plant.command_delay_samples = identified.command_delay_samples;
   plant.lag_pole = fvs::learning::recordedPole(identified.lag_pole);
+  // The trials' law models what was identified, as it would on the robot (it predicts only on a
+  // plant with more delay than the networks', control::learningTrialParameters).
+  rig.setPlantModel(plant);
   if (verbose)
     std::printf("train: plant identified from the identification moves: %s; the tables record delay %d, lag pole %g 1/s\n",
               fvs::learning::describeIdentification(identified).c_str(), plant.command_delay_samples, plant.lag_pole);
-  options.learning = fvs::tools::learningParametersFrom(
-      o, fvs::learning::learningParametersFor(plant.command_delay_samples, plant.lag_pole, period));
+  // The trials learn as on the networks' plant (its delay at most the paper's one sample: the
+  // rest is predicted away, control::learningTrialParameters), or with --paper-trials on the
+  // plant as it is.
+  const bool paper_trials = o.has("--paper-trials");
+  rig.setPredictiveTrials(!paper_trials);
+  const int trial_delay = paper_trials ? plant.command_delay_samples : fvs::networkCommandDelay(plant);
+  options.learning =
+      fvs::tools::learningParametersFrom(o, fvs::learning::learningParametersFor(trial_delay, plant.lag_pole, period));
+  const std::string trial_law = trial_delay == plant.command_delay_samples
+                                    ? "the paper's law"
+                                    : "the predictive law, the delay beyond " + std::to_string(trial_delay) +
+                                          " sample(s) predicted away";
+  if (verbose)
+    std::printf("train: the trials run %s\n", trial_law.c_str());
   if (verbose)
     std::printf("train: Eq. (11) with credit delay %zu sample(s) (%s) and eta %g m/px^2 (%s)\n",
               options.learning.credit_delay, o.has("--credit-delay") ? "--credit-delay" : "from the plant",
@@ -615,6 +637,7 @@ TrainOutcome trainTables(const fvs::tools::Options& o, bool verbose)
                                      { "credit_delay", std::to_string(options.learning.credit_delay) },
                                      { "rules", std::to_string(options.layout.rule_count) },
                                      { "hold", std::to_string(options.hold_samples) },
+                                     { "trials_law", trial_law },
                                      { "scenario", setup.scenario_file },
                                      { "tables_out", tables_out.string() } };
   out.write("summary.json", ex::trainingSummaryJson(result, classes.recordings, settings));
@@ -1032,7 +1055,7 @@ fvs::tools::Options subcommandOptions(std::vector<std::string> args, const std::
   std::vector<char*> argv;
   for (std::string& a : args)
     argv.push_back(a.data());
-  return fvs::tools::Options(static_cast<int>(argv.size()), argv.data(), valued, kFlags);
+  return fvs::tools::Options(static_cast<int>(argv.size()), argv.data(), valued, kTrainFlags);
 }
 
 /// A list option of numbers, or the fallback.
@@ -1076,6 +1099,9 @@ int plants(const fvs::tools::Options& o)
                                       o.path("--rules-dir", "config/rules") };
   if (o.has("--full-frame"))
     common.push_back("--full-frame");
+  std::vector<std::string> train_flags;
+  if (o.has("--paper-trials"))
+    train_flags.push_back("--paper-trials");
   std::vector<ex::PlantGridRow> rows;
   for (std::size_t i = 0; i < grid.size(); ++i)
   {
@@ -1093,6 +1119,7 @@ int plants(const fvs::tools::Options& o)
       if (o.has("--trials"))
         train_args.insert(train_args.end(), { "--trials", o.get("--trials", "") });
       train_args.insert(train_args.end(), common.begin(), common.end());
+      train_args.insert(train_args.end(), train_flags.begin(), train_flags.end());
       const TrainOutcome trained = trainTables(subcommandOptions(train_args, with(kCommon, kTrain)), false);
       row.identified = trained.identified;
       row.learning = trained.learning;
@@ -1196,7 +1223,7 @@ int main(int argc, char** argv)
       return o;
     };
     if (command == "train")
-      return train(options(with(kCommon, kTrain)));
+      return train(options(with(kCommon, kTrain), kTrainFlags));
     if (command == "learning-rules")
       return learningRules(options(with(kCommon, { "--trials", "--config" })));
     if (command == "servo")
@@ -1210,7 +1237,8 @@ int main(int argc, char** argv)
       return benchmark(options(with(with(with(kCommon, learnt), kLaw), kBenchmark), with(kFlags, { "--track" })));
     if (command == "plants")
       return plants(options(with(kCommon, { "--periods", "--delays", "--lags", "--starts", "--seed", "--controllers",
-                                            "--max-samples", "--trials", "--laws-dir" })));
+                                            "--max-samples", "--trials", "--laws-dir" }),
+                            kTrainFlags));
     if (command == "track")
       return track(options(with(with(with(kCommon, learnt), kLaw),
                                  { "--from", "--to", "--speed", "--object-yaw", "--camera", "--law", "--network" })));

@@ -321,7 +321,9 @@ TEST_F(BenchmarkTool, PlantsTrainsAndBenchmarksEveryPlantOfItsGrid)
   const YAML::Node summary = YAML::LoadFile(path("grid") + "/summary.json");
   ASSERT_EQ(summary["plants"].size(), 2u);
   EXPECT_EQ(summary["plants"][1]["identified"]["command_delay_samples"].as<int>(), 2);
-  EXPECT_EQ(summary["plants"][1]["credit_delay"].as<int>(), 4);
+  // The trials of the late plant predict the delay beyond one sample: Eq. (11) learns as on the
+  // paper's delay, d = 3 (docs/paper_notes.md, "Trials that predict the delay").
+  EXPECT_EQ(summary["plants"][1]["credit_delay"].as<int>(), 3);
   EXPECT_EQ(summary["plants"][0]["controllers"][0]["starts"].as<int>(), 2);
   EXPECT_TRUE(fs::exists(fs::path(path("grid")) / "T0.16_d2_a6.5" / "train" / "fmfnn.yaml"));
   EXPECT_TRUE(fs::exists(fs::path(path("grid")) / "T0.16_d2_a6.5" / "benchmark" / "runs.csv"));
@@ -332,6 +334,76 @@ TEST_F(BenchmarkTool, PlantsTrainsAndBenchmarksEveryPlantOfItsGrid)
   EXPECT_EQ(bad.status, 2) << bad.output;
   EXPECT_NE(bad.output.find("--delays"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(path("bad")));
+}
+
+/// `experiment train` then `experiment servo` (A1..A4) on one plant of the grid, in `dir`.
+class LatePlantTraining : public test_support::TempDirTest
+{
+protected:
+  LatePlantTraining() : TempDirTest("fvs_late_plant") {}
+
+  struct Trained
+  {
+    YAML::Node summary;                    ///< train's summary.json
+    test_support::CommandResult train;     ///< train's status and output
+    test_support::CommandResult servo;     ///< servo's, from A1..A4 with the tables train wrote
+  };
+
+  Trained trainAndServo(double period, int delay, double lag, const std::string& dir, const std::string& extra = "")
+  {
+    Plant plant = sim::loadScenario(kSource + "/config/scenario_paper.yaml").plant();
+    plant = plantGrid(plant, { period }, { delay }, { lag }).front();
+    const std::string scenario = path(dir + ".yaml");
+    std::ofstream(scenario) << plantScenarioYaml(kSource + "/config/scenario_paper.yaml", plant);
+    const std::string common = " --full-frame --scenario " + scenario + " --urdf " + kSource + "/urdf/scara.urdf --rules-dir " +
+                               kRules;
+    Trained t;
+    t.train = test_support::runCommand(std::string(EXPERIMENT_TOOL) + " train" + common + " --out " + path(dir) + " " + extra);
+    if (t.train.status != 0)
+      return t;
+    t.summary = YAML::LoadFile(path(dir) + "/summary.json");
+    t.servo = test_support::runCommand(std::string(EXPERIMENT_TOOL) + " servo" + common + " --laws-dir " + kSource +
+                                       "/config --fmfnn " + path(dir) +
+                                       "/fmfnn.yaml --trajectories " + path(dir) + "/trajectories.yaml --out " +
+                                       path(dir + "_servo"));
+    return t;
+  }
+};
+
+TEST_F(LatePlantTraining, ALatePlantIsTrainedByTrialsThatPredictItsDelayAndNotByThePapersTrials)
+{
+  // Issue 22: at the paper's 0.16 s with two samples of command delay the paper's trials, a
+  // static map from area to step, ring about T and training never converged (frozen RMS 1.4 %
+  // after 10 trials), and the servo did not arrive. The trials now predict the delay beyond one
+  // sample away; their ablation (--paper-trials) is the paper's law on that plant, and fails.
+  const Trained predicted = trainAndServo(0.16, 2, 6.5, "predicted");
+  ASSERT_EQ(predicted.train.status, 0) << predicted.train.output;
+  EXPECT_NE(predicted.train.output.find("the trials run the predictive law"), std::string::npos) << predicted.train.output;
+  ASSERT_FALSE(predicted.summary["trials_to_converge"].IsNull()) << predicted.train.output;
+  EXPECT_LE(predicted.summary["trials_to_converge"].as<int>(), 10);
+  EXPECT_EQ(predicted.servo.status, 0) << predicted.servo.output;  // every start arrived, none falsely
+
+  const Trained paper = trainAndServo(0.16, 2, 6.5, "paper", "--paper-trials");
+  ASSERT_EQ(paper.train.status, 0) << paper.train.output;
+  EXPECT_NE(paper.train.output.find("the trials run the paper's law"), std::string::npos) << paper.train.output;
+  EXPECT_TRUE(paper.summary["trials_to_converge"].IsNull()) << paper.train.output;
+  EXPECT_EQ(paper.servo.status, 1) << paper.servo.output;
+}
+
+TEST_F(LatePlantTraining, TrainedOnItsOwnPlantTheServoArrivesFromA1ToA4OnEachCornerOfTheGrid)
+{
+  // Issue 22's test list: train with the defaults, then servo from A1..A4, on plants with a
+  // command delay of 0, 2 and 3 samples and lag poles of 3 and 15 1/s, at the paper's period.
+  for (int delay : { 0, 2, 3 })
+    for (double lag : { 3.0, 15.0 })
+    {
+      const std::string name = "d" + std::to_string(delay) + "_a" + std::to_string(static_cast<int>(lag));
+      const Trained t = trainAndServo(0.16, delay, lag, name);
+      ASSERT_EQ(t.train.status, 0) << name << ": " << t.train.output;
+      ASSERT_FALSE(t.summary["trials_to_converge"].IsNull()) << name << ": " << t.train.output;
+      EXPECT_LE(t.summary["trials_to_converge"].as<int>(), 10) << name;
+      EXPECT_EQ(t.servo.status, 0) << name << ": " << t.servo.output;
+    }
 }
 
 /// The predictive law with the shipped tables from `count` seeded starts of the paper's

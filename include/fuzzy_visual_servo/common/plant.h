@@ -33,6 +33,17 @@ struct Plant
 /// that a scenario may give the simulated robot and the predictive law models [visual samples].
 constexpr int kMaxCommandDelaySamples = 10;
 
+/// The command delay the FMFNN learns with [visual samples]: the paper's one (§5). A learning
+/// trial on a plant with a longer delay predicts the rest of it away with the plant's model
+/// (control::learningTrialParameters), so that the static map Psi from area to step is learnt
+/// as on a plant with this delay and the plant's own lags; the loop it closes is then stable
+/// where Psi's own would ring (docs/paper_notes.md, "Trials that predict the delay").
+constexpr int kNetworkCommandDelaySamples = 1;
+
+/// The command delay the networks learnt on `plant` see: the plant's own, at most
+/// kNetworkCommandDelaySamples [visual samples].
+int networkCommandDelay(const Plant& plant);
+
 /// The first field of `plant` out of range, as "field: message" with the field's file name
 /// (visual_period_s, command_delay_samples, lag_pole_per_s, rotation_lag_pole_per_s,
 /// max_translation_m, max_rotation_rad); empty when it is valid.

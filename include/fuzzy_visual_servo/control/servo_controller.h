@@ -109,6 +109,10 @@ struct ServoParameters
   /// executed at once, as it did before the free camera (the pitch rang and ended 0.85-0.93 deg
   /// off); not a ROS parameter.
   bool model_pending_pitch_and_roll = true;
+  /// Learning trials on a plant with more than kNetworkCommandDelaySamples of command delay
+  /// predict the excess away (learningTrialParameters()). Off only for its ablation: the trials
+  /// then run the paper's law on the late plant, which rings about T; not a ROS parameter.
+  bool predictive_trials = true;
 };
 
 /// The largest age of an image the model looks back over [samples]; an older image is taken
@@ -129,6 +133,9 @@ struct ServoStatus
   std::size_t samples_in_phase = 0;  ///< visual samples since the phase began (0 on its first)
   double f3 = 0.0;                   ///< measured area [px^2]
   double f3_equivalent = 0.0;        ///< the area the L path shows at this distance to T [px^2]
+  /// The measured area as the range table predicts it at the networks' horizon (f3 where the
+  /// horizon is the image): where a late plant's learning trial learns (learningTrialParameters()) [px^2]
+  double f3_at_horizon = 0.0;
   /// delta F3 that identifies the approach for Eq. (12) [px^2/sample]: the area change the L path
   /// shows at D for the speed at which the camera closes in on T, measured over the last sample;
   /// frozen at D once in D->T (docs/paper_notes.md, Eq. 12).
@@ -165,6 +172,11 @@ double closingForDeltaF3(const io::RuleTable& range, double f3_at_d, double delt
 /// with which the class passes D (closingForDeltaF3() of its key, at most max_translation), so
 /// that the trial reaches D the way a servo of that class does. For the class that passes D at
 /// full speed this is the paper's "maximum velocity unless F3 < F3^D".
+/// On a plant whose command delay exceeds kNetworkCommandDelaySamples the trial's law is the
+/// predictive one instead, with the networks' latency set to that (network_latency_samples,
+/// network_lag_pole = lag_pole): the step is Psi of the area the camera will show one sample
+/// before the command starts, so Psi learns as on the paper's delay (docs/paper_notes.md,
+/// "Trials that predict the delay"). Off with servo.predictive_trials = false (its ablation).
 ServoParameters learningTrialParameters(ServoParameters servo, const io::RuleTable& range,
                                         const learning::DesiredTrajectory& trajectory);
 
@@ -323,6 +335,9 @@ private:
     double turn_next = 0.0;                               ///< ... until the next image's exposure [rad]
     std::size_t latency = 0;                              ///< Forecast::latency [samples]
     double network_distance = 0.0;                        ///< networkDistance() [m]
+    /// The area at the networks' horizon over the area of the image (the range table at the
+    /// square's predicted depth); 1 where the horizon is the image [1].
+    double area_growth_at_horizon = 1.0;
     Eigen::Vector3d pending = Eigen::Vector3d::Zero();  ///< translation commanded, not yet executed [m]
     double pending_yaw = 0.0;                           ///< rotation about camera y not yet executed [rad]
     double pending_pitch = 0.0;                         ///< ... about camera x (where actuated) [rad]

@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -105,10 +106,21 @@ public:
   const sim::CameraFaults& faults() const { return faults_; }
 
   /// The control law's parameters for this scenario: maximum speed and rotation per sample, Z_T,
-  /// the robot's lag and the visual sampling period; F3^D as given [px^2], the rest defaults.
+  /// the robot's lag and the visual sampling period (or the model set by setPlantModel()); F3^D
+  /// as given [px^2], the rest defaults.
   control::ServoParameters servoParameters(double f3_at_d) const;
 
+  /// The plant servoParameters() gives the law to model (its period, command delay and lag pole)
+  /// instead of the scenario's: e.g. the one `experiment train` identified, as a robot's servo
+  /// knows only that.
+  void setPlantModel(const Plant& model) { plant_model_ = model; }
+  /// Whether the learning trials of servoParameters() predict a late plant's delay away
+  /// (control::ServoParameters::predictive_trials; default on, off for its ablation).
+  void setPredictiveTrials(bool on) { predictive_trials_ = on; }
+
 private:
+  std::optional<Plant> plant_model_;
+  bool predictive_trials_ = true;
   sim::ScaraSimulator simulator_;
   features::FeatureTracker tracker_;
   estimation::FuzzyPoseEstimator estimator_;

@@ -80,6 +80,8 @@ struct StartSearchOptions
 /// path_start, L_1): a servo at the class's speed (classApproachStep()) from there takes its first
 /// image with F3 >= F3^D where the class's own linear move took it, distance_to_target[0] from
 /// T, so that a trial begins D->T in the state F3^R(0) was measured in, at the class's speed.
+/// A trial that predicts a late plant's delay begins D->T where the area at the networks'
+/// horizon crosses F3^D: it is the camera's place that horizon later that is put there.
 /// @throws std::invalid_argument for a trajectory without distances, std::runtime_error when
 ///         a servo does not reach F3^D.
 std::vector<Eigen::Vector3d> trainingStarts(ExperimentRig& rig, const learning::TrajectoryLibrary& library,
@@ -175,7 +177,8 @@ std::size_t trialsToConverge(const std::vector<double>& final_errors, double tol
 /// speed at D (classApproachStep(); for the full-speed class the paper's "maximum velocity
 /// unless F3 < F3^D"), the way a servo from anywhere reaches D; from the first image with
 /// F3 >= F3^D on, the step is the class's FmfnnTrainer's (Eq. 11), along the line of sight, for
-/// the length of F3^R plus hold_samples. The law is the paper's (nothing predicted). Networks
+/// the length of F3^R plus hold_samples. The law is the paper's (nothing predicted), except on a
+/// plant with more command delay than the networks' (control::learningTrialParameters). Networks
 /// start from Fmfnn::initial() (Eq. 3). With `evaluate`, every trial is followed by the same run
 /// with the network frozen. `progress` is called after every trial. starts[i] is the start of
 /// library class i.
