@@ -78,6 +78,7 @@ endfunction()
 
 # --- ROS-free core: mathematics, simulation, learning ----------------------------------------
 add_library(${PROJECT_NAME}_core
+  src/common/lens_distortion.cpp
   src/common/plant.cpp
   src/control/law_file.cpp
   src/control/servo_controller.cpp

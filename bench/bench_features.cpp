@@ -11,7 +11,14 @@ namespace fvs = fuzzy_visual_servo;
 
 namespace
 {
-void run(benchmark::State& state, bool undistort, bool rescale)
+enum class Lens
+{
+  None,
+  Corners,  ///< the four corners undistorted (image_geometry's rectifyPoint)
+  Edges,    ///< the edge points undistorted, the edges fitted straight (fvs::Lens)
+};
+
+void run(benchmark::State& state, Lens lens, bool rescale)
 {
   const fvs::CameraIntrinsics k = fvs::CameraIntrinsics::fromSensor(7.5e-3, 6.4e-3, 4.8e-3, 640, 480);
   fvs::test::SquarePose pose;
@@ -26,7 +33,13 @@ void run(benchmark::State& state, bool undistort, bool rescale)
   if (rescale)
     reference.fx = reference.fy = 600.0;
   fvs::features::FeatureExtractor extractor(fvs::features::QuadDetectorConfig(), k, reference);
-  if (undistort)
+  if (lens == Lens::Edges)
+  {
+    fvs::LensDistortion d;
+    d.coefficients = { -0.3, 0.1, 0.001, -0.001, 0.0 };
+    extractor.setLens(fvs::Lens(k, d, k));
+  }
+  if (lens == Lens::Corners)
   {
     const cv::Matx33d kk(k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0);
     const std::vector<double> d = { -0.3, 0.1, 0.001, -0.001, 0.0 };
@@ -51,20 +64,25 @@ void run(benchmark::State& state, bool undistort, bool rescale)
 }
 void BM_ExtractFeatures640x480(benchmark::State& state)
 {
-  run(state, false, false);
+  run(state, Lens::None, false);
 }
 void BM_ExtractFeaturesRescaled640x480(benchmark::State& state)
 {
-  run(state, false, true);
+  run(state, Lens::None, true);
 }
 void BM_ExtractFeaturesUndistortedCorners640x480(benchmark::State& state)
 {
-  run(state, true, true);
+  run(state, Lens::Corners, true);
+}
+void BM_ExtractFeaturesUndistortedEdges640x480(benchmark::State& state)
+{
+  run(state, Lens::Edges, true);
 }
 // Square at the target distance (~121 px side) and from the farthest start (~80 px).
 BENCHMARK(BM_ExtractFeatures640x480)->Arg(247)->Arg(370)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ExtractFeaturesRescaled640x480)->Arg(247)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ExtractFeaturesUndistortedCorners640x480)->Arg(247)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ExtractFeaturesUndistortedEdges640x480)->Arg(247)->Unit(benchmark::kMicrosecond);
 }  // namespace
 
 BENCHMARK_MAIN();

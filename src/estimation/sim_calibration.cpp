@@ -41,7 +41,8 @@ EstimatorTables calibrateInSimulator(sim::ScaraSimulator& simulator, const Calib
   const Eigen::Vector3d centre = scenario.object.centre;
   const double object_yaw = scenario.object.yaw, object_pitch = scenario.object.pitch;
   const double target_distance = (scenario.points.target - centre).norm();
-  const features::FeatureExtractor extractor(settings.detector, simulator.intrinsics());
+  features::FeatureExtractor extractor(settings.detector, simulator.intrinsics());
+  extractor.setLens(lensOf(simulator.intrinsics(), simulator.lens()));
   const auto look = [&] { return extractor.extract(simulator.renderImage()); };
   const auto placeCamera = [&](double distance) {
     simulator.reset(centre + distance * frontNormal(object_yaw), object_yaw);
@@ -116,7 +117,8 @@ AccuracyReport measureAccuracy(sim::ScaraSimulator& simulator, const std::shared
   // In the pixels of the camera the tables were calibrated with, as the pipeline measures them.
   if (!tables)
     throw std::invalid_argument("measureAccuracy: no tables");
-  const features::FeatureExtractor extractor(detector, k, calibratedCamera(tables->range, "the range table"));
+  features::FeatureExtractor extractor(detector, k, calibratedCamera(tables->range, "the range table"));
+  extractor.setLens(lensOf(k, simulator.lens()));
   EstimatorParameters parameters;
   const FuzzyPoseEstimator estimator(tables, parameters);
   parameters.perspective_size_correction = false;

@@ -40,6 +40,9 @@ ExperimentRig::ExperimentRig(const sim::Scenario& scenario, const std::string& u
   , estimator_(std::move(tables), estimation::EstimatorParameters())
 {
   faults_.setVisualPeriod(scenario.timing.visual_period);
+  // A lens that is no pinhole: the corners found are undistorted before Eq. (1), as the
+  // FeatureExtractor nodelet does with camera_info's D.
+  tracker_.setLens(lensOf(simulator_.intrinsics(), simulator_.lens()));
 }
 
 double ExperimentRig::targetDistance() const

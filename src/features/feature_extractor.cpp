@@ -70,6 +70,27 @@ QuadFeatures FeatureExtractor::extract(const cv::Mat& image) const
   }
 }
 
+void FeatureExtractor::setLens(const std::optional<Lens>& lens)
+{
+  if (!lens)
+  {
+    detector_.setLens(std::nullopt);
+    lens_ = nullptr;
+    return;
+  }
+  if (lens->rectified() != camera_)
+    throw std::invalid_argument("FeatureExtractor::setLens: the lens undistorts into " + describe(lens->rectified()) +
+                                ", not into the extractor's camera " + describe(camera_));
+  detector_.setLens(lens);
+  lens_ = [lens](const QuadCorners& found) {
+    const std::vector<Eigen::Vector2d> rectified = lens->undistort(std::vector<Eigen::Vector2d>(found.begin(), found.end()));
+    QuadCorners out = found;
+    for (std::size_t i = 0; i < out.size(); ++i)
+      out[i] = rectified[i];
+    return out;
+  };
+}
+
 FeatureTracker::FeatureTracker(const QuadDetectorConfig& config, const CameraIntrinsics& camera, bool enabled,
                                const std::optional<CameraIntrinsics>& reference)
   : extractor_(config, camera, reference), enabled_(enabled)

@@ -115,7 +115,8 @@ std::vector<cv::Point2f> edgePoints(const cv::Mat& grey, const Eigen::Vector2d& 
 
 /// Replaces cyclically ordered corners by the intersections of lines fitted to their edges;
 /// leaves them untouched when an edge is too short to fit.
-void refineCornersFromEdges(const cv::Mat& grey, double threshold, int half, std::array<Eigen::Vector2d, 4>& c)
+void refineCornersFromEdges(const cv::Mat& grey, double threshold, int half, const std::optional<Lens>& lens,
+                            std::array<Eigen::Vector2d, 4>& c)
 {
   const cv::Rect bounds(0, 0, grey.cols, grey.rows);
   cv::Rect box;
@@ -128,9 +129,33 @@ void refineCornersFromEdges(const cv::Mat& grey, double threshold, int half, std
   std::array<Eigen::Vector3d, 4> lines;
   for (std::size_t i = 0; i < 4; ++i)
   {
-    const auto points = edgePoints(grey, c[i], c[(i + 1) % 4], inside, background, object, half);
+    auto points = edgePoints(grey, c[i], c[(i + 1) % 4], inside, background, object, half);
     if (points.size() < 3)
       return;
+    if (lens)
+    {
+      // The edge is straight in the pinhole's pixels: fitted there. Consecutive points are
+      // averaged in groups first (at most kLensEdgeGroups per edge): over a group's few pixels
+      // the bow is far below the points' noise, and the fit of the groups' centroids weighs the
+      // edge as the fit of all points does, at a fraction of the undistortions.
+      constexpr std::size_t kLensEdgeGroups = 8;
+      const std::size_t group = (points.size() + kLensEdgeGroups - 1) / kLensEdgeGroups;
+      std::vector<Eigen::Vector2d> centroids;
+      for (std::size_t first = 0; first < points.size(); first += group)
+      {
+        const std::size_t last = std::min(points.size(), first + group);
+        Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+        for (std::size_t k = first; k < last; ++k)
+          sum += Eigen::Vector2d(points[k].x, points[k].y);
+        centroids.push_back(sum / static_cast<double>(last - first));
+      }
+      const std::vector<Eigen::Vector2d> rectified = lens->undistort(centroids);
+      points.clear();
+      for (const Eigen::Vector2d& p : rectified)
+        points.emplace_back(float(p.x()), float(p.y()));
+      if (points.size() < 3)
+        return;
+    }
     cv::Vec4f l;
     cv::fitLine(points, l, cv::DIST_L2, 0, 1e-6, 1e-6);
     const Eigen::Vector3d a(l[2], l[3], 1.0), b(l[2] + l[0], l[3] + l[1], 1.0);
@@ -142,7 +167,7 @@ void refineCornersFromEdges(const cv::Mat& grey, double threshold, int half, std
     const Eigen::Vector3d x = lines[(i + 3) % 4].cross(lines[i]);
     if (std::abs(x.z()) < 1e-12)
       return;
-    refined[i] = x.hnormalized();
+    refined[i] = lens ? lens->distort(x.hnormalized()) : Eigen::Vector2d(x.hnormalized());
     if ((refined[i] - c[i]).norm() > 2.0)  // a fit that moved a corner this far is not to be trusted
       return;
   }
@@ -333,7 +358,7 @@ QuadDetection QuadDetector::detectInWindow(const cv::Mat& grey, const cv::Rect& 
   QuadCorners corners;
   for (std::size_t i = 0; i < 4; ++i)
     corners[i] = Eigen::Vector2d(refined[i].x, refined[i].y);
-  refineCornersFromEdges(grey, threshold, std::max(1, config_.edge_window), corners);
+  refineCornersFromEdges(grey, threshold, std::max(1, config_.edge_window), lens_, corners);
   QuadDetection detection;
   detection.status = DetectionStatus::Ok;
   detection.corners = orderCorners(corners);

@@ -66,6 +66,22 @@ CameraInput cameraInput(const sensor_msgs::CameraInfo& given, bool rectified)
   };
   in.mode = "raw image with distortion (" + info.distortion_model +
             "): its four corners undistorted with K and D into P, the features with P";
+  const bool identity_r = info.R == sensor_msgs::CameraInfo::_R_type{ 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0 };
+  if (info.distortion_model == "plumb_bob" && info.D.size() == 5 && identity_r)
+  {
+    LensDistortion d;
+    std::copy(info.D.begin(), info.D.end(), d.coefficients.begin());
+    try
+    {
+      in.edge_lens = Lens(intrinsicsFromCameraInfo(info), d, in.intrinsics, "camera_info");
+      in.mode = "raw image with distortion (plumb_bob): its edge points undistorted with K and D into P, the "
+                "edges fitted straight there, the features with P";
+    }
+    catch (const std::invalid_argument& e)
+    {
+      in.mode += std::string(" (not its edges: ") + e.what() + ")";
+    }
+  }
   return in;
 }
 

@@ -274,13 +274,13 @@ sim::CameraPose cameraPoseFromMsg(const geometry_msgs::Pose& pose)
   return sim::CameraPose::fromOptical(optical, std::atan2(line_of_sight.y(), line_of_sight.x()));
 }
 
-sensor_msgs::CameraInfo cameraInfoFromIntrinsics(const CameraIntrinsics& k)
+sensor_msgs::CameraInfo cameraInfoFromIntrinsics(const CameraIntrinsics& k, const LensDistortion& lens)
 {
   sensor_msgs::CameraInfo info;
   info.width = std::uint32_t(k.width);
   info.height = std::uint32_t(k.height);
   info.distortion_model = "plumb_bob";
-  info.D.assign(5, 0.0);
+  info.D.assign(lens.coefficients.begin(), lens.coefficients.end());
   info.K = { k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0 };
   info.R = { 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0 };
   info.P = { k.fx, 0.0, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0 };

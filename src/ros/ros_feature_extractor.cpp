@@ -159,7 +159,10 @@ void RosFeatureExtractor::process(const sensor_msgs::ImageConstPtr& image, const
       try
       {
         tracker_ = std::make_unique<features::FeatureTracker>(config, k, track, reference_);
-        tracker_->setLens(camera_input_->lens);
+        if (camera_input_->edge_lens)
+          tracker_->setLens(camera_input_->edge_lens);
+        else
+          tracker_->setLens(camera_input_->lens);
         refused_.clear();
         if (new_camera && reference_ && *reference_ != k)
           ROS_INFO_NAMED(name_, "camera_info of %s (fx %.6g, fy %.6g, cx %.6g, cy %.6g px) is not the camera of %s "

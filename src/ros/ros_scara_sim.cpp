@@ -44,7 +44,7 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
   const std::string scenario_file = ros_parameters::requiredPath(pnh_, "scenario_file");
   const std::string urdf_file = ros_parameters::requiredPath(pnh_, "urdf_file");
   sim_ = std::make_unique<sim::ScaraSimulator>(sim::loadScenario(scenario_file), urdf_file);
-  camera_info_ = cameraInfoFromIntrinsics(sim_->intrinsics());
+  camera_info_ = cameraInfoFromIntrinsics(sim_->intrinsics(), sim_->lens());
   camera_info_.header.frame_id = "camera_optical_frame";
 
   it_ = std::make_unique<image_transport::ImageTransport>(nh_);

@@ -48,8 +48,8 @@ std::uint64_t splitMix64(std::uint64_t* state)
 }  // namespace
 
 CameraRenderer::CameraRenderer(const CameraIntrinsics& intrinsics, const RenderSettings& settings,
-                               std::uint64_t seed)
-  : intrinsics_(intrinsics), settings_(settings), seed_(seed), offset_state_(seed)
+                               std::uint64_t seed, const LensDistortion& lens)
+  : intrinsics_(intrinsics), settings_(settings), seed_(seed), offset_state_(seed), lens_(lens)
 {
   if (intrinsics.width <= 0 || intrinsics.height <= 0)
     throw std::invalid_argument("CameraRenderer: CameraIntrinsics width and height must be positive");
@@ -57,9 +57,67 @@ CameraRenderer::CameraRenderer(const CameraIntrinsics& intrinsics, const RenderS
       !std::isfinite(intrinsics.fy) || !std::isfinite(intrinsics.cx) || !std::isfinite(intrinsics.cy))
     throw std::invalid_argument("CameraRenderer: CameraIntrinsics fx, fy must be positive and cx, cy finite");
   validate(settings);
+  checkLensDistortion(lens, intrinsics, "CameraRenderer: lens");
   coverage_ = cv::Mat::zeros(intrinsics.height, intrinsics.width, CV_32FC1);
   generateUnitNoise();
   rebuildNoisyBackground();
+  if (!lens_.isPinhole())
+    buildLensMaps();
+}
+
+void CameraRenderer::buildLensMaps()
+{
+  const int width = intrinsics_.width;
+  const int height = intrinsics_.height;
+  std::vector<Eigen::Vector2d> pixels;
+  pixels.reserve(static_cast<std::size_t>(width) * height);
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u)
+      pixels.emplace_back(u, v);
+  const std::vector<Eigen::Vector2d> pinhole = Lens(intrinsics_, lens_, intrinsics_, "CameraRenderer").undistort(pixels);
+  Eigen::Vector2d low = pinhole.front(), high = pinhole.front();
+  for (const Eigen::Vector2d& p : pinhole)
+  {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+  }
+  // Two pixels of margin around what any pixel samples, for the bilinear neighbours.
+  canvas_origin_ = Eigen::Vector2i(static_cast<int>(std::floor(low.x())) - 2, static_cast<int>(std::floor(low.y())) - 2);
+  canvas_size_ = cv::Size(static_cast<int>(std::ceil(high.x())) + 3 - canvas_origin_.x(),
+                          static_cast<int>(std::ceil(high.y())) + 3 - canvas_origin_.y());
+  lens_source_x_.create(height, width, CV_32FC1);
+  lens_source_y_.create(height, width, CV_32FC1);
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u)
+    {
+      const Eigen::Vector2d& p = pinhole[static_cast<std::size_t>(v) * width + u];
+      lens_source_x_.at<float>(v, u) = static_cast<float>(p.x() - canvas_origin_.x());
+      lens_source_y_.at<float>(v, u) = static_cast<float>(p.y() - canvas_origin_.y());
+    }
+}
+
+cv::Mat CameraRenderer::renderThroughLens(const std::vector<Eigen::Vector2d>& polygon, const float* noise) const
+{
+  const int width = intrinsics_.width;
+  const int height = intrinsics_.height;
+  cv::Mat canvas = cv::Mat::zeros(canvas_size_, CV_32FC1);
+  if (!polygon.empty())
+  {
+    std::vector<Eigen::Vector2d> local;
+    local.reserve(polygon.size());
+    for (const Eigen::Vector2d& p : polygon)
+      local.push_back(p - canvas_origin_.cast<double>());
+    addConvexPolygonCoverage(local, 1.0f, canvas);
+  }
+  cv::Mat coverage;
+  cv::remap(canvas, coverage, lens_source_x_, lens_source_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0.0));
+  cv::Mat grey = coverage * (settings_.foreground - settings_.background) + settings_.background;
+  if (settings_.blur_sigma > 0.0)
+    cv::GaussianBlur(grey, grey, cv::Size(), settings_.blur_sigma, settings_.blur_sigma, cv::BORDER_REPLICATE);
+  grey += cv::Mat(height, width, CV_32FC1, const_cast<float*>(noise));
+  cv::Mat image;
+  grey.convertTo(image, CV_8UC1);
+  return image;
 }
 
 void CameraRenderer::setSettings(const RenderSettings& settings)
@@ -154,6 +212,8 @@ cv::Mat CameraRenderer::render(const std::vector<Eigen::Vector3d>& corners_in_ca
   float* noise = noise_.data() + offset;
   const float background = static_cast<float>(settings_.background);
   const float contrast = static_cast<float>(settings_.foreground - settings_.background);
+  if (!lens_.isPinhole())
+    return renderThroughLens(polygon, noise);
   cv::Mat image(height, width, CV_8UC1);
 
   if (settings_.blur_sigma > 0.0)

@@ -72,7 +72,7 @@ ScaraSimulator::ScaraSimulator(const Scenario& scenario, const std::string& urdf
   , free_(scenario.robot.kind == RobotKind::FreeCamera
               ? new BulletFreeCamera(scenario.robot.mass, scenario.robot.size, scenario.servo.gravity)
               : nullptr)
-  , renderer_(scenario.camera.intrinsics(), scenario.render, scenario.seed)
+  , renderer_(scenario.camera.intrinsics(), scenario.render, scenario.seed, scenario.camera.distortion)
   , object_(scenario.object.side, scenario.object.centre, scenario.object.yaw, scenario.object.pitch)
   , dt_(scenario.timing.physics_step)
   , control_period_(scenario.timing.control_period)

@@ -286,6 +286,12 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source)
   s.camera.height = static_cast<int>(height);
   if (r.has("camera.principal_point_offset"))
     s.camera.principal_point_offset = r.vector<2>("camera.principal_point_offset");
+  if (r.has("camera.distortion"))
+  {
+    const Eigen::Matrix<double, 5, 1> d = r.vector<5>("camera.distortion");
+    for (int i = 0; i < 5; ++i)
+      s.camera.distortion.coefficients[static_cast<std::size_t>(i)] = d[i];
+  }
 
   s.render.background = r.number("render.background");
   s.render.foreground = r.number("render.foreground");
@@ -430,6 +436,14 @@ void validateScenario(const Scenario& s)
   const CameraIntrinsics k = s.camera.intrinsics();
   if (!(k.cx > 0.0 && k.cx < s.camera.width - 1.0 && k.cy > 0.0 && k.cy < s.camera.height - 1.0))
     fail("camera.principal_point_offset", "puts the principal point outside the image");
+  try
+  {
+    checkLensDistortion(s.camera.distortion, k, "distortion");
+  }
+  catch (const std::invalid_argument& e)
+  {
+    fail("camera.distortion", std::string(e.what()).substr(std::string("distortion: ").size()));
+  }
 
   if (!std::isfinite(s.render.background))
     fail("render.background", "must be finite");

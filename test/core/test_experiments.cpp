@@ -770,6 +770,9 @@ TEST_F(ExperimentOutputs, OneSetOfTablesServesFourCamerasOrRefusesOneTooCoarse)
     { "f10", "  focal_length: 0.010\n" },
     { "fy800", "  sensor_height: 0.0045\n" },
     { "hd", "  width: 1280\n  height: 720\n  sensor_width: 0.0128\n  sensor_height: 0.0072\n" },
+    // A lens that is no pinhole (config/scenario_distorted_camera.yaml's k1 = -0.3): the edges
+    // are fitted straight in the pinhole's pixels and the corners undistorted.
+    { "k1", "  distortion: [-0.3, 0.0, 0.0, 0.0, 0.0]\n" },
   };
   for (const auto& [name, camera] : cameras)
   {

@@ -8,6 +8,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "fuzzy_visual_servo/features/feature_extractor.h"
+#include "fuzzy_visual_servo/features/quad_detector.h"
 #include "fuzzy_visual_servo/sim/camera_renderer.h"
 #include "fuzzy_visual_servo/sim/polygon_rasterizer.h"
 
@@ -154,6 +156,106 @@ TEST_F(CameraRendererTest, RenderedCornersMatchProjectPoints)
     for (std::size_t i = 0; i < expected.size(); ++i)
       EXPECT_LT((found[i] - expected[i]).norm(), EPS) << "corner " << i;
   }
+}
+
+TEST_F(CameraRendererTest, ADistortedRenderUndistortedAtTheCornersIsThePinholeRender)
+{
+  // Issue 23: a lens with k1 = -0.3 (config/scenario_distorted_camera.yaml) bows the square's
+  // edges; the detector told the lens fits them straight in the pinhole's pixels, and its
+  // corners, undistorted, are the pinhole render's to 0.05 px, on the views of the test and one
+  // far off-centre. Without the lens they are pixels away, and with the corners alone undistorted
+  // more than 0.1 px (the metric can fail).
+  LensDistortion lens;
+  lens.coefficients = { -0.3, 0.0, 0.0, 0.0, 0.0 };
+  CameraRenderer pinhole(intrinsics_, clean_, 1);
+  CameraRenderer through_lens(intrinsics_, clean_, 1, lens);
+  const features::QuadDetector detector;
+  const std::optional<Lens> model = lensOf(intrinsics_, lens);
+  ASSERT_TRUE(model);
+  features::QuadDetector lens_detector;
+  lens_detector.setLens(model);
+  std::vector<SquareView> views = views_;
+  SquareView corner_view = views_.front();
+  corner_view.centre = Eigen::Vector3d(0.075, 0.05, 0.3);  // towards the image's bottom-right corner
+  views.push_back(corner_view);
+  double largest_raw = 0.0, largest_corners_only = 0.0;
+  for (std::size_t v = 0; v < views.size(); ++v)
+  {
+    const features::QuadDetection ideal = detector.detect(pinhole.render(views[v].inCamera()));
+    const cv::Mat image = through_lens.render(views[v].inCamera());
+    const features::QuadDetection bowed = lens_detector.detect(image);
+    const features::QuadDetection straight = detector.detect(image);  // edges fitted as if straight
+    ASSERT_TRUE(ideal.ok()) << "view " << v << ": " << ideal.reason;
+    ASSERT_TRUE(bowed.ok()) << "view " << v << ": " << bowed.reason;
+    ASSERT_TRUE(straight.ok()) << "view " << v << ": " << straight.reason;
+    const std::vector<Eigen::Vector2d> undistorted =
+        model->undistort(std::vector<Eigen::Vector2d>(bowed.corners.begin(), bowed.corners.end()));
+    const std::vector<Eigen::Vector2d> corners_only =
+        model->undistort(std::vector<Eigen::Vector2d>(straight.corners.begin(), straight.corners.end()));
+    for (std::size_t i = 0; i < 4; ++i)
+    {
+      largest_corners_only = std::max(largest_corners_only, (corners_only[i] - ideal.corners[i]).norm());
+      EXPECT_LT((undistorted[i] - ideal.corners[i]).norm(), EPS) << "view " << v << ", corner " << i << ": "
+                                                                  << (undistorted[i] - ideal.corners[i]).transpose();
+      largest_raw = std::max(largest_raw, (bowed.corners[i] - ideal.corners[i]).norm());
+    }
+  }
+  EXPECT_GT(largest_raw, 1.0) << "the lens must move the corners for the test to mean anything";
+  // Undistorting the corners of edges fitted straight is not enough: the bow biases the fit.
+  EXPECT_GT(largest_corners_only, 0.1);
+  EXPECT_FALSE(lensOf(intrinsics_, LensDistortion()));  // a pinhole: no lens
+}
+
+TEST(LensUndistortion, IsOpenCvsUndistortPointsAndDistortIsItsInverse)
+{
+  // Lens::undistort writes out cv::undistortPoints' fixed point for speed (docs: bench_features);
+  // on a grid over a raw 640 x 480 camera with every coefficient set and P != K, it is OpenCV's
+  // (iterated to 1e-12) within 1e-6 px, and distort() takes it back to the raw pixel.
+  CameraIntrinsics raw = CameraIntrinsics::fromSensor(0.0075, 0.0064, 0.0048, 640, 480);
+  raw.fx = 800.0;
+  raw.fy = 790.0;
+  raw.cx = 330.0;
+  CameraIntrinsics rectified = CameraIntrinsics::fromSensor(0.0075, 0.0064, 0.0048, 640, 480);
+  LensDistortion d;
+  d.coefficients = { -0.3, 0.1, 0.001, -0.001, 0.02 };
+  const Lens lens(raw, d, rectified);
+  std::vector<Eigen::Vector2d> grid;
+  std::vector<cv::Point2d> in, out;
+  for (int v = 0; v < 480; v += 40)
+    for (int u = 0; u < 640; u += 40)
+    {
+      grid.emplace_back(u, v);
+      in.emplace_back(u, v);
+    }
+  const cv::Matx33d k(raw.fx, 0.0, raw.cx, 0.0, raw.fy, raw.cy, 0.0, 0.0, 1.0);
+  const cv::Matx33d p(rectified.fx, 0.0, rectified.cx, 0.0, rectified.fy, rectified.cy, 0.0, 0.0, 1.0);
+  cv::undistortPoints(in, out, k, std::vector<double>(d.coefficients.begin(), d.coefficients.end()), cv::noArray(), p,
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-15));
+  const std::vector<Eigen::Vector2d> ours = lens.undistort(grid);
+  ASSERT_EQ(ours.size(), grid.size());
+  for (std::size_t i = 0; i < grid.size(); ++i)
+  {
+    EXPECT_LT((ours[i] - Eigen::Vector2d(out[i].x, out[i].y)).norm(), 1e-6) << grid[i].transpose();
+    EXPECT_LT((lens.distort(ours[i]) - grid[i]).norm(), 1e-6) << grid[i].transpose();
+  }
+}
+
+TEST_F(CameraRendererTest, ALensThatFoldsTheImageIsRefused)
+{
+  LensDistortion lens;
+  lens.coefficients = { -1.5, 0.0, 0.0, 0.0, 0.0 };  // r (1 - 1.5 r^2) turns back at r = 0.47
+  try
+  {
+    CameraRenderer renderer(intrinsics_, clean_, 1, lens);
+    FAIL() << "a lens that folds the image was accepted";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("k1 -1.5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("folds"), std::string::npos) << e.what();
+  }
+  lens.coefficients = { 0.0, 0.0, std::nan(""), 0.0, 0.0 };
+  EXPECT_THROW(CameraRenderer(intrinsics_, clean_, 1, lens), std::invalid_argument);
 }
 
 TEST_F(CameraRendererTest, CoverageAreaAndCentroidMatchTheExactPolygon)

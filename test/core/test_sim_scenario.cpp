@@ -1,6 +1,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <array>
 #include <functional>
 #include <sstream>
 #include <stdexcept>
@@ -113,7 +114,10 @@ TEST_F(ScenarioTest, BadFieldsAreRejectedNamingTheFileAndField)
     { "tracking", [](YAML::Node& r) { r.remove("tracking"); } },
     // Issue 23: a key the package does not know was ignored without a word.
     { "camera.focal_lenght", [](YAML::Node& r) { r["camera"]["focal_lenght"] = 0.006; } },
-    { "camera.distortion", [](YAML::Node& r) { r["camera"]["distortion"] = YAML::Load("[-0.3, 0, 0, 0, 0]"); } },
+    // camera.distortion now exists: a lens that folds the image, or not five coefficients.
+    { "camera.distortion", [](YAML::Node& r) { r["camera"]["distortion"] = YAML::Load("[-1.5, 0, 0, 0, 0]"); } },
+    { "camera.distortion", [](YAML::Node& r) { r["camera"]["distortion"] = YAML::Load("[-0.3, 0]"); } },
+    { "camera.distortion", [](YAML::Node& r) { r["camera"]["distortion"] = YAML::Load("[0, 0, .nan, 0, 0]"); } },
     { "render.exposure_time", [](YAML::Node& r) { r["render"]["exposure_time"] = 0.015; } },
     { "benchmark.yaw_range", [](YAML::Node& r) { r["benchmark"]["yaw_range"] = YAML::Load("[-0.1, 0.1]"); } },
     { "lens", [](YAML::Node& r) { r["lens"] = "wide"; } },
@@ -124,6 +128,15 @@ TEST_F(ScenarioTest, BadFieldsAreRejectedNamingTheFileAndField)
     EXPECT_NE(message.find("edited.yaml"), std::string::npos) << c.field << ": " << message;
     EXPECT_NE(message.find(c.field), std::string::npos) << c.field << ": " << message;
   }
+}
+
+TEST(DistortedCameraScenario, HoldsItsLensAndThePapersPinholeHasNone)
+{
+  const std::string config = std::string(FVS_SOURCE_DIR) + "/config/";
+  const Scenario distorted = loadScenario(config + "scenario_distorted_camera.yaml");
+  EXPECT_EQ(distorted.camera.distortion.coefficients, (std::array<double, 5>{ -0.3, 0.0, 0.0, 0.0, 0.0 }));
+  EXPECT_EQ(distorted.camera.intrinsics(), loadScenario(config + "scenario_paper.yaml").camera.intrinsics());
+  EXPECT_TRUE(loadScenario(config + "scenario_paper.yaml").camera.distortion.isPinhole());
 }
 
 TEST_F(ScenarioTest, UnreadableOrMalformedFilesAreRejectedNamingTheFile)

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "fuzzy_visual_servo/common/camera_intrinsics.h"
+#include "fuzzy_visual_servo/common/lens_distortion.h"
 #include "fuzzy_visual_servo/features/quad_detector.h"
 #include "fuzzy_visual_servo/features/quad_features.h"
 
@@ -52,6 +53,11 @@ public:
   /// with K and D into P), before anything else; none (the default) for an undistorted image.
   using CornerMap = std::function<QuadCorners(const QuadCorners&)>;
   void setLens(CornerMap lens) { lens_ = std::move(lens); }
+  /// A lens the package models (plumb_bob): the detector fits the edges straight in the pinhole's
+  /// pixels (QuadDetector::setLens()) and the corners are undistorted into `camera`, which must
+  /// be the lens's rectified camera; none (nullopt) for a pinhole.
+  /// @throws std::invalid_argument when the lens's rectified camera is not `camera`.
+  void setLens(const std::optional<Lens>& lens);
 
 private:
   QuadDetector detector_;
@@ -98,6 +104,7 @@ public:
   const FeatureExtractor& extractor() const { return extractor_; }
   /// FeatureExtractor::setLens(); the track is kept in the image's own (distorted) pixels.
   void setLens(FeatureExtractor::CornerMap lens) { extractor_.setLens(std::move(lens)); }
+  void setLens(const std::optional<Lens>& lens) { extractor_.setLens(lens); }
 
 private:
   struct Track

@@ -2,11 +2,13 @@
 #define FUZZY_VISUAL_SERVO_FEATURES_QUAD_DETECTOR_H
 
 #include <array>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "fuzzy_visual_servo/common/lens_distortion.h"
 #include "fuzzy_visual_servo/features/quad_features.h"
 
 namespace fuzzy_visual_servo
@@ -94,6 +96,13 @@ public:
 
   const QuadDetectorConfig& config() const { return config_; }
 
+  /// A lens that is no pinhole: the sub-pixel edge points are undistorted (Lens::undistort())
+  /// before the edge lines are fitted, the lines intersected in the pinhole's pixels, and the
+  /// corners mapped back into the image (Lens::distort()): a straight edge the lens bowed is
+  /// fitted straight, and the corners stay the image's own. None (the default) for a pinhole.
+  void setLens(std::optional<Lens> lens) { lens_ = std::move(lens); }
+  const std::optional<Lens>& lens() const { return lens_; }
+
 private:
   /// The full-resolution stage: the largest bright region in `roi` of `grey`, its quadrangle and
   /// sub-pixel corners. With touches_window, also says whether the region reaches roi's edge and
@@ -101,6 +110,7 @@ private:
   QuadDetection detectInWindow(const cv::Mat& grey, const cv::Rect& roi, double threshold, bool* touches_window) const;
 
   QuadDetectorConfig config_;
+  std::optional<Lens> lens_;
 };
 
 }  // namespace features

@@ -1,11 +1,13 @@
 #ifndef FUZZY_VISUAL_SERVO_ROS_CAMERA_INPUT_H
 #define FUZZY_VISUAL_SERVO_ROS_CAMERA_INPUT_H
 
+#include <optional>
 #include <string>
 
 #include <sensor_msgs/CameraInfo.h>
 
 #include "fuzzy_visual_servo/common/camera_intrinsics.h"
+#include "fuzzy_visual_servo/common/lens_distortion.h"
 #include "fuzzy_visual_servo/features/feature_extractor.h"
 
 namespace fuzzy_visual_servo
@@ -14,14 +16,19 @@ namespace fuzzy_visual_servo
 /// input"), through image_geometry::PinholeCameraModel, the camera model image_proc uses:
 /// - a rectified image (image_proc's image_rect): its pixels are P's, the features are computed
 ///   with P's fx, fy, cx, cy;
-/// - a raw image whose D is not zero: the four corners found in it are undistorted
-///   (PinholeCameraModel::rectifyPoint: cv::undistortPoints with K, D, R into P), cheaper than
-///   rectifying the whole image, and the features computed with P;
+/// - a raw image whose D is not zero: with plumb_bob (five coefficients, R the identity, a lens
+///   checkLensDistortion() accepts) the detector's edge points are undistorted with K and D into
+///   P, the edges fitted straight there and the corners undistorted alike (Lens,
+///   FeatureExtractor::setLens()); with another model the four corners found are undistorted
+///   (PinholeCameraModel::rectifyPoint: cv::undistortPoints with K, D, R into P), which leaves the
+///   bias of fitting bowed edges straight (0.1-0.5 px at k1 = -0.3). Either is cheaper than
+///   rectifying the whole image; the features are computed with P;
 /// - a raw image without distortion: K.
 struct CameraInput
 {
   CameraIntrinsics intrinsics;                  ///< the pinhole the features' corners are in
   features::FeatureExtractor::CornerMap lens;  ///< the raw corners to it; empty when none is needed
+  std::optional<Lens> edge_lens;                ///< the plumb_bob lens, when it is one; then `lens` is unused
   std::string mode;                             ///< which of the three, for the log
 };
 

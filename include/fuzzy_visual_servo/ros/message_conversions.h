@@ -18,6 +18,7 @@
 #include "fuzzy_visual_servo/ServoState.h"
 #include "fuzzy_visual_servo/common/camera_increment.h"
 #include "fuzzy_visual_servo/common/camera_intrinsics.h"
+#include "fuzzy_visual_servo/common/lens_distortion.h"
 #include "fuzzy_visual_servo/control/servo_controller.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 #include "fuzzy_visual_servo/features/feature_extractor.h"
@@ -86,8 +87,10 @@ CameraIntrinsics intrinsicsFromProjection(const sensor_msgs::CameraInfo& info);
 /// the line of sight).
 sim::CameraPose cameraPoseFromMsg(const geometry_msgs::Pose& pose);
 
-/// CameraInfo of an undistorted pinhole camera (plumb_bob with zero distortion).
-sensor_msgs::CameraInfo cameraInfoFromIntrinsics(const CameraIntrinsics& intrinsics);
+/// CameraInfo of a raw camera: K, plumb_bob D = the lens's coefficients (zero for a pinhole),
+/// and P = K (its rectified image is the pinhole of K, as the headless rig undistorts to).
+sensor_msgs::CameraInfo cameraInfoFromIntrinsics(const CameraIntrinsics& intrinsics,
+                                                 const LensDistortion& lens = LensDistortion());
 
 /// A trajectory library as the reference_trajectories message carries it: the library, its
 /// name, the file it came from and the start L_i of each class where known.

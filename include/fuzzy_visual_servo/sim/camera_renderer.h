@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "fuzzy_visual_servo/common/camera_intrinsics.h"
+#include "fuzzy_visual_servo/common/lens_distortion.h"
 
 namespace fuzzy_visual_servo
 {
@@ -22,8 +23,11 @@ struct RenderSettings
   double blur_sigma = 0.0;    ///< optional Gaussian blur [px], 0 = off
 };
 
-/// Pinhole camera that images one planar convex polygon (the white square) on a uniform
-/// background. Undistorted; pixel (u, v) covers [u-0.5, u+0.5] x [v-0.5, v+0.5].
+/// Camera that images one planar convex polygon (the white square) on a uniform background;
+/// pixel (u, v) covers [u-0.5, u+0.5] x [v-0.5, v+0.5]. A pinhole by default; with a
+/// LensDistortion, each pixel shows what the pinhole would have shown where the lens's model
+/// sends it back (Lens::undistort() into K), sampled bilinearly from the pinhole's exact coverage, so
+/// that straight edges bow as the lens bows them.
 ///
 /// Noise is cheap by construction: a buffer of Gaussian samples is drawn once from the seed and
 /// every frame adds a window of it that starts at a pseudo-random offset, so a frame costs one
@@ -35,8 +39,10 @@ public:
   /// Polygons are clipped at this depth in front of the optical centre [m].
   static constexpr double kNearPlane = 1e-3;
 
-  /// @throws std::invalid_argument for a non-positive image size or focal length, or bad settings.
-  CameraRenderer(const CameraIntrinsics& intrinsics, const RenderSettings& settings, std::uint64_t seed);
+  /// @throws std::invalid_argument for a non-positive image size or focal length, bad settings,
+  ///         or a lens checkLensDistortion() refuses.
+  CameraRenderer(const CameraIntrinsics& intrinsics, const RenderSettings& settings, std::uint64_t seed,
+                 const LensDistortion& lens = LensDistortion());
 
   /// Renders a planar convex polygon whose corners are given in the camera optical frame [m]
   /// (REP 103: z forward, x right, y down) into a mono8 image of intrinsics.width x height. The
@@ -54,6 +60,7 @@ public:
   void reseed(std::uint64_t seed);
 
   const CameraIntrinsics& intrinsics() const { return intrinsics_; }
+  const LensDistortion& lens() const { return lens_; }
 
   /// The polygon clipped at the near plane and projected to pixels [px]; empty when nothing of it
   /// is in front of the camera.
@@ -61,6 +68,11 @@ public:
 
 private:
   void generateUnitNoise();
+  /// For a lens: where each pixel's content lies on the pinhole canvas (lens_source_x_/y_).
+  void buildLensMaps();
+  /// The pinhole coverage of `polygon` (pinhole pixels) seen through the lens, background and
+  /// contrast applied, then blurred and noised.
+  cv::Mat renderThroughLens(const std::vector<Eigen::Vector2d>& polygon, const float* noise) const;
   void rebuildNoisyBackground();
   std::size_t nextOffset();
 
@@ -72,6 +84,12 @@ private:
   std::vector<float> noise_;              ///< unit_noise_ * noise_sigma [grey level]
   std::vector<std::uint8_t> noisy_background_;  ///< saturate(background + noise_)
   cv::Mat coverage_;                      ///< CV_32FC1 scratch, all zero between calls
+  LensDistortion lens_;
+  /// For a lens: the pinhole canvas's position in pinhole pixels and size, and for each pixel of
+  /// the image the canvas coordinates of the point the lens images there (CV_32FC1 each).
+  Eigen::Vector2i canvas_origin_ = Eigen::Vector2i::Zero();
+  cv::Size canvas_size_;
+  cv::Mat lens_source_x_, lens_source_y_;
 };
 
 }  // namespace sim

@@ -149,6 +149,8 @@ public:
   std::array<Eigen::Vector3d, 4> objectCornersInCamera() const;  ///< optical frame [m], TargetObject order
 
   const CameraIntrinsics& intrinsics() const { return renderer_.intrinsics(); }
+  /// The lens the images are taken through (camera.distortion; a pinhole by default).
+  const LensDistortion& lens() const { return renderer_.lens(); }
   const Scenario& scenario() const { return scenario_; }
   const ScaraModel& model() const { return model_; }
   const CommandStatistics& commandStatistics() const { return stats_; }

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "fuzzy_visual_servo/common/camera_intrinsics.h"
+#include "fuzzy_visual_servo/common/lens_distortion.h"
 #include "fuzzy_visual_servo/common/plant.h"
 #include "fuzzy_visual_servo/sim/camera_renderer.h"
 #include "fuzzy_visual_servo/sim/scara_model.h"
@@ -62,6 +63,9 @@ struct CameraConfig
   int height = 480;               ///< [px]
   /// Principal point minus the image centre, x right, y down [px]; optional in files (0, 0).
   Eigen::Vector2d principal_point_offset = Eigen::Vector2d::Zero();
+  /// The lens's distortion, `camera.distortion: [k1, k2, p1, p2, k3]` (plumb_bob, as camera_info's
+  /// D); optional in files, all zero (a pinhole) by default.
+  LensDistortion distortion;
 
   CameraIntrinsics intrinsics() const
   {
