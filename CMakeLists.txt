@@ -389,6 +389,10 @@ if(CATKIN_ENABLE_TESTING)
 
   # Online learning through the pipeline against the headless training.
   fvs_rostest(test_servo_learning test/ros/servo_learning.test test/ros/test_servo_learning.cpp)
+  # Record -> retrain -> reload on a plant with two samples of command delay (issue 22, item 6).
+  fvs_rostest(test_late_plant_retrain test/ros/late_plant_retrain.test test/ros/test_late_plant_retrain.cpp)
+  target_compile_definitions(test_late_plant_retrain PRIVATE RETRAIN_TOOL="$<TARGET_FILE:retrain>")
+  add_dependencies(test_late_plant_retrain retrain)
 
   # Header, .cfg, config/*.yaml and README agree on every default.
   catkin_add_gtest(test_parameter_defaults test/ros/test_parameter_defaults.cpp)
