@@ -16,7 +16,34 @@ bool distorted(const sensor_msgs::CameraInfo& info)
 {
   return std::any_of(info.D.begin(), info.D.end(), [](double d) { return d != 0.0; });
 }
+
+/// `info` with P = [K | 0] where it has none (all zeros, as some drivers send it).
+sensor_msgs::CameraInfo withProjection(sensor_msgs::CameraInfo info)
+{
+  if (info.P[0] == 0.0 && info.P[5] == 0.0)
+    info.P = { info.K[0], info.K[1], info.K[2], 0.0, info.K[3], info.K[4], info.K[5], 0.0, info.K[6], info.K[7], info.K[8], 0.0 };
+  return info;
+}
 }  // namespace
+
+std::array<Eigen::Vector3d, 4> imageCornerRays(const sensor_msgs::CameraInfo& given, bool rectified)
+{
+  const CameraInput in = cameraInput(given, rectified);  // validates, as the extractor would
+  const sensor_msgs::CameraInfo info = withProjection(given);
+  image_geometry::PinholeCameraModel model;
+  model.fromCameraInfo(info);
+  const double w = info.width, h = info.height;
+  std::array<Eigen::Vector3d, 4> rays;
+  const bool raw_distorted = !rectified && (in.lens || in.edge_lens);
+  const std::array<cv::Point2d, 4> corners = { cv::Point2d(-0.5, -0.5), cv::Point2d(w - 0.5, -0.5),
+                                               cv::Point2d(w - 0.5, h - 0.5), cv::Point2d(-0.5, h - 0.5) };
+  for (std::size_t i = 0; i < corners.size(); ++i)
+  {
+    const cv::Point2d p = raw_distorted ? model.rectifyPoint(corners[i]) : corners[i];
+    rays[i] = Eigen::Vector3d((p.x - in.intrinsics.cx) / in.intrinsics.fx, (p.y - in.intrinsics.cy) / in.intrinsics.fy, 1.0);
+  }
+  return rays;
+}
 
 bool topicIsRectified(const std::string& resolved_topic)
 {
@@ -27,9 +54,7 @@ bool topicIsRectified(const std::string& resolved_topic)
 CameraInput cameraInput(const sensor_msgs::CameraInfo& given, bool rectified)
 {
   // A camera_info without P (all zeros, as some drivers send it) projects with K.
-  sensor_msgs::CameraInfo info = given;
-  if (info.P[0] == 0.0 && info.P[5] == 0.0)
-    info.P = { info.K[0], info.K[1], info.K[2], 0.0, info.K[3], info.K[4], info.K[5], 0.0, info.K[6], info.K[7], info.K[8], 0.0 };
+  const sensor_msgs::CameraInfo info = withProjection(given);
   CameraInput in;
   if (rectified)
   {

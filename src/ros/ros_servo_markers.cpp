@@ -8,6 +8,7 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include "fuzzy_visual_servo/ros/camera_input.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 
 namespace fuzzy_visual_servo
@@ -23,10 +24,15 @@ RosServoMarkers::RosServoMarkers(ros::NodeHandle nh, ros::NodeHandle pnh)
   max_path_points_ = std::size_t(std::max(2, pnh_.param("max_path_points", 4000)));
   frustum_depth_ = std::max(0.0, pnh_.param("frustum_depth", 0.05));
   info_sub_ = nh_.subscribe<sensor_msgs::CameraInfo>("camera/camera_info", 1, [this](const sensor_msgs::CameraInfo::ConstPtr& m) {
-    if (m->K[0] > 0.0 && m->K[4] > 0.0 && m->width > 0 && m->height > 0)
+    try
     {
+      frustum_rays_ = imageCornerRays(*m, topicIsRectified(info_sub_.getTopic()));
       camera_info_ = *m;
-      info_sub_.shutdown();  // the intrinsics are all it needs, once
+      info_sub_.shutdown();  // the camera model is all it needs, once
+    }
+    catch (const std::invalid_argument& e)
+    {
+      ROS_WARN_THROTTLE_NAMED(10.0, "servo_markers", "%s: no frustum drawn: %s", info_sub_.getTopic().c_str(), e.what());
     }
   });
   listener_ = std::make_unique<tf2_ros::TransformListener>(buffer_);
@@ -140,23 +146,17 @@ void RosServoMarkers::publish(const ServoState& state)
 
   if (camera_info_ && frustum_depth_ > 0.0)
   {
-    // The optical centre to the image's corners at frustum_depth, and the rectangle there.
-    const sensor_msgs::CameraInfo& k = *camera_info_;
+    // The optical centre to the image's corners at frustum_depth, and the rectangle there: the
+    // corners' rays through the camera model the FeatureExtractor uses (undistorted with D for
+    // a raw image, unprojected with P).
     auto frustum = marker("camera_frustum", visualization_msgs::Marker::LINE_LIST, camera_frame_, ros::Time());
     frustum.scale.x = 0.001;
     frustum.color.r = 0.3;
     frustum.color.g = 0.8;
     frustum.color.b = 1.0;
     std::vector<geometry_msgs::Point> corners;
-    for (const auto& [u, v] : { std::pair<double, double>{ 0.0, 0.0 }, { double(k.width), 0.0 },
-                                { double(k.width), double(k.height) }, { 0.0, double(k.height) } })
-    {
-      geometry_msgs::Point p;
-      p.x = (u - k.K[2]) / k.K[0] * frustum_depth_;
-      p.y = (v - k.K[5]) / k.K[4] * frustum_depth_;
-      p.z = frustum_depth_;
-      corners.push_back(p);
-    }
+    for (const Eigen::Vector3d& ray : frustum_rays_)
+      corners.push_back(tf2::toMsg(Eigen::Vector3d(frustum_depth_ * ray)));
     for (std::size_t i = 0; i < corners.size(); ++i)
     {
       frustum.points.push_back(geometry_msgs::Point());

@@ -1,5 +1,6 @@
 // The FeatureExtractor nodelet, loaded in a manager, turns a rendered image into the features
 // message the core computes for it.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <string>
@@ -13,7 +14,9 @@
 #include <ros/ros.h>
 
 #include "fuzzy_visual_servo/ImageFeatures.h"
+#include "fuzzy_visual_servo/common/lens_distortion.h"
 #include "fuzzy_visual_servo/features/feature_extractor.h"
+#include "fuzzy_visual_servo/ros/camera_input.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 #include "../core/render_support.h"
 
@@ -180,6 +183,40 @@ TEST(FeatureExtractorNodelet, ARawImageWithDistortionHasItsCornersUndistorted)
       fvs::features::FeatureExtractor(fvs::features::QuadDetectorConfig(), k, p).extract(raw);
   ASSERT_TRUE(ignored.valid);
   EXPECT_GT(std::abs(ignored.f3 - want.f3), 0.02 * want.f3) << "the distortion did not matter";
+}
+
+TEST(ImageCornerRays, AreThePinholesForARawPinholeAndTheUndistortedCornersThroughPForALens)
+{
+  // ServoMarkers' frustum (issue 23): the image corners' rays through the camera model the
+  // extractor reads the camera with. A pinhole: K's unprojection of the corners. The raw lens of
+  // distortedCameraInfo(): its corners undistorted with K and D into P (fvs::Lens, the detector's
+  // own undistortion), unprojected with P; the naive K unprojection is far from it.
+  const fvs::CameraIntrinsics p = papersCamera();
+  const auto pinhole = fvs::imageCornerRays(fvs::cameraInfoFromIntrinsics(p), false);
+  EXPECT_NEAR(pinhole[0].x(), (-0.5 - p.cx) / p.fx, 1e-12);
+  EXPECT_NEAR(pinhole[2].y(), (479.5 - p.cy) / p.fy, 1e-12);
+  const sensor_msgs::CameraInfo info = distortedCameraInfo();
+  const auto lens_rays = fvs::imageCornerRays(info, false);
+  fvs::CameraIntrinsics k = p;
+  k.fx = info.K[0];
+  k.fy = info.K[4];
+  k.cx = info.K[2];
+  k.cy = info.K[5];
+  fvs::LensDistortion d;
+  std::copy(info.D.begin(), info.D.end(), d.coefficients.begin());
+  const std::vector<Eigen::Vector2d> rectified = fvs::Lens(k, d, p).undistort(
+      { Eigen::Vector2d(-0.5, -0.5), Eigen::Vector2d(639.5, -0.5), Eigen::Vector2d(639.5, 479.5), Eigen::Vector2d(-0.5, 479.5) });
+  for (std::size_t i = 0; i < 4; ++i)
+  {
+    const Eigen::Vector3d want((rectified[i].x() - p.cx) / p.fx, (rectified[i].y() - p.cy) / p.fy, 1.0);
+    // rectifyPoint stops after OpenCV's default 5 iterations: at the image's corners that leaves
+    // a few 1e-6 of the normalised plane (0.005 px), which Lens's 20 do not.
+    EXPECT_LT((lens_rays[i] - want).norm(), 2e-5) << "corner " << i;
+  }
+  EXPECT_GT(std::abs(lens_rays[0].x() - (-0.5 - k.cx) / k.fx), 0.01) << "the lens did not matter";
+  // Declared rectified: P's unprojection of the corners as they are.
+  const auto rect = fvs::imageCornerRays(info, true);
+  EXPECT_NEAR(rect[1].x(), (639.5 - p.cx) / p.fx, 1e-12);
 }
 
 int main(int argc, char** argv)

@@ -1,8 +1,11 @@
 #ifndef FUZZY_VISUAL_SERVO_ROS_CAMERA_INPUT_H
 #define FUZZY_VISUAL_SERVO_ROS_CAMERA_INPUT_H
 
+#include <array>
 #include <optional>
 #include <string>
+
+#include <Eigen/Core>
 
 #include <sensor_msgs/CameraInfo.h>
 
@@ -37,6 +40,14 @@ struct CameraInput
 /// @throws std::invalid_argument naming the field (camera_info: K, P, D) for intrinsics that are
 ///         not a camera, or a distortion model image_geometry does not know
 CameraInput cameraInput(const sensor_msgs::CameraInfo& info, bool rectified);
+
+/// The rays through the four outer corners of the image that `info` describes (top-left,
+/// top-right, bottom-right, bottom-left), in its optical frame, scaled to z = 1: through
+/// image_geometry::PinholeCameraModel, the model the FeatureExtractor reads the camera with, so a
+/// raw image's corners are undistorted (rectifyPoint) and unprojected with P; a rectified image's
+/// (`rectified`) unprojected with P as they are. For ServoMarkers' frustum.
+/// @throws std::invalid_argument as cameraInput().
+std::array<Eigen::Vector3d, 4> imageCornerRays(const sensor_msgs::CameraInfo& info, bool rectified);
 
 /// Whether the last name of a resolved image topic says the image is rectified (image_rect,
 /// image_rect_color, as image_proc names them).

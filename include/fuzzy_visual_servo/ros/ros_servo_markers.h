@@ -1,6 +1,7 @@
 #ifndef FUZZY_VISUAL_SERVO_ROS_ROS_SERVO_MARKERS_H
 #define FUZZY_VISUAL_SERVO_ROS_ROS_SERVO_MARKERS_H
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -43,6 +44,7 @@ private:
   std::size_t max_path_points_ = 4000;
   double frustum_depth_ = 0.05;  ///< [m], 0: no frustum
   std::optional<sensor_msgs::CameraInfo> camera_info_;  ///< the first received
+  std::array<Eigen::Vector3d, 4> frustum_rays_{};        ///< its image corners' rays (imageCornerRays())
   ros::Subscriber info_sub_;
   tf2_ros::Buffer buffer_;
   std::unique_ptr<tf2_ros::TransformListener> listener_;
