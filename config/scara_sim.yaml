@@ -30,5 +30,9 @@ repeat_probability: 0.0
 occlusion_start: 0
 # ... for this many images; -1 = for good [images].
 occlusion_samples: 1
+# The light changes from this image on, counted from 1 after a reset; 0 = never [images] ...
+exposure_start: 0
+# ... by this step: grey levels times 2^exposure_ev, saturating at 0 and 255 [EV].
+exposure_ev: 0.0
 # Seed of the drop, repeat and jitter draws.
 fault_seed: 1

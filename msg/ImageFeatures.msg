@@ -3,7 +3,7 @@
 std_msgs/Header header
 
 bool valid            # false when no single convex quadrangle was found; then only reason is set
-string reason         # why not valid, e.g. "cut_by_border: ..."; empty when valid
+string reason         # why not valid, e.g. "cut_by_border: ..."; when valid, empty or why the servo must not arrive on these features (e.g. "over_exposed: ...")
 
 # Corners 1..4 in absolute image coordinates [px], ordered as in the paper's Fig. 2:
 # 1 top-left, 2 top-right, 3 bottom-left, 4 bottom-right.

@@ -783,6 +783,7 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
     throw std::logic_error("ServoController::observe: the last image was observed but not acted on (act())");
   const bool seen = usable(f, e);
   status_.limited = false;
+  status_.arrival_refused = false;
   advanceModel();
   if (seen)
   {
@@ -849,7 +850,8 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
                                           std::abs(left.pitch) < 0.5 * parameters_.angle_tolerance &&
                                           std::abs(left.roll) < 0.5 * parameters_.angle_tolerance
                                     : was_within;
-    if (settled && withinTolerances(e, distance))
+    status_.arrival_refused = settled && withinTolerances(e, distance) && !f.reason.empty();
+    if (settled && withinTolerances(e, distance) && f.reason.empty())
     {
       since_arrival_.clear();
       enter(ServoPhase::Arrived);

@@ -47,6 +47,14 @@ FeatureExtractor::FeatureExtractor(const QuadDetectorConfig& config, const Camer
   }
 }
 
+QuadFeatures FeatureExtractor::featuresOf(const QuadDetection& detection) const
+{
+  QuadFeatures f = featuresOf(detection.corners);
+  if (f.valid && detection.overExposed())
+    f.reason = kOverExposedMessage;
+  return f;
+}
+
 QuadFeatures FeatureExtractor::featuresOf(const QuadCorners& found) const
 {
   const QuadCorners detected = lens_ ? lens_(found) : found;
@@ -61,7 +69,7 @@ QuadFeatures FeatureExtractor::extract(const cv::Mat& image) const
     const QuadDetection detection = detector_.detect(image);
     if (!detection.ok())
       return invalidFeatures(detection.reason, intrinsics());
-    return featuresOf(detection.corners);
+    return featuresOf(detection);
   }
   catch (const cv::Exception& e)
   {
@@ -143,7 +151,7 @@ QuadFeatures FeatureTracker::extract(const cv::Mat& image, std::optional<double>
       track_.reset();
       return invalidFeatures(detection.reason, extractor_.intrinsics());
     }
-    QuadFeatures features = extractor_.featuresOf(detection.corners);
+    QuadFeatures features = extractor_.featuresOf(detection);
     if (features.valid)
       track_ = Track{ detection.corners, detection.threshold };
     else

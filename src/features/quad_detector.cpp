@@ -115,8 +115,9 @@ std::vector<cv::Point2f> edgePoints(const cv::Mat& grey, const Eigen::Vector2d& 
 
 /// Replaces cyclically ordered corners by the intersections of lines fitted to their edges;
 /// leaves them untouched when an edge is too short to fit.
-void refineCornersFromEdges(const cv::Mat& grey, double threshold, int half, const std::optional<Lens>& lens,
-                            std::array<Eigen::Vector2d, 4>& c)
+/// Returns the object's grey level (its class median near the corners).
+double refineCornersFromEdges(const cv::Mat& grey, double threshold, int half, const std::optional<Lens>& lens,
+                              std::array<Eigen::Vector2d, 4>& c)
 {
   const cv::Rect bounds(0, 0, grey.cols, grey.rows);
   cv::Rect box;
@@ -124,14 +125,14 @@ void refineCornersFromEdges(const cv::Mat& grey, double threshold, int half, con
     box |= cv::Rect(int(p.x()) - 2 * half, int(p.y()) - 2 * half, 4 * half + 1, 4 * half + 1);
   const auto [background, object] = classLevels(grey(box & bounds), threshold);
   if (object - background < 1.0)
-    return;
+    return object;
   const Eigen::Vector2d inside = 0.25 * (c[0] + c[1] + c[2] + c[3]);
   std::array<Eigen::Vector3d, 4> lines;
   for (std::size_t i = 0; i < 4; ++i)
   {
     auto points = edgePoints(grey, c[i], c[(i + 1) % 4], inside, background, object, half);
     if (points.size() < 3)
-      return;
+      return object;
     if (lens)
     {
       // The edge is straight in the pinhole's pixels: fitted there. Consecutive points are
@@ -154,7 +155,7 @@ void refineCornersFromEdges(const cv::Mat& grey, double threshold, int half, con
       for (const Eigen::Vector2d& p : rectified)
         points.emplace_back(float(p.x()), float(p.y()));
       if (points.size() < 3)
-        return;
+        return object;
     }
     cv::Vec4f l;
     cv::fitLine(points, l, cv::DIST_L2, 0, 1e-6, 1e-6);
@@ -166,12 +167,13 @@ void refineCornersFromEdges(const cv::Mat& grey, double threshold, int half, con
   {
     const Eigen::Vector3d x = lines[(i + 3) % 4].cross(lines[i]);
     if (std::abs(x.z()) < 1e-12)
-      return;
+      return object;
     refined[i] = lens ? lens->distort(x.hnormalized()) : Eigen::Vector2d(x.hnormalized());
     if ((refined[i] - c[i]).norm() > 2.0)  // a fit that moved a corner this far is not to be trusted
-      return;
+      return object;
   }
   c = refined;
+  return object;
 }
 
 double angularDistance(double a, double b)
@@ -358,9 +360,10 @@ QuadDetection QuadDetector::detectInWindow(const cv::Mat& grey, const cv::Rect& 
   QuadCorners corners;
   for (std::size_t i = 0; i < 4; ++i)
     corners[i] = Eigen::Vector2d(refined[i].x, refined[i].y);
-  refineCornersFromEdges(grey, threshold, std::max(1, config_.edge_window), lens_, corners);
+  const double object_level = refineCornersFromEdges(grey, threshold, std::max(1, config_.edge_window), lens_, corners);
   QuadDetection detection;
   detection.status = DetectionStatus::Ok;
+  detection.object_level = object_level;
   detection.corners = orderCorners(corners);
   detection.threshold = threshold;
   return detection;

@@ -138,6 +138,8 @@ void RosScaraSim::configure(const ScaraSimConfig& c)
   faults.repeat_probability = c.repeat_probability;
   faults.occlusion_start = c.occlusion_start;
   faults.occlusion_samples = c.occlusion_samples;
+  faults.exposure_start = c.exposure_start;
+  faults.exposure_ev = c.exposure_ev;
   faults.seed = static_cast<std::uint64_t>(c.fault_seed);
   faults_.setVisualPeriod(sim_->scenario().timing.visual_period);
   faults_.setSettings(faults);  // first: it refuses (throws) before anything has changed
@@ -146,9 +148,11 @@ void RosScaraSim::configure(const ScaraSimConfig& c)
   render.blur_sigma = c.blur_sigma;
   sim_->renderer().setSettings(render);
   if (faults.any())
-    ROS_WARN_NAMED(name_, "camera faults on: drop %.2f, delay %d, jitter %.1f ms, repeat %.2f, occlusion %d from image %d",
+    ROS_WARN_NAMED(name_,
+                   "camera faults on: drop %.2f, delay %d, jitter %.1f ms, repeat %.2f, occlusion %d from image %d, "
+                   "exposure %+.2f EV from image %d",
                    faults.drop_probability, faults.delay_samples, faults.jitter_ms, faults.repeat_probability,
-                   faults.occlusion_samples, faults.occlusion_start);
+                   faults.occlusion_samples, faults.occlusion_start, faults.exposure_ev, faults.exposure_start);
   real_time_factor_ = c.real_time_factor;
   command_timeout_ = c.command_timeout;
 }

@@ -369,6 +369,9 @@ void RosServoController::answer(const ImageFeatures& features, const PoseEstimat
   publishCommand(out.command.increment, header);
   if (out.trajectory_sample)
     sample_pub_.publish(toMsg(*out.trajectory_sample, header));
+  if (out.command.status.arrival_refused)
+    ROS_WARN_THROTTLE_NAMED(5.0, name_, "not ARRIVED although the estimate is at T: the features say %s",
+                            features.reason.c_str());
   state_pub_.publish(toMsg(out.command.status, out.trial, out.f3_reference, header));
   if (out.trial_ended && out.trajectory_sample)
     ROS_INFO_NAMED(name_, "learning trial %zu of class %zu done after %zu D->T samples; its network is updated",

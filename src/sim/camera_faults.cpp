@@ -47,6 +47,25 @@ int parseCount(const std::string& key, const std::string& text)
     throw std::invalid_argument("fault " + key + ": '" + text + "' is not a whole number");
   return static_cast<int>(value);
 }
+/// The start of an occlusion or exposure step, "KEY=...@S" or "...@D+S" (S from 1, samples after
+/// D with the second form); 1 when there is no '@' (`at` is npos).
+int parseStart(const std::string& key, const std::string& value, std::size_t at, bool* from_d)
+{
+  *from_d = false;
+  if (at == std::string::npos)
+    return 1;
+  std::string start = value.substr(at + 1);
+  if (start.rfind("D+", 0) == 0)
+  {
+    *from_d = true;
+    start = start.substr(2);
+  }
+  const int first = parseCount(key, start);
+  if (first < 1)
+    throw std::invalid_argument("fault " + key + ": the start '" + value.substr(at + 1) + "' must be 1 or later");
+  return first;
+}
+
 }  // namespace
 
 void validateFaultSettings(const FaultSettings& s, const std::string& what)
@@ -58,6 +77,8 @@ void validateFaultSettings(const FaultSettings& s, const std::string& what)
   requireRange(s.occlusion_start, 0, 1e6, what, "occlusion_start [visual samples]");
   if (s.occlusion_start > 0 && s.occlusion_samples != -1)
     requireRange(s.occlusion_samples, 1, 10000, what, "occlusion_samples [visual samples] (-1 = for good)");
+  requireRange(s.exposure_start, 0, 1e6, what, "exposure_start [visual samples]");
+  requireRange(s.exposure_ev, -6.0, 6.0, what, "exposure_ev [EV]");
 }
 
 FaultSettings parseFaultSpec(const std::string& spec, RenderSettings* render)
@@ -65,7 +86,7 @@ FaultSettings parseFaultSpec(const std::string& spec, RenderSettings* render)
   FaultSettings s;
   RenderSettings r = render ? *render : RenderSettings();
   if (spec.empty())
-    throw std::invalid_argument("fault '': empty, expected key=value,... (drop, delay, jitter, repeat, occlude, noise, blur, seed)");
+    throw std::invalid_argument("fault '': empty, expected key=value,... (drop, delay, jitter, repeat, occlude, exposure, noise, blur, seed)");
   std::istringstream in(spec);
   std::string item;
   std::set<std::string> seen;
@@ -73,7 +94,7 @@ FaultSettings parseFaultSpec(const std::string& spec, RenderSettings* render)
   {
     const std::size_t eq = item.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw std::invalid_argument("fault '" + item + "': expected key=value (drop, delay, jitter, repeat, occlude, noise, blur, seed)");
+      throw std::invalid_argument("fault '" + item + "': expected key=value (drop, delay, jitter, repeat, occlude, exposure, noise, blur, seed)");
     const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
     // Issue 26: "drop=0.1,drop=0.2" was the last one's without a word.
     if (!seen.insert(key).second)
@@ -104,22 +125,17 @@ FaultSettings parseFaultSpec(const std::string& spec, RenderSettings* render)
       const std::size_t at = value.find('@');
       const std::string count = value.substr(0, at);
       s.occlusion_samples = count == "forever" ? -1 : parseCount(key, count);
-      s.occlusion_start = 1;
-      if (at != std::string::npos)
-      {
-        std::string start = value.substr(at + 1);
-        if (start.rfind("D+", 0) == 0)
-        {
-          s.occlusion_from_d = true;
-          start = start.substr(2);
-        }
-        s.occlusion_start = parseCount(key, start);
-        if (s.occlusion_start < 1)
-          throw std::invalid_argument("fault occlude: the start '" + value.substr(at + 1) + "' must be 1 or later");
-      }
+      s.occlusion_start = parseStart(key, value, at, &s.occlusion_from_d);
+    }
+    else if (key == "exposure")
+    {
+      const std::size_t at = value.find('@');
+      s.exposure_ev = parseNumber(key, value.substr(0, at));
+      s.exposure_start = parseStart(key, value, at, &s.exposure_from_d);
     }
     else
-      throw std::invalid_argument("fault '" + key + "': unknown (drop, delay, jitter, repeat, occlude, noise, blur, seed)");
+      throw std::invalid_argument("fault '" + key + "': unknown (drop, delay, jitter, repeat, occlude, exposure, noise, "
+                                  "blur, seed)");
   }
   validateFaultSettings(s, "fault '" + spec + "'");
   if (render)
@@ -163,26 +179,43 @@ void CameraFaults::markD()
     d_exposure_ = counts_.exposures;
 }
 
-bool CameraFaults::occludesNext() const
+bool CameraFaults::nextWithin(int start, int samples, bool from_d) const
 {
-  if (settings_.occlusion_start <= 0)
+  if (start <= 0)
     return false;
   const std::size_t next = counts_.exposures + 1;
-  std::size_t first = static_cast<std::size_t>(settings_.occlusion_start);
-  if (settings_.occlusion_from_d)
+  std::size_t first = static_cast<std::size_t>(start);
+  if (from_d)
   {
     if (!d_exposure_)
       return false;
     first += *d_exposure_;
   }
-  return next >= first &&
-         (settings_.occlusion_samples < 0 || next < first + static_cast<std::size_t>(settings_.occlusion_samples));
+  return next >= first && (samples < 0 || next < first + static_cast<std::size_t>(samples));
+}
+
+bool CameraFaults::occludesNext() const
+{
+  return nextWithin(settings_.occlusion_start, settings_.occlusion_samples, settings_.occlusion_from_d);
+}
+
+bool CameraFaults::relightsNext() const
+{
+  return settings_.exposure_ev != 0.0 && nextWithin(settings_.exposure_start, -1, settings_.exposure_from_d);
 }
 
 std::optional<VisualSample> CameraFaults::deliver(VisualSample exposure)
 {
   if (occludesNext())
     ++counts_.occluded;
+  if (relightsNext())
+  {
+    // The step acts at the exposure: grey levels times 2^EV, saturating as an 8-bit sensor does.
+    ++counts_.relit;
+    cv::Mat relit;
+    exposure.image.convertTo(relit, -1, std::exp2(settings_.exposure_ev), 0.0);
+    exposure.image = relit;
+  }
   const std::size_t number = ++counts_.exposures;
   // Both draws on every exposure, so that one fault's setting does not shift the other's sequence.
   std::uniform_real_distribution<double> uniform(0.0, 1.0);

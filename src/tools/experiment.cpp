@@ -777,6 +777,18 @@ int servo(const fvs::tools::Options& o)
                 m.finalAngleError() * 180.0 / M_PI, m.dt_path_error_mean * 1000.0, m.dt_path_error_max * 1000.0,
                 m.overshoot * 1000.0, m.f3_rms_error_pct, m.eq12.lower, m.eq12.upper, m.eq12.upper_weight,
                 m.ad_path_ratio);
+    // An arrival the features forbade (an over-exposed square): said, not silently "not arrived".
+    std::size_t refused = 0;
+    std::string because;
+    for (const ex::ServoSample& s : runs.back().samples)
+      if (s.status.arrival_refused)
+      {
+        ++refused;
+        because = s.features.reason;
+      }
+    if (refused > 0)
+      std::printf("servo: start %s: ARRIVED refused on %zu images, the estimate at T: %s\n",
+                  ex::describePose(starts[i]).c_str(), refused, because.c_str());
   }
   std::printf("servo: images searched near the last square %zu, whole %zu (--full-frame: always whole)\n",
               rig.tracker().counts().tracked, rig.tracker().counts().full_frame);

@@ -231,6 +231,37 @@ TEST(CameraFaults, AnOcclusionHidesExactlyItsSamplesFromItsStartOrFromD)
     EXPECT_EQ(occluded[n - 1], n >= 7) << n;
 }
 
+TEST(CameraFaults, AnExposureStepScalesEveryGreyLevelFromItsStartAndSaturates)
+{
+  // Issue 23: a change of light, 2^EV on every grey level from exposure S on, clipped to 8 bits.
+  sim::FaultSettings s = sim::parseFaultSpec("exposure=1@3", nullptr);
+  EXPECT_DOUBLE_EQ(s.exposure_ev, 1.0);
+  EXPECT_EQ(s.exposure_start, 3);
+  EXPECT_TRUE(s.any());
+  sim::CameraFaults faults(s);
+  const auto out = stream(faults, 200);
+  for (int n = 1; n <= 200; ++n)
+  {
+    ASSERT_TRUE(out[n - 1]) << n;
+    const int grey = out[n - 1]->image.at<std::uint8_t>(0, 0);
+    EXPECT_EQ(grey, n < 3 ? n : std::min(255, 2 * n)) << n;  // saturates from n = 128 on
+  }
+  EXPECT_EQ(faults.counts().relit, 198u);
+  // -2 EV from two images after D: a quarter, before D nothing.
+  s = sim::parseFaultSpec("exposure=-2@D+2", nullptr);
+  EXPECT_TRUE(s.exposure_from_d);
+  faults.setSettings(s);
+  const auto before = stream(faults, 4);
+  faults.markD();
+  const auto after = stream(faults, 4);
+  for (int n = 1; n <= 4; ++n)
+    EXPECT_EQ(before[n - 1]->image.at<std::uint8_t>(0, 0), n) << n;
+  // The stream's pixels say 1..4 again: exposure 5 (D + 1) as taken, exposure 8 (D + 4) 4 / 4.
+  EXPECT_EQ(after[0]->image.at<std::uint8_t>(0, 0), 1);
+  EXPECT_EQ(after[3]->image.at<std::uint8_t>(0, 0), 1);
+  EXPECT_EQ(faults.counts().relit, 3u);
+}
+
 TEST(CameraFaults, SpecsParseAndBadOnesAreRefusedNamingTheKey)
 {
   sim::RenderSettings render;
@@ -256,6 +287,7 @@ TEST(CameraFaults, SpecsParseAndBadOnesAreRefusedNamingTheKey)
     { "occlude=3@0", "occlude" },       { "noise=60", "noise" },     { "blur=-1", "blur" },
     { "speed=3", "unknown" },           { "drop", "key=value" },     { "seed=-2", "seed" },
     { "drop=0.1,drop=0.2", "twice" },   { "", "empty" },             { "noise=3,delay=1,noise=4", "twice" },
+    { "exposure=7", "exposure_ev" },    { "exposure=x@2", "exposure" }, { "exposure=1@0", "exposure" },
   };
   for (const auto& [spec, named] : bad)
   {
@@ -339,6 +371,29 @@ TEST_F(FaultedServoTest, ThreeSamplesOfOcclusionInDToTStillArriveFromA1ToA4)
       EXPECT_EQ(run.metrics.lost_samples, 3u) << what << ": each occluded image is a LOST sample";
       expectArrivedWithinLimits(run, what);
     }
+}
+
+TEST_F(FaultedServoTest, ALightStepInDToTArrivesWhenDarkerAndRefusesToArriveWhenTheSquareSaturates)
+{
+  // Issue 23: -2 EV two images after D (grey levels a quarter): A1 still arrives within the
+  // goal. +1.5 EV: the square clips at 255, its edges read too far out, the area about 1 % too
+  // large; the servo came to rest 1.7-2.0 mm short of T and reported ARRIVED. The features now say
+  // so (kOverExposedMessage), and the controller does not arrive on them: no false arrival.
+  const Eigen::Vector3d a1 = rig->scenario().points.test_starts.front();
+  const experiments::ServoRun darker = servo(a1, "exposure=-2@D+2");
+  EXPECT_GT(darker.faults.relit, 0u);
+  expectArrivedWithinLimits(darker, "-2 EV");
+  const experiments::ServoRun brighter = servo(a1, "exposure=1.5@D+2");
+  EXPECT_FALSE(brighter.metrics.arrived);
+  EXPECT_GT(brighter.metrics.final_error, 1e-3) << "the over-exposed square did not bias the range (the check is moot)";
+  std::size_t refused = 0;
+  for (const experiments::ServoSample& s : brighter.samples)
+    if (s.status.arrival_refused)
+    {
+      ++refused;
+      EXPECT_EQ(s.features.reason, features::kOverExposedMessage);
+    }
+  EXPECT_GT(refused, 0u) << "the estimate never reached T: nothing was refused";
 }
 
 TEST_F(FaultedServoTest, WithTheSquareGoneForGoodTheRobotStopsAndReportsLost)

@@ -210,6 +210,8 @@ TEST(ParameterDefaults, ScaraSimAgreesEverywhere)
                     { "repeat_probability", f.repeat_probability },
                     { "occlusion_start", static_cast<double>(f.occlusion_start) },
                     { "occlusion_samples", static_cast<double>(f.occlusion_samples) },
+                    { "exposure_start", static_cast<double>(f.exposure_start) },
+                    { "exposure_ev", f.exposure_ev },
                     { "fault_seed", static_cast<double>(f.seed) } },
                   { { "start_paused", 0.0 } });
 }

@@ -144,6 +144,10 @@ struct ServoStatus
   double approach_step = 0.0;        ///< Psi of Eq. (12) used in D->T [m]
   double pitch_increment = 0.0;      ///< deltaX4 of Eq. (23), computed also where pitch is not actuated [rad]
   bool limited = false;              ///< the robot's per-sample limits changed the command of this sample
+  /// The estimate put the camera at T at rest, but the features said they must not be arrived
+  /// on (QuadFeatures::reason of valid features, e.g. an over-exposed square): this sample did
+  /// not arrive, and the servo stays in D->T (issue 23, "never arrived when it is not").
+  bool arrival_refused = false;
   Eigen::Vector3d target_motion = Eigen::Vector3d::Zero();  ///< T's estimated motion per sample, camera frame [m]
   double position_error = 0.0;       ///< estimated distance to T [m]
   double yaw_error = 0.0;            ///< estimated relative yaw beta [rad]

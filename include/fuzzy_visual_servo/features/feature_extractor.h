@@ -45,6 +45,8 @@ public:
   QuadFeatures extract(const cv::Mat& image) const;
   /// Eq. (1) of corners detected in this camera's image, in the features' pixels.
   QuadFeatures featuresOf(const QuadCorners& detected) const;
+  /// The same of a detection, with kOverExposedMessage as the reason of an over-exposed square.
+  QuadFeatures featuresOf(const QuadDetection& detection) const;
   const QuadDetector& detector() const { return detector_; }
   /// The intrinsics the features are measured in: the reference camera's where one is set.
   const CameraIntrinsics& intrinsics() const { return reference_ ? *reference_ : camera_; }

@@ -57,12 +57,21 @@ struct QuadDetectorConfig
   bool operator!=(const QuadDetectorConfig& o) const { return !(*this == o); }
 };
 
+/// A square whose grey level is this or more is over-exposed: the sensor clips it, so its
+/// anti-aliased edge pixels read brighter than their share of the square, and the edges come
+/// out up to half a pixel too far out (the area some 1 % too large at T: 1.7-2.0 mm short of it,
+/// measured with a +1.5 EV step) [grey level].
+constexpr double kOverExposedLevel = 254.5;
+
 struct QuadDetection
 {
   DetectionStatus status = DetectionStatus::EmptyImage;
   std::string reason;     ///< human readable explanation, empty when status == Ok
   QuadCorners corners{};  ///< ordered corners [px], full-image coordinates; meaningful only when Ok
   double threshold = 0.0; ///< grey level that separated object and background
+  double object_level = 0.0;  ///< the square's grey level, its class median near the corners
+  /// The square's grey level at the top of an 8-bit sensor (kOverExposedLevel): over-exposed.
+  bool overExposed() const { return object_level >= kOverExposedLevel; }
   bool ok() const { return status == DetectionStatus::Ok; }
 };
 

@@ -25,7 +25,9 @@ constexpr double kParallelEdgesSentinel = 1.0e6;
 struct QuadFeatures
 {
   bool valid = false;
-  std::string reason;     ///< why not valid; empty when valid
+  /// Why not valid. When valid: empty, or why the features must not be arrived on (an
+  /// over-exposed square, kOverExposedMessage), which the ServoController then refuses to.
+  std::string reason;
   /// ordered corners 1..4, absolute image coordinates [px]
   QuadCorners corners = { Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
                           Eigen::Vector2d::Zero() };
@@ -54,6 +56,11 @@ struct QuadFeatures
 /// Returns valid == false for a degenerate quadrangle (zero area, or a vanishing point on the
 /// centre), never NaN.
 QuadFeatures computeImageFeatures(const QuadCorners& ordered_corners, const CameraIntrinsics& intrinsics);
+
+/// The reason valid features of an over-exposed square carry (QuadFeatures::reason).
+constexpr const char* kOverExposedMessage =
+    "over_exposed: the square's grey level is at the sensor's top (255), so its edges and its area come out too large "
+    "and the range too short: no arrival on it; lower the exposure or the gain";
 
 /// Features that are not valid, for `reason`, measured with `intrinsics`.
 QuadFeatures invalidFeatures(const std::string& reason, const CameraIntrinsics& intrinsics);

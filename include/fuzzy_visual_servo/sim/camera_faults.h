@@ -31,12 +31,18 @@ struct FaultSettings
   /// (issue 22): it reaches the servo within its sample when the lateness is under one visual
   /// period, whole samples later otherwise; [0, 2000] [ms].
   double jitter_ms = 0.0;
+  /// A change of light (issue 23): from this exposure on (counted as occlusion_start, from 1
+  /// after a reset, or after D with exposure_from_d), every image's grey levels are multiplied by
+  /// 2^exposure_ev and saturate at 0 and 255, as a camera's gain or shutter step; 0 = none.
+  int exposure_start = 0;
+  double exposure_ev = 0.0;         ///< the step [stops, EV], [-6, 6]
+  bool exposure_from_d = false;     ///< exposure_start counts from D (headless runs only)
   std::uint64_t seed = 1;           ///< of the drop and repeat draws (and, from their own stream, the jitter's)
 
   bool any() const
   {
     return drop_probability > 0.0 || delay_samples > 0 || repeat_probability > 0.0 || occlusion_start > 0 ||
-           jitter_ms > 0.0;
+           jitter_ms > 0.0 || (exposure_start > 0 && exposure_ev != 0.0);
   }
 };
 
@@ -45,7 +51,8 @@ void validateFaultSettings(const FaultSettings& settings, const std::string& wha
 
 /// Camera faults and render settings from "key=value,..." (the `experiment servo --fault`
 /// syntax): drop=P, delay=K, jitter=MS, repeat=P, occlude=N[@S | @D+S] (N samples from exposure S, or S
-/// samples after D; N = "forever" for good; S defaults to 1), noise=SIGMA, blur=SIGMA, seed=N.
+/// samples after D; N = "forever" for good; S defaults to 1), exposure=EV[@S | @D+S] (a step of EV
+/// stops from then on), noise=SIGMA, blur=SIGMA, seed=N.
 /// `render` is changed only for noise and blur.
 /// @throws std::invalid_argument naming the key for an unknown key, a malformed or out-of-range value.
 FaultSettings parseFaultSpec(const std::string& spec, RenderSettings* render);
@@ -58,6 +65,7 @@ struct FaultCounts
   std::size_t dropped = 0;
   std::size_t repeated = 0;
   std::size_t occluded = 0;   ///< exposures with the square hidden
+  std::size_t relit = 0;      ///< exposures taken after the exposure step
   /// Images a later one overtook on the link (jitter): delivered together, only the newest is kept.
   std::size_t overtaken = 0;
 };
@@ -86,6 +94,8 @@ public:
 
   /// Whether the square is hidden in the next exposure.
   bool occludesNext() const;
+  /// Whether the next exposure is taken after the exposure step.
+  bool relightsNext() const;
   /// Hands on the exposure just taken (which must follow occludesNext()): what the camera delivers
   /// now, if anything.
   std::optional<VisualSample> deliver(VisualSample exposure);
@@ -108,6 +118,9 @@ private:
   std::optional<VisualSample> last_sent_;  ///< the frame the camera last put on the link
   std::optional<std::size_t> d_exposure_;
   FaultCounts counts_;
+  /// Whether the next exposure lies in the `samples` (-1: for good) from `start` (0: never),
+  /// counted from the reset or, with from_d, from D.
+  bool nextWithin(int start, int samples, bool from_d) const;
 };
 
 }  // namespace sim
