@@ -8,6 +8,25 @@
 
 namespace fuzzy_visual_servo
 {
+namespace
+{
+/// The Brown–Conrady model's terms at a point (x, y) of the normalised plane: the point is
+/// imaged at radial * (x, y) + tangential.
+struct ModelTerms
+{
+  double radial = 1.0;
+  Eigen::Vector2d tangential = Eigen::Vector2d::Zero();
+};
+
+ModelTerms termsAt(const LensDistortion& lens, double x, double y)
+{
+  const auto& [k1, k2, p1, p2, k3] = lens.coefficients;
+  const double r2 = x * x + y * y;
+  return { 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3)),
+           Eigen::Vector2d(2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x), p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y) };
+}
+}  // namespace
+
 bool LensDistortion::isPinhole() const
 {
   return std::all_of(coefficients.begin(), coefficients.end(), [](double c) { return c == 0.0; });
@@ -15,12 +34,8 @@ bool LensDistortion::isPinhole() const
 
 Eigen::Vector2d LensDistortion::distort(const Eigen::Vector2d& p) const
 {
-  const auto& [k1, k2, p1, p2, k3] = coefficients;
-  const double x = p.x(), y = p.y();
-  const double r2 = x * x + y * y;
-  const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-  return { x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x),
-           y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y };
+  const ModelTerms t = termsAt(*this, p.x(), p.y());
+  return t.radial * p + t.tangential;
 }
 
 std::string describeDistortion(const LensDistortion& lens)
@@ -77,7 +92,6 @@ std::vector<Eigen::Vector2d> Lens::undistort(const std::vector<Eigen::Vector2d>&
   // written out: through OpenCV it costs about 14 ns per point and iteration, which made the
   // detector's edge points 2.5 times the cost of the whole extraction (bench_features).
   // LensUndistortion.IsOpenCvsUndistortPoints checks the two agree.
-  const auto& [k1, k2, p1, p2, k3] = distortion_.coefficients;
   std::vector<Eigen::Vector2d> pixels;
   pixels.reserve(image.size());
   for (const Eigen::Vector2d& q : image)
@@ -86,11 +100,10 @@ std::vector<Eigen::Vector2d> Lens::undistort(const std::vector<Eigen::Vector2d>&
     double x = xd, y = yd;
     for (int i = 0; i < kUndistortIterations; ++i)
     {
-      const double r2 = x * x + y * y;
-      const double inverse_radial = 1.0 / (1.0 + r2 * (k1 + r2 * (k2 + r2 * k3)));
-      const double dx = 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
-      const double dy = p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
-      const double next_x = (xd - dx) * inverse_radial, next_y = (yd - dy) * inverse_radial;
+      // The model's terms at the estimate, solved for the point they image at (xd, yd).
+      const ModelTerms t = termsAt(distortion_, x, y);
+      const double inverse_radial = 1.0 / t.radial;
+      const double next_x = (xd - t.tangential.x()) * inverse_radial, next_y = (yd - t.tangential.y()) * inverse_radial;
       const bool settled = std::abs(next_x - x) + std::abs(next_y - y) < 1e-14;
       x = next_x;
       y = next_y;

@@ -850,8 +850,9 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
                                           std::abs(left.pitch) < 0.5 * parameters_.angle_tolerance &&
                                           std::abs(left.roll) < 0.5 * parameters_.angle_tolerance
                                     : was_within;
-    status_.arrival_refused = settled && withinTolerances(e, distance) && !f.reason.empty();
-    if (settled && withinTolerances(e, distance) && f.reason.empty())
+    const bool at_target = settled && withinTolerances(e, distance);
+    status_.arrival_refused = at_target && !f.reason.empty();
+    if (at_target && !status_.arrival_refused)
     {
       since_arrival_.clear();
       enter(ServoPhase::Arrived);

@@ -151,11 +151,9 @@ double refineCornersFromEdges(const cv::Mat& grey, double threshold, int half, c
         centroids.push_back(sum / static_cast<double>(last - first));
       }
       const std::vector<Eigen::Vector2d> rectified = lens->undistort(centroids);
-      points.clear();
+      points.clear();  // 3 or more points make 3 or more groups
       for (const Eigen::Vector2d& p : rectified)
         points.emplace_back(float(p.x()), float(p.y()));
-      if (points.size() < 3)
-        return object;
     }
     cv::Vec4f l;
     cv::fitLine(points, l, cv::DIST_L2, 0, 1e-6, 1e-6);

@@ -27,7 +27,6 @@ RosServoMarkers::RosServoMarkers(ros::NodeHandle nh, ros::NodeHandle pnh)
     try
     {
       frustum_rays_ = imageCornerRays(*m, topicIsRectified(info_sub_.getTopic()));
-      camera_info_ = *m;
       info_sub_.shutdown();  // the camera model is all it needs, once
     }
     catch (const std::invalid_argument& e)
@@ -144,7 +143,7 @@ void RosServoMarkers::publish(const ServoState& state)
   label("label_target", object_frame_, 0.0, -0.015, -target_distance_, "T");
   label("label_camera", camera_frame_, 0.0, -0.03, 0.0, "camera");
 
-  if (camera_info_ && frustum_depth_ > 0.0)
+  if (frustum_rays_ && frustum_depth_ > 0.0)
   {
     // The optical centre to the image's corners at frustum_depth, and the rectangle there: the
     // corners' rays through the camera model the FeatureExtractor uses (undistorted with D for
@@ -155,7 +154,7 @@ void RosServoMarkers::publish(const ServoState& state)
     frustum.color.g = 0.8;
     frustum.color.b = 1.0;
     std::vector<geometry_msgs::Point> corners;
-    for (const Eigen::Vector3d& ray : frustum_rays_)
+    for (const Eigen::Vector3d& ray : *frustum_rays_)
       corners.push_back(tf2::toMsg(Eigen::Vector3d(frustum_depth_ * ray)));
     for (std::size_t i = 0; i < corners.size(); ++i)
     {

@@ -132,14 +132,15 @@ const std::set<std::string> kLearnt = { "--fmfnn", "--trajectories" };
 const std::set<std::string> kBenchmark = { "--starts", "--seed", "--controllers", "--fault", "--network", "--ibvs-gain",
                                            "--pbvs-gain", "--adaptive-gain", "--max-samples" };
 const std::set<std::string> kFlags = { "--force", "--full-frame" };
-// train's and plants' ablation of the trials that predict a late plant's delay.
-const std::set<std::string> kTrainFlags = { "--force", "--full-frame", "--paper-trials" };
 
 std::set<std::string> with(std::set<std::string> a, const std::set<std::string>& b)
 {
   a.insert(b.begin(), b.end());
   return a;
 }
+
+// train's and plants' ablation of the trials that predict a late plant's delay.
+const std::set<std::string> kTrainFlags = with(kFlags, { "--paper-trials" });
 
 /// The files a subcommand reads, by option, with the package's defaults.
 const std::map<std::string, std::string> kInputDefaults = { { "--scenario", "config/scenario_paper.yaml" },

@@ -43,8 +43,8 @@ private:
   double target_distance_ = 0.247, object_side_ = 0.04;
   std::size_t max_path_points_ = 4000;
   double frustum_depth_ = 0.05;  ///< [m], 0: no frustum
-  std::optional<sensor_msgs::CameraInfo> camera_info_;  ///< the first received
-  std::array<Eigen::Vector3d, 4> frustum_rays_{};        ///< its image corners' rays (imageCornerRays())
+  /// The image corners' rays of the first camera_info that is a camera (imageCornerRays()).
+  std::optional<std::array<Eigen::Vector3d, 4>> frustum_rays_;
   ros::Subscriber info_sub_;
   tf2_ros::Buffer buffer_;
   std::unique_ptr<tf2_ros::TransformListener> listener_;
