@@ -161,6 +161,7 @@ fuzz: sanitize-configure
 	@if [ -d $(FUZZ_DIR)/seeds/bag ]; then cp test/data/*.bag $(FUZZ_DIR)/seeds/bag/; fi
 	@mkdir -p $(FUZZ_DIR)/seeds/bag $(FUZZ_DIR)/seeds/quad_detector && $(FUZZ_ENV) $(FUZZ_BIN)/fuzz_make_seeds \
 	  --images $(FUZZ_DIR)/seeds/quad_detector --bags $(FUZZ_DIR)/seeds/bag --trajectories config/rules/trajectories.yaml
+	@cp fuzz/seeds/quad_detector/* $(FUZZ_DIR)/seeds/quad_detector/
 	@echo "fuzzing $(FUZZ_TARGETS) for $(FUZZ_SECONDS) s each, $(JOBS) at a time (logs: $(FUZZ_DIR)/logs)"
 	@$(MAKE) --no-print-directory -k -j$(JOBS) $(addprefix fuzz-run-,$(FUZZ_TARGETS)) || true
 	@/usr/bin/python3 fuzz/summarize_runs.py $(FUZZ_DIR) $(FUZZ_TARGETS)

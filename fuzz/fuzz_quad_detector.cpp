@@ -20,7 +20,7 @@
 // constructor (intrinsics that are not finite with fx, fy > 0) or from drawFeatureOverlay().
 // FeatureExtractor::extract() is documented never to throw for any image, so anything it throws
 // is a finding; and its result must be invalid with a reason, or valid with finite features and
-// a positive area (the README: never NaN).
+// a positive area (the README: never NaN); a valid one's reason is empty or kOverExposedMessage.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -52,7 +52,10 @@ void checkFeatures(const features::QuadFeatures& f)
     fvs_fuzz::require(!f.reason.empty(), "invalid features without a reason");
     return;
   }
-  fvs_fuzz::require(f.reason.empty(), "valid features with a reason: " + f.reason);
+  // Valid features carry no reason, or the one that forbids arriving on an over-exposed square
+  // (quad_features.h).
+  fvs_fuzz::require(f.reason.empty() || f.reason == features::kOverExposedMessage,
+                    "valid features with a reason: " + f.reason);
   bool ok = finite(f.centre) && f.vanishing_point_12_34.allFinite() && f.vanishing_point_13_24.allFinite();
   for (const auto& c : f.corners)
     ok = ok && finite(c);
@@ -81,7 +84,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
 
   const features::QuadDetector detector(c.config);
-  fvs_fuzz::refused("", [&] { detector.detect(c.image); });
+  std::optional<features::QuadDetection> detection;
+  fvs_fuzz::refused("", [&] { detection = detector.detect(c.image); });
 
   std::optional<features::FeatureExtractor> extractor;
   if (fvs_fuzz::refused("", [&] { extractor.emplace(c.config, c.intrinsics); }))
@@ -89,6 +93,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Documented never to throw: not guarded, anything it throws ends the run as a finding.
   const features::QuadFeatures f = extractor->extract(c.image);
   checkFeatures(f);
+  // The extractor detects with the same configuration, so it marks over-exposure exactly when
+  // the detector measured the square's grey level at the top.
+  if (f.reason == features::kOverExposedMessage)
+    fvs_fuzz::require(detection && detection->ok() && detection->overExposed(),
+                      "over-exposure reported on a square the detector did not measure at the top");
   // The debug image, for the images the nodelet passes on (cv_bridge gives mono8 or bgr8). Its
   // contract says nothing about throwing (cvtColor refuses an empty image); the nodelet's
   // callback catches std::exception.
