@@ -15,6 +15,10 @@ JOBS    ?= 2
 CATKIN  := catkin_make -C $(WS) -j$(JOBS) -DCMAKE_BUILD_TYPE=Release \
            -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3
 SETUP   := source $(WS)/devel/setup.bash
+# The tests bring their own masters (rostest, test/ros/two_hosts.sh) and name their hosts: a
+# ROS_HOSTNAME, ROS_IP or ROS_MASTER_URI of the caller's shell profile must not reach them
+# (ROS_HOSTNAME wins over ROS_IP, and one that does not resolve here fails every rostest).
+TEST_ENV := env -u ROS_HOSTNAME -u ROS_IP -u ROS_MASTER_URI
 
 .PHONY: all deps build demo test test-sanitize sanitize-configure fuzz lint bench bench-rosbags clean
 
@@ -51,7 +55,7 @@ lint: deps $(WS)/src/fuzzy_visual_servo
 
 test: build lint
 	@rm -rf $(WS)/build/test_results
-	@$(CATKIN) run_tests -j1 > $(WS)/run_tests.log 2>&1 || { tail -50 $(WS)/run_tests.log; exit 1; }
+	@$(TEST_ENV) $(CATKIN) run_tests -j1 > $(WS)/run_tests.log 2>&1 || { tail -50 $(WS)/run_tests.log; exit 1; }
 	@/usr/bin/python3 scripts/summarize_test_results.py $(WS)/build/test_results
 	@catkin_test_results $(WS)/build/test_results > $(WS)/test_results.txt || \
 	  { cat $(WS)/test_results.txt; echo "tests failed; full output in $(WS)/run_tests.log"; exit 1; }
@@ -121,7 +125,7 @@ test-sanitize: sanitize-configure
 	  { grep -E -A5 'error|Error' $(WS_SAN)/build.log | head -60; exit 1; }
 	@rm -rf $(WS_SAN)/build/test_results $(SAN_REPORTS) && mkdir -p $(SAN_REPORTS) $(WS_SAN)/ros_home
 	@echo "running them (log: $(WS_SAN)/run_tests.log)"
-	@$(SAN_ENV) $(MAKE) -C $(WS_SAN)/build -j$(JOBS) $$(sed 's/^/run_tests_fuzzy_visual_servo_gtest_/' $(WS_SAN)/tests.txt) \
+	@$(TEST_ENV) $(SAN_ENV) $(MAKE) -C $(WS_SAN)/build -j$(JOBS) $$(sed 's/^/run_tests_fuzzy_visual_servo_gtest_/' $(WS_SAN)/tests.txt) \
 	  > $(WS_SAN)/run_tests.log 2>&1 || { tail -50 $(WS_SAN)/run_tests.log; exit 1; }
 	@/usr/bin/python3 scripts/summarize_test_results.py $(WS_SAN)/build/test_results || true
 	@if [ -n "$$(ls -A $(SAN_REPORTS))" ]; then for r in $(SAN_REPORTS)/*; do echo "== $$r"; head -60 "$$r"; done; \

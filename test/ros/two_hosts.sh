@@ -25,7 +25,8 @@ package="$(cd "$(dirname "$0")/../.." && pwd)"
 in_ns() {  # in_ns NAMESPACE IP COMMAND...: a command on that host, its ROS environment set
   local ns="$1" ip="$2"
   shift 2
-  ip netns exec "$ns" env ROS_IP="$ip" ROS_MASTER_URI="$master" ROS_HOME="$logs/ros_home_$ns" "$@"
+  # ROS_HOSTNAME wins over ROS_IP: one from the caller's environment would name every node by it.
+  ip netns exec "$ns" env -u ROS_HOSTNAME ROS_IP="$ip" ROS_MASTER_URI="$master" ROS_HOME="$logs/ros_home_$ns" "$@"
 }
 
 cleanup() {
