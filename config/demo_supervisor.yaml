@@ -3,6 +3,8 @@
 
 # Name of the ServoController nodelet, whose ~start service begins each run.
 controller: servo_controller
+# Name of the ScaraSim nodelet, whose ~reset, ~pause_physics and ~unpause_physics services it calls.
+simulator: scara_sim
 # [s] of simulated time a run may take before it counts as not arrived (300 visual samples, the
 # headless runner's max_samples).
 timeout: 48.0

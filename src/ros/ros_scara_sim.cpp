@@ -69,17 +69,19 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
   else
     throw std::invalid_argument(pnh_.resolveName("command_interface") + ": '" + interface +
                                 "' is neither camera_motion nor camera_twist");
-  reset_srv_ = nh_.advertiseService<ResetCamera::Request, ResetCamera::Response>(
+  // The services under the simulator's own name (scara_sim/reset, ...), as Gazebo's are under
+  // /gazebo: a robot beside it, or two simulators in namespaces, keep theirs apart.
+  reset_srv_ = pnh_.advertiseService<ResetCamera::Request, ResetCamera::Response>(
       "reset", [this](ResetCamera::Request& req, ResetCamera::Response& res) { return resetCb(req, res); });
-  move_srv_ = nh_.advertiseService<LinearMove::Request, LinearMove::Response>(
+  move_srv_ = pnh_.advertiseService<LinearMove::Request, LinearMove::Response>(
       "linear_move", [this](LinearMove::Request& req, LinearMove::Response& res) { return moveCb(req, res); });
-  object_srv_ = nh_.advertiseService<SetObjectMotion::Request, SetObjectMotion::Response>(
+  object_srv_ = pnh_.advertiseService<SetObjectMotion::Request, SetObjectMotion::Response>(
       "set_object_motion",
       [this](SetObjectMotion::Request& req, SetObjectMotion::Response& res) { return objectCb(req, res); });
   // On a queue and thread of their own: a pause waits for the simulation to stop, which may wait
   // for a camera_motion, whose callback the manager may have queued on the very worker thread a
   // pause on the node's queues would block.
-  ros::NodeHandle pause_nh(nh_);
+  ros::NodeHandle pause_nh(pnh_);
   pause_nh.setCallbackQueue(&pause_queue_);
   pause_srv_ = pause_nh.advertiseService<std_srvs::Empty::Request, std_srvs::Empty::Response>(
       "pause_physics", [this](std_srvs::Empty::Request&, std_srvs::Empty::Response&) { return pausePhysics(); });

@@ -47,8 +47,8 @@ sim::CameraPose RosServoRunner::desiredPose(const sim::Scenario& scenario)
 
 std::string RosServoRunner::waitForPipeline()
 {
-  for (const std::string& s : { std::string("pause_physics"), std::string("unpause_physics"), std::string("reset"),
-                                options_.controller + "/start" })
+  for (const std::string& s : { simulatorService("pause_physics"), simulatorService("unpause_physics"),
+                                simulatorService("reset"), options_.controller + "/start" })
     if (!spinUntil([&] { return ros::service::exists(nh_.resolveName(s), false); }, options_.wall_timeout))
       return "service " + nh_.resolveName(s) + " did not appear";
   // A simulator started paused waits for this. Then answers to a few images: the chain from the
@@ -66,13 +66,13 @@ std::string RosServoRunner::waitForPipeline()
 bool RosServoRunner::pause()
 {
   std_srvs::Empty call;
-  return ros::service::call(nh_.resolveName("pause_physics"), call);
+  return ros::service::call(nh_.resolveName(simulatorService("pause_physics")), call);
 }
 
 bool RosServoRunner::unpause()
 {
   std_srvs::Empty call;
-  return ros::service::call(nh_.resolveName("unpause_physics"), call);
+  return ros::service::call(nh_.resolveName(simulatorService("unpause_physics")), call);
 }
 
 RosServoRun RosServoRunner::servoFrom(const Eigen::Vector3d& start, double yaw)
@@ -100,7 +100,7 @@ RosServoRun RosServoRunner::servoFrom(const sim::CameraPose& start_pose)
   reset.request.pitch = start_pose.pitch;
   reset.request.roll = start_pose.roll;
   std_srvs::Trigger trigger;
-  const bool was_reset = ros::service::call(nh_.resolveName("reset"), reset) && reset.response.success;
+  const bool was_reset = ros::service::call(nh_.resolveName(simulatorService("reset")), reset) && reset.response.success;
   const bool started = was_reset && ros::service::call(nh_.resolveName(options_.controller + "/start"), trigger) &&
                        trigger.response.success;
   if (!unpause())

@@ -46,7 +46,8 @@ public:
   {
     start_count_ = std::size_t(std::max(0, pnh_.param("start_count", int(scenario_.points.test_starts.size()))));
     // The controller's law and desired trajectories, for the summary and its F3 error.
-    const std::string controller = "/" + pnh_.param<std::string>("controller", "servo_controller");
+    // Relative names: in the supervisor's namespace, with the pipeline it supervises.
+    const std::string controller = pnh_.param<std::string>("controller", "servo_controller");
     law_ = nh_.param<std::string>(controller + "/law", control::toString(control::kDefaultLaw));
     std::string library_file;
     if (nh_.getParam(controller + "/trajectory_library_file", library_file))
@@ -91,6 +92,7 @@ private:
     const double period = scenario.timing.visual_period;
     RosServoOptions o;
     o.controller = pnh.param<std::string>("controller", o.controller);
+    o.simulator = pnh.param<std::string>("simulator", o.simulator);
     o.max_samples = std::size_t(std::max(1.0, pnh.param("timeout", double(defaults.max_samples) * period) / period));
     o.settle_samples = std::size_t(std::max(0, pnh.param("settle_samples", int(defaults.settle_samples))));
     o.wall_timeout = pnh.param("wall_timeout", o.wall_timeout);

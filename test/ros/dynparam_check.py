@@ -77,14 +77,14 @@ class Latest:
 class Dynparam(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        for service in ("/reset", "/servo_controller/start", "/servo_controller/stop"):
+        for service in ("/scara_sim/reset", "/servo_controller/start", "/servo_controller/stop"):
             rospy.wait_for_service(service, timeout=60)
         cls.images = Latest("/camera/image_raw", Image)
         cls.features = Latest("/features", ImageFeatures)
         cls.estimates = Latest("/estimate", PoseEstimate)
         cls.motions = Latest("/camera_motion", CameraMotion)
         rospy.ServiceProxy("/servo_controller/stop", Trigger)()
-        reset = rospy.ServiceProxy("/reset", ResetCamera)
+        reset = rospy.ServiceProxy("/scara_sim/reset", ResetCamera)
         start = rospy.get_param("~start")
         answer = reset(position=_point(start), yaw=0.0)
         assert answer.success, answer.message

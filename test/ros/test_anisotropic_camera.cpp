@@ -80,13 +80,13 @@ protected:
         "ground_truth/object_pose", 1000, [this](const geometry_msgs::PoseStamped::ConstPtr& m) {
           objects_[m->header.stamp] = m;
         });
-    for (const char* s : { "reset", "pause_physics", "unpause_physics", "set_object_motion" })
+    for (const char* s : { "scara_sim/reset", "scara_sim/pause_physics", "scara_sim/unpause_physics", "scara_sim/set_object_motion" })
       ASSERT_TRUE(ros::service::waitForService(s, ros::Duration(30.0))) << s;
     // The pipeline's lazy subscriptions connect as this test's do: wait until an estimate with
     // its features has come through at all (on a loaded machine the first view once found none
     // within 30 s).
     std_srvs::Empty empty;
-    ros::service::call("unpause_physics", empty);
+    ros::service::call("scara_sim/unpause_physics", empty);
     ASSERT_TRUE(fvs::spinUntil(
         [&] {
           for (const auto& e : estimates_)
@@ -104,22 +104,22 @@ protected:
             Eigen::Isometry3d* camera, Eigen::Isometry3d* object)
   {
     std_srvs::Empty empty;
-    ASSERT_TRUE(ros::service::call("pause_physics", empty));
+    ASSERT_TRUE(ros::service::call("scara_sim/pause_physics", empty));
     fvs::ResetCamera reset;
     reset.request.position.x = v.camera.x();
     reset.request.position.y = v.camera.y();
     reset.request.position.z = v.camera.z();
     reset.request.yaw = v.camera_yaw;
-    ASSERT_TRUE(ros::service::call("reset", reset) && reset.response.success) << reset.response.message;
+    ASSERT_TRUE(ros::service::call("scara_sim/reset", reset) && reset.response.success) << reset.response.message;
     fvs::SetObjectMotion place;
     place.request.start.x = place.request.end.x = scenario_.object.centre.x();
     place.request.start.y = place.request.end.y = scenario_.object.centre.y();
     place.request.start.z = place.request.end.z = scenario_.object.centre.z();
     place.request.yaw = v.object_yaw;
     place.request.pitch = v.object_pitch;
-    ASSERT_TRUE(ros::service::call("set_object_motion", place) && place.response.success) << place.response.message;
+    ASSERT_TRUE(ros::service::call("scara_sim/set_object_motion", place) && place.response.success) << place.response.message;
     const ros::Time start = reset.response.start_time;
-    ASSERT_TRUE(ros::service::call("unpause_physics", empty));
+    ASSERT_TRUE(ros::service::call("scara_sim/unpause_physics", empty));
     const auto after = [&](const auto& m) { return m.upper_bound(start); };
     ASSERT_TRUE(fvs::spinUntil(
         [&] {

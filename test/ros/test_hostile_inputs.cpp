@@ -184,9 +184,20 @@ TEST_F(HostileInputs, BadInputsAreAnsweredAndTheServoStillArrives)
     estimate_pub.publish(e);
     return f.header.stamp;
   };
+  // Each sent again (with a new stamp) until answered, as the images above: a subscriber counted
+  // may not have its connection up for the first message.
   std::vector<ros::Time> paired;
   for (double value : { kNaN, std::numeric_limits<double>::infinity(), -1.0, 0.0, 1e300 })
-    paired.push_back(malformed(value));
+  {
+    ros::Time stamp;
+    for (int attempt = 0; attempt < 5; ++attempt)
+    {
+      stamp = malformed(value);
+      if (fvs::spinUntil([&] { return motions_.count(stamp) > 0; }, 2.0))
+        break;
+    }
+    paired.push_back(stamp);
+  }
   ASSERT_TRUE(fvs::spinUntil(
       [&] {
         for (const ros::Time& s : paired)
@@ -221,7 +232,7 @@ TEST_F(HostileInputs, BadInputsAreAnsweredAndTheServoStillArrives)
   EXPECT_EQ(run.samples.back().status.phase, fvs::control::ServoPhase::Arrived);
   EXPECT_LT(run.samples.back().positionError(), 1e-3);
   // The whole pipeline is still there.
-  for (const char* service : { "reset", "pause_physics", "servo_controller/start", "fuzzy_estimator/reload_tables" })
+  for (const char* service : { "scara_sim/reset", "scara_sim/pause_physics", "servo_controller/start", "fuzzy_estimator/reload_tables" })
     EXPECT_TRUE(ros::service::exists(service, false)) << service;
 }
 

@@ -1,6 +1,7 @@
 // The ScaraSim nodelet under /use_sim_time: images with consistent camera_info, a linear move
 // that arrives, refused requests that say why, a clock that only goes forward across resets, and
 // a pause that stops it.
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -55,12 +56,12 @@ TEST(ScaraSimNodelet, LinearMoveArrivesAtItsTarget)
 {
   ros::NodeHandle nh, pnh("~");
   const double tolerance = pnh.param("position_tolerance", 1e-4);
-  ASSERT_TRUE(waitForService("linear_move"));
+  ASSERT_TRUE(waitForService("scara_sim/linear_move"));
   fvs::LinearMove move;
   move.request.target.x = 0.253;
   move.request.target.y = 0.558;
   move.request.target.z = 0.108;
-  ASSERT_TRUE(ros::service::call("linear_move", move));
+  ASSERT_TRUE(ros::service::call("scara_sim/linear_move", move));
   ASSERT_TRUE(move.response.success) << move.response.message;
   EXPECT_LT(move.response.acceleration_end_time, move.response.deceleration_start_time);
 
@@ -77,10 +78,10 @@ TEST(ScaraSimNodelet, LinearMoveArrivesAtItsTarget)
 
 TEST(ScaraSimNodelet, UnreachableResetIsRefusedWithAReason)
 {
-  ASSERT_TRUE(waitForService("reset"));
+  ASSERT_TRUE(waitForService("scara_sim/reset"));
   fvs::ResetCamera reset;
   reset.request.position.x = 5.0;  // far beyond the arm's reach
-  ASSERT_TRUE(ros::service::call("reset", reset));
+  ASSERT_TRUE(ros::service::call("scara_sim/reset", reset));
   EXPECT_FALSE(reset.response.success);
   EXPECT_FALSE(reset.response.message.empty());
 }
@@ -88,7 +89,7 @@ TEST(ScaraSimNodelet, UnreachableResetIsRefusedWithAReason)
 TEST(ScaraSimNodelet, ClockOnlyGoesForwardAcrossResets)
 {
   ros::NodeHandle nh;
-  ASSERT_TRUE(waitForService("reset"));
+  ASSERT_TRUE(waitForService("scara_sim/reset"));
   std::vector<ros::Time> clock;
   auto clock_sub = nh.subscribe<rosgraph_msgs::Clock>("/clock", 100, [&](const auto& m) { clock.push_back(m->clock); });
   std::vector<ros::Time> starts;
@@ -100,7 +101,7 @@ TEST(ScaraSimNodelet, ClockOnlyGoesForwardAcrossResets)
     reset.request.position.x = x;
     reset.request.position.y = 0.558;
     reset.request.position.z = 0.108;
-    ASSERT_TRUE(ros::service::call("reset", reset));
+    ASSERT_TRUE(ros::service::call("scara_sim/reset", reset));
     ASSERT_TRUE(reset.response.success) << reset.response.message;
     // Everything published before the reset is older than the new run's time 0.
     EXPECT_LT(clock.back(), reset.response.start_time);
@@ -118,8 +119,8 @@ TEST(ScaraSimNodelet, ClockOnlyGoesForwardAcrossResets)
 TEST(ScaraSimNodelet, PausedPhysicsPublishNothingUntilUnpaused)
 {
   ros::NodeHandle nh;
-  ASSERT_TRUE(waitForService("pause_physics"));
-  ASSERT_TRUE(waitForService("unpause_physics"));
+  ASSERT_TRUE(waitForService("scara_sim/pause_physics"));
+  ASSERT_TRUE(waitForService("scara_sim/unpause_physics"));
   ros::Time last;
   std::size_t count = 0;
   auto clock_sub = nh.subscribe<rosgraph_msgs::Clock>("/clock", 100, [&](const auto& m) {
@@ -128,7 +129,7 @@ TEST(ScaraSimNodelet, PausedPhysicsPublishNothingUntilUnpaused)
   });
   ASSERT_TRUE(spinUntil([&] { return count > 5; }, 30.0));
   std_srvs::Empty call;
-  ASSERT_TRUE(ros::service::call("pause_physics", call));
+  ASSERT_TRUE(ros::service::call("scara_sim/pause_physics", call));
   // What was on its way when the call returned arrives; then nothing.
   spinUntil([] { return false; }, 0.3);
   const ros::Time paused_at = last;
@@ -136,8 +137,17 @@ TEST(ScaraSimNodelet, PausedPhysicsPublishNothingUntilUnpaused)
   spinUntil([] { return false; }, 1.0);
   EXPECT_EQ(count, paused_count) << "the clock went on while paused";
   EXPECT_EQ(last, paused_at);
-  ASSERT_TRUE(ros::service::call("unpause_physics", call));
+  ASSERT_TRUE(ros::service::call("scara_sim/unpause_physics", call));
   EXPECT_TRUE(spinUntil([&] { return last > paused_at + ros::Duration(1.0); }, 30.0)) << "no clock after unpause";
+}
+
+TEST(ScaraSimNodelet, ServicesSitUnderTheSimulatorsNameNotAtTheRoot)
+{
+  for (const char* name : { "reset", "pause_physics", "unpause_physics", "linear_move", "set_object_motion" })
+  {
+    EXPECT_TRUE(waitForService(std::string("scara_sim/") + name)) << name;
+    EXPECT_FALSE(ros::service::exists(std::string("/") + name, false)) << "/" << name << " is still at the root";
+  }
 }
 
 int main(int argc, char** argv)

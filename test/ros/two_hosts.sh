@@ -119,7 +119,7 @@ echo "$uris" | grep -q "$robot_ip" && echo "$uris" | grep -q "$workstation_ip" |
 # With FVS_LATENCY_IMAGES=N, also the image -> camera_motion latency across the hosts
 # (pipeline_latency; the README's two-host row), the simulator running on from where the servo ended.
 if [ $status -eq 0 ] && [ -n "${FVS_LATENCY_IMAGES:-}" ]; then
-  in_ns "$workstation" "$workstation_ip" rosservice call /unpause_physics > /dev/null
+  in_ns "$workstation" "$workstation_ip" rosservice call /scara_sim/unpause_physics > /dev/null
   in_ns "$workstation" "$workstation_ip" "$(catkin_find --first-only fuzzy_visual_servo pipeline_latency)" \
     --images "$FVS_LATENCY_IMAGES" --timeout 300 || status=1
 fi

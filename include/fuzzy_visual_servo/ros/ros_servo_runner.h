@@ -19,6 +19,8 @@ namespace fuzzy_visual_servo
 struct RosServoOptions
 {
   std::string controller = "servo_controller";  ///< the ServoController nodelet's name (its start service)
+  /// the ScaraSim nodelet's name (its reset, pause_physics and unpause_physics services)
+  std::string simulator = "scara_sim";
   std::size_t max_samples = 300;                ///< give up after this many visual samples
   std::size_t settle_samples = 6;               ///< recorded after the first ARRIVED
   double wall_timeout = 300.0;                  ///< [s] of wall time for each wait, should the pipeline stall
@@ -38,8 +40,8 @@ struct RosServoRun
 };
 
 /// Servos a running pipeline (ScaraSim, a ServoController) from a start and records the trial as
-/// the headless runner does: with the simulator paused (pause_physics), its reset to the start
-/// and the controller's start, then unpause_physics and every servo_state of the new run with
+/// the headless runner does: with the simulator paused (its ~pause_physics), its ~reset to the
+/// start and the controller's ~start, then ~unpause_physics and every servo_state of the new run with
 /// the simulator's ground truth (ground_truth/camera_pose) at its image, until ARRIVED plus
 /// settle_samples, max_samples, or the controller's stop (IDLE, as a learning trial ends).
 /// Spins the global callback queue itself (spinUntil()); single-threaded use only.
@@ -61,7 +63,7 @@ public:
   /// The same from a pose with pitch and roll (the free camera).
   RosServoRun servoFrom(const sim::CameraPose& start);
 
-  /// pause_physics, unpause_physics.
+  /// The simulator's ~pause_physics, ~unpause_physics.
   /// @return whether the call succeeded
   bool pause();
   bool unpause();
@@ -70,6 +72,9 @@ public:
   static sim::CameraPose desiredPose(const sim::Scenario& scenario);
 
 private:
+  /// One of the simulator's services, relative to nh_.
+  std::string simulatorService(const std::string& name) const { return options_.simulator + "/" + name; }
+
   ros::NodeHandle nh_;
   sim::Scenario scenario_;
   RosServoOptions options_;
