@@ -200,7 +200,8 @@ fvs_use_ros(${PROJECT_NAME}_nodelets)
 target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${FVS_WARNINGS})
 
 # --- command-line tools: on the ROS library (package paths, bags), never on the plugins -------
-foreach(tool calibrate demo_supervisor estimator_accuracy experiment extract_features feature_demo pipeline_latency retrain)
+foreach(tool calibrate demo_supervisor estimator_accuracy experiment extract_features feature_demo pipeline_latency retrain
+             use_sim_time_guard)
   add_executable(${tool} src/tools/${tool}.cpp)
   fvs_use_ros(${tool})
   target_compile_options(${tool} PRIVATE ${FVS_WARNINGS})
@@ -213,6 +214,7 @@ install(TARGETS ${PROJECT_NAME}_baselines ${PROJECT_NAME}_core ${PROJECT_NAME}_n
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS calibrate demo_supervisor estimator_accuracy experiment extract_features feature_demo pipeline_latency retrain
+  use_sim_time_guard
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -304,7 +306,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_tool_usage PRIVATE TOOL_DIR="$<TARGET_FILE_DIR:experiment>")
   target_compile_options(test_tool_usage PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_tool_usage calibrate demo_supervisor estimator_accuracy experiment extract_features
-    feature_demo make_retrain_playback_bag pipeline_latency retrain)
+    feature_demo make_retrain_playback_bag pipeline_latency retrain use_sim_time_guard)
 
   foreach(t fuzzy_takagi_sugeno_table fuzzy_triangular_partition io_rule_table_file io_yaml_io
             learning_approach learning_desired_trajectory learning_files learning_fmfnn learning_online
@@ -381,11 +383,22 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/demo_servo_other_camera.test DEPENDENCIES test_servo_demo)
   # ... and with the loop closed through geometry_msgs/TwistStamped (issue 24).
   add_rostest(test/ros/demo_servo_twist.test DEPENDENCIES test_servo_demo)
+  # ... and the whole demo.launch inside a namespace (issue 24, item 5).
+  fvs_rostest(test_demo_namespace test/ros/demo_namespace.test test/ros/test_demo_namespace.cpp)
+  add_dependencies(test_demo_namespace demo_supervisor use_sim_time_guard)
   # ... and across two hosts: two network namespaces joined by a veth pair, the simulator on one,
   # extractor, estimator and controller on the other (test/ros/two_hosts.sh; needs root).
   catkin_run_tests_target(twohosts demo_servo_two_hosts twohosts-demo_servo_two_hosts.xml
     COMMAND "${PROJECT_SOURCE_DIR}/test/ros/two_hosts.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/twohosts-demo_servo_two_hosts.xml"
     DEPENDENCIES test_servo_demo ${PROJECT_NAME}_nodelets)
+  # demo.launch as a user runs it ends cleanly, with the supervisor's last line (issue 24, item 6).
+  catkin_run_tests_target(demolaunch demo_launch_ends demolaunch-demo_launch_ends.xml
+    COMMAND "${PROJECT_SOURCE_DIR}/test/ros/demo_launch_ends.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/demolaunch-demo_launch_ends.xml"
+    DEPENDENCIES demo_supervisor use_sim_time_guard ${PROJECT_NAME}_nodelets)
+  # sim.launch leaves /use_sim_time as it found it on a roscore of the user's (issue 24, item 5).
+  catkin_run_tests_target(usesimtime use_sim_time_restored usesimtime-use_sim_time_restored.xml
+    COMMAND "${PROJECT_SOURCE_DIR}/test/ros/use_sim_time_restored.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/usesimtime-use_sim_time_restored.xml"
+    DEPENDENCIES use_sim_time_guard ${PROJECT_NAME}_nodelets)
 
   # Online learning through the pipeline against the headless training.
   fvs_rostest(test_servo_learning test/ros/servo_learning.test test/ros/test_servo_learning.cpp)

@@ -1,5 +1,6 @@
 # demo_supervisor node (launch/demo.launch): private parameters. scenario_file, start_count,
-# summary_file and start_delay are set by demo.launch from its arguments.
+# summary_file, start_delay and end_launch (true: end the roslaunch that started it when done)
+# are set by demo.launch from its arguments.
 
 # Name of the ServoController nodelet, whose ~start service begins each run.
 controller: servo_controller

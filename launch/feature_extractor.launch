@@ -15,12 +15,19 @@
        doc="folder of the estimator's range.yaml: the camera the tables were calibrated with, in whose pixels the features are measured"/>
   <arg name="bond_flag" value="$(eval '' if str(arg('bond')).lower() == 'true' else '--no-bond')"/>
   <arg name="command" value="$(eval 'standalone' if arg('manager') == '' else 'load')"/>
+  <arg name="ns" default="" doc="namespace to start everything of this file in, relative to the one it is started or included in (empty: that one), e.g. ns:=robot1"/>
 
-  <node pkg="nodelet" type="nodelet" name="feature_extractor"
-        args="$(arg command) fuzzy_visual_servo/FeatureExtractor $(arg manager) $(arg bond_flag)">
-    <rosparam command="load" file="$(arg params)"/>
-    <param name="range_table" value="$(arg rules_dir)/range.yaml"/>
-    <param name="image_is_rectified" value="$(arg image_is_rectified)"/>
-    <remap from="image" to="$(arg image)"/>
-  </node>
+  <!-- With ns: this file again inside that namespace, ns cleared (roslaunch refuses an empty one). -->
+  <group if="$(eval arg('ns') != '')" ns="$(eval arg('ns') or 'unused')">
+    <include file="$(dirname)/feature_extractor.launch" pass_all_args="true"><arg name="ns" value=""/></include>
+  </group>
+  <group unless="$(eval arg('ns') != '')">
+    <node pkg="nodelet" type="nodelet" name="feature_extractor"
+          args="$(arg command) fuzzy_visual_servo/FeatureExtractor $(arg manager) $(arg bond_flag)">
+      <rosparam command="load" file="$(arg params)"/>
+      <param name="range_table" value="$(arg rules_dir)/range.yaml"/>
+      <param name="image_is_rectified" value="$(arg image_is_rectified)"/>
+      <remap from="image" to="$(arg image)"/>
+    </node>
+  </group>
 </launch>

@@ -16,23 +16,30 @@
   <arg name="start_paused" default="false" doc="true: the simulation waits for unpause_physics"/>
   <arg name="law" default="predictive" doc="control law, config/law_LAW.yaml: paper or predictive"/>
   <arg name="image" default="camera/image_raw" doc="the FeatureExtractor's image topic (e.g. camera/image_rect of image_proc); its camera_info is the one beside it"/>
+  <arg name="ns" default="" doc="namespace to start everything of this file in, relative to the one it is started or included in (empty: that one), e.g. ns:=robot1"/>
 
-  <include file="$(find fuzzy_visual_servo)/launch/sim.launch">
-    <arg name="manager" value="$(arg manager)"/>
-    <arg name="bond" value="$(arg bond)"/>
-    <arg name="robot" value="$(arg robot)"/>
-    <arg name="scenario" value="$(arg scenario)"/>
-    <arg name="urdf" value="$(arg urdf)"/>
-    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
-    <arg name="start_paused" value="$(arg start_paused)"/>
-  </include>
-  <include file="$(find fuzzy_visual_servo)/launch/workstation.launch">
-    <arg name="manager" value="$(arg manager)"/>
-    <arg name="bond" value="$(arg bond)"/>
-    <arg name="rules_dir" value="$(arg rules_dir)"/>
-    <arg name="learned_dir" value="$(arg learned_dir)"/>
-    <arg name="law" value="$(arg law)"/>
-    <arg name="pitch_and_roll_actuated" value="$(eval arg('robot') == 'free_camera')"/>
-    <arg name="image" value="$(arg image)"/>
-  </include>
+  <!-- With ns: this file again inside that namespace, ns cleared (roslaunch refuses an empty one). -->
+  <group if="$(eval arg('ns') != '')" ns="$(eval arg('ns') or 'unused')">
+    <include file="$(dirname)/pipeline.launch" pass_all_args="true"><arg name="ns" value=""/></include>
+  </group>
+  <group unless="$(eval arg('ns') != '')">
+    <include file="$(find fuzzy_visual_servo)/launch/sim.launch">
+      <arg name="manager" value="$(arg manager)"/>
+      <arg name="bond" value="$(arg bond)"/>
+      <arg name="robot" value="$(arg robot)"/>
+      <arg name="scenario" value="$(arg scenario)"/>
+      <arg name="urdf" value="$(arg urdf)"/>
+      <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+      <arg name="start_paused" value="$(arg start_paused)"/>
+    </include>
+    <include file="$(find fuzzy_visual_servo)/launch/workstation.launch">
+      <arg name="manager" value="$(arg manager)"/>
+      <arg name="bond" value="$(arg bond)"/>
+      <arg name="rules_dir" value="$(arg rules_dir)"/>
+      <arg name="learned_dir" value="$(arg learned_dir)"/>
+      <arg name="law" value="$(arg law)"/>
+      <arg name="pitch_and_roll_actuated" value="$(eval arg('robot') == 'free_camera')"/>
+      <arg name="image" value="$(arg image)"/>
+    </include>
+  </group>
 </launch>

@@ -11,7 +11,14 @@
   <arg name="args" default="" doc="more options of the tool, e.g. --trials 10 --seed 1 or --eta 1e-6"/>
   <arg name="bag_options" value="$(eval ' '.join('--bag ' + b for b in str(arg('bag')).split()))"/>
   <arg name="mode_option" value="$(eval '--mode ' + arg('mode') if arg('mode') else '')"/>
+  <arg name="ns" default="" doc="namespace to start everything of this file in, relative to the one it is started or included in (empty: that one), e.g. ns:=robot1"/>
 
-  <node pkg="fuzzy_visual_servo" type="retrain" name="retrain" output="screen" required="true"
-        args="$(arg bag_options) --table $(arg table) --out $(arg out) $(arg mode_option) $(arg args)"/>
+  <!-- With ns: this file again inside that namespace, ns cleared (roslaunch refuses an empty one). -->
+  <group if="$(eval arg('ns') != '')" ns="$(eval arg('ns') or 'unused')">
+    <include file="$(dirname)/retrain.launch" pass_all_args="true"><arg name="ns" value=""/></include>
+  </group>
+  <group unless="$(eval arg('ns') != '')">
+    <node pkg="fuzzy_visual_servo" type="retrain" name="retrain" output="screen" required="true"
+          args="$(arg bag_options) --table $(arg table) --out $(arg out) $(arg mode_option) $(arg args)"/>
+  </group>
 </launch>

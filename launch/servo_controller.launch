@@ -17,14 +17,21 @@
        doc="true where the robot executes pitch and roll (the free camera): deltaX4 (Eq. 23) and deltaX6 (F6) are then commanded"/>
   <arg name="bond_flag" value="$(eval '' if str(arg('bond')).lower() == 'true' else '--no-bond')"/>
   <arg name="command" value="$(eval 'standalone' if arg('manager') == '' else 'load')"/>
+  <arg name="ns" default="" doc="namespace to start everything of this file in, relative to the one it is started or included in (empty: that one), e.g. ns:=robot1"/>
 
-  <node pkg="nodelet" type="nodelet" name="servo_controller"
-        args="$(arg command) fuzzy_visual_servo/ServoController $(arg manager) $(arg bond_flag)">
-    <rosparam command="load" file="$(arg params)"/>
-    <rosparam command="load" file="$(find fuzzy_visual_servo)/config/law_$(arg law).yaml"/>
-    <param name="fmfnn_file" value="$(arg fmfnn_file)"/>
-    <param name="trajectory_library_file" value="$(arg trajectory_library_file)"/>
-    <param name="range_table" value="$(arg range_table)"/>
-    <param name="pitch_and_roll_actuated" value="$(arg pitch_and_roll_actuated)"/>
-  </node>
+  <!-- With ns: this file again inside that namespace, ns cleared (roslaunch refuses an empty one). -->
+  <group if="$(eval arg('ns') != '')" ns="$(eval arg('ns') or 'unused')">
+    <include file="$(dirname)/servo_controller.launch" pass_all_args="true"><arg name="ns" value=""/></include>
+  </group>
+  <group unless="$(eval arg('ns') != '')">
+    <node pkg="nodelet" type="nodelet" name="servo_controller"
+          args="$(arg command) fuzzy_visual_servo/ServoController $(arg manager) $(arg bond_flag)">
+      <rosparam command="load" file="$(arg params)"/>
+      <rosparam command="load" file="$(find fuzzy_visual_servo)/config/law_$(arg law).yaml"/>
+      <param name="fmfnn_file" value="$(arg fmfnn_file)"/>
+      <param name="trajectory_library_file" value="$(arg trajectory_library_file)"/>
+      <param name="range_table" value="$(arg range_table)"/>
+      <param name="pitch_and_roll_actuated" value="$(arg pitch_and_roll_actuated)"/>
+    </node>
+  </group>
 </launch>

@@ -8,9 +8,17 @@
   <arg name="use_sim_time" default="true"/>
   <arg name="urdf" default="$(find fuzzy_visual_servo)/urdf/scara.urdf" doc="the robot rviz draws: urdf/scara.urdf, or urdf/free_camera.urdf for the free camera"/>
   <arg name="config" default="$(find fuzzy_visual_servo)/rviz/fuzzy_visual_servo.rviz"/>
-  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
-  <param name="robot_description" textfile="$(arg urdf)"/>
+  <arg name="ns" default="" doc="namespace to start everything of this file in, relative to the one it is started or included in (empty: that one), e.g. ns:=robot1"/>
 
-  <include if="$(arg markers)" file="$(find fuzzy_visual_servo)/launch/servo_markers.launch"/>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg config)" required="true"/>
+  <!-- With ns: this file again inside that namespace, ns cleared (roslaunch refuses an empty one). -->
+  <group if="$(eval arg('ns') != '')" ns="$(eval arg('ns') or 'unused')">
+    <include file="$(dirname)/view.launch" pass_all_args="true"><arg name="ns" value=""/></include>
+  </group>
+  <group unless="$(eval arg('ns') != '')">
+    <include file="$(dirname)/use_sim_time.launch"><arg name="value" value="$(arg use_sim_time)"/></include>
+    <param name="robot_description" textfile="$(arg urdf)"/>
+
+    <include if="$(arg markers)" file="$(find fuzzy_visual_servo)/launch/servo_markers.launch"/>
+    <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg config)" required="true"/>
+  </group>
 </launch>

@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -241,6 +242,28 @@ inline std::string baseName(const std::string& path)
 {
   const auto slash = path.find_last_of('/');
   return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+/// The command line of a ROS node, checked before ros::init and any master: --help (or -h)
+/// prints `usage` and gives 0; an argument that is no ROS remapping (name:=value, which
+/// ros::init takes) prints why and the usage and gives 2; otherwise nothing (run the node).
+inline std::optional<int> answerNodeArguments(int argc, char** argv, const std::string& tool, const std::string& usage)
+{
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h")
+    {
+      std::cout << usage;
+      return 0;
+    }
+    if (arg.find(":=") == std::string::npos)
+    {
+      std::cerr << tool << ": unexpected argument " << arg << " (only ROS remappings name:=value)\n" << usage;
+      return 2;
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace tools

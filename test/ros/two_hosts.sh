@@ -47,15 +47,11 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
+# shellcheck source=junit.sh
+. "$(dirname "$0")/junit.sh"
+
 skipped() {  # a JUnit result with one skipped test naming why
-  cat > "$result" << EOF
-<?xml version="1.0" encoding="UTF-8"?>
-<testsuites tests="1" failures="0" disabled="0" errors="0" name="two_hosts">
-  <testsuite name="TwoHosts" tests="1" failures="0" disabled="0" skipped="1" errors="0">
-    <testcase name="DemoServoAcrossTwoHosts" status="notrun" classname="TwoHosts"><skipped message="$1"/></testcase>
-  </testsuite>
-</testsuites>
-EOF
+  junit_result "$result" TwoHosts DemoServoAcrossTwoHosts skipped "$1"
   echo "two_hosts: skipped: $1"
   exit 0
 }
@@ -63,14 +59,7 @@ EOF
 failed() {  # a JUnit result with one failed test, and the hosts' logs
   echo "two_hosts: $1"
   for f in "$logs"/*.log; do echo "== $f"; tail -30 "$f"; done
-  cat > "$result" << EOF
-<?xml version="1.0" encoding="UTF-8"?>
-<testsuites tests="1" failures="1" disabled="0" errors="0" name="two_hosts">
-  <testsuite name="TwoHosts" tests="1" failures="1" disabled="0" errors="0">
-    <testcase name="DemoServoAcrossTwoHosts" status="run" classname="TwoHosts"><failure message="$1"/></testcase>
-  </testsuite>
-</testsuites>
-EOF
+  junit_result "$result" TwoHosts DemoServoAcrossTwoHosts failed "$1"
   exit 1
 }
 
