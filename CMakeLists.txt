@@ -303,7 +303,8 @@ if(CATKIN_ENABLE_TESTING)
   # Every tool answers --help and refuses an unknown flag, without a master (issue 24).
   catkin_add_gtest(test_tool_usage test/core/test_tool_usage.cpp)
   target_link_libraries(test_tool_usage gtest_main)
-  target_compile_definitions(test_tool_usage PRIVATE TOOL_DIR="$<TARGET_FILE_DIR:experiment>")
+  target_compile_definitions(test_tool_usage PRIVATE TOOL_DIR="$<TARGET_FILE_DIR:experiment>"
+    PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(test_tool_usage PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_tool_usage calibrate demo_supervisor estimator_accuracy experiment extract_features
     feature_demo make_retrain_playback_bag pipeline_latency retrain use_sim_time_guard)

@@ -27,9 +27,11 @@ all: build
 deps:
 	@sh scripts/setup_debian.sh
 
+# The package in the workspace: a folder of links to the repository's entries, not a link to the
+# repository (which holds the workspace: rosrun's find would loop), refreshed on each build.
+.PHONY: $(WS)/src/fuzzy_visual_servo
 $(WS)/src/fuzzy_visual_servo:
-	@mkdir -p $(WS)/src
-	@ln -sfn ../.. $(WS)/src/fuzzy_visual_servo
+	@sh scripts/link_workspace_source.sh $(WS)
 
 build: deps $(WS)/src/fuzzy_visual_servo
 	@echo "building in $(WS) (log: $(WS)/build.log)"
@@ -105,9 +107,9 @@ SAN_ENV     := ROS_HOME=$(WS_SAN)/ros_home $(SAN_OPTIONS) \
   ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1:log_path=$(SAN_REPORTS)/report:log_exe_name=1 \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:log_path=$(SAN_REPORTS)/report:log_exe_name=1
 
+.PHONY: $(WS_SAN)/src/fuzzy_visual_servo
 $(WS_SAN)/src/fuzzy_visual_servo:
-	@mkdir -p $(WS_SAN)/src
-	@ln -sfn ../.. $(WS_SAN)/src/fuzzy_visual_servo
+	@sh scripts/link_workspace_source.sh $(WS_SAN)
 
 sanitize-configure: deps $(WS_SAN)/src/fuzzy_visual_servo
 	@echo "configuring the clang sanitizer workspace $(WS_SAN) (log: $(WS_SAN)/build.log)"

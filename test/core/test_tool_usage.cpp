@@ -1,7 +1,15 @@
 // Every command-line tool of the package answers --help with its usage and exit status 0, and
 // a flag it does not know with its usage and exit status 2, at once and without a ROS master
 // (issue 24: demo_supervisor hung on both, feature_demo ran a demo on anything,
-// make_retrain_playback_bag called --help unknown).
+// make_retrain_playback_bag called --help unknown). Every other executable of the package's
+// folder (the benchmarks, the tests) answers --help without a master too. And the package's
+// folder holds no file-system loop (rosrun's find printed one twice per call).
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <iostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +37,25 @@ bool showsUsage(const std::string& output)
   return output.find("usage") != std::string::npos;
 }
 
+/// The executable regular files of the package's folder of programs.
+std::vector<std::string> executables()
+{
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(TOOL_DIR))
+  {
+    struct stat st;
+    const std::string name = entry.path().filename().string();
+    // fuzz_*: libFuzzer programs of the sanitizer workspace, whose flags are -help=1 and whose
+    // other arguments are inputs to run.
+    if (entry.is_regular_file() && ::stat(entry.path().c_str(), &st) == 0 && (st.st_mode & S_IXUSR) &&
+        name.rfind("fuzz_", 0) != 0)
+      names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+}  // namespace
+
 TEST(ToolUsage, EveryToolAnswersHelpWithItsUsageAndExitZero)
 {
   for (const std::string& tool : kTools)
@@ -37,6 +64,46 @@ TEST(ToolUsage, EveryToolAnswersHelpWithItsUsageAndExitZero)
     EXPECT_EQ(r.status, 0) << tool << "\n" << r.output;
     EXPECT_TRUE(showsUsage(r.output)) << tool << "\n" << r.output;
   }
+}
+
+TEST(ToolUsage, EveryExecutableOfThePackageAnswersHelpWithoutAMaster)
+{
+  const std::vector<std::string> names = executables();
+  // The list of tools above is all there: a tool added to the folder but not to kTools is found
+  // here (and a test binary answers gtest's --help, a benchmark Google Benchmark's).
+  for (const std::string& tool : kTools)
+    EXPECT_NE(std::find(names.begin(), names.end(), tool), names.end()) << tool << " is not in " << TOOL_DIR;
+  double slowest = 0.0;
+  std::string slowest_name;
+  for (const std::string& name : names)
+  {
+    const auto start = std::chrono::steady_clock::now();
+    const auto r = run(name, "--help");
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_EQ(r.status, 0) << name << " --help\n" << r.output;
+    if (name.rfind("test_", 0) != 0 && name.rfind("bench_", 0) != 0)
+    {
+      EXPECT_NE(std::find(kTools.begin(), kTools.end(), name), kTools.end())
+          << name << " is a tool of the package's folder that this test does not know: add it to kTools";
+    }
+    if (seconds > slowest)
+    {
+      slowest = seconds;
+      slowest_name = name;
+    }
+  }
+  // Reported, not asserted (timings do not travel): the goal is within 2 s.
+  std::cout << names.size() << " executables answered --help; the slowest, " << slowest_name << ", in " << slowest
+            << " s\n";
+}
+
+TEST(ToolUsage, ThePackageFolderHoldsNoFileSystemLoop)
+{
+  // What rosrun runs over the package's folder (find -L): a loop prints a warning per call.
+  const auto r = fuzzy_visual_servo::test_support::runCommand("find -L " + std::string(PACKAGE_DIR) +
+                                                              " -name __no_such_file__");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("loop"), std::string::npos) << r.output;
 }
 
 TEST(ToolUsage, EveryToolRefusesAnUnknownFlagWithItsUsageAndExitTwo)
@@ -77,5 +144,3 @@ TEST(ToolUsage, AnOptionGivenTwiceIsRefusedUnlessItLists)
   const auto starts = run("retrain", "--bag a.bag --bag b.bag --table t.yaml --out o.yaml");
   EXPECT_EQ(starts.output.find("given twice"), std::string::npos) << starts.output;
 }
-
-}  // namespace

@@ -82,6 +82,5 @@ int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_demo_namespace");
-  ros::NodeHandle nh;
   return RUN_ALL_TESTS();
 }

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include <gtest/gtest.h>
@@ -342,7 +343,13 @@ int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_servo_controller_nodelet");
-  // Started before the suite's SetUpTestSuite reads the clock: a throw there skips every case.
-  ros::NodeHandle nh;
+  // The node started before the suite's SetUpTestSuite reads the clock (a throw there skips
+  // every case), in an environment: only when tests run, so --help needs no master.
+  struct Node : testing::Environment
+  {
+    void SetUp() override { nh = std::make_unique<ros::NodeHandle>(); }
+    std::unique_ptr<ros::NodeHandle> nh;
+  };
+  testing::AddGlobalTestEnvironment(new Node);
   return RUN_ALL_TESTS();
 }
