@@ -8,8 +8,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS
-  cv_bridge dynamic_reconfigure geometry_msgs image_geometry image_transport message_generation nodelet pluginlib rosbag roscpp
-  rosgraph_msgs roslib roslz4 sensor_msgs std_msgs std_srvs tf2_eigen tf2_ros visualization_msgs)
+  cv_bridge diagnostic_msgs diagnostic_updater dynamic_reconfigure geometry_msgs image_geometry image_transport
+  message_generation nodelet pluginlib rosbag roscpp rosgraph_msgs roslib roslz4 sensor_msgs std_msgs std_srvs tf2_eigen
+  tf2_ros visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
@@ -56,8 +57,9 @@ generate_dynamic_reconfigure_options(
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_baselines ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS cv_bridge dynamic_reconfigure geometry_msgs image_transport message_runtime nodelet rosbag roscpp
-                 rosgraph_msgs roslib sensor_msgs std_msgs std_srvs tf2_eigen tf2_ros visualization_msgs
+  CATKIN_DEPENDS cv_bridge diagnostic_msgs diagnostic_updater dynamic_reconfigure geometry_msgs image_transport
+                 message_runtime nodelet rosbag roscpp rosgraph_msgs roslib sensor_msgs std_msgs std_srvs tf2_eigen tf2_ros
+                 visualization_msgs
   DEPENDS BULLET EIGEN3 OpenCV YAML_CPP urdfdom
 )
 
@@ -168,6 +170,7 @@ add_library(${PROJECT_NAME}_ros
   src/ros/camera_input.cpp
   src/ros/experiment_bag.cpp
   src/ros/message_conversions.cpp
+  src/ros/nodelet_diagnostics.cpp
   src/ros/ros_feature_extractor.cpp
   src/ros/ros_fuzzy_estimator.cpp
   src/ros/ros_scara_sim.cpp
@@ -384,6 +387,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/demo_servo_other_camera.test DEPENDENCIES test_servo_demo)
   # ... and with the loop closed through geometry_msgs/TwistStamped (issue 24).
   add_rostest(test/ros/demo_servo_twist.test DEPENDENCIES test_servo_demo)
+  # /diagnostics of every nodelet, and a lost target in them (issue 24, item 4).
+  fvs_rostest(test_diagnostics test/ros/diagnostics.test test/ros/test_diagnostics.cpp)
   # ... and the whole demo.launch inside a namespace (issue 24, item 5).
   fvs_rostest(test_demo_namespace test/ros/demo_namespace.test test/ros/test_demo_namespace.cpp)
   add_dependencies(test_demo_namespace demo_supervisor use_sim_time_guard)

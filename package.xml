@@ -30,6 +30,8 @@
   <depend>cv_bridge</depend>
   <depend>image_geometry</depend>
   <depend>dynamic_reconfigure</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
   <depend>yaml-cpp</depend>

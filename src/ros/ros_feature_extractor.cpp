@@ -34,6 +34,11 @@ RosFeatureExtractor::RosFeatureExtractor(ros::NodeHandle nh, ros::NodeHandle pnh
                    pnh_.resolveName("range_table").c_str());
   }
   image_is_rectified_ = pnh_.param("image_is_rectified", false);
+  const double min_rate = pnh_.param("diagnostic_min_rate", kDefaultDiagnosticMinRate);
+  images_in_ = &diagnostics_.addRate("images in", min_rate);
+  features_out_ = &diagnostics_.addRate("features out", min_rate);
+  diagnostics_.addStatus("features", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { featuresStatus(s); });
+  diagnostics_.addStatus("camera", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { cameraStatus(s); });
   it_ = std::make_unique<image_transport::ImageTransport>(nh_);
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<FeatureExtractorConfig>>(pnh_);
   reconfigure_->setCallback([this](FeatureExtractorConfig& c, uint32_t) {
@@ -107,6 +112,7 @@ bool sameCamera(const sensor_msgs::CameraInfo& a, const sensor_msgs::CameraInfo&
 
 void RosFeatureExtractor::imageCb(const sensor_msgs::ImageConstPtr& image, const sensor_msgs::CameraInfoConstPtr& info)
 {
+  images_in_->tick();
   // Whatever the image or its camera_info hold, the answer is a features message: valid, or
   // not valid with the reason, so that the controller stops rather than the pipeline.
   try
@@ -119,8 +125,77 @@ void RosFeatureExtractor::imageCb(const sensor_msgs::ImageConstPtr& image, const
     ROS_ERROR_THROTTLE_NAMED(5.0, name_, "%s", reason.c_str());
     features::QuadFeatures invalid;
     invalid.reason = reason;
-    if (features_pub_.getNumSubscribers() > 0)
-      features_pub_.publish(toMsg(invalid, image->header));
+    publish(invalid, image->header);
+  }
+}
+
+void RosFeatureExtractor::publish(const features::QuadFeatures& f, const std_msgs::Header& header)
+{
+  if (features_pub_.getNumSubscribers() > 0)
+  {
+    features_pub_.publish(toMsg(f, header));
+    features_out_->tick();
+  }
+  std::lock_guard<std::mutex> lock(answer_mutex_);
+  last_answer_ = f;
+}
+
+void RosFeatureExtractor::featuresStatus(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  features::QuadFeatures f;
+  {
+    std::lock_guard<std::mutex> lock(answer_mutex_);
+    f = last_answer_;
+  }
+  if (f.valid && f.reason.empty())
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "the square is in view");
+  else if (f.valid)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, f.reason);
+  else
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   f.reason.empty() ? "no image answered yet" : "no square in view: " + f.reason);
+  status.add("valid", f.valid);
+  if (f.valid)
+  {
+    status.add("F3 [px^2]", f.f3);
+    status.add("F1, F2 [px]", std::to_string(f.f1) + ", " + std::to_string(f.f2));
+  }
+}
+
+void RosFeatureExtractor::cameraStatus(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  std::optional<CameraInput> input;
+  std::string refused;
+  {
+    std::lock_guard<std::mutex> lock(tracker_mutex_);
+    input = camera_input_;
+    refused = refused_;
+  }
+  std::string topic = "(not subscribed: nobody listens to features)";
+  {
+    std::lock_guard<std::mutex> lock(connect_mutex_);
+    if (camera_sub_)
+      topic = camera_sub_.getTopic();
+  }
+  status.add("image topic", topic);
+  status.add("tables' camera", reference_source_.empty() ? std::string("(none: ~range_table not set)") : reference_source_);
+  if (!refused.empty())
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, refused);
+  else if (!input)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no camera_info read yet");
+  else if (!reference_)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   "features in the camera's own pixels: no tables' camera to measure them in");
+  else
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK,
+                   *reference_ == input->intrinsics ? "the tables' camera"
+                                                    : "another camera than the tables': its features rescaled to theirs");
+  if (input)
+  {
+    const CameraIntrinsics& k = input->intrinsics;
+    status.add("camera fx, fy, cx, cy [px]", std::to_string(k.fx) + ", " + std::to_string(k.fy) + ", " +
+                                                 std::to_string(k.cx) + ", " + std::to_string(k.cy));
+    status.add("camera model", input->mode);
   }
 }
 
@@ -188,8 +263,7 @@ void RosFeatureExtractor::process(const sensor_msgs::ImageConstPtr& image, const
       result = features::invalidFeatures(refused_, reference_ ? *reference_ : CameraIntrinsics());
     }
   }
-  if (features_pub_.getNumSubscribers() > 0)
-    features_pub_.publish(toMsg(result, image->header));
+  publish(result, image->header);
   // The image is answered; a debug image that cannot be drawn (e.g. of an empty image) is only
   // logged, so that no second, contradicting features message follows.
   if (debug_pub_.getNumSubscribers() > 0 && !cv_image->image.empty())

@@ -18,7 +18,13 @@ RosFuzzyEstimator::RosFuzzyEstimator(ros::NodeHandle nh, ros::NodeHandle pnh)
   : nh_(std::move(nh)), pnh_(std::move(pnh)), name_(pnh_.getNamespace())
 {
   // A bad table at start-up is fatal: there is nothing older to fall back on.
-  tables_ = estimation::loadEstimatorTables(tablePaths());
+  table_paths_ = tablePaths();
+  tables_ = estimation::loadEstimatorTables(table_paths_);
+  const double min_rate = pnh_.param("diagnostic_min_rate", kDefaultDiagnosticMinRate);
+  features_in_ = &diagnostics_.addRate("features in", min_rate);
+  estimate_out_ = &diagnostics_.addRate("estimate out", min_rate);
+  diagnostics_.addStatus("tables", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { tablesStatus(s); });
+  diagnostics_.addStatus("estimate", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { estimateStatus(s); });
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<FuzzyEstimatorConfig>>(pnh_);
   reconfigure_->setCallback([this](FuzzyEstimatorConfig& c, uint32_t) {
     in_effect_(c, [this](const FuzzyEstimatorConfig& x) {
@@ -49,6 +55,7 @@ bool RosFuzzyEstimator::reload(std::string* message)
     auto fresh = estimation::loadEstimatorTables(paths);
     std::lock_guard<std::mutex> lock(mutex_);
     tables_ = fresh;
+    table_paths_ = paths;
     *message = "loaded " + paths.yaw + ", " + paths.pitch + ", " + paths.range;
     ROS_INFO_NAMED(name_, "%s", message->c_str());
     return true;
@@ -61,8 +68,34 @@ bool RosFuzzyEstimator::reload(std::string* message)
   }
 }
 
+void RosFuzzyEstimator::tablesStatus(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  std::shared_ptr<const estimation::EstimatorTables> tables;
+  estimation::EstimatorTablePaths paths;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    tables = tables_;
+    paths = table_paths_;
+  }
+  status.summary(diagnostic_msgs::DiagnosticStatus::OK, "rule tables loaded");
+  addTableProvenance(status, "yaw table", paths.yaw, tables->yaw.provenance);
+  addTableProvenance(status, "pitch table", paths.pitch, tables->pitch.provenance);
+  addTableProvenance(status, "range table", paths.range, tables->range.provenance);
+}
+
+void RosFuzzyEstimator::estimateStatus(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (last_valid_)
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "estimating");
+  else
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no estimate: " + last_reason_);
+  status.add("valid", last_valid_);
+}
+
 void RosFuzzyEstimator::featuresCb(const ImageFeatures& msg)
 {
+  features_in_->tick();
   std::shared_ptr<const estimation::EstimatorTables> tables;
   estimation::EstimatorParameters parameters;
   {
@@ -84,6 +117,12 @@ void RosFuzzyEstimator::featuresCb(const ImageFeatures& msg)
     ROS_ERROR_THROTTLE_NAMED(5.0, name_, "features at t = %.3f s: %s", msg.header.stamp.toSec(), e.what());
   }
   estimate_pub_.publish(toMsg(estimate, msg.header));
+  estimate_out_->tick();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_valid_ = estimate.valid;
+    last_reason_ = estimate.reason;
+  }
   if (!estimate.valid)
     return;
   const Eigen::Isometry3d square = estimation::objectPoseInCamera(estimate);

@@ -47,6 +47,11 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
   camera_info_ = cameraInfoFromIntrinsics(sim_->intrinsics(), sim_->lens());
   camera_info_.header.frame_id = "camera_optical_frame";
 
+  const double min_rate = pnh_.param("diagnostic_min_rate", kDefaultDiagnosticMinRate);
+  images_out_ = &diagnostics_.addRate("images out", min_rate);
+  commands_in_ = &diagnostics_.addRate("commands in", min_rate);
+  diagnostics_.addStatus("lockstep", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { lockstepStatus(s); });
+
   it_ = std::make_unique<image_transport::ImageTransport>(nh_);
   camera_pub_ = it_->advertiseCamera("camera/image_raw", 2);
   clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
@@ -258,6 +263,7 @@ void RosScaraSim::publishImage(const cv::Mat& image, const ros::Time& stamp)
   sensor_msgs::CameraInfo info = camera_info_;
   info.header = header;
   camera_pub_.publish(*cv_bridge::CvImage(header, "mono8", image).toImageMsg(), info);
+  images_out_->tick();
 }
 
 bool RosScaraSim::awaitCommand(const ros::Time& image_stamp)
@@ -268,14 +274,44 @@ bool RosScaraSim::awaitCommand(const ros::Time& image_stamp)
   const bool answered_before = lockstep_.answeredOnce();
   const sim::CommandLockstep::Wait wait =
       lockstep_.await(static_cast<std::int64_t>(image_stamp.toNSec()), command_timeout_, kConnectTimeout);
+  if (wait == sim::CommandLockstep::Wait::Answered)
+    ++images_answered_;
+  if (wait == sim::CommandLockstep::Wait::TimedOut && answered_before)
+    ++images_timed_out_;
   if (wait == sim::CommandLockstep::Wait::TimedOut && answered_before)
     ROS_WARN_THROTTLE_NAMED(5.0, name_, "no camera_motion answered the image of t = %.3f s within %.2f s",
                             image_stamp.toSec(), command_timeout_.load());
   return wait == sim::CommandLockstep::Wait::Answered;
 }
 
+void RosScaraSim::lockstepStatus(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  sim::CommandStatistics stats;
+  {
+    std::lock_guard<std::mutex> lock(sim_mutex_);
+    stats = sim_->commandStatistics();
+  }
+  const std::size_t timed_out = images_timed_out_;
+  status.add("images answered", images_answered_.load());
+  status.add("waits timed out", timed_out);
+  status.add("commands refused (NaN/inf)", stats.rejected_non_finite);
+  status.add("command timeout [s]", command_timeout_.load());
+  status.add("real time factor", real_time_factor_.load());
+  if (timed_out > reported_timed_out_)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   std::to_string(timed_out - reported_timed_out_) + " image(s) not answered within the command timeout");
+  else if (stats.rejected_non_finite > reported_refused_)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   std::to_string(stats.rejected_non_finite - reported_refused_) + " command(s) with NaN/inf refused");
+  else
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "no image waited out the command timeout");
+  reported_timed_out_ = timed_out;
+  reported_refused_ = stats.rejected_non_finite;
+}
+
 void RosScaraSim::command(const CameraIncrement& increment, const std_msgs::Header& header)
 {
+  commands_in_->tick();
   bool accepted;
   sim::CommandStatistics stats;
   {

@@ -56,6 +56,13 @@ RosServoController::RosServoController(ros::NodeHandle nh, ros::NodeHandle pnh)
     in_effect_(c, [this](const ServoControllerConfig& x) { configure(x); });
   });
 
+  const double min_rate = pnh_.param("diagnostic_min_rate", kDefaultDiagnosticMinRate);
+  features_in_ = &diagnostics_.addRate("features in", min_rate);
+  commands_out_ = &diagnostics_.addRate("camera_motion out", min_rate);
+  diagnostics_.addStatus("servo", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { servoStatus(s); });
+  diagnostics_.addStatus("tables", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { tablesStatus(s); });
+  last_state_.phase_name = "IDLE";
+
   motion_pub_ = nh_.advertise<CameraMotion>("camera_motion", 10);
   twist_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("camera_twist", 10);
   state_pub_ = nh_.advertise<ServoState>("servo_state", 10);
@@ -64,6 +71,7 @@ RosServoController::RosServoController(ros::NodeHandle nh, ros::NodeHandle pnh)
   reference_pub_ = nh_.advertise<ReferenceTrajectories>("reference_trajectories", 1, true);
   publishReferenceTrajectories();
   features_sub_ = nh_.subscribe<ImageFeatures>("features", 10, [this](const ImageFeatures::ConstPtr& m) {
+    features_in_->tick();
     std::lock_guard<std::mutex> lock(mutex_);
     last_features_ = ros::WallTime::now();
     const auto a = pairing_.addFirst(m);
@@ -343,6 +351,7 @@ void RosServoController::watchInputs()
 void RosServoController::publishCommand(const CameraIncrement& increment, const std_msgs::Header& header)
 {
   motion_pub_.publish(toMsg(increment, header));
+  commands_out_->tick();
   if (twist_pub_.getNumSubscribers() > 0)
     twist_pub_.publish(toTwistMsg(increment, header, session_->parameters().sample_period));
 }
@@ -372,10 +381,77 @@ void RosServoController::answer(const ImageFeatures& features, const PoseEstimat
   if (out.command.status.arrival_refused)
     ROS_WARN_THROTTLE_NAMED(5.0, name_, "not ARRIVED although the estimate is at T: the features say %s",
                             features.reason.c_str());
-  state_pub_.publish(toMsg(out.command.status, out.trial, out.f3_reference, header));
+  last_state_ = toMsg(out.command.status, out.trial, out.f3_reference, header);
+  last_features_reason_ = features.reason;
+  state_pub_.publish(last_state_);
   if (out.trial_ended && out.trajectory_sample)
     ROS_INFO_NAMED(name_, "learning trial %zu of class %zu done after %zu D->T samples; its network is updated",
                    out.trial, out.trajectory_sample->trajectory_class, out.trajectory_sample->t + 1);
+}
+
+void RosServoController::servoStatus(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  ServoState state;
+  std::string reason;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    state = last_state_;
+    reason = last_features_reason_;
+  }
+  if (state.phase == ServoState::LOST)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   "target lost, the robot stopped" + (reason.empty() ? std::string() : ": " + reason));
+  else if (!reason.empty() && (state.phase == ServoState::D_TO_T || state.phase == ServoState::ARRIVED))
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no arrival on these features: " + reason);
+  else
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, state.phase_name);
+  status.add("phase", state.phase_name);
+  status.add("trial", state.trial);
+  status.add("samples in phase", state.samples_in_phase);
+  status.add("F3 [px^2]", state.f3);
+  // The controller's own estimate: the truth is not known on a robot.
+  status.add("estimated distance to T [mm]", 1000.0 * state.position_error);
+}
+
+void RosServoController::tablesStatus(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  std::shared_ptr<const control::ServoTables> tables;
+  control::ServoParameters p;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    tables = session_->sharedTables();
+    p = session_->parameters();
+  }
+  addTableProvenance(status, "fmfnn", tables->paths.fmfnn, tables->fmfnn.provenance);
+  addTableProvenance(status, "trajectory library", tables->paths.trajectory_library, tables->trajectories.provenance);
+  addTableProvenance(status, "range table", tables->paths.range_table, tables->range.provenance);
+  status.add("law", control::toString(p.law));
+  // The robot model against the plant the networks were learnt on (issue 22): the tables fit
+  // the plant they were trained on.
+  const Plant learnt = control::recordedPlant(*tables);
+  std::vector<std::string> differences;
+  if (p.sample_period != learnt.visual_period)
+    differences.push_back("sample period " + std::to_string(p.sample_period) + " s, learnt on " +
+                          std::to_string(learnt.visual_period) + " s");
+  if (p.command_delay_samples != learnt.command_delay_samples)
+    differences.push_back("command delay " + std::to_string(p.command_delay_samples) + " samples, learnt on " +
+                          std::to_string(learnt.command_delay_samples));
+  if (p.lag_pole != learnt.lag_pole)
+    differences.push_back("lag pole " + std::to_string(p.lag_pole) + " 1/s, learnt on " +
+                          std::to_string(learnt.lag_pole) + " 1/s");
+  status.add("robot model: sample period [s]", p.sample_period);
+  status.add("robot model: command delay [samples]", p.command_delay_samples);
+  status.add("robot model: lag pole [1/s]", p.lag_pole);
+  if (differences.empty())
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "tables loaded; the robot model is the plant they were learnt on");
+  else
+  {
+    std::string text;
+    for (const std::string& d : differences)
+      text += (text.empty() ? "" : "; ") + d;
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   "the robot model is not the plant the tables were learnt on (retrain for this robot): " + text);
+  }
 }
 
 }  // namespace fuzzy_visual_servo

@@ -36,12 +36,22 @@ RosServoMarkers::RosServoMarkers(ros::NodeHandle nh, ros::NodeHandle pnh)
   });
   listener_ = std::make_unique<tf2_ros::TransformListener>(buffer_);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("servo_markers", 2);
+  states_in_ = &diagnostics_.addRate("servo_state in", pnh_.param("diagnostic_min_rate", kDefaultDiagnosticMinRate));
+  diagnostics_.addStatus("tf", [this](diagnostic_updater::DiagnosticStatusWrapper& s) {
+    s.add("frames", world_frame_ + " -> " + camera_frame_);
+    if (camera_in_tf_now_)
+      s.summary(diagnostic_msgs::DiagnosticStatus::OK, "the camera is in TF");
+    else
+      s.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no " + world_frame_ + " -> " + camera_frame_ +
+                                                             " in TF at the last servo_state: no path drawn");
+  });
   state_sub_ = nh_.subscribe<ServoState>("servo_state", 10, [this](const ServoState::ConstPtr& m) { stateCb(*m); });
   // The estimated square's frame (object_estimate) is the FuzzyEstimator's TF (issue 24).
 }
 
 void RosServoMarkers::stateCb(const ServoState& state)
 {
+  states_in_->tick();
   std::optional<Eigen::Vector3d> camera;
   try
   {
@@ -64,6 +74,7 @@ void RosServoMarkers::stateCb(const ServoState& state)
       ROS_DEBUG_THROTTLE_NAMED(5.0, name_, "servo_markers: waiting for %s -> %s in TF: %s", world_frame_.c_str(),
                                camera_frame_.c_str(), e.what());
   }
+  camera_in_tf_now_ = camera.has_value();
   // A new trial starts a new path and forgets D.
   if (state.phase == ServoState::A_TO_D && last_phase_ != ServoState::A_TO_D && last_phase_ != ServoState::LOST)
   {

@@ -12,6 +12,7 @@
 #include <sensor_msgs/CameraInfo.h>
 
 #include "fuzzy_visual_servo/ros/camera_input.h"
+#include "fuzzy_visual_servo/ros/nodelet_diagnostics.h"
 #include "fuzzy_visual_servo/ros/reconfigure.h"
 #include "fuzzy_visual_servo/FeatureExtractorConfig.h"
 #include "fuzzy_visual_servo/features/feature_extractor.h"
@@ -39,9 +40,20 @@ private:
   void imageCb(const sensor_msgs::ImageConstPtr& image, const sensor_msgs::CameraInfoConstPtr& info);
   /// @throws for an image or camera_info that cannot be read
   void process(const sensor_msgs::ImageConstPtr& image, const sensor_msgs::CameraInfoConstPtr& info);
+  /// The answer to an image on features, and what the diagnostics report of it.
+  void publish(const features::QuadFeatures& features, const std_msgs::Header& header);
+  /// The diagnostics' statuses: the last answer, and the camera against the tables'.
+  void featuresStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
+  void cameraStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   ros::NodeHandle nh_, pnh_;
   std::string name_;  ///< for the log
+  /// /diagnostics: the images' and features' rates, the last answer, the camera.
+  NodeletDiagnostics diagnostics_{ nh_, pnh_ };
+  diagnostic_updater::FrequencyStatus* images_in_ = nullptr;
+  diagnostic_updater::FrequencyStatus* features_out_ = nullptr;
+  std::mutex answer_mutex_;
+  features::QuadFeatures last_answer_;  ///< the last features published; none yet: not valid, no reason
   std::unique_ptr<image_transport::ImageTransport> it_;
   /// What reconfigure_ reports is what is in effect: a refused configuration is written back.
   ReconfigureInEffect<FeatureExtractorConfig> in_effect_{ name_ };

@@ -9,6 +9,7 @@
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include "fuzzy_visual_servo/ros/nodelet_diagnostics.h"
 #include "fuzzy_visual_servo/ros/reconfigure.h"
 #include "fuzzy_visual_servo/FuzzyEstimatorConfig.h"
 #include "fuzzy_visual_servo/ImageFeatures.h"
@@ -31,11 +32,21 @@ private:
   estimation::EstimatorTablePaths tablePaths() const;
   bool reload(std::string* message);
   void featuresCb(const ImageFeatures& msg);
+  /// The diagnostics' statuses: the tables in use and where they came from, the last estimate.
+  void tablesStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
+  void estimateStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   ros::NodeHandle nh_, pnh_;
   std::string name_;  ///< for the log
+  /// /diagnostics: the features' and estimates' rates, the tables, the last estimate.
+  NodeletDiagnostics diagnostics_{ nh_, pnh_ };
+  diagnostic_updater::FrequencyStatus* features_in_ = nullptr;
+  diagnostic_updater::FrequencyStatus* estimate_out_ = nullptr;
   std::mutex mutex_;
   std::shared_ptr<const estimation::EstimatorTables> tables_;
+  estimation::EstimatorTablePaths table_paths_;  ///< the files tables_ came from
+  bool last_valid_ = false;                       ///< of the last estimate published
+  std::string last_reason_ = "no features answered yet";
   FuzzyEstimatorConfig config_;
   /// What reconfigure_ reports is what is in effect: a refused configuration is written back.
   ReconfigureInEffect<FuzzyEstimatorConfig> in_effect_{ name_ };

@@ -14,6 +14,7 @@
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include "fuzzy_visual_servo/ros/nodelet_diagnostics.h"
 #include "fuzzy_visual_servo/ros/reconfigure.h"
 #include "fuzzy_visual_servo/CameraMotion.h"
 #include "fuzzy_visual_servo/LinearMove.h"
@@ -66,8 +67,18 @@ private:
   /// The ROS time of sim time t of the current run; called with sim_mutex_ held.
   ros::Time rosTime(double t) const { return epoch_ + ros::Duration(t); }
 
+  /// The diagnostics' status of the lockstep: images answered, waits that timed out, commands
+  /// refused since the last update.
+  void lockstepStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
+
   ros::NodeHandle nh_, pnh_;
   std::string name_;  ///< for the log
+  /// /diagnostics: the images' and commands' rates, the lockstep.
+  NodeletDiagnostics diagnostics_{ nh_, pnh_ };
+  diagnostic_updater::FrequencyStatus* images_out_ = nullptr;
+  diagnostic_updater::FrequencyStatus* commands_in_ = nullptr;
+  std::atomic<std::size_t> images_answered_{ 0 }, images_timed_out_{ 0 };
+  std::size_t reported_timed_out_ = 0, reported_refused_ = 0;  ///< at the last lockstepStatus()
   std::unique_ptr<sim::ScaraSimulator> sim_;
   sim::CameraFaults faults_;  ///< between the renderer and camera/image_raw; under sim_mutex_
   std::mutex sim_mutex_;

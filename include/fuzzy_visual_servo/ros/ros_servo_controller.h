@@ -10,6 +10,8 @@
 #include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
 
+#include "fuzzy_visual_servo/ServoState.h"
+#include "fuzzy_visual_servo/ros/nodelet_diagnostics.h"
 #include "fuzzy_visual_servo/ros/reconfigure.h"
 #include "fuzzy_visual_servo/ImageFeatures.h"
 #include "fuzzy_visual_servo/PoseEstimate.h"
@@ -58,10 +60,21 @@ private:
   template <class Arrival>
   void arrived(const Arrival& a, const char* topic);
 
+  /// The diagnostics' statuses: the servo's phase (a lost target warns), and the tables with
+  /// the robot model against the plant they were learnt on. Called with mutex_ not held.
+  void servoStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
+  void tablesStatus(diagnostic_updater::DiagnosticStatusWrapper& status);
+
   ros::NodeHandle nh_, pnh_;
   std::string name_;  ///< for the log
+  /// /diagnostics: the features' and commands' rates, the servo, the tables.
+  NodeletDiagnostics diagnostics_{ nh_, pnh_ };
+  diagnostic_updater::FrequencyStatus* features_in_ = nullptr;
+  diagnostic_updater::FrequencyStatus* commands_out_ = nullptr;
   std::mutex mutex_;
   std::unique_ptr<control::ServoSession> session_;  ///< swapped under mutex_
+  ServoState last_state_;            ///< the last servo_state published (phase IDLE before any)
+  std::string last_features_reason_;  ///< the reason its features carried
   ExactStampPairing<ImageFeatures, PoseEstimate> pairing_;
 
   /// What reconfigure_ reports is what is in effect: a refused configuration is written back.

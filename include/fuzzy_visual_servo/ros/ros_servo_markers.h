@@ -2,6 +2,7 @@
 #define FUZZY_VISUAL_SERVO_ROS_ROS_SERVO_MARKERS_H
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -15,6 +16,7 @@
 #include <sensor_msgs/CameraInfo.h>
 #include <visualization_msgs/Marker.h>
 
+#include "fuzzy_visual_servo/ros/nodelet_diagnostics.h"
 #include "fuzzy_visual_servo/ServoState.h"
 
 namespace fuzzy_visual_servo
@@ -39,6 +41,10 @@ private:
 
   ros::NodeHandle nh_, pnh_;
   std::string name_;  ///< for the log
+  /// /diagnostics: the servo_state rate, and whether the camera is in TF.
+  NodeletDiagnostics diagnostics_{ nh_, pnh_ };
+  diagnostic_updater::FrequencyStatus* states_in_ = nullptr;
+  std::atomic<bool> camera_in_tf_now_{ false };  ///< at the last servo_state
   std::string world_frame_, object_frame_, camera_frame_;
   double target_distance_ = 0.247, object_side_ = 0.04;
   std::size_t max_path_points_ = 4000;
