@@ -387,6 +387,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/demo_servo_other_camera.test DEPENDENCIES test_servo_demo)
   # ... and with the loop closed through geometry_msgs/TwistStamped (issue 24).
   add_rostest(test/ros/demo_servo_twist.test DEPENDENCIES test_servo_demo)
+  # ... with the twist in the tool frame through TF (issue 24, item 2).
+  add_rostest(test/ros/demo_servo_twist_tool.test DEPENDENCIES test_servo_demo)
   # /diagnostics of every nodelet, and a lost target in them (issue 24, item 4).
   fvs_rostest(test_diagnostics test/ros/diagnostics.test test/ros/test_diagnostics.cpp)
   # ... and the whole demo.launch inside a namespace (issue 24, item 5).

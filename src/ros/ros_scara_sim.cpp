@@ -15,6 +15,7 @@
 
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 #include "fuzzy_visual_servo/ros/parameters.h"
+#include "fuzzy_visual_servo/ros/twist_frames.h"
 
 namespace fuzzy_visual_servo
 {
@@ -67,10 +68,22 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
     motion_sub_ = nh_.subscribe<CameraMotion>("camera_motion", 10,
                                               [this](const CameraMotion::ConstPtr& m) { command(fromMsg(*m), m->header); });
   else if (interface == "camera_twist")
+  {
+    tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh_);
     motion_sub_ = nh_.subscribe<geometry_msgs::TwistStamped>(
         "camera_twist", 10, [this](const geometry_msgs::TwistStamped::ConstPtr& m) {
-          command(fromTwistMsg(*m, sim_->scenario().timing.visual_period), m->header);
+          const CameraIncrement twist = fromTwistMsg(*m, sim_->scenario().timing.visual_period);
+          const std::string& camera = camera_info_.header.frame_id;
+          const std::string& frame = m->header.frame_id.empty() ? camera : m->header.frame_id;
+          std::string why;
+          const std::optional<CameraIncrement> in_camera = incrementInFrame(*tf_buffer_, twist, frame, camera, &why);
+          if (!in_camera)
+            ROS_ERROR_THROTTLE_NAMED(5.0, name_, "camera_twist in %s: %s; the robot holds still", frame.c_str(),
+                                     why.c_str());
+          command(in_camera ? *in_camera : CameraIncrement(), m->header);
         });
+  }
   else
     throw std::invalid_argument(pnh_.resolveName("command_interface") + ": '" + interface +
                                 "' is neither camera_motion nor camera_twist");

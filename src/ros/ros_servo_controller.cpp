@@ -16,6 +16,7 @@
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 #include "fuzzy_visual_servo/ros/parameters.h"
 #include "fuzzy_visual_servo/ros/reload_service.h"
+#include "fuzzy_visual_servo/ros/twist_frames.h"
 
 namespace fuzzy_visual_servo
 {
@@ -65,6 +66,12 @@ RosServoController::RosServoController(ros::NodeHandle nh, ros::NodeHandle pnh)
 
   motion_pub_ = nh_.advertise<CameraMotion>("camera_motion", 10);
   twist_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("camera_twist", 10);
+  twist_frame_ = pnh_.param<std::string>("twist_frame", "");
+  if (!twist_frame_.empty())
+  {
+    tf_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh_);
+  }
   state_pub_ = nh_.advertise<ServoState>("servo_state", 10);
   sample_pub_ = nh_.advertise<FeatureTrajectorySample>("trajectory_samples", 100);
   // Latched, so that a bag recorded at any time holds the desired trajectories retraining needs.
@@ -352,8 +359,22 @@ void RosServoController::publishCommand(const CameraIncrement& increment, const 
 {
   motion_pub_.publish(toMsg(increment, header));
   commands_out_->tick();
-  if (twist_pub_.getNumSubscribers() > 0)
-    twist_pub_.publish(toTwistMsg(increment, header, session_->parameters().sample_period));
+  if (twist_pub_.getNumSubscribers() == 0)
+    return;
+  const double period = session_->parameters().sample_period;
+  if (twist_frame_.empty() || twist_frame_ == header.frame_id)
+  {
+    twist_pub_.publish(toTwistMsg(increment, header, period));
+    return;
+  }
+  // The same motion in the tool frame; without the link in TF the robot is commanded to stay.
+  std::string why;
+  const std::optional<CameraIncrement> in_frame = incrementInFrame(*tf_, increment, header.frame_id, twist_frame_, &why);
+  if (!in_frame)
+    ROS_ERROR_THROTTLE_NAMED(5.0, name_, "camera_twist in %s: %s; zero commanded", twist_frame_.c_str(), why.c_str());
+  std_msgs::Header in_header = header;
+  in_header.frame_id = twist_frame_;
+  twist_pub_.publish(toTwistMsg(in_frame ? *in_frame : CameraIncrement(), in_header, period));
 }
 
 void RosServoController::answer(const ImageFeatures& features, const PoseEstimate& estimate)

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "fuzzy_visual_servo/common/camera_increment.h"
 #include "fuzzy_visual_servo/control/law_file.h"
 #include "fuzzy_visual_servo/control/servo_controller.h"
 #include "fuzzy_visual_servo/control/trajectory_sample_recorder.h"
@@ -480,3 +481,45 @@ TEST(ControlParameters, GainOutsideTheUnitIntervalIsRefused)
 }
 
 }  // namespace
+
+namespace
+{
+Eigen::Isometry3d randomPose(std::mt19937& rng)
+{
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+  pose.translation() = 0.2 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+  return pose;
+}
+}  // namespace
+
+// The camera's command in a tool frame (a robot driver's): what F's origin moves is the rigid
+// body's point velocity there, and the map back to the camera frame undoes it.
+TEST(CameraIncrementInAnotherFrame, IsThePointVelocityOfTheFramesOriginAndMapsBackExactly)
+{
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.01, 0.01);
+  for (int k = 0; k < 200; ++k)
+  {
+    const Eigen::Isometry3d camera_in_frame = randomPose(rng);
+    fvs::CameraIncrement c;
+    c.translation = Eigen::Vector3d(u(rng), u(rng), u(rng));
+    c.rotation = 10.0 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const fvs::CameraIncrement f = fvs::expressedIn(c, camera_in_frame);
+    // F's origin in camera coordinates moves by v + w x q; the same in F's axes.
+    const Eigen::Vector3d q = camera_in_frame.inverse().translation();
+    EXPECT_LT((f.translation - camera_in_frame.linear() * (c.translation + c.rotation.cross(q))).norm(), 1e-15);
+    EXPECT_LT((f.rotation - camera_in_frame.linear() * c.rotation).norm(), 1e-15);
+    const fvs::CameraIncrement back = fvs::expressedIn(f, camera_in_frame.inverse());
+    EXPECT_LT((back.translation - c.translation).norm(), 1e-15);
+    EXPECT_LT((back.rotation - c.rotation).norm(), 1e-15);
+  }
+  // The camera frame itself: nothing changes.
+  fvs::CameraIncrement c;
+  c.translation = Eigen::Vector3d(0.01, -0.002, 0.003);
+  c.rotation = Eigen::Vector3d(0.0, 0.05, 0.0);
+  const fvs::CameraIncrement same = fvs::expressedIn(c, Eigen::Isometry3d::Identity());
+  EXPECT_EQ(same.translation, c.translation);
+  EXPECT_EQ(same.rotation, c.rotation);
+}

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <geometry_msgs/TwistStamped.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
@@ -45,6 +46,11 @@ protected:
     options.max_samples = ex::ServoRunOptions().max_samples;
     options.settle_samples = ex::ServoRunOptions().settle_samples;
     options.wall_timeout = kWallTimeout;
+    // With ~twist_frame: every camera_twist of the run, to check its frame.
+    ros::Subscriber twist_sub;
+    if (pnh.getParam("twist_frame", twist_frame_))
+      twist_sub = ros::NodeHandle().subscribe<geometry_msgs::TwistStamped>(
+          "camera_twist", 1000, [&twists = twists_](const geometry_msgs::TwistStamped::ConstPtr& m) { twists.push_back(*m); });
     fvs::RosServoRunner ros_runner(ros::NodeHandle(), scenario_, options);
     ros_failure_ = ros_runner.waitForPipeline();
     if (ros_failure_.empty())
@@ -75,6 +81,8 @@ protected:
   static std::string ros_failure_;
   static std::optional<ex::ServoMetrics> ros_metrics_;
   static ex::ServoRun headless_;
+  static std::string twist_frame_;
+  static std::vector<geometry_msgs::TwistStamped> twists_;
 };
 
 fvs::sim::Scenario ServoDemo::scenario_;
@@ -84,6 +92,24 @@ std::vector<ex::ServoSample> ServoDemo::ros_samples_;
 std::string ServoDemo::ros_failure_;
 std::optional<ex::ServoMetrics> ServoDemo::ros_metrics_;
 ex::ServoRun ServoDemo::headless_;
+std::string ServoDemo::twist_frame_;
+std::vector<geometry_msgs::TwistStamped> ServoDemo::twists_;
+
+// With ~twist_frame (demo_servo_twist_tool.test): the commands went out in that frame, and the
+// run is still the headless one (the tests below), so the simulator read them back exactly.
+TEST_F(ServoDemo, TheTwistsAreInTheFrameAsked)
+{
+  if (twist_frame_.empty())
+    GTEST_SKIP() << "no ~twist_frame";
+  ASSERT_FALSE(twists_.empty()) << "no camera_twist heard";
+  std::size_t moving = 0;
+  for (const geometry_msgs::TwistStamped& t : twists_)
+  {
+    EXPECT_EQ(t.header.frame_id, twist_frame_);
+    moving += std::abs(t.twist.linear.x) + std::abs(t.twist.linear.y) + std::abs(t.twist.linear.z) > 0.0;
+  }
+  EXPECT_GT(moving, 10u) << "the twists in " << twist_frame_ << " commanded no motion";
+}
 
 TEST_F(ServoDemo, RosPipelineArrivesAtTFromA1WithinTolerance)
 {

@@ -2,6 +2,7 @@
 #define FUZZY_VISUAL_SERVO_COMMON_CAMERA_INCREMENT_H
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace fuzzy_visual_servo
 {
@@ -19,6 +20,19 @@ struct CameraIncrement
 
   bool allFinite() const { return translation.allFinite() && rotation.allFinite(); }
 };
+
+/// The same motion of the camera's rigid body expressed in another frame F (a robot's tool
+/// frame, which a driver moves): `camera_in_frame` is the camera's pose in F. An increment is a
+/// twist held over one period, so the map is the twist's: rotation R w, translation R v + p x (R w)
+/// (what F's origin moves). The map back is the same with camera_in_frame.inverse(), exactly
+/// (to rounding): a driver of F executes what the camera frame's command meant.
+inline CameraIncrement expressedIn(const CameraIncrement& camera, const Eigen::Isometry3d& camera_in_frame)
+{
+  CameraIncrement f;
+  f.rotation = camera_in_frame.linear() * camera.rotation;
+  f.translation = camera_in_frame.linear() * camera.translation + camera_in_frame.translation().cross(f.rotation);
+  return f;
+}
 
 }  // namespace fuzzy_visual_servo
 

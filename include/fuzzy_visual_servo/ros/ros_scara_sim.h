@@ -11,7 +11,9 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
+#include <tf2_ros/buffer.h>
 #include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "fuzzy_visual_servo/ros/nodelet_diagnostics.h"
@@ -103,6 +105,10 @@ private:
   ros::Subscriber motion_sub_;
   ros::ServiceServer reset_srv_, move_srv_, object_srv_, pause_srv_, unpause_srv_;
   tf2_ros::TransformBroadcaster tf_;
+  /// With ~command_interface camera_twist: a twist in a frame other than the camera's (the tool
+  /// frame a driver moves) is read back to the camera through TF.
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
   /// What reconfigure_ reports is what is in effect: a refused configuration is written back.
   ReconfigureInEffect<ScaraSimConfig> in_effect_{ name_ };

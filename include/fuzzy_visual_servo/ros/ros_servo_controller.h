@@ -9,6 +9,8 @@
 
 #include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 
 #include "fuzzy_visual_servo/ServoState.h"
 #include "fuzzy_visual_servo/ros/nodelet_diagnostics.h"
@@ -81,8 +83,14 @@ private:
   ReconfigureInEffect<ServoControllerConfig> in_effect_{ name_ };
   std::unique_ptr<dynamic_reconfigure::Server<ServoControllerConfig>> reconfigure_;
   ros::Publisher motion_pub_, twist_pub_, state_pub_, sample_pub_, reference_pub_;
-  /// Publishes the command on camera_motion and, as geometry_msgs/TwistStamped, on camera_twist.
+  /// Publishes the command on camera_motion and, as geometry_msgs/TwistStamped, on camera_twist
+  /// (in ~twist_frame).
   void publishCommand(const CameraIncrement& increment, const std_msgs::Header& header);
+  /// ~twist_frame: the frame camera_twist is expressed in, e.g. the robot's tool frame; empty:
+  /// the image's (camera) frame. Another frame is looked up in TF (tf_), rigidly on the camera.
+  std::string twist_frame_;
+  std::unique_ptr<tf2_ros::Buffer> tf_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   ros::Subscriber features_sub_, estimate_sub_;
   ros::ServiceServer start_srv_, stop_srv_, save_srv_;
   /// ~reload_tables, served on its own thread: reading the files never delays an image.
