@@ -40,10 +40,10 @@ RosFeatureExtractor::RosFeatureExtractor(ros::NodeHandle nh, ros::NodeHandle pnh
   diagnostics_.addStatus("features", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { featuresStatus(s); });
   diagnostics_.addStatus("camera", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { cameraStatus(s); });
   it_ = std::make_unique<image_transport::ImageTransport>(nh_);
-  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<FeatureExtractorConfig>>(pnh_);
-  reconfigure_->setCallback([this](FeatureExtractorConfig& c, uint32_t) {
-    in_effect_(c, [this](const FeatureExtractorConfig& x) { configure(x); });
-  });
+  reconfigure_ = std::make_unique<ReconfigureServer<FeatureExtractorConfig>>(
+      pnh_, [this](FeatureExtractorConfig& c, uint32_t) {
+        in_effect_(c, [this](const FeatureExtractorConfig& x) { configure(x); });
+      });
 
   std::lock_guard<std::mutex> lock(connect_mutex_);
   const auto connect = [this] { connectCb(); };

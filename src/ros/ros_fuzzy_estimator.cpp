@@ -25,13 +25,13 @@ RosFuzzyEstimator::RosFuzzyEstimator(ros::NodeHandle nh, ros::NodeHandle pnh)
   estimate_out_ = &diagnostics_.addRate("estimate out", min_rate);
   diagnostics_.addStatus("tables", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { tablesStatus(s); });
   diagnostics_.addStatus("estimate", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { estimateStatus(s); });
-  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<FuzzyEstimatorConfig>>(pnh_);
-  reconfigure_->setCallback([this](FuzzyEstimatorConfig& c, uint32_t) {
-    in_effect_(c, [this](const FuzzyEstimatorConfig& x) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      config_ = x;
-    });
-  });
+  reconfigure_ = std::make_unique<ReconfigureServer<FuzzyEstimatorConfig>>(
+      pnh_, [this](FuzzyEstimatorConfig& c, uint32_t) {
+        in_effect_(c, [this](const FuzzyEstimatorConfig& x) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          config_ = x;
+        });
+      });
   estimate_pub_ = nh_.advertise<PoseEstimate>("estimate", 10);
   // The estimate in the standard types too: the square's pose in the camera's optical frame.
   pose_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("estimate_pose", 10);

@@ -110,9 +110,8 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
       });
   pause_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &pause_queue_);
   pause_spinner_->start();
-  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<ScaraSimConfig>>(pnh_);
-  reconfigure_->setCallback(
-      [this](ScaraSimConfig& c, uint32_t) { in_effect_(c, [this](const ScaraSimConfig& x) { configure(x); }); });
+  reconfigure_ = std::make_unique<ReconfigureServer<ScaraSimConfig>>(
+      pnh_, [this](ScaraSimConfig& c, uint32_t) { in_effect_(c, [this](const ScaraSimConfig& x) { configure(x); }); });
 
   geometry_msgs::TransformStamped base;
   base.header.frame_id = "world";

@@ -52,10 +52,10 @@ RosServoController::RosServoController(ros::NodeHandle nh, ros::NodeHandle pnh)
 {
   image_age_from_stamp_ = pnh_.param("image_age_from_stamp", image_age_from_stamp_);
   session_ = makeSession(control::ServoParameters(), 0);
-  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<ServoControllerConfig>>(pnh_);
-  reconfigure_->setCallback([this](ServoControllerConfig& c, uint32_t) {
-    in_effect_(c, [this](const ServoControllerConfig& x) { configure(x); });
-  });
+  reconfigure_ = std::make_unique<ReconfigureServer<ServoControllerConfig>>(
+      pnh_, [this](ServoControllerConfig& c, uint32_t) {
+        in_effect_(c, [this](const ServoControllerConfig& x) { configure(x); });
+      });
 
   const double min_rate = pnh_.param("diagnostic_min_rate", kDefaultDiagnosticMinRate);
   features_in_ = &diagnostics_.addRate("features in", min_rate);

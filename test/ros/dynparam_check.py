@@ -167,6 +167,34 @@ class Dynparam(unittest.TestCase):
                 checked += 1
         self.assertGreaterEqual(checked, 15)
 
+    def test_an_out_of_range_value_is_clamped_and_said_so(self):
+        """Issue 24: `dynparam set` of threshold_value 999 or min_area -5 was clamped without a
+        word. Now the value in effect is the range's bound, and the nodelet's warning on
+        /rosout names the parameter, the value asked, the range and the value in effect, once."""
+        from rosgraph_msgs.msg import Log
+        heard = []
+        sub = rospy.Subscriber("/rosout", Log, lambda m: heard.append(m) if "clamped" in m.msg else None)
+        time.sleep(1.0)  # the subscription connected to every publisher of /rosout
+        try:
+            for name, value, bound in (("threshold_value", 999, 255), ("min_area", -5, 1.0)):
+                before = len(heard)
+                dynparam("/feature_extractor", name, value)
+                got = subprocess.run(["rosrun", "dynamic_reconfigure", "dynparam", "get", "/feature_extractor"],
+                                     capture_output=True, text=True, timeout=60,
+                                     env=dict(os.environ, PATH="/usr/bin:" + os.environ.get("PATH", "")))
+                self.assertIn("'%s': %r" % (name, bound), got.stdout, got.stdout)
+                deadline = time.time() + 10.0
+                while len(heard) == before and time.time() < deadline:
+                    time.sleep(0.05)
+                said = [m.msg for m in heard[before:]]
+                self.assertEqual(len(said), 1, "%s %s: %r" % (name, value, said))
+                self.assertIn("%s %s is outside" % (name, value), said[0])
+                self.assertIn("clamped to %s" % (bound if isinstance(bound, int) else "%g" % bound), said[0])
+        finally:
+            sub.unregister()
+            dynparam("/feature_extractor", "threshold_value", 128)
+            dynparam("/feature_extractor", "min_area", 100.0)
+
 
 def _point(xyz):
     from geometry_msgs.msg import Point

@@ -6,7 +6,6 @@
 #include <optional>
 #include <string>
 
-#include <dynamic_reconfigure/server.h>
 #include <image_transport/image_transport.h>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -57,7 +56,7 @@ private:
   std::unique_ptr<image_transport::ImageTransport> it_;
   /// What reconfigure_ reports is what is in effect: a refused configuration is written back.
   ReconfigureInEffect<FeatureExtractorConfig> in_effect_{ name_ };
-  std::unique_ptr<dynamic_reconfigure::Server<FeatureExtractorConfig>> reconfigure_;
+  std::unique_ptr<ReconfigureServer<FeatureExtractorConfig>> reconfigure_;
   std::mutex connect_mutex_, config_mutex_;
   features::QuadDetectorConfig detector_config_;
   bool track_roi_ = true;

@@ -5,7 +5,6 @@
 #include <mutex>
 #include <string>
 
-#include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
 
@@ -50,7 +49,7 @@ private:
   FuzzyEstimatorConfig config_;
   /// What reconfigure_ reports is what is in effect: a refused configuration is written back.
   ReconfigureInEffect<FuzzyEstimatorConfig> in_effect_{ name_ };
-  std::unique_ptr<dynamic_reconfigure::Server<FuzzyEstimatorConfig>> reconfigure_;
+  std::unique_ptr<ReconfigureServer<FuzzyEstimatorConfig>> reconfigure_;
   ros::Publisher estimate_pub_, pose_pub_;
   tf2_ros::TransformBroadcaster broadcaster_;
   std::string estimate_frame_;  ///< ~estimate_frame: the TF child frame of the estimated square; empty: no TF

@@ -6,7 +6,6 @@
 #include <mutex>
 #include <thread>
 
-#include <dynamic_reconfigure/server.h>
 #include <image_transport/image_transport.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
@@ -112,7 +111,7 @@ private:
   tf2_ros::StaticTransformBroadcaster static_tf_;
   /// What reconfigure_ reports is what is in effect: a refused configuration is written back.
   ReconfigureInEffect<ScaraSimConfig> in_effect_{ name_ };
-  std::unique_ptr<dynamic_reconfigure::Server<ScaraSimConfig>> reconfigure_;
+  std::unique_ptr<ReconfigureServer<ScaraSimConfig>> reconfigure_;
 };
 
 }  // namespace fuzzy_visual_servo

@@ -7,7 +7,6 @@
 #include <set>
 #include <string>
 
-#include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -81,7 +80,7 @@ private:
 
   /// What reconfigure_ reports is what is in effect: a refused configuration is written back.
   ReconfigureInEffect<ServoControllerConfig> in_effect_{ name_ };
-  std::unique_ptr<dynamic_reconfigure::Server<ServoControllerConfig>> reconfigure_;
+  std::unique_ptr<ReconfigureServer<ServoControllerConfig>> reconfigure_;
   ros::Publisher motion_pub_, twist_pub_, state_pub_, sample_pub_, reference_pub_;
   /// Publishes the command on camera_motion and, as geometry_msgs/TwistStamped, on camera_twist
   /// (in ~twist_frame).
