@@ -5,6 +5,7 @@
 // folder (the benchmarks, the tests) answers --help without a master too. And the package's
 // folder holds no file-system loop (rosrun's find printed one twice per call).
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -143,4 +144,34 @@ TEST(ToolUsage, AnOptionGivenTwiceIsRefusedUnlessItLists)
   // the missing files).
   const auto starts = run("retrain", "--bag a.bag --bag b.bag --table t.yaml --out o.yaml");
   EXPECT_EQ(starts.output.find("given twice"), std::string::npos) << starts.output;
+}
+
+// Issue 26, item 5: with the file size limit of a full disk, each tool that writes a file
+// exits 1 naming it and leaves nothing new behind (experiment and calibrate have their own
+// tests beside their other outputs: test_experiments, test_estimation_sim).
+TEST(ToolUsage, AFullDiskEndsInAnErrorAndLeavesNothingBehind)
+{
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("fvs_full_disk_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string package = PACKAGE_DIR;
+  const std::vector<std::pair<std::string, std::string>> writers = {
+    { "retrain", "--bag " + package + "/test/data/retrain_playback.bag --table " + package +
+                     "/config/rules/fmfnn.yaml --trajectories " + package +
+                     "/test/data/retrain_playback/trajectories.yaml --out " + (dir / "new.yaml").string() },
+    { "make_retrain_playback_bag", "--out-dir " + (dir / "playback" / "deeper").string() + " --rules-dir " + package +
+                                       "/config/rules --scenario " + package + "/config/scenario_paper.yaml --urdf " +
+                                       package + "/urdf/scara.urdf" },
+  };
+  for (const auto& [tool, arguments] : writers)
+  {
+    // 1 KiB: neither the table (3 KiB) nor the bag (tens of KiB) fits.
+    const auto r = fuzzy_visual_servo::test_support::runCommand("bash -c \"trap '' XFSZ; ulimit -f 1; exec " +
+                                                                std::string(TOOL_DIR) + "/" + tool + " " + arguments +
+                                                                "\"");
+    EXPECT_EQ(r.status, 1) << tool << "\n" << r.output;
+    EXPECT_NE(r.output.find(dir.string()), std::string::npos) << tool << " does not name the file\n" << r.output;
+    EXPECT_TRUE(fs::is_empty(dir)) << tool << " left something in " << dir;
+  }
+  fs::remove_all(dir);
 }

@@ -15,6 +15,9 @@
 // config/rules/ beside it.
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "fuzzy_visual_servo/control/law_file.h"
 #include "fuzzy_visual_servo/control/servo_session.h"
@@ -63,15 +66,17 @@ int main(int argc, char** argv)
     const Eigen::Vector3d start =
         o.has("--start") ? fvs::tools::parsePoint("--start", o.get("--start", "")) : scenario.points.test_starts.at(0);
 
+    // The run on the tables as read now; the copies in the snapshot are written byte for byte
+    // after the bag, so that a failure anywhere leaves nothing of this run behind (issue 26).
     const fs::path snapshot = out_dir / "retrain_playback";
-    fs::create_directories(snapshot);
+    std::map<std::string, std::string> texts;
     for (const char* table : kTables)
-      fvs::io::writeFileAtomically((snapshot / table).string(), fvs::io::readTextFile((rules_dir / table).string()));
+      texts[table] = fvs::io::readTextFile((rules_dir / table).string());
     const auto estimator_tables =
-        fvs::estimation::loadEstimatorTables(fvs::estimation::EstimatorTablePaths::inDirectory(snapshot.string()));
-    const auto tables = fvs::control::loadServoTables({ (snapshot / "fmfnn.yaml").string(),
-                                                        (snapshot / "trajectories.yaml").string(),
-                                                        (snapshot / "range.yaml").string() });
+        fvs::estimation::loadEstimatorTables(fvs::estimation::EstimatorTablePaths::inDirectory(rules_dir.string()));
+    const auto tables = fvs::control::loadServoTables({ (rules_dir / "fmfnn.yaml").string(),
+                                                        (rules_dir / "trajectories.yaml").string(),
+                                                        (rules_dir / "range.yaml").string() });
     fvs::experiments::ExperimentRig rig(scenario, o.path("--urdf", "urdf/scara.urdf"), estimator_tables);
     // The ServoController nodelet's defaults: F3^D of the full-speed class, the library's
     // sampling period, the scenario's limits (config/servo_controller.yaml), the default law's
@@ -90,11 +95,48 @@ int main(int argc, char** argv)
       throw std::runtime_error("the servo from the start has not arrived after " + std::to_string(max_samples) +
                                " visual samples");
 
+    // What this run makes, removed again should any of it fail: the folders it creates, the
+    // bag and the snapshot's files it adds (a file that was there and was replaced, with
+    // --force, stays replaced).
+    std::vector<fs::path> made;
+    const auto makeFolder = [&made](const fs::path& folder) {
+      std::vector<fs::path> missing;
+      for (fs::path f = folder; !f.empty() && !fs::exists(f); f = f.parent_path())
+        missing.push_back(f);
+      fs::create_directories(folder);
+      made.insert(made.end(), missing.rbegin(), missing.rend());
+    };
     const fs::path bag_path = out_dir / "retrain_playback.bag";
-    fvs::bag_io::ExperimentBag bag(bag_path.string(), tables->trajectories, "retrain_playback/trajectories.yaml",
-                                   o.has("--force"));
-    bag.writeRun(run.samples, 1);  // the first start call of a ServoController
-    bag.close();
+    try
+    {
+      makeFolder(out_dir);
+      const bool bag_existed = fs::exists(bag_path);
+      {
+        fvs::bag_io::ExperimentBag bag(bag_path.string(), tables->trajectories, "retrain_playback/trajectories.yaml",
+                                       o.has("--force"));
+        if (!bag_existed)
+          made.push_back(bag_path);
+        bag.writeRun(run.samples, 1);  // the first start call of a ServoController
+        bag.close();
+      }
+      makeFolder(snapshot);
+      for (const char* table : kTables)
+      {
+        const fs::path file = snapshot / table;
+        if (!fs::exists(file))
+          made.push_back(file);
+        fvs::io::writeFileAtomically(file.string(), texts.at(table));
+      }
+    }
+    catch (...)
+    {
+      for (auto it = made.rbegin(); it != made.rend(); ++it)
+      {
+        std::error_code ignored;
+        fs::remove(*it, ignored);
+      }
+      throw;
+    }
     std::size_t d_to_t_samples = 0, trajectory_class = 0;
     for (const fvs::experiments::ServoSample& s : run.samples)
       if (s.trajectory_sample)
