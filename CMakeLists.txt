@@ -385,6 +385,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/demo_servo_free_camera.test DEPENDENCIES test_servo_demo)
   # ... and through another camera than the tables' (issue 23): f = 6 mm, tables of 7.5 mm.
   add_rostest(test/ros/demo_servo_other_camera.test DEPENDENCIES test_servo_demo)
+  # ... and through image_proc's rectify nodelet on a distorted camera (issue 23, item 5).
+  add_rostest(test/ros/demo_servo_image_proc.test DEPENDENCIES test_servo_demo)
   # ... and with the loop closed through geometry_msgs/TwistStamped (issue 24).
   add_rostest(test/ros/demo_servo_twist.test DEPENDENCIES test_servo_demo)
   # ... with the twist in the tool frame through TF (issue 24, item 2).

@@ -49,6 +49,7 @@
   <depend>visualization_msgs</depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>image_proc</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
   <test_depend>libfuzzylite-dev</test_depend>

@@ -149,6 +149,8 @@ TEST_F(ServoDemo, RosPipelineEndsWhereTheHeadlessRunnerEnds)
 // camera positions. Only the stamps differ (the ROS clock goes on across resets).
 TEST_F(ServoDemo, RosRunIsTheHeadlessRunSampleForSample)
 {
+  if (!ros::NodeHandle("~").param("sample_parity", true))
+    GTEST_SKIP() << "~sample_parity false: the ROS run's images are not the headless run's";
   const double tolerance = ros::NodeHandle("~").param("sample_parity_tolerance", 1e-9);
   ASSERT_FALSE(ros_samples_.empty());
   ASSERT_EQ(ros_samples_.size(), headless_.samples.size());
