@@ -58,8 +58,8 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
   clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
   joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   // Deep queues: a recorder or a slow subscriber must not miss the truth of an image.
-  camera_truth_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("ground_truth/camera_pose", 100);
-  object_truth_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("ground_truth/object_pose", 100);
+  camera_truth_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("ground_truth/camera_pose", 1000);
+  object_truth_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("ground_truth/object_pose", 1000);
   latency_pub_ = pnh_.advertise<std_msgs::Float64>("image_to_motion_latency", 1000);
   // The robot driver's command: fuzzy_visual_servo/CameraMotion increments (camera_motion), or the
   // standard velocity command geometry_msgs/TwistStamped (camera_twist) held over the visual period.

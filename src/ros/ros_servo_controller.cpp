@@ -72,8 +72,11 @@ RosServoController::RosServoController(ros::NodeHandle nh, ros::NodeHandle pnh)
     tf_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh_);
   }
-  state_pub_ = nh_.advertise<ServoState>("servo_state", 10);
-  sample_pub_ = nh_.advertise<FeatureTrajectorySample>("trajectory_samples", 100);
+  // Deep queues for what a recorder or a supervisor must see every message of (retrain learns
+  // from each sample; a lost one is a gap), when the simulator runs far faster than real time
+  // and a subscriber's process is slow for a moment.
+  state_pub_ = nh_.advertise<ServoState>("servo_state", 1000);
+  sample_pub_ = nh_.advertise<FeatureTrajectorySample>("trajectory_samples", 10000);
   // Latched, so that a bag recorded at any time holds the desired trajectories retraining needs.
   reference_pub_ = nh_.advertise<ReferenceTrajectories>("reference_trajectories", 1, true);
   publishReferenceTrajectories();

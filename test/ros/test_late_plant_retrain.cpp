@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -17,8 +18,11 @@
 
 #include <Eigen/Core>
 #include <gtest/gtest.h>
+#include <ros/network.h>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
+#include <xmlrpcpp/XmlRpcClient.h>
+#include <xmlrpcpp/XmlRpcValue.h>
 
 #include "fuzzy_visual_servo/experiments/experiment_rig.h"
 #include "fuzzy_visual_servo/experiments/servo_runner.h"
@@ -26,6 +30,7 @@
 #include "fuzzy_visual_servo/learning/retraining.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/ros/ros_servo_runner.h"
+#include "fuzzy_visual_servo/ros/spin_until.h"
 #include "fuzzy_visual_servo/sim/scenario.h"
 #include "../support/run_command.h"
 
@@ -46,6 +51,36 @@ bool call(const std::string& service, std::string* message)
 }
 
 /// The servos from A1..A4 with the tables loaded now, as the demo measures them.
+/// Whether `node` has an inbound connection on `topic` that is up (its slave API's getBusInfo,
+/// as `rosnode info` reads it).
+bool connectedInbound(const std::string& node, const std::string& topic)
+{
+  XmlRpc::XmlRpcValue request, response, payload;
+  request[0] = ros::this_node::getName();
+  request[1] = node;
+  if (!ros::master::execute("lookupNode", request, response, payload, false))
+    return false;
+  const std::string uri = payload;
+  std::string host;
+  std::uint32_t port = 0;
+  if (!ros::network::splitURI(uri, host, port))
+    return false;
+  XmlRpc::XmlRpcClient client(host.c_str(), int(port), "/");
+  XmlRpc::XmlRpcValue args, info;
+  args[0] = ros::this_node::getName();
+  if (!client.execute("getBusInfo", args, info) || info.getType() != XmlRpc::XmlRpcValue::TypeArray || info.size() < 3)
+    return false;
+  XmlRpc::XmlRpcValue& connections = info[2];
+  for (int i = 0; i < connections.size(); ++i)
+  {
+    XmlRpc::XmlRpcValue& c = connections[i];
+    // [id, peer, direction, transport, topic, connected, ...]
+    if (c.size() >= 6 && std::string(c[2]) == "i" && std::string(c[4]) == topic && bool(c[5]))
+      return true;
+  }
+  return false;
+}
+
 std::vector<ex::ServoMetrics> servoFromTestStarts(fvs::RosServoRunner& runner, const fvs::sim::Scenario& scenario)
 {
   std::vector<ex::ServoMetrics> metrics;
@@ -100,6 +135,11 @@ TEST(LatePlantRetrain, RecordRetrainReloadGivesAServoThatArrivesOnATwoSampleDela
   options.wall_timeout = 120.0;
   fvs::RosServoRunner runner(ros::NodeHandle(), scenario, options);
   ASSERT_EQ(runner.waitForPipeline(), "");
+  // The recorder connected to trajectory_samples before the first trial: a subscription the
+  // master knows of may not have its connection up yet, and what goes out before that is not in
+  // the bag (class 0's first samples were missing in 1 run of 2 under load).
+  ASSERT_TRUE(fvs::spinUntil([] { return connectedInbound("/record_run", "/trajectory_samples"); }, 60.0))
+      << "record.launch's recorder never connected to /trajectory_samples";
   std::string message;
 
   // Record: learning trials of each class from its start L_i, the law told the plant's delay.
@@ -154,6 +194,8 @@ TEST(LatePlantRetrain, RecordRetrainReloadGivesAServoThatArrivesOnATwoSampleDela
     for (std::size_t j = 0; j < online.set.network(c).size(); ++j)
       EXPECT_NEAR(offline.set.network(c).weights()[j], online.set.network(c).weights()[j], 1e-12)
           << "class " << c << ", rule " << j;
+  if (HasFailure())
+    ADD_FAILURE() << "what retrain read from " << bag << ":\n" << r.output;
 
   // Reload: the retrained tables, the law told the plant.
   ros::param::set("/servo_controller/command_delay_samples", 2);
@@ -169,7 +211,10 @@ TEST(LatePlantRetrain, RecordRetrainReloadGivesAServoThatArrivesOnATwoSampleDela
     EXPECT_LE(after[i].overshoot, kTolerance) << "A" << i + 1;
   }
   fs::remove_all(dir);
-  fs::remove(bag);
+  if (HasFailure())
+    ADD_FAILURE() << "the recording is kept for a look: " << bag;
+  else
+    fs::remove(bag);
 }
 
 }  // namespace
