@@ -226,6 +226,10 @@ RetrainingResult retrainOpenLoop(const FmfnnSet& initial, const TrajectoryLibrar
     report.trajectory_class = c;
     report.samples = segment.samples.size();
     report.updates = countUpdates(segment.samples, learning.credit_delay);
+    // t increases strictly in a valid segment (validateSegments()); the span it covers less the
+    // samples there are is what is missing.
+    const double span = double(segment.samples.back().t) - double(segment.samples.front().t) + 1.0;
+    report.missing = std::size_t(std::max(0.0, span - double(segment.samples.size())));
     report.rms_f3_error = std::sqrt(squared / double(report.samples));
     report.final_f3_error = std::abs(segment.samples.back().f3 - library.trajectory(c).f3_at_t);
     summary.samples += report.samples;

@@ -117,15 +117,21 @@ fvs::learning::LearningParameters learningParameters(const fvs::tools::Options& 
 
 fvs::learning::FmfnnSetFile retrainOpenLoop(const Inputs& in, const fvs::learning::LearningParameters& learning)
 {
-  std::size_t done = 0;
+  std::size_t done = 0, missing = 0;
   const std::size_t total = in.recording.segments.size();
   const fvs::learning::RetrainingResult result = fvs::learning::retrainOpenLoop(
       in.table.set, in.library(), in.recording.segments, learning, [&](const fvs::learning::SegmentReport& r) {
         std::cout << "segment " << ++done << "/" << total << ": " << r.source << ", trial " << r.trial << ", class "
                   << r.trajectory_class << ": " << r.samples << " samples, " << r.updates
                   << " updates, recorded RMS F3 error " << fixed(r.rms_f3_error, 1) << " px^2, final "
-                  << fixed(r.final_f3_error, 1) << " px^2\n";
+                  << fixed(r.final_f3_error, 1) << " px^2"
+                  << (r.missing ? ", " + std::to_string(r.missing) + " sample(s) of t missing (lost in the recording?)" : "")
+                  << "\n";
+        missing += r.missing;
       });
+  if (missing > 0)
+    std::cerr << "retrain: warning: " << missing << " D->T sample(s) missing in the recording: each gap costs the "
+              << "credit delay's updates after it, so these tables are not what the robot learnt online\n";
   const fvs::learning::RetrainingSummary& s = result.summary;
   std::vector<std::string> per_class;
   for (std::size_t c = 0; c < s.segments_per_class.size(); ++c)

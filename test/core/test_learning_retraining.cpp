@@ -214,6 +214,21 @@ TEST_F(RetrainingTest, SummaryCountsSamplesUpdatesAndTheRecordedErrors)
   EXPECT_GT(s.max_step_change, 0.0);
 }
 
+TEST_F(RetrainingTest, SamplesLostFromARecordingAreCountedPerSegment)
+{
+  // A recorder that lost messages leaves gaps in t: retrain learns around them (and says so,
+  // src/tools/retrain.cpp), so the report counts them.
+  FmfnnSet online = *initial;
+  std::vector<RecordedSegment> segments = segmentsOf(trainOnline(0, 2, &online));
+  ASSERT_GE(segments[1].samples.size(), 10u);
+  segments[1].samples.erase(segments[1].samples.begin() + 4, segments[1].samples.begin() + 7);  // 3 lost
+  std::vector<SegmentReport> progress;
+  retrainOpenLoop(*initial, *library, segments, learning, [&](const SegmentReport& r) { progress.push_back(r); });
+  ASSERT_EQ(progress.size(), 2u);
+  EXPECT_EQ(progress[0].missing, 0u);
+  EXPECT_EQ(progress[1].missing, 3u);
+}
+
 TEST_F(RetrainingTest, SplitStartsASegmentWhereTheTrialOrTheClassChanges)
 {
   std::vector<TrajectorySample> records(6);

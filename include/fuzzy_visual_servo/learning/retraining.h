@@ -74,6 +74,9 @@ struct SegmentReport
   std::size_t trajectory_class = 0;
   std::size_t samples = 0;
   std::size_t updates = 0;      ///< Eq. (11) updates made
+  /// Samples the segment's t skips (from its first t to its last): lost between the controller
+  /// and the recording; learning resumes credit_delay samples after each gap [samples].
+  std::size_t missing = 0;
   double rms_f3_error = 0.0;    ///< recorded, over the segment: F3^R(t) − F3(t) [px²]
   double final_f3_error = 0.0;  ///< recorded, |F3 − F3^T| at the last sample [px²]
 };
