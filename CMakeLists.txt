@@ -39,6 +39,7 @@ add_message_files(FILES
   ReferenceTrajectories.msg
   ReferenceTrajectory.msg
   ServoState.msg
+  SweepView.msg
 )
 add_service_files(FILES
   LinearMove.srv
@@ -90,6 +91,7 @@ add_library(${PROJECT_NAME}_core
   src/estimation/fuzzy_pose_estimator.cpp
   src/estimation/sim_calibration.cpp
   src/estimation/square_pnp.cpp
+  src/estimation/sweep_views.cpp
   src/experiments/ablation.cpp
   src/experiments/experiment_rig.cpp
   src/experiments/report.cpp
@@ -167,6 +169,7 @@ fvs_check_ros_free(${PROJECT_NAME}_baselines)
 # --- ROS glue: message conversions, bags, the ROS objects the nodelets are --------------------
 add_library(${PROJECT_NAME}_ros
   src/ros/bag_io.cpp
+  src/ros/calibration_bag.cpp
   src/ros/camera_input.cpp
   src/ros/experiment_bag.cpp
   src/ros/message_conversions.cpp
@@ -204,7 +207,7 @@ target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${FVS_WARNINGS})
 
 # --- command-line tools: on the ROS library (package paths, bags), never on the plugins -------
 foreach(tool calibrate demo_supervisor estimator_accuracy experiment extract_features feature_demo pipeline_latency retrain
-             use_sim_time_guard)
+             sweep_driver use_sim_time_guard)
   add_executable(${tool} src/tools/${tool}.cpp)
   fvs_use_ros(${tool})
   target_compile_options(${tool} PRIVATE ${FVS_WARNINGS})
@@ -217,7 +220,7 @@ install(TARGETS ${PROJECT_NAME}_baselines ${PROJECT_NAME}_core ${PROJECT_NAME}_n
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS calibrate demo_supervisor estimator_accuracy experiment extract_features feature_demo pipeline_latency retrain
-  use_sim_time_guard
+  sweep_driver use_sim_time_guard
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -310,7 +313,7 @@ if(CATKIN_ENABLE_TESTING)
     PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(test_tool_usage PRIVATE ${FVS_WARNINGS})
   add_dependencies(test_tool_usage calibrate demo_supervisor estimator_accuracy experiment extract_features
-    feature_demo make_retrain_playback_bag pipeline_latency retrain use_sim_time_guard)
+    feature_demo make_retrain_playback_bag pipeline_latency retrain sweep_driver use_sim_time_guard)
 
   foreach(t fuzzy_takagi_sugeno_table fuzzy_triangular_partition io_rule_table_file io_yaml_io
             learning_approach learning_desired_trajectory learning_files learning_fmfnn learning_online
@@ -391,6 +394,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/demo_servo_twist.test DEPENDENCIES test_servo_demo)
   # ... with the twist in the tool frame through TF (issue 24, item 2).
   add_rostest(test/ros/demo_servo_twist_tool.test DEPENDENCIES test_servo_demo)
+  # Calibration on the robot: record_sweep.launch, then calibrate --bag (issue 24, item 3).
+  fvs_rostest(test_calibration_sweep test/ros/calibration_sweep.test test/ros/test_calibration_sweep.cpp)
+  target_compile_definitions(test_calibration_sweep PRIVATE CALIBRATE_TOOL="$<TARGET_FILE:calibrate>")
+  add_dependencies(test_calibration_sweep calibrate sweep_driver use_sim_time_guard)
   # /diagnostics of every nodelet, and a lost target in them (issue 24, item 4).
   fvs_rostest(test_diagnostics test/ros/diagnostics.test test/ros/test_diagnostics.cpp)
   # ... and the whole demo.launch inside a namespace (issue 24, item 5).

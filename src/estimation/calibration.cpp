@@ -33,13 +33,9 @@ io::RuleTable angleTable(const FeatureProbe& probe, const AngleSweep& sweep, con
 {
   if (!(sweep.step > 0.0) || !(sweep.max_angle > 0.0))
     throw std::invalid_argument("calibration: the angle sweep needs positive max_angle and step");
-  const int n = int(std::lround(2.0 * sweep.max_angle / sweep.step)) + 1;  // Eq. (2): n = 2 beta_max / beta_step + 1
   std::vector<std::pair<double, double>> rules;
-  for (int i = 0; i < n; ++i)
-  {
-    const double angle = -sweep.max_angle + i * sweep.step;
+  for (const double angle : angleSettings(sweep))
     rules.emplace_back(averaged(probe, angle, sweep.frames, output, measure), angle);
-  }
   std::sort(rules.begin(), rules.end());
   std::vector<double> centres, outputs;
   for (const auto& [c, a] : rules)
@@ -53,6 +49,24 @@ io::RuleTable angleTable(const FeatureProbe& probe, const AngleSweep& sweep, con
   return io::RuleTable{ name, { input, "1" }, { output, "rad" }, fuzzy::TakagiSugenoTable(centres, outputs), provenance };
 }
 }  // namespace
+
+std::vector<double> angleSettings(const AngleSweep& sweep)
+{
+  const int n = int(std::lround(2.0 * sweep.max_angle / sweep.step)) + 1;  // Eq. (2): n = 2 beta_max / beta_step + 1
+  std::vector<double> settings;
+  for (int i = 0; i < n; ++i)
+    settings.push_back(-sweep.max_angle + i * sweep.step);
+  return settings;
+}
+
+std::vector<double> rangeSettings(const RangeSweep& sweep)
+{
+  const int samples = int(std::floor((sweep.far_distance - sweep.near_distance) / sweep.sample_step + 1e-9)) + 1;
+  std::vector<double> settings;
+  for (int i = 0; i < samples; ++i)
+    settings.push_back(i + 1 == samples ? sweep.near_distance : sweep.far_distance - i * sweep.sample_step);
+  return settings;
+}
 
 io::RuleTable calibrateYawTable(const FeatureProbe& probe, const AngleSweep& sweep,
                                 const io::Provenance& provenance)
@@ -75,10 +89,8 @@ io::RuleTable calibrateRangeTable(const FeatureProbe& probe, const RangeSweep& s
     throw std::invalid_argument("calibration: the range sweep needs 0 < near < far, a positive step, >= 2 rules");
   // Recorded from far to near, so F3 increases along the samples.
   std::vector<double> f3, distance;
-  const int samples = int(std::floor((sweep.far_distance - sweep.near_distance) / sweep.sample_step + 1e-9)) + 1;
-  for (int i = 0; i < samples; ++i)
+  for (const double d : rangeSettings(sweep))
   {
-    const double d = i + 1 == samples ? sweep.near_distance : sweep.far_distance - i * sweep.sample_step;
     const double area = averaged(probe, d, sweep.frames, "distance", [](const features::QuadFeatures& f) { return f.f3; });
     if (!f3.empty() && !(area > f3.back()))
       throw std::runtime_error("calibration: F3 does not grow as the camera approaches, at distance " +

@@ -5,35 +5,12 @@
 #include <stdexcept>
 
 #include "fuzzy_visual_servo/estimation/square_pnp.h"
+#include "fuzzy_visual_servo/estimation/sweep_views.h"
 
 namespace fuzzy_visual_servo
 {
 namespace estimation
 {
-namespace
-{
-/// Unit vector from the object's centre toward a viewer in front of it, for object yaw `yaw`.
-Eigen::Vector3d frontNormal(double yaw)
-{
-  return Eigen::Vector3d(-std::cos(yaw), -std::sin(yaw), 0.0);
-}
-
-/// Relative yaw about the vertical of the object frame seen from the optical frame: the object
-/// frame is an optical frame rotated about the camera's -y (up) axis by this angle.
-double relativeYaw(const Eigen::Matrix3d& camera_to_object)
-{
-  return std::atan2(-camera_to_object(0, 2), camera_to_object(2, 2));
-}
-
-/// Relative pitch about the camera's x axis, in the order estimation::objectPoseInCamera() turns
-/// (yaw about -y, then pitch about x): R = Ry(-beta) Rx(alpha) Rz(gamma) has R(1, 2) = -sin alpha
-/// whatever beta and gamma.
-double relativePitch(const Eigen::Matrix3d& camera_to_object)
-{
-  return std::asin(std::clamp(-camera_to_object(1, 2), -1.0, 1.0));
-}
-}  // namespace
-
 EstimatorTables calibrateInSimulator(sim::ScaraSimulator& simulator, const CalibrationSettings& settings,
                                      const io::Provenance& provenance)
 {

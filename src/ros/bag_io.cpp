@@ -658,6 +658,14 @@ std::string describeStart(const std::optional<Eigen::Vector3d>& start)
 
 }  // namespace
 
+void readCheckedBag(const std::string& path, const std::function<void(const rosbag::Bag&)>& body)
+{
+  withBag(path, [&](const rosbag::Bag& bag, const BagFraming&) {
+    body(bag);
+    return 0;
+  });
+}
+
 std::vector<BagInventory> inspectBags(const std::vector<std::string>& paths, const BagTopics& topics)
 {
   std::vector<BagInventory> inventories;

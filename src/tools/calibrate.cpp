@@ -1,15 +1,19 @@
 // calibrate: the paper's calibration sweeps (§2, §4) in the headless simulator; writes the
 // estimator's rule tables (yaw, pitch, range) as YAML, and optionally as fuzzylite FLL.
+#include <cmath>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "fuzzy_visual_servo/estimation/sim_calibration.h"
+#include "fuzzy_visual_servo/estimation/sweep_views.h"
 #include "fuzzy_visual_servo/io/fll_export.h"
 #include "fuzzy_visual_servo/io/output_path.h"
 #include "fuzzy_visual_servo/io/rule_table_file.h"
 #include "fuzzy_visual_servo/io/yaml_io.h"
+#include "fuzzy_visual_servo/ros/calibration_bag.h"
 #include "tool_support.h"
 
 namespace fvs = fuzzy_visual_servo;
@@ -19,9 +23,14 @@ namespace
 const char* const kUsage =
     "usage: calibrate [--out-dir DIR] [--scenario FILE] [--urdf FILE] [--date YYYY-MM-DD] [--fll]\n"
     "                 [--beta-max RAD] [--beta-step RAD] [--angle-frames N]\n"
-    "                 [--range-near M] [--range-far M] [--range-rules N] [--range-frames N]\n"
+    "                 [--range-near M] [--range-far M] [--range-step M] [--range-rules N] [--range-frames N]\n"
+    "                 [--bag SWEEP.bag [--keep-pitch PITCH.yaml] [--object-frame FRAME]]\n"
     "Runs the yaw, pitch and range sweeps in the simulator and writes DIR/yaw.yaml, DIR/pitch.yaml and\n"
     "DIR/range.yaml (DIR defaults to the current directory); --fll also writes the .fll exports.\n"
+    "--bag: from a recording of the sweeps on a robot instead (launch/record_sweep.launch, with the same\n"
+    "sweep options): each view's image and camera_info, its pose checked against the bag's TF (the square's\n"
+    "frame, default object; the angle views at T's distance of --scenario); --keep-pitch takes the pitch table from PITCH.yaml when the bag has no pitch\n"
+    "sweep (a camera held level cannot pitch, and the square was not turned).\n"
     "Deterministic: the same options and scenario give byte-identical files. --date defaults to\n"
     "$SOURCE_DATE_EPOCH or today.\n";
 }
@@ -31,7 +40,8 @@ int main(int argc, char** argv)
   return fvs::tools::runTool("calibrate", kUsage, [&] {
   const fvs::tools::Options o(argc, argv,
                               { "--out-dir", "--scenario", "--urdf", "--date", "--beta-max", "--beta-step",
-                                "--angle-frames", "--range-near", "--range-far", "--range-rules", "--range-frames" },
+                                "--angle-frames", "--range-near", "--range-far", "--range-step", "--range-rules",
+                                "--range-frames", "--bag", "--keep-pitch", "--object-frame" },
                               { "--fll", "--help" });
   if (o.has("--help"))
   {
@@ -53,6 +63,7 @@ int main(int argc, char** argv)
   if (!(s.range.near_distance < s.range.far_distance))
     throw fvs::tools::UsageError("--range-near " + std::to_string(s.range.near_distance) + " m must be less than --range-far " +
                                  std::to_string(s.range.far_distance) + " m");
+  s.range.sample_step = o.number("--range-step", s.range.sample_step, 1e-4, 0.1);
   s.range.rules = int(o.count("--range-rules", s.range.rules, 2));
   s.range.frames = int(o.count("--range-frames", s.range.frames, 1));
   // Nothing is written over an input or over anything but a regular file.
@@ -64,7 +75,8 @@ int main(int argc, char** argv)
         outputs.push_back(out_dir + "/" + file + extension);
         try
         {
-          fvs::io::requireOutputPath(outputs.back(), { scenario_file, urdf_file });
+          fvs::io::requireOutputPath(outputs.back(), { scenario_file, urdf_file, o.get("--bag", ""),
+                                                       o.get("--keep-pitch", "") });
         }
         catch (const std::invalid_argument& e)
         {
@@ -85,10 +97,38 @@ int main(int argc, char** argv)
   provenance.setParameter("range_rules", s.range.rules);
   provenance.setParameter("range_frames", s.range.frames);
 
-  fvs::sim::ScaraSimulator simulator(fvs::sim::loadScenario(scenario_file), urdf_file);
-  // The camera the tables hold for: the pipeline measures other cameras' features in its pixels.
-  fvs::estimation::recordCamera(simulator.intrinsics(), &provenance);
-  const fvs::estimation::EstimatorTables tables = fvs::estimation::calibrateInSimulator(simulator, s, provenance);
+  const auto calibrated = [&]() -> fvs::estimation::EstimatorTables {
+    if (o.has("--bag"))
+    {
+      // A recording of the sweeps on a robot: the camera is the one it recorded.
+      const std::string bag = o.get("--bag", "");
+      fvs::CalibrationBagTopics topics;
+      topics.object_frame = o.get("--object-frame", topics.object_frame);
+      // The angle sweeps' distance: T's, as in the simulator's calibration.
+      const fvs::sim::Scenario scenario = fvs::sim::loadScenario(scenario_file);
+      topics.target_distance = (scenario.points.target - scenario.object.centre).norm();
+      const fvs::CalibrationRecording recording = fvs::readCalibrationBag(bag, s.detector, topics);
+      provenance.scenario = fvs::tools::baseName(bag);
+      fvs::estimation::recordCamera(recording.camera, &provenance);
+      std::optional<fvs::io::RuleTable> keep_pitch;
+      if (o.has("--keep-pitch"))
+        keep_pitch = fvs::io::loadRuleTable(o.get("--keep-pitch", ""));
+      std::cout << "calibrate: " << recording.views.size() << " views from " << bag << ", each within "
+                << recording.worst_angle_error * 180.0 / M_PI << " deg and " << recording.worst_distance_error * 1000.0
+                << " mm of its setting by the bag's TF"
+                << (recording.views.has(fvs::estimation::SweepKind::Pitch) ? "" : "; no pitch sweep: the pitch table is "
+                                                                                  + o.get("--keep-pitch", "(none given)") + "'s")
+                << "\n";
+      if (!recording.views.has(fvs::estimation::SweepKind::Pitch) && !keep_pitch)
+        throw std::runtime_error(bag + ": no pitch sweep in the recording; give --keep-pitch PITCH.yaml");
+      return fvs::estimation::calibrateFromViews(recording.views, s.yaw, s.pitch, s.range, provenance, keep_pitch);
+    }
+    fvs::sim::ScaraSimulator simulator(fvs::sim::loadScenario(scenario_file), urdf_file);
+    // The camera the tables hold for: the pipeline measures other cameras' features in its pixels.
+    fvs::estimation::recordCamera(simulator.intrinsics(), &provenance);
+    return fvs::estimation::calibrateInSimulator(simulator, s, provenance);
+  };
+  const fvs::estimation::EstimatorTables tables = calibrated();
   // The three tables belong together (one camera, one calibration): all are written, or none is
   // replaced (a full disk leaves the old set whole).
   std::vector<std::pair<std::string, std::string>> files;

@@ -5,15 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <csignal>
 #include <fstream>
-#include <iterator>
 #include <iostream>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
 
 #include <Eigen/Core>
 #include <ros/ros.h>
@@ -193,24 +189,6 @@ private:
 }  // namespace
 }  // namespace fuzzy_visual_servo
 
-namespace
-{
-/// Ends the roslaunch that started this node as Ctrl-C does, with SIGINT, so that the demo ends
-/// without the red death of a required process; nothing where the parent is no roslaunch.
-void endParentLaunch()
-{
-  const pid_t parent = getppid();
-  std::ifstream cmdline("/proc/" + std::to_string(parent) + "/cmdline");
-  const std::string text((std::istreambuf_iterator<char>(cmdline)), std::istreambuf_iterator<char>());
-  if (text.find("roslaunch") == std::string::npos)
-  {
-    std::cerr << "demo_supervisor: ~end_launch, but the parent process " << parent << " is no roslaunch; not ending it\n";
-    return;
-  }
-  std::cout << "demo_supervisor: ending the launch" << std::endl;
-  kill(parent, SIGINT);
-}
-}  // namespace
 
 int main(int argc, char** argv)
 {
@@ -222,23 +200,17 @@ int main(int argc, char** argv)
       "~starts (default A1..A4 of ~scenario_file), prints the summary table and writes it to\n"
       "~summary_file; exits 0 iff every run arrived; with ~end_launch true, then ends the roslaunch that\n"
       "started it with SIGINT, as Ctrl-C does (docs: README, demo_supervisor).\n";
-  if (const auto status = fuzzy_visual_servo::tools::answerNodeArguments(argc, argv, "demo_supervisor", usage))
-    return *status;
-  ros::init(argc, argv, "demo_supervisor");
-  // Read first: a supervisor that fails must end the launch too.
-  const bool end_launch = ros::NodeHandle("~").param("end_launch", false);
-  try
-  {
-    const int status = fuzzy_visual_servo::DemoSupervisor().run();
-    if (end_launch)
-      endParentLaunch();
-    return status;
-  }
-  catch (const std::exception& e)
-  {
-    std::cerr << "demo_supervisor: " << e.what() << "\n";
-    if (end_launch)
-      endParentLaunch();
-    return 1;
-  }
+  return fuzzy_visual_servo::tools::runNode(argc, argv, "demo_supervisor", usage, [] {
+    // Read first: a supervisor that fails ends the launch too (as the scope ends).
+    struct EndLaunch
+    {
+      bool on;
+      ~EndLaunch()
+      {
+        if (on)
+          fuzzy_visual_servo::tools::endParentLaunch("demo_supervisor");
+      }
+    } end{ ros::NodeHandle("~").param("end_launch", false) };
+    return fuzzy_visual_servo::DemoSupervisor().run();
+  });
 }

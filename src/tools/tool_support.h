@@ -3,11 +3,17 @@
 
 // Command-line plumbing shared by the package's tools: --key value options with typed reads,
 // and the default locations of the package's files.
+#include <signal.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <ctime>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <set>
@@ -17,6 +23,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <ros/init.h>
 #include <ros/package.h>
 
 #include "fuzzy_visual_servo/learning/fmfnn_trainer.h"
@@ -264,6 +271,42 @@ inline std::optional<int> answerNodeArguments(int argc, char** argv, const std::
     }
   }
   return std::nullopt;
+}
+
+/// main() of a ROS node: answerNodeArguments(), then ros::init as `tool` and body(), whose
+/// std::exception is printed as "tool: what" with exit status 1.
+template <class Body>
+int runNode(int argc, char** argv, const std::string& tool, const std::string& usage, Body body,
+            std::uint32_t init_options = 0)
+{
+  if (const auto status = answerNodeArguments(argc, argv, tool, usage))
+    return *status;
+  ros::init(argc, argv, tool, init_options);
+  try
+  {
+    return body();
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << tool << ": " << e.what() << "\n";
+    return 1;
+  }
+}
+
+/// Ends the roslaunch that started this node as Ctrl-C does, with SIGINT, so that a launch ends
+/// without the red death of a required process; nothing where the parent is no roslaunch.
+inline void endParentLaunch(const std::string& tool)
+{
+  const pid_t parent = getppid();
+  std::ifstream cmdline("/proc/" + std::to_string(parent) + "/cmdline");
+  const std::string text((std::istreambuf_iterator<char>(cmdline)), std::istreambuf_iterator<char>());
+  if (text.find("roslaunch") == std::string::npos)
+  {
+    std::cerr << tool << ": ~end_launch, but the parent process " << parent << " is no roslaunch; not ending it\n";
+    return;
+  }
+  std::cout << tool << ": ending the launch" << std::endl;
+  kill(parent, SIGINT);
 }
 
 }  // namespace tools

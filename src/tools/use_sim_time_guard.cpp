@@ -54,38 +54,29 @@ int main(int argc, char** argv)
       "A ROS node (launch/use_sim_time.launch starts it beside a /use_sim_time it sets): on SIGINT or\n"
       "SIGTERM, the end of the launch, sets /use_sim_time back to ~before (true or false), or deletes it\n"
       "(~before unset), and exits 0.\n";
-  if (const auto status = fuzzy_visual_servo::tools::answerNodeArguments(argc, argv, "use_sim_time_guard", usage))
-    return *status;
-  ros::init(argc, argv, "use_sim_time_guard", ros::init_options::NoSigintHandler);
-  std::signal(SIGINT, requestStop);
-  std::signal(SIGTERM, requestStop);
-  try
-  {
-    ros::NodeHandle pnh("~");
-    const std::optional<bool> before = valueBefore(pnh);
-    // Wall time: with /use_sim_time true and the simulator gone, ROS time would stand still.
-    while (!g_stop && ros::ok())
-      ros::WallDuration(0.05).sleep();
-    // A master gone before this node (a roscore stopped first) has nothing to put back, and
-    // ros::param would wait for it.
-    if (!ros::master::check())
-    {
-      std::cerr << "use_sim_time_guard: the master is gone; nothing to put back\n";
-      ros::shutdown();
-      return 0;
-    }
-    if (before)
-      ros::param::set("/use_sim_time", *before);
-    else
-      ros::param::del("/use_sim_time");
-    ROS_INFO("/use_sim_time put back as the launch found it: %s", before ? (*before ? "true" : "false") : "unset");
-  }
-  catch (const std::exception& e)
-  {
-    std::cerr << "use_sim_time_guard: " << e.what() << "\n";
-    ros::shutdown();
-    return 1;
-  }
-  ros::shutdown();
-  return 0;
+  return fuzzy_visual_servo::tools::runNode(
+      argc, argv, "use_sim_time_guard", usage,
+      [] {
+        std::signal(SIGINT, requestStop);
+        std::signal(SIGTERM, requestStop);
+        ros::NodeHandle pnh("~");
+        const std::optional<bool> before = valueBefore(pnh);
+        // Wall time: with /use_sim_time true and the simulator gone, ROS time would stand still.
+        while (!g_stop && ros::ok())
+          ros::WallDuration(0.05).sleep();
+        // A master gone before this node (a roscore stopped first) has nothing to put back, and
+        // ros::param would wait for it.
+        if (!ros::master::check())
+        {
+          std::cerr << "use_sim_time_guard: the master is gone; nothing to put back\n";
+          return 0;
+        }
+        if (before)
+          ros::param::set("/use_sim_time", *before);
+        else
+          ros::param::del("/use_sim_time");
+        ROS_INFO("/use_sim_time put back as the launch found it: %s", before ? (*before ? "true" : "false") : "unset");
+        return 0;
+      },
+      ros::init_options::NoSigintHandler);
 }

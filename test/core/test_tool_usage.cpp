@@ -24,7 +24,7 @@ namespace
 const std::vector<std::string> kTools = { "calibrate",      "demo_supervisor", "estimator_accuracy",
                                           "experiment",     "extract_features", "feature_demo",
                                           "make_retrain_playback_bag", "pipeline_latency", "plot_experiment",
-                                          "retrain",        "use_sim_time_guard" };
+                                          "retrain",        "sweep_driver",     "use_sim_time_guard" };
 
 fuzzy_visual_servo::test_support::CommandResult run(const std::string& tool, const std::string& argument)
 {

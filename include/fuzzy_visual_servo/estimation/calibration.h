@@ -2,6 +2,7 @@
 #define FUZZY_VISUAL_SERVO_ESTIMATION_CALIBRATION_H
 
 #include <functional>
+#include <vector>
 
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 #include "fuzzy_visual_servo/io/provenance.h"
@@ -34,6 +35,12 @@ struct RangeSweep
   int rules = 121;
   int frames = 8;               ///< frames averaged per distance [1]
 };
+
+/// The settings an angle sweep visits, in order: -max_angle + i step, i = 0 .. n - 1 (Eq. 2) [rad].
+std::vector<double> angleSettings(const AngleSweep& sweep);
+
+/// The distances a range sweep visits, from far to near by sample_step, the last one near [m].
+std::vector<double> rangeSettings(const RangeSweep& sweep);
 
 /// Eq. (2) for yaw: probe(beta) must show the square at angle beta with the camera's line of
 /// sight on the square's centre (paper Fig. 5). Rule i: input k_s f / (F4 + F1), output beta_i.

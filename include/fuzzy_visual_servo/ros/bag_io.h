@@ -2,6 +2,7 @@
 #define FUZZY_VISUAL_SERVO_ROS_BAG_IO_H
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <memory>
@@ -32,6 +33,11 @@ struct BagTopics
   std::string reference_trajectories = "reference_trajectories";  ///< ReferenceTrajectories, latched
   std::string servo_state = "servo_state";                        ///< ServoState, every image
 };
+
+/// Opens a bag for reading once its record framing is checked (a truncated or corrupt file is
+/// refused before rosbag reads it, as readRetrainingBags() refuses one) and runs body on it;
+/// rosbag's exceptions, also from reading a message, become std::runtime_error naming the bag.
+void readCheckedBag(const std::string& path, const std::function<void(const rosbag::Bag&)>& body);
 
 /// How many messages a bag holds on the recording's topics, from its index.
 struct BagInventory

@@ -1,0 +1,46 @@
+#ifndef FUZZY_VISUAL_SERVO_ROS_CALIBRATION_BAG_H
+#define FUZZY_VISUAL_SERVO_ROS_CALIBRATION_BAG_H
+
+#include <string>
+
+#include "fuzzy_visual_servo/common/camera_intrinsics.h"
+#include "fuzzy_visual_servo/estimation/sweep_views.h"
+#include "fuzzy_visual_servo/features/quad_detector.h"
+
+namespace fuzzy_visual_servo
+{
+/// The topics and frames of a calibration sweep's recording (launch/record_sweep.launch).
+struct CalibrationBagTopics
+{
+  std::string image = "sweep/image_raw";
+  std::string camera_info = "sweep/camera_info";
+  std::string views = "sweep_view";
+  std::string object_frame = "object";  ///< TF frame of the square, as the image's frame sees it
+  double target_distance = 0.247;       ///< [m] camera to the square's centre at the angle sweeps' views
+  /// Largest difference between a view's setting and the relative pose TF gives at its image
+  /// [rad] for angles, [m] for distances.
+  double angle_tolerance = 0.002;
+  double distance_tolerance = 0.0005;
+};
+
+/// A recorded sweep: each view's image (by stamp), its camera_info (D through camera_input.h,
+/// as the FeatureExtractor reads one) and the square's pose in the image's frame from the bag's
+/// TF at that stamp, which must match the view's setting. The features are measured in the
+/// camera's own pixels, with `detector`.
+struct CalibrationRecording
+{
+  estimation::RecordedViews views;
+  CameraIntrinsics camera;  ///< the pinhole the features are in (the tables' camera)
+  double worst_angle_error = 0.0;     ///< [rad], over the views checked against TF
+  double worst_distance_error = 0.0;  ///< [m]
+};
+
+/// @throws std::runtime_error naming the bag, the topic or frame and the stamp: a view without
+///         its image, camera_info or TF, a view whose pose TF contradicts, an invalid view, two
+///         cameras in one recording, no view at all.
+CalibrationRecording readCalibrationBag(const std::string& path, const features::QuadDetectorConfig& detector,
+                                        const CalibrationBagTopics& topics = CalibrationBagTopics());
+
+}  // namespace fuzzy_visual_servo
+
+#endif  // FUZZY_VISUAL_SERVO_ROS_CALIBRATION_BAG_H

@@ -1,0 +1,247 @@
+// sweep_driver: drives a robot through the calibration sweeps' views by the standard velocity
+// interface and marks the images taken at rest at each view (issue 24, item 3; the paper's
+// calibration, §2 and §4, done on the robot instead of in the simulator). launch/record_sweep.launch
+// runs it beside a recorder, and `calibrate --bag` builds the rule tables from the recording.
+//
+// For every image (camera/image_raw + camera/camera_info) it answers one
+// geometry_msgs/TwistStamped on camera_twist (camera optical frame, stamped with the image, so that
+// a lockstep simulator advances): a proportional move toward the current view's camera pose,
+// measured in TF (world -> camera and world -> the square), with the robot's per-sample limits;
+// once the camera has been within the tolerances and commanded still for ~settle_images images,
+// the next ~*_frames images are republished on sweep/image_raw + sweep/camera_info, each with a
+// fuzzy_visual_servo/SweepView on sweep_view. The views are estimation::sweepViews() and
+// placeView(): a camera held level (the SCARA) goes around the square for yaw and along its
+// normal for range; the pitch views turn the square through ~pitch_service
+// (fuzzy_visual_servo/SetObjectMotion, ScaraSim's), and are left out without one. At the end it
+// publishes true on the latched sweep_done and, with ~end_launch, ends its roslaunch.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <geometry_msgs/TwistStamped.h>
+#include <image_transport/image_transport.h>
+#include <ros/ros.h>
+#include <std_msgs/Bool.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "fuzzy_visual_servo/SetObjectMotion.h"
+#include "fuzzy_visual_servo/SweepView.h"
+#include "fuzzy_visual_servo/estimation/sweep_views.h"
+#include "fuzzy_visual_servo/ros/message_conversions.h"
+#include "tool_support.h"
+
+namespace fvs = fuzzy_visual_servo;
+namespace est = fuzzy_visual_servo::estimation;
+
+namespace
+{
+double wrapAngle(double a)
+{
+  return std::atan2(std::sin(a), std::cos(a));
+}
+
+/// The horizontal heading [rad] of a camera's line of sight (its optical z axis).
+double heading(const Eigen::Isometry3d& camera)
+{
+  const Eigen::Vector3d z = camera.linear().col(2);
+  return std::atan2(z.y(), z.x());
+}
+
+class SweepDriver
+{
+public:
+  SweepDriver() : pnh_("~"), it_(nh_), listener_(tf_)
+  {
+    est::AngleSweep yaw, pitch;
+    est::RangeSweep range;
+    yaw.max_angle = pitch.max_angle = pnh_.param("beta_max", yaw.max_angle);
+    yaw.step = pitch.step = pnh_.param("beta_step", yaw.step);
+    yaw.frames = pitch.frames = pnh_.param("angle_frames", yaw.frames);
+    range.near_distance = pnh_.param("range_near", range.near_distance);
+    range.far_distance = pnh_.param("range_far", range.far_distance);
+    range.sample_step = pnh_.param("range_step", range.sample_step);
+    range.frames = pnh_.param("range_frames", range.frames);
+    if (!(yaw.step > 0.0 && yaw.max_angle > 0.0 && range.sample_step > 0.0 && range.near_distance > 0.0 &&
+          range.far_distance > range.near_distance && yaw.frames > 0 && range.frames > 0))
+      throw std::invalid_argument(pnh_.getNamespace() + ": the sweep parameters need positive beta_max, beta_step, "
+                                  "range_step, frames and 0 < range_near < range_far");
+    angle_frames_ = yaw.frames;
+    range_frames_ = range.frames;
+    pitch_service_ = pnh_.param<std::string>("pitch_service", "");
+    for (const est::SweepView& v : est::sweepViews(yaw, pitch, range))
+      if (v.kind != est::SweepKind::Pitch || !pitch_service_.empty())
+        views_.push_back(v);
+    target_distance_ = pnh_.param("target_distance", 0.247);
+    world_frame_ = pnh_.param<std::string>("world_frame", "world");
+    object_frame_ = pnh_.param<std::string>("object_frame", "object");
+    object_pitch_ = pnh_.param("object_pitch", 0.0);
+    period_ = pnh_.param("sample_period", 0.16);
+    gain_ = pnh_.param("gain", 0.4);
+    max_step_ = pnh_.param("max_translation", 0.011);
+    max_turn_ = pnh_.param("max_rotation", 0.0872664625997165);
+    position_tolerance_ = pnh_.param("position_tolerance", 2e-5);
+    heading_tolerance_ = pnh_.param("heading_tolerance", 5e-5);
+    settle_images_ = pnh_.param("settle_images", 4);
+    end_launch_ = pnh_.param("end_launch", false);
+
+    twist_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("camera_twist", 10);
+    view_pub_ = nh_.advertise<fvs::SweepView>("sweep_view", 100);
+    done_pub_ = nh_.advertise<std_msgs::Bool>("sweep_done", 1, true);
+    sweep_pub_ = it_.advertiseCamera("sweep/image_raw", 100);
+    camera_sub_ = it_.subscribeCamera("camera/image_raw", 10, &SweepDriver::imageCb, this);
+    ROS_INFO("sweep_driver: %zu views (%s), %d frames per angle, %d per distance", views_.size(),
+             pitch_service_.empty() ? "yaw and range; no ~pitch_service" : "yaw, pitch and range", angle_frames_,
+             range_frames_);
+  }
+
+private:
+  /// The latest pose of `frame` in the world, waiting in wall time (the simulated clock may stand
+  /// still until this image is answered) for TF to have it at `stamp`.
+  std::optional<Eigen::Isometry3d> pose(const std::string& frame, const ros::Time& stamp)
+  {
+    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(1.0);
+    while (!tf_.canTransform(world_frame_, frame, stamp) && ros::WallTime::now() < until && ros::ok())
+      ros::WallDuration(0.002).sleep();
+    try
+    {
+      return tf2::transformToEigen(tf_.lookupTransform(world_frame_, frame, stamp));
+    }
+    catch (const tf2::TransformException& e)
+    {
+      ROS_WARN_THROTTLE(5.0, "sweep_driver: %s", e.what());
+      return std::nullopt;
+    }
+  }
+
+  void answer(const std_msgs::Header& header, const fvs::CameraIncrement& increment)
+  {
+    twist_pub_.publish(fvs::toTwistMsg(increment, header, period_));
+  }
+
+  void imageCb(const sensor_msgs::ImageConstPtr& image, const sensor_msgs::CameraInfoConstPtr& info)
+  {
+    const std_msgs::Header& header = image->header;
+    if (next_ >= views_.size() || view_pub_.getNumSubscribers() == 0)
+    {
+      answer(header, fvs::CameraIncrement());  // done, or no recorder yet: the robot stays
+      return;
+    }
+    const auto camera = pose(header.frame_id, header.stamp);
+    if (!object_)
+      object_ = pose(object_frame_, header.stamp);
+    if (!camera || !object_)
+    {
+      answer(header, fvs::CameraIncrement());
+      return;
+    }
+    const est::SweepView& view = views_[next_];
+    const double object_yaw = std::atan2(object_->linear()(1, 2), object_->linear()(0, 2));
+    const est::ViewPlacement where = est::placeView(view, object_->translation(), object_yaw, target_distance_);
+    if (!pitch_service_.empty() && where.object_pitch_offset != pitched_)
+    {
+      // The square turned for a pitch view, and back for the others (the simulator's service; a
+      // level camera cannot pitch).
+      turnSquare(object_yaw, where.object_pitch_offset);
+      still_ = 0;
+    }
+    const Eigen::Vector3d error = camera->linear().transpose() * (where.camera_position - camera->translation());
+    const double turn = wrapAngle(where.camera_heading - heading(*camera));
+    if (error.norm() > position_tolerance_ || std::abs(turn) > heading_tolerance_)
+    {
+      fvs::CameraIncrement step;
+      for (int i = 0; i < 3; ++i)
+        step.translation[i] = std::clamp(gain_ * error[i], -max_step_, max_step_);
+      step.rotation.y() = std::clamp(-gain_ * turn, -max_turn_, max_turn_);  // δX5 > 0 turns the heading down
+      still_ = 0;
+      answer(header, step);
+      return;
+    }
+    answer(header, fvs::CameraIncrement());
+    if (++still_ <= settle_images_)
+      return;
+    // At rest at the view: this image is one of its frames.
+    fvs::SweepView label;
+    label.header = header;
+    label.sweep = est::toString(view.kind);
+    label.setting = view.setting;
+    label.index = std::uint32_t(next_);
+    sweep_pub_.publish(*image, *info);
+    view_pub_.publish(label);
+    const int frames = view.kind == est::SweepKind::Range ? range_frames_ : angle_frames_;
+    if (++frame_ >= frames)
+    {
+      frame_ = 0;
+      still_ = 0;
+      ++next_;
+      if (next_ == views_.size())
+        finish();
+    }
+  }
+
+  /// The square at rest where it was, pitched by `offset` on top of its own pitch.
+  void turnSquare(double object_yaw, double offset)
+  {
+    fvs::SetObjectMotion place;
+    place.request.start.x = place.request.end.x = object_->translation().x();
+    place.request.start.y = place.request.end.y = object_->translation().y();
+    place.request.start.z = place.request.end.z = object_->translation().z();
+    place.request.speed = 0.0;
+    place.request.yaw = object_yaw;
+    place.request.pitch = object_pitch_ + offset;
+    if (ros::service::call(pitch_service_, place) && place.response.success)
+      pitched_ = offset;
+    else
+      ROS_ERROR_THROTTLE(5.0, "sweep_driver: %s refused the pitch %.4f rad: %s", pitch_service_.c_str(),
+                         place.request.pitch, place.response.message.c_str());
+  }
+
+  void finish()
+  {
+    ROS_INFO("sweep_driver: all %zu views recorded", views_.size());
+    if (!pitch_service_.empty() && pitched_ != 0.0)
+      turnSquare(std::atan2(object_->linear()(1, 2), object_->linear()(0, 2)), 0.0);
+    std_msgs::Bool done;
+    done.data = true;
+    done_pub_.publish(done);
+    if (end_launch_)
+      fvs::tools::endParentLaunch("sweep_driver");
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  image_transport::ImageTransport it_;
+  tf2_ros::Buffer tf_;
+  tf2_ros::TransformListener listener_;
+  ros::Publisher twist_pub_, view_pub_, done_pub_;
+  image_transport::CameraPublisher sweep_pub_;
+  image_transport::CameraSubscriber camera_sub_;
+  std::vector<est::SweepView> views_;
+  std::size_t next_ = 0;
+  double pitched_ = 0.0;  ///< the square's pitch offset now [rad]
+  int still_ = 0, frame_ = 0, angle_frames_ = 1, range_frames_ = 1, settle_images_ = 4;
+  std::optional<Eigen::Isometry3d> object_;  ///< the square's pose, read once at the start
+  std::string pitch_service_, world_frame_, object_frame_;
+  double target_distance_ = 0.247, object_pitch_ = 0.0, period_ = 0.16, gain_ = 0.4, max_step_ = 0.011,
+         max_turn_ = 0.0873, position_tolerance_ = 2e-5, heading_tolerance_ = 5e-5;
+  bool end_launch_ = false;
+};
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  const char* const usage =
+      "usage: sweep_driver [name:=value ...]\n"
+      "A ROS node (launch/record_sweep.launch starts it): drives the camera through the calibration sweeps'\n"
+      "views by camera_twist, measured in TF, and republishes the images taken at rest at each view on\n"
+      "sweep/image_raw with a SweepView on sweep_view, for calibrate --bag; sweep_done when all are taken.\n";
+  return fvs::tools::runNode(argc, argv, "sweep_driver", usage, [] {
+    SweepDriver driver;
+    ros::spin();
+    return 0;
+  });
+}
