@@ -48,14 +48,6 @@ std::string unindexedMessage(const std::string& path)
          "*.bag.active). Run `rosbag reindex " + path + "` to rebuild the index, then retrain from it";
 }
 
-/// The names a topic may have in a bag: a relative name also as rosbag record writes it.
-std::vector<std::string> topicNames(const std::string& topic)
-{
-  if (!topic.empty() && topic[0] != '/')
-    return { topic, "/" + topic };
-  return { topic };
-}
-
 std::string topicList(const rosbag::Bag& bag)
 {
   rosbag::View all(bag);
@@ -657,6 +649,13 @@ std::string describeStart(const std::optional<Eigen::Vector3d>& start)
 }
 
 }  // namespace
+
+std::vector<std::string> topicNames(const std::string& topic)
+{
+  if (!topic.empty() && topic[0] != '/')
+    return { topic, "/" + topic };
+  return { topic };
+}
 
 void readCheckedBag(const std::string& path, const std::function<void(const rosbag::Bag&)>& body)
 {

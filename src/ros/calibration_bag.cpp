@@ -22,13 +22,6 @@ namespace fuzzy_visual_servo
 {
 namespace
 {
-/// A relative name matches the global one too, as rosbag record writes them.
-std::vector<std::string> names(const std::string& topic)
-{
-  return topic.empty() || topic[0] == '/' ? std::vector<std::string>{ topic }
-                                          : std::vector<std::string>{ topic, "/" + topic };
-}
-
 std::string at(const std::string& path, const std::string& topic, const ros::Time& stamp)
 {
   return path + ": " + topic + " at t = " + std::to_string(stamp.toSec()) + " s";
@@ -51,18 +44,20 @@ CalibrationRecording readCalibrationBag(const std::string& path, const features:
         span = all.getEndTime() - all.getBeginTime() + ros::Duration(10.0);
     }
     tf2::BufferCore tf(span);
-    for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(std::vector<std::string>{
-                                                                  "/tf", "tf", "/tf_static", "tf_static" })))
+    std::vector<std::string> tf_topics = bag_io::topicNames("tf");
+    for (const std::string& t : bag_io::topicNames("tf_static"))
+      tf_topics.push_back(t);
+    for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(tf_topics)))
       if (const auto t = m.instantiate<tf2_msgs::TFMessage>())
         for (const geometry_msgs::TransformStamped& x : t->transforms)
           tf.setTransform(x, path, m.getTopic().find("static") != std::string::npos);
-    for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(names(topics.image))))
+    for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(bag_io::topicNames(topics.image))))
       if (const auto i = m.instantiate<sensor_msgs::Image>())
         images[i->header.stamp] = i;
-    for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(names(topics.camera_info))))
+    for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(bag_io::topicNames(topics.camera_info))))
       if (const auto i = m.instantiate<sensor_msgs::CameraInfo>())
         infos[i->header.stamp] = i;
-    for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(names(topics.views))))
+    for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(bag_io::topicNames(topics.views))))
       if (const auto v = m.instantiate<SweepView>())
         views.push_back(v);
     if (views.empty())
@@ -94,8 +89,7 @@ CalibrationRecording readCalibrationBag(const std::string& path, const features:
         else
           extractor->setLens(input.lens);
       }
-      else if (info->second->K != camera_info->K || info->second->D != camera_info->D ||
-               info->second->width != camera_info->width || info->second->height != camera_info->height)
+      else if (!sameCamera(*info->second, *camera_info))
         throw std::runtime_error(at(path, topics.camera_info, stamp) +
                                  ": another camera than the recording's first view: one camera per calibration");
       // The square's pose in the image's frame from TF, against the view's setting.

@@ -110,4 +110,10 @@ CameraInput cameraInput(const sensor_msgs::CameraInfo& given, bool rectified)
   return in;
 }
 
+bool sameCamera(const sensor_msgs::CameraInfo& a, const sensor_msgs::CameraInfo& b)
+{
+  return a.K == b.K && a.D == b.D && a.P == b.P && a.distortion_model == b.distortion_model && a.width == b.width &&
+         a.height == b.height;
+}
+
 }  // namespace fuzzy_visual_servo

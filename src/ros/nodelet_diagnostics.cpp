@@ -6,7 +6,9 @@
 namespace fuzzy_visual_servo
 {
 NodeletDiagnostics::NodeletDiagnostics(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
-  : name_(pnh.getNamespace()), updater_(nh, pnh, pnh.getNamespace())
+  : name_(pnh.getNamespace())
+  , min_rate_(pnh.param("diagnostic_min_rate", kDefaultDiagnosticMinRate))
+  , updater_(nh, pnh, pnh.getNamespace())
 {
   updater_.setHardwareID(name_);
   // update() publishes only once per ~diagnostic_period of ROS time; asking often in wall time
@@ -14,11 +16,11 @@ NodeletDiagnostics::NodeletDiagnostics(const ros::NodeHandle& nh, const ros::Nod
   timer_ = nh.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) { updater_.update(); });
 }
 
-diagnostic_updater::FrequencyStatus& NodeletDiagnostics::addRate(const std::string& what, double min_rate)
+diagnostic_updater::FrequencyStatus& NodeletDiagnostics::addRate(const std::string& what)
 {
   rates_.emplace_back();
   Rate& r = rates_.back();
-  r.min = min_rate;
+  r.min = min_rate_;
   r.max = std::numeric_limits<double>::infinity();
   r.status = std::make_unique<diagnostic_updater::FrequencyStatus>(
       diagnostic_updater::FrequencyStatusParam(&r.min, &r.max, 0.1, 5), what);

@@ -34,9 +34,8 @@ RosFeatureExtractor::RosFeatureExtractor(ros::NodeHandle nh, ros::NodeHandle pnh
                    pnh_.resolveName("range_table").c_str());
   }
   image_is_rectified_ = pnh_.param("image_is_rectified", false);
-  const double min_rate = pnh_.param("diagnostic_min_rate", kDefaultDiagnosticMinRate);
-  images_in_ = &diagnostics_.addRate("images in", min_rate);
-  features_out_ = &diagnostics_.addRate("features out", min_rate);
+  images_in_ = &diagnostics_.addRate("images in");
+  features_out_ = &diagnostics_.addRate("features out");
   diagnostics_.addStatus("features", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { featuresStatus(s); });
   diagnostics_.addStatus("camera", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { cameraStatus(s); });
   it_ = std::make_unique<image_transport::ImageTransport>(nh_);
@@ -97,16 +96,6 @@ std::string imageProblem(const sensor_msgs::Image& m)
     return "data holds " + std::to_string(m.data.size()) + " bytes, step x height is " +
            std::to_string(std::uint64_t(m.step) * m.height);
   return "";
-}
-}  // namespace
-
-namespace
-{
-/// The same camera for the tracker: K, D, P and the distortion model unchanged.
-bool sameCamera(const sensor_msgs::CameraInfo& a, const sensor_msgs::CameraInfo& b)
-{
-  return a.K == b.K && a.D == b.D && a.P == b.P && a.distortion_model == b.distortion_model && a.width == b.width &&
-         a.height == b.height;
 }
 }  // namespace
 

@@ -20,9 +20,8 @@ RosFuzzyEstimator::RosFuzzyEstimator(ros::NodeHandle nh, ros::NodeHandle pnh)
   // A bad table at start-up is fatal: there is nothing older to fall back on.
   table_paths_ = tablePaths();
   tables_ = estimation::loadEstimatorTables(table_paths_);
-  const double min_rate = pnh_.param("diagnostic_min_rate", kDefaultDiagnosticMinRate);
-  features_in_ = &diagnostics_.addRate("features in", min_rate);
-  estimate_out_ = &diagnostics_.addRate("estimate out", min_rate);
+  features_in_ = &diagnostics_.addRate("features in");
+  estimate_out_ = &diagnostics_.addRate("estimate out");
   diagnostics_.addStatus("tables", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { tablesStatus(s); });
   diagnostics_.addStatus("estimate", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { estimateStatus(s); });
   reconfigure_ = std::make_unique<ReconfigureServer<FuzzyEstimatorConfig>>(

@@ -48,9 +48,8 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
   camera_info_ = cameraInfoFromIntrinsics(sim_->intrinsics(), sim_->lens());
   camera_info_.header.frame_id = "camera_optical_frame";
 
-  const double min_rate = pnh_.param("diagnostic_min_rate", kDefaultDiagnosticMinRate);
-  images_out_ = &diagnostics_.addRate("images out", min_rate);
-  commands_in_ = &diagnostics_.addRate("commands in", min_rate);
+  images_out_ = &diagnostics_.addRate("images out");
+  commands_in_ = &diagnostics_.addRate("commands in");
   diagnostics_.addStatus("lockstep", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { lockstepStatus(s); });
 
   it_ = std::make_unique<image_transport::ImageTransport>(nh_);
@@ -289,10 +288,11 @@ bool RosScaraSim::awaitCommand(const ros::Time& image_stamp)
   if (wait == sim::CommandLockstep::Wait::Answered)
     ++images_answered_;
   if (wait == sim::CommandLockstep::Wait::TimedOut && answered_before)
+  {
     ++images_timed_out_;
-  if (wait == sim::CommandLockstep::Wait::TimedOut && answered_before)
     ROS_WARN_THROTTLE_NAMED(5.0, name_, "no camera_motion answered the image of t = %.3f s within %.2f s",
                             image_stamp.toSec(), command_timeout_.load());
+  }
   return wait == sim::CommandLockstep::Wait::Answered;
 }
 

@@ -33,6 +33,26 @@ std::string wallDate()
   return text;
 }
 
+/// plantDifferences(model, learnt), comma separated; empty when they are the same.
+std::string modelDifferences(const Plant& model, const Plant& learnt)
+{
+  std::string text;
+  for (const std::string& d : plantDifferences(model, learnt))
+    text += (text.empty() ? "" : ", ") + d;
+  return text;
+}
+
+/// The robot model a session's parameters hold (control::withPlantModel()'s fields), the rest
+/// of the plant the tables were learnt on.
+Plant modelOf(const control::ServoParameters& p, const Plant& learnt)
+{
+  Plant model = learnt;
+  model.visual_period = p.sample_period;
+  model.command_delay_samples = p.command_delay_samples;
+  model.lag_pole = p.lag_pole;
+  return model;
+}
+
 using Trigger = std_srvs::Trigger;
 
 /// A ~service answering Trigger with `body`.
@@ -57,9 +77,8 @@ RosServoController::RosServoController(ros::NodeHandle nh, ros::NodeHandle pnh)
         in_effect_(c, [this](const ServoControllerConfig& x) { configure(x); });
       });
 
-  const double min_rate = pnh_.param("diagnostic_min_rate", kDefaultDiagnosticMinRate);
-  features_in_ = &diagnostics_.addRate("features in", min_rate);
-  commands_out_ = &diagnostics_.addRate("camera_motion out", min_rate);
+  features_in_ = &diagnostics_.addRate("features in");
+  commands_out_ = &diagnostics_.addRate("camera_motion out");
   diagnostics_.addStatus("servo", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { servoStatus(s); });
   diagnostics_.addStatus("tables", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { tablesStatus(s); });
   last_state_.phase_name = "IDLE";
@@ -135,9 +154,7 @@ std::unique_ptr<control::ServoSession> RosServoController::makeSession(const con
   model.command_delay_samples = pnh_.param("command_delay_samples", model.command_delay_samples);
   if (model != learnt)
   {
-    std::string differences;
-    for (const std::string& d : plantDifferences(model, learnt))
-      differences += (differences.empty() ? "" : ", ") + d;
+    const std::string differences = modelDifferences(model, learnt);
     ROS_WARN_NAMED(name_, "robot model from the parameters, not from the plant %s records (%s): %s",
                    paths.trajectory_library.c_str(),
                    tables->trajectories.plant ? "recorded" : "none recorded: the paper's",
@@ -453,29 +470,15 @@ void RosServoController::tablesStatus(diagnostic_updater::DiagnosticStatusWrappe
   // The robot model against the plant the networks were learnt on (issue 22): the tables fit
   // the plant they were trained on.
   const Plant learnt = control::recordedPlant(*tables);
-  std::vector<std::string> differences;
-  if (p.sample_period != learnt.visual_period)
-    differences.push_back("sample period " + std::to_string(p.sample_period) + " s, learnt on " +
-                          std::to_string(learnt.visual_period) + " s");
-  if (p.command_delay_samples != learnt.command_delay_samples)
-    differences.push_back("command delay " + std::to_string(p.command_delay_samples) + " samples, learnt on " +
-                          std::to_string(learnt.command_delay_samples));
-  if (p.lag_pole != learnt.lag_pole)
-    differences.push_back("lag pole " + std::to_string(p.lag_pole) + " 1/s, learnt on " +
-                          std::to_string(learnt.lag_pole) + " 1/s");
   status.add("robot model: sample period [s]", p.sample_period);
   status.add("robot model: command delay [samples]", p.command_delay_samples);
   status.add("robot model: lag pole [1/s]", p.lag_pole);
+  const std::string differences = modelDifferences(modelOf(p, learnt), learnt);
   if (differences.empty())
     status.summary(diagnostic_msgs::DiagnosticStatus::OK, "tables loaded; the robot model is the plant they were learnt on");
   else
-  {
-    std::string text;
-    for (const std::string& d : differences)
-      text += (text.empty() ? "" : "; ") + d;
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
-                   "the robot model is not the plant the tables were learnt on (retrain for this robot): " + text);
-  }
+                   "the robot model is not the plant the tables were learnt on (retrain for this robot): " + differences);
 }
 
 }  // namespace fuzzy_visual_servo

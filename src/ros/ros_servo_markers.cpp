@@ -36,7 +36,7 @@ RosServoMarkers::RosServoMarkers(ros::NodeHandle nh, ros::NodeHandle pnh)
   });
   listener_ = std::make_unique<tf2_ros::TransformListener>(buffer_);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("servo_markers", 2);
-  states_in_ = &diagnostics_.addRate("servo_state in", pnh_.param("diagnostic_min_rate", kDefaultDiagnosticMinRate));
+  states_in_ = &diagnostics_.addRate("servo_state in");
   diagnostics_.addStatus("tf", [this](diagnostic_updater::DiagnosticStatusWrapper& s) {
     s.add("frames", world_frame_ + " -> " + camera_frame_);
     if (camera_in_tf_now_)

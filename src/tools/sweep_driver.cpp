@@ -41,12 +41,8 @@ namespace est = fuzzy_visual_servo::estimation;
 
 namespace
 {
-double wrapAngle(double a)
-{
-  return std::atan2(std::sin(a), std::cos(a));
-}
-
-/// The horizontal heading [rad] of a camera's line of sight (its optical z axis).
+/// The horizontal heading [rad] of an optical frame's z axis: a camera's line of sight, or the
+/// square's yaw (its frame's z points away from a viewer in front; estimation::relativeYaw()).
 double heading(const Eigen::Isometry3d& camera)
 {
   const Eigen::Vector3d z = camera.linear().col(2);
@@ -141,17 +137,16 @@ private:
       return;
     }
     const est::SweepView& view = views_[next_];
-    const double object_yaw = std::atan2(object_->linear()(1, 2), object_->linear()(0, 2));
-    const est::ViewPlacement where = est::placeView(view, object_->translation(), object_yaw, target_distance_);
+    const est::ViewPlacement where = est::placeView(view, object_->translation(), heading(*object_), target_distance_);
     if (!pitch_service_.empty() && where.object_pitch_offset != pitched_)
     {
       // The square turned for a pitch view, and back for the others (the simulator's service; a
       // level camera cannot pitch).
-      turnSquare(object_yaw, where.object_pitch_offset);
+      turnSquare(where.object_pitch_offset);
       still_ = 0;
     }
     const Eigen::Vector3d error = camera->linear().transpose() * (where.camera_position - camera->translation());
-    const double turn = wrapAngle(where.camera_heading - heading(*camera));
+    const double turn = std::remainder(where.camera_heading - heading(*camera), 2.0 * M_PI);
     if (error.norm() > position_tolerance_ || std::abs(turn) > heading_tolerance_)
     {
       fvs::CameraIncrement step;
@@ -185,14 +180,14 @@ private:
   }
 
   /// The square at rest where it was, pitched by `offset` on top of its own pitch.
-  void turnSquare(double object_yaw, double offset)
+  void turnSquare(double offset)
   {
     fvs::SetObjectMotion place;
     place.request.start.x = place.request.end.x = object_->translation().x();
     place.request.start.y = place.request.end.y = object_->translation().y();
     place.request.start.z = place.request.end.z = object_->translation().z();
     place.request.speed = 0.0;
-    place.request.yaw = object_yaw;
+    place.request.yaw = heading(*object_);
     place.request.pitch = object_pitch_ + offset;
     if (ros::service::call(pitch_service_, place) && place.response.success)
       pitched_ = offset;
@@ -205,7 +200,7 @@ private:
   {
     ROS_INFO("sweep_driver: all %zu views recorded", views_.size());
     if (!pitch_service_.empty() && pitched_ != 0.0)
-      turnSquare(std::atan2(object_->linear()(1, 2), object_->linear()(0, 2)), 0.0);
+      turnSquare(0.0);
     std_msgs::Bool done;
     done.data = true;
     done_pub_.publish(done);

@@ -34,6 +34,10 @@ struct BagTopics
   std::string servo_state = "servo_state";                        ///< ServoState, every image
 };
 
+/// The names a topic may have in a bag: a relative name also as rosbag record writes it
+/// ("features" and "/features").
+std::vector<std::string> topicNames(const std::string& topic);
+
 /// Opens a bag for reading once its record framing is checked (a truncated or corrupt file is
 /// refused before rosbag reads it, as readRetrainingBags() refuses one) and runs body on it;
 /// rosbag's exceptions, also from reading a message, become std::runtime_error naming the bag.

@@ -41,6 +41,9 @@ struct CameraInput
 ///         not a camera, or a distortion model image_geometry does not know
 CameraInput cameraInput(const sensor_msgs::CameraInfo& info, bool rectified);
 
+/// The same camera: K, D, P, the distortion model and the size unchanged.
+bool sameCamera(const sensor_msgs::CameraInfo& a, const sensor_msgs::CameraInfo& b);
+
 /// The rays through the four outer corners of the image that `info` describes (top-left,
 /// top-right, bottom-right, bottom-left), in its optical frame, scaled to z = 1: through
 /// image_geometry::PinholeCameraModel, the model the FeatureExtractor reads the camera with, so a

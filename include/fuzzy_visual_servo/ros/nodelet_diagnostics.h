@@ -25,13 +25,14 @@ constexpr double kDefaultDiagnosticMinRate = 1.0;
 class NodeletDiagnostics
 {
 public:
-  /// @param pnh the nodelet's private handle: its name and ~diagnostic_period
+  /// @param pnh the nodelet's private handle: its name, ~diagnostic_period and ~diagnostic_min_rate
   NodeletDiagnostics(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
 
   /// The rate of a topic, reported in Hz: tick() the result at each message (thread-safe).
-  /// Its status warns below min_rate [Hz] (0: never) and is an error when no message came
-  /// between two updates. Add every rate and status before messages flow.
-  diagnostic_updater::FrequencyStatus& addRate(const std::string& what, double min_rate);
+  /// Its status warns below ~diagnostic_min_rate [Hz] (default kDefaultDiagnosticMinRate; 0:
+  /// never) and is an error when no message came between two updates. Add every rate and
+  /// status before messages flow.
+  diagnostic_updater::FrequencyStatus& addRate(const std::string& what);
 
   /// A status of the nodelet's own, filled at each update (on the nodelet's callback queue).
   void addStatus(const std::string& what, std::function<void(diagnostic_updater::DiagnosticStatusWrapper&)> fill);
@@ -43,6 +44,7 @@ private:
     std::unique_ptr<diagnostic_updater::FrequencyStatus> status;
   };
   std::string name_;
+  double min_rate_;  ///< ~diagnostic_min_rate [Hz]
   diagnostic_updater::Updater updater_;
   std::list<Rate> rates_;  ///< a list: the statuses hold pointers to min and max
   ros::WallTimer timer_;
