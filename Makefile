@@ -101,9 +101,13 @@ CATKIN_SAN  := catkin_make -C $(WS_SAN) -j$(JOBS) -DCMAKE_BUILD_TYPE=RelWithDebI
 # sanitizers too, and which alone took 137 s of the sanitized run (CI budget,
 # docs/sanitizers_and_fuzzing.md).
 SAN_SKIP    := test_parameter_defaults test_exact_stamp_pairing test_experiments
+# Cases not run under the sanitizers, for the same reason: test_benchmark's LatePlantTraining
+# trains networks by servo trials (238 of the 349 s test_benchmark took sanitized), code that
+# its other cases and the servo tests above run sanitized; the gcc run (make test) runs them.
+SAN_GTEST_FILTER := -LatePlantTraining.*
 SAN_OPTIONS := ASAN_SYMBOLIZER_PATH=$(LLVM_BIN)/llvm-symbolizer \
   LSAN_OPTIONS=suppressions=$(CURDIR)/test/sanitize/lsan.supp:print_suppressions=0
-SAN_ENV     := ROS_HOME=$(WS_SAN)/ros_home $(SAN_OPTIONS) \
+SAN_ENV     := ROS_HOME=$(WS_SAN)/ros_home $(SAN_OPTIONS) GTEST_FILTER='$(SAN_GTEST_FILTER)' \
   ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1:log_path=$(SAN_REPORTS)/report:log_exe_name=1 \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:log_path=$(SAN_REPORTS)/report:log_exe_name=1
 

@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
@@ -52,8 +53,30 @@ protected:
     sub_ = nh_.subscribe<diagnostic_msgs::DiagnosticArray>(
         "/diagnostics", 100, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
           for (const DiagnosticStatus& s : m->status)
+          {
             latest_[s.name] = s;
+            if (m->header.stamp > since_)
+              ++updates_since_[s.name];
+          }
         });
+  }
+
+  /// Spins until each status named has come in at least n updates stamped after `since` (ROS
+  /// time). A nodelet publishes at most once per ~diagnostic_period of ROS time and at most ten
+  /// times per wall second, so how much simulated time that takes depends on the machine's pace.
+  template <typename Names>
+  bool waitForUpdates(const Names& names, const ros::Time& since, int n)
+  {
+    since_ = since;
+    updates_since_.clear();
+    return fvs::spinUntil(
+        [&] {
+          for (const auto& name : names)
+            if (updates_since_[name] < n)
+              return false;
+          return true;
+        },
+        120.0);
   }
 
   /// The latest status of that name; fails the test when there is none.
@@ -74,6 +97,8 @@ protected:
   ros::NodeHandle nh_;
   ros::Subscriber sub_;
   std::map<std::string, DiagnosticStatus> latest_;
+  ros::Time since_;
+  std::map<std::string, int> updates_since_;
 };
 }  // namespace
 
@@ -91,17 +116,19 @@ TEST_F(Diagnostics, EveryNodeletReportsItsRatesAndStatusesAndALostTarget)
   ASSERT_EQ(run.failure, "");
   ASSERT_EQ(run.samples.back().status.phase, fvs::control::ServoPhase::Arrived);
   // Rates, in ROS time (the simulator's): an image every visual period, each answered. Read
-  // after the simulation ran on at rest for more than the rates' window (5 updates of 1 s):
-  // the reset's jump of the clock (to a whole second, docs/simulator.md) has no images.
+  // after the simulation ran on at rest for longer than the rates' window (5 updates): the
+  // reset's jump of the clock (to a whole second, docs/simulator.md) has no images. The wait
+  // counts updates, not seconds: on a fast machine the simulation outruns the wall-clock bound
+  // on updates, and 7 s of ROS time could still hold the jump.
+  const std::vector<std::string> rates = { "scara_sim: images out", "scara_sim: commands in",
+                                           "feature_extractor: images in", "feature_extractor: features out",
+                                           "fuzzy_estimator: features in", "fuzzy_estimator: estimate out",
+                                           "servo_controller: features in", "servo_controller: camera_motion out",
+                                           "servo_markers: servo_state in" };
   ASSERT_TRUE(runner.unpause());
-  const ros::Time rest = ros::Time::now();
-  ASSERT_TRUE(fvs::spinUntil([&] { return ros::Time::now() > rest + ros::Duration(7.0); }, 120.0));
-  fvs::spinUntil([] { return false; }, 0.5);  // the last /diagnostics on their way
+  ASSERT_TRUE(waitForUpdates(rates, ros::Time::now(), 7)) << "fewer than 7 /diagnostics updates of each rate";
   const double camera_rate = 1.0 / scenario.timing.visual_period;
-  for (const char* name : { "scara_sim: images out", "scara_sim: commands in", "feature_extractor: images in",
-                            "feature_extractor: features out", "fuzzy_estimator: features in",
-                            "fuzzy_estimator: estimate out", "servo_controller: features in",
-                            "servo_controller: camera_motion out", "servo_markers: servo_state in" })
+  for (const std::string& name : rates)
   {
     const DiagnosticStatus s = status(name);
     EXPECT_EQ(s.level, DiagnosticStatus::OK) << name << ": " << s.message;
@@ -127,7 +154,10 @@ TEST_F(Diagnostics, EveryNodeletReportsItsRatesAndStatusesAndALostTarget)
   ASSERT_EQ(lost.failure, "");
   ASSERT_FALSE(lost.samples.empty());
   EXPECT_EQ(lost.samples.back().status.phase, fvs::control::ServoPhase::Lost);
-  fvs::spinUntil([] { return false; }, 0.5);
+  // Updates made after the loss (the simulation runs on, the square still hidden).
+  ASSERT_TRUE(runner.unpause());
+  const std::vector<std::string> lost_statuses = { "feature_extractor: features", "servo_controller: servo" };
+  ASSERT_TRUE(waitForUpdates(lost_statuses, ros::Time::now(), 2));
   const DiagnosticStatus features = status("feature_extractor: features");
   EXPECT_EQ(features.level, DiagnosticStatus::WARN);
   EXPECT_NE(features.message.find("no square in view"), std::string::npos) << features.message;
