@@ -84,7 +84,11 @@ add_library(${PROJECT_NAME}_core
   src/common/lens_distortion.cpp
   src/common/plant.cpp
   src/control/law_file.cpp
+  src/control/range_inversion.cpp
   src/control/servo_controller.cpp
+  src/control/servo_motions.cpp
+  src/control/servo_parameters.cpp
+  src/control/servo_prediction.cpp
   src/control/servo_session.cpp
   src/control/trajectory_sample_recorder.cpp
   src/estimation/calibration.cpp
@@ -168,7 +172,9 @@ fvs_check_ros_free(${PROJECT_NAME}_baselines)
 
 # --- ROS glue: message conversions, bags, the ROS objects the nodelets are --------------------
 add_library(${PROJECT_NAME}_ros
+  src/ros/bag_framing.cpp
   src/ros/bag_io.cpp
+  src/ros/bag_writer.cpp
   src/ros/calibration_bag.cpp
   src/ros/camera_input.cpp
   src/ros/experiment_bag.cpp
@@ -182,7 +188,7 @@ add_library(${PROJECT_NAME}_ros
   src/ros/ros_servo_runner.cpp
 )
 target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-# bag_io decompresses a bag's bz2 and lz4 chunks (roslz4 is in catkin_LIBRARIES) to check their
+# bag_framing decompresses a bag's bz2 and lz4 chunks (roslz4 is in catkin_LIBRARIES) to check their
 # records before rosbag reads them.
 find_package(BZip2 REQUIRED)
 target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES} PRIVATE BZip2::BZip2)
@@ -206,13 +212,19 @@ fvs_use_ros(${PROJECT_NAME}_nodelets)
 target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${FVS_WARNINGS})
 
 # --- command-line tools: on the ROS library (package paths, bags), never on the plugins -------
-foreach(tool calibrate demo_supervisor estimator_accuracy experiment extract_features feature_demo pipeline_latency retrain
+foreach(tool calibrate demo_supervisor estimator_accuracy extract_features feature_demo pipeline_latency retrain
              sweep_driver use_sim_time_guard)
   add_executable(${tool} src/tools/${tool}.cpp)
+endforeach()
+# experiment: one source per group of subcommands over shared option parsing and outputs.
+add_executable(experiment src/tools/experiment/main.cpp src/tools/experiment/common.cpp
+  src/tools/experiment/train.cpp src/tools/experiment/servo.cpp src/tools/experiment/benchmarks.cpp)
+target_link_libraries(experiment ${PROJECT_NAME}_baselines)
+foreach(tool calibrate demo_supervisor estimator_accuracy experiment extract_features feature_demo pipeline_latency retrain
+             sweep_driver use_sim_time_guard)
   fvs_use_ros(${tool})
   target_compile_options(${tool} PRIVATE ${FVS_WARNINGS})
 endforeach()
-target_link_libraries(experiment ${PROJECT_NAME}_baselines)
 
 # --- install --------------------------------------------------------------------------------
 install(TARGETS ${PROJECT_NAME}_baselines ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
