@@ -128,7 +128,8 @@ add_library(${PROJECT_NAME}_core
   src/sim/camera_faults.cpp
   src/sim/camera_renderer.cpp
   src/sim/linear_move.cpp
-  src/sim/live_run.cpp
+  src/sim/live_simulation.cpp
+  src/sim/pipeline_sync.cpp
   src/sim/polygon_rasterizer.cpp
   src/sim/scara_model.cpp
   src/sim/scara_simulator.cpp
@@ -186,6 +187,7 @@ add_library(${PROJECT_NAME}_ros
   src/ros/ros_servo_controller.cpp
   src/ros/ros_servo_markers.cpp
   src/ros/ros_servo_runner.cpp
+  src/ros/sim_state_publisher.cpp
 )
 target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 # bag_framing decompresses a bag's bz2 and lz4 chunks (roslz4 is in catkin_LIBRARIES) to check their
@@ -271,7 +273,8 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_sim_polygon_rasterizer.cpp
     test/core/test_sim_scara_model.cpp
     test/core/test_sim_scara_simulator.cpp
-    test/core/test_sim_live_run.cpp
+    test/core/test_sim_pipeline_sync.cpp
+    test/core/test_sim_live_simulation.cpp
     test/core/test_sim_scenario.cpp)
   target_link_libraries(test_sim ${PROJECT_NAME}_core gtest_main)
   target_compile_definitions(test_sim PRIVATE FVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

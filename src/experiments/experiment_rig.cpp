@@ -33,16 +33,15 @@ std::string describePose(const Eigen::Vector3d& position, double yaw)
 ExperimentRig::ExperimentRig(const sim::Scenario& scenario, const std::string& urdf_path,
                              std::shared_ptr<const estimation::EstimatorTables> tables,
                              const features::QuadDetectorConfig& detector)
-  : simulator_(scenario, urdf_path)
-  , tracker_(detector, simulator_.intrinsics(), true,
+  : live_(scenario, urdf_path)
+  , tracker_(detector, live_.simulator().intrinsics(), true,
              tables ? std::optional<CameraIntrinsics>(estimation::calibratedCamera(tables->range, "the range table"))
                     : std::nullopt)
   , estimator_(std::move(tables), estimation::EstimatorParameters())
 {
-  faults_.setVisualPeriod(scenario.timing.visual_period);
   // A lens that is no pinhole: the corners found are undistorted before Eq. (1), as the
   // FeatureExtractor nodelet does with camera_info's D.
-  tracker_.setLens(lensOf(simulator_.intrinsics(), simulator_.lens()));
+  tracker_.setLens(lensOf(simulator().intrinsics(), simulator().lens()));
 }
 
 double ExperimentRig::targetDistance() const
@@ -52,11 +51,11 @@ double ExperimentRig::targetDistance() const
 
 sim::CameraPose ExperimentRig::desiredCameraPose() const
 {
-  const Eigen::Isometry3d object = simulator_.objectPose();
+  const Eigen::Isometry3d object = simulator().objectPose();
   // The object's z axis points into the face; the viewer stands on the other side.
   const Eigen::Vector3d into_face = object.linear().col(2);
-  if (simulator_.robotKind() == sim::RobotKind::FreeCamera)
-    return sim::CameraPose::facing(object, targetDistance(), simulator_.cameraPose().yaw);
+  if (simulator().robotKind() == sim::RobotKind::FreeCamera)
+    return sim::CameraPose::facing(object, targetDistance(), simulator().cameraPose().yaw);
   sim::CameraPose pose;
   pose.position = object.translation() - targetDistance() * into_face;
   pose.yaw = std::atan2(into_face.y(), into_face.x());
@@ -75,24 +74,23 @@ void ExperimentRig::placeCamera(const sim::CameraPose& pose,
   const std::string start = "start " + describePose(pose);
   if (!pose.allFinite())
     throw StartRefused(StartRefused::Reason::NotFinite, start + ": not a finite pose");
-  if (simulator_.robotKind() == sim::RobotKind::Scara && (pose.pitch != 0.0 || pose.roll != 0.0))
+  if (simulator().robotKind() == sim::RobotKind::Scara && (pose.pitch != 0.0 || pose.roll != 0.0))
     throw StartRefused(StartRefused::Reason::Unactuated,
                        start + ": the SCARA's line of sight stays horizontal (pitch and roll must be 0; "
                                "robot.kind free_camera has all six)");
   try
   {
-    simulator_.reset(pose);
+    live_.reset(pose);  // the faults restarted too
   }
   catch (const std::invalid_argument&)
   {
     throw StartRefused(StartRefused::Reason::OutOfReach, start + ": outside the workspace (out of reach of the robot)");
   }
-  faults_.reset();
   tracker_.reset();  // a new view: the first image is searched whole
   if (arrange_scene)
-    arrange_scene(simulator_);
-  const CameraIntrinsics& k = simulator_.intrinsics();
-  for (const Eigen::Vector3d& corner : simulator_.objectCornersInCamera())
+    arrange_scene(simulator());
+  const CameraIntrinsics& k = simulator().intrinsics();
+  for (const Eigen::Vector3d& corner : simulator().objectCornersInCamera())
   {
     Eigen::Vector2d pixel;
     // One pixel of margin: the detector refuses a square that touches the border.
@@ -106,12 +104,10 @@ void ExperimentRig::placeCamera(const sim::CameraPose& pose,
 Observation ExperimentRig::observe()
 {
   Observation o;
-  simulator_.setObjectHidden(faults_.occludesNext());
-  sim::VisualSample exposure = simulator_.stepVisualSample();
-  simulator_.setObjectHidden(false);
+  sim::Exposure exposure = live_.stepToExposure();
   o.sample.time = exposure.time;
   o.sample.camera = exposure.camera;
-  std::optional<sim::VisualSample> delivered = faults_.deliver(std::move(exposure));
+  std::optional<sim::VisualSample>& delivered = exposure.delivered;
   if (!delivered)
   {
     o.delivered = false;

@@ -6,9 +6,6 @@
 #include <utility>
 
 #include <cv_bridge/cv_bridge.h>
-#include <geometry_msgs/PoseStamped.h>
-#include <rosgraph_msgs/Clock.h>
-#include <sensor_msgs/JointState.h>
 #include <std_msgs/Float64.h>
 #include <std_srvs/Empty.h>
 #include <tf2_eigen/tf2_eigen.h>
@@ -24,14 +21,13 @@ namespace
 /// [s] of wall time an image waits for its answer before any answer ever came
 constexpr double kConnectTimeout = 0.2;
 
-void publishPose(ros::Publisher& pub, const Eigen::Isometry3d& pose, const ros::Time& stamp)
+ros::Time stampAt(std::int64_t clock)
 {
-  geometry_msgs::PoseStamped msg;
-  msg.header.stamp = stamp;
-  msg.header.frame_id = "world";
-  msg.pose = tf2::toMsg(pose);
-  pub.publish(msg);
+  ros::Time stamp;
+  stamp.fromNSec(static_cast<std::uint64_t>(clock));
+  return stamp;
 }
+
 }  // namespace
 
 RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
@@ -44,7 +40,8 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
 {
   const std::string scenario_file = ros_parameters::requiredPath(pnh_, "scenario_file");
   const std::string urdf_file = ros_parameters::requiredPath(pnh_, "urdf_file");
-  sim_ = std::make_unique<sim::ScaraSimulator>(sim::loadScenario(scenario_file), urdf_file);
+  live_ = std::make_unique<sim::LiveSimulation>(sim::loadScenario(scenario_file), urdf_file);
+  sim_ = &live_->simulator();
   camera_info_ = cameraInfoFromIntrinsics(sim_->intrinsics(), sim_->lens());
   camera_info_.header.frame_id = "camera_optical_frame";
 
@@ -54,11 +51,7 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
 
   it_ = std::make_unique<image_transport::ImageTransport>(nh_);
   camera_pub_ = it_->advertiseCamera("camera/image_raw", 2);
-  clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
-  joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
-  // Deep queues: a recorder or a slow subscriber must not miss the truth of an image.
-  camera_truth_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("ground_truth/camera_pose", 1000);
-  object_truth_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("ground_truth/object_pose", 1000);
+  state_ = std::make_unique<SimStatePublisher>(nh_, *sim_);
   latency_pub_ = pnh_.advertise<std_msgs::Float64>("image_to_motion_latency", 1000);
   // The robot driver's command: fuzzy_visual_servo/CameraMotion increments (camera_motion), or the
   // standard velocity command geometry_msgs/TwistStamped (camera_twist) held over the visual period.
@@ -112,25 +105,6 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
   reconfigure_ = std::make_unique<ReconfigureServer<ScaraSimConfig>>(
       pnh_, [this](ScaraSimConfig& c, uint32_t) { in_effect_(c, [this](const ScaraSimConfig& x) { configure(x); }); });
 
-  geometry_msgs::TransformStamped base;
-  base.header.frame_id = "world";
-  base.child_frame_id = "base_link";
-  base.transform.rotation.w = 1.0;
-  if (sim_->robotKind() == sim::RobotKind::Scara)
-  {
-    static_tf_.sendTransform(base);
-  }
-  else
-  {
-    // The free camera's optical frame on its body, as the URDF's camera_optical_joint puts it.
-    geometry_msgs::TransformStamped optical =
-        tf2::eigenToTransform(Eigen::Isometry3d(sim_->cameraLinkPose().inverse() * sim_->cameraOpticalPose()));
-    optical.transform.translation.x = optical.transform.translation.y = optical.transform.translation.z = 0.0;
-    optical.header.frame_id = "camera_link";
-    optical.child_frame_id = "camera_optical_frame";
-    static_tf_.sendTransform(std::vector<geometry_msgs::TransformStamped>{ base, optical });
-  }
-
   running_ = true;
   thread_ = std::thread([this] { run(); });
 }
@@ -146,6 +120,11 @@ RosScaraSim::~RosScaraSim()
     thread_.join();
 }
 
+ros::Time RosScaraSim::rosTime(double t) const
+{
+  return stampAt(live_->clockAt(t));
+}
+
 void RosScaraSim::configure(const ScaraSimConfig& c)
 {
   std::lock_guard<std::mutex> lock(sim_mutex_);
@@ -159,8 +138,7 @@ void RosScaraSim::configure(const ScaraSimConfig& c)
   faults.exposure_start = c.exposure_start;
   faults.exposure_ev = c.exposure_ev;
   faults.seed = static_cast<std::uint64_t>(c.fault_seed);
-  faults_.setVisualPeriod(sim_->scenario().timing.visual_period);
-  faults_.setSettings(faults);  // first: it refuses (throws) before anything has changed
+  live_->faults().setSettings(faults);  // first: it refuses (throws) before anything has changed
   sim::RenderSettings render = sim_->renderer().settings();
   render.noise_sigma = c.noise_sigma;
   render.blur_sigma = c.blur_sigma;
@@ -180,37 +158,25 @@ void RosScaraSim::run()
   while (running_ && ros::ok())
   {
     if (pause_.holdWhilePaused())
-      pacer_.restart();  // the pacing starts afresh after a pause
-    cv::Mat image;
-    double t = 0.0;
-    ros::Time stamp, image_stamp;
+      live_->restartPacing();  // the pacing starts afresh after a pause
+    sim::LiveSimulation::Step step;
+    std::optional<sim::VisualSample> image;
+    ros::Time image_stamp;
     {
       std::lock_guard<std::mutex> lock(sim_mutex_);
-      const bool visual = sim_->stepControlPeriod();
-      t = sim_->time();
-      stamp = rosTime(t);
-      last_stamp_ = stamp;
-      publishState(stamp);
-      if (visual)
+      step = live_->step();
+      state_->publish(stampAt(step.clock));
+      if (step.image && step.image->delivered)
       {
-        // The camera faults decide what, if anything, is published for this exposure.
-        sim_->setObjectHidden(faults_.occludesNext());
-        sim::VisualSample exposure;
-        exposure.image = sim_->renderImage();
-        sim_->setObjectHidden(false);
-        exposure.time = t;
-        exposure.camera = sim_->cameraPose();
-        if (std::optional<sim::VisualSample> delivered = faults_.deliver(std::move(exposure)))
-        {
-          image = delivered->image;
-          image_stamp = rosTime(delivered->time);
-        }
+        // The camera faults decided what, if anything, is published for this exposure.
+        image = std::move(step.image->delivered);
+        image_stamp = rosTime(image->time);
       }
     }
-    if (!image.empty())
+    if (image)
     {
       const auto published = std::chrono::steady_clock::now();
-      publishImage(image, image_stamp);
+      publishImage(image->image, image_stamp);
       if (awaitCommand(image_stamp) && latency_pub_.getNumSubscribers() > 0)
       {
         std_msgs::Float64 latency;
@@ -218,7 +184,7 @@ void RosScaraSim::run()
         latency_pub_.publish(latency);
       }
     }
-    pacer_.pace(t, real_time_factor_);
+    live_->pace(step, real_time_factor_);
   }
 }
 
@@ -229,41 +195,6 @@ bool RosScaraSim::pausePhysics()
   if (!stopped)
     ROS_ERROR_NAMED(name_, "pause_physics: the simulation did not stop within %.1f s", timeout);
   return stopped;
-}
-
-void RosScaraSim::publishState(const ros::Time& stamp)
-{
-  rosgraph_msgs::Clock clock;
-  clock.clock = stamp;
-  clock_pub_.publish(clock);
-
-  if (sim_->robotKind() == sim::RobotKind::Scara)
-  {
-    sensor_msgs::JointState joints;
-    joints.header.stamp = stamp;
-    joints.name = sim_->jointNames();
-    const sim::JointVector q = sim_->jointPositions(), qd = sim_->jointVelocities();
-    joints.position.assign(q.data(), q.data() + q.size());
-    joints.velocity.assign(qd.data(), qd.data() + qd.size());
-    joint_pub_.publish(joints);
-  }
-  else
-  {
-    // No joints, no robot_state_publisher: the camera body's frame comes from here.
-    geometry_msgs::TransformStamped camera = tf2::eigenToTransform(sim_->cameraLinkPose());
-    camera.header.stamp = stamp;
-    camera.header.frame_id = "world";
-    camera.child_frame_id = "camera_link";
-    tf_.sendTransform(camera);
-  }
-
-  geometry_msgs::TransformStamped object = tf2::eigenToTransform(sim_->objectPose());
-  object.header.stamp = stamp;
-  object.header.frame_id = "world";
-  object.child_frame_id = "object";
-  tf_.sendTransform(object);
-  publishPose(object_truth_pub_, sim_->objectPose(), stamp);
-  publishPose(camera_truth_pub_, sim_->cameraOpticalPose(), stamp);
 }
 
 void RosScaraSim::publishImage(const cv::Mat& image, const ros::Time& stamp)
@@ -330,7 +261,7 @@ void RosScaraSim::command(const CameraIncrement& increment, const std_msgs::Head
     std::lock_guard<std::mutex> lock(sim_mutex_);
     // The answer to an image of before the last reset belongs to a run that is over (a zero
     // stamp, a motion not answering an image, is executed).
-    if (!header.stamp.isZero() && header.stamp < epoch_)
+    if (!header.stamp.isZero() && header.stamp < stampAt(live_->epoch()))
     {
       ROS_DEBUG_NAMED(name_, "command of t = %.3f s answers an image of before the reset, ignored",
                       header.stamp.toSec());
@@ -358,20 +289,15 @@ bool RosScaraSim::resetCb(ResetCamera::Request& req, ResetCamera::Response& res)
     start.yaw = req.yaw;
     start.pitch = req.pitch;
     start.roll = req.roll;
-    sim_->reset(start);
+    res.start_time = stampAt(live_->reset(start));
   }
   catch (const std::exception& e)
   {
     res.message = e.what();
     return true;
   }
-  // The simulation's clock restarted at zero; the ROS clock goes on from the first whole second
-  // at least one second after the last stamp, so that no stamp of the new run repeats one of an
-  // earlier run and the runs are easy to tell apart in a bag.
-  faults_.reset();  // an occlusion counts from the new run's first image; nothing delayed survives
-  epoch_ = ros::Time(std::ceil(last_stamp_.toSec()) + 1.0);
+  // The simulation's clock restarted at zero, the ROS clock goes on (sim::LiveSimulation).
   res.success = true;
-  res.start_time = epoch_;
   lockstep_.reset();
   return true;
 }

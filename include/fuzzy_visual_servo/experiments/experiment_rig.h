@@ -13,8 +13,7 @@
 #include "fuzzy_visual_servo/control/servo_controller.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 #include "fuzzy_visual_servo/features/feature_extractor.h"
-#include "fuzzy_visual_servo/sim/camera_faults.h"
-#include "fuzzy_visual_servo/sim/scara_simulator.h"
+#include "fuzzy_visual_servo/sim/live_simulation.h"
 
 namespace fuzzy_visual_servo
 {
@@ -64,9 +63,9 @@ public:
                 std::shared_ptr<const estimation::EstimatorTables> tables,
                 const features::QuadDetectorConfig& detector = features::QuadDetectorConfig());
 
-  sim::ScaraSimulator& simulator() { return simulator_; }
-  const sim::ScaraSimulator& simulator() const { return simulator_; }
-  const sim::Scenario& scenario() const { return simulator_.scenario(); }
+  sim::ScaraSimulator& simulator() { return live_.simulator(); }
+  const sim::ScaraSimulator& simulator() const { return live_.simulator(); }
+  const sim::Scenario& scenario() const { return live_.simulator().scenario(); }
   const estimation::EstimatorTables& tables() const { return *estimator_.tables(); }
   const features::FeatureExtractor& extractor() const { return tracker_.extractor(); }
   /// How observe() finds the square: tracked from image to image (features::FeatureTracker), or
@@ -101,9 +100,9 @@ public:
 
   /// Camera faults from now on, restarted at every placeCamera(); none by default.
   /// @throws std::invalid_argument (sim::validateFaultSettings)
-  void setFaults(const sim::FaultSettings& faults) { faults_.setSettings(faults); }
-  sim::CameraFaults& faults() { return faults_; }
-  const sim::CameraFaults& faults() const { return faults_; }
+  void setFaults(const sim::FaultSettings& faults) { live_.faults().setSettings(faults); }
+  sim::CameraFaults& faults() { return live_.faults(); }
+  const sim::CameraFaults& faults() const { return live_.faults(); }
 
   /// The control law's parameters for this scenario: maximum speed and rotation per sample, Z_T,
   /// the robot's lag and the visual sampling period (or the model set by setPlantModel()); F3^D
@@ -121,10 +120,10 @@ public:
 private:
   std::optional<Plant> plant_model_;
   bool predictive_trials_ = true;
-  sim::ScaraSimulator simulator_;
+  /// The simulator with its camera faults, as the ScaraSim nodelet runs it.
+  sim::LiveSimulation live_;
   features::FeatureTracker tracker_;
   estimation::FuzzyPoseEstimator estimator_;
-  sim::CameraFaults faults_;
 };
 
 /// A1..A4 of the scenario with their angles (points.test_start_angles; 0 without them).

@@ -11,20 +11,18 @@
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <tf2_ros/buffer.h>
-#include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
-#include <tf2_ros/transform_broadcaster.h>
 
 #include "fuzzy_visual_servo/ros/nodelet_diagnostics.h"
 #include "fuzzy_visual_servo/ros/reconfigure.h"
+#include "fuzzy_visual_servo/ros/sim_state_publisher.h"
 #include "fuzzy_visual_servo/CameraMotion.h"
 #include "fuzzy_visual_servo/LinearMove.h"
 #include "fuzzy_visual_servo/ResetCamera.h"
 #include "fuzzy_visual_servo/ScaraSimConfig.h"
 #include "fuzzy_visual_servo/SetObjectMotion.h"
-#include "fuzzy_visual_servo/sim/camera_faults.h"
-#include "fuzzy_visual_servo/sim/live_run.h"
-#include "fuzzy_visual_servo/sim/scara_simulator.h"
+#include "fuzzy_visual_servo/sim/pipeline_sync.h"
+#include "fuzzy_visual_servo/sim/live_simulation.h"
 
 namespace fuzzy_visual_servo
 {
@@ -54,7 +52,6 @@ public:
 private:
   void configure(const ScaraSimConfig& config);
   void run();
-  void publishState(const ros::Time& stamp);
   void publishImage(const cv::Mat& image, const ros::Time& stamp);
   /// @return whether the image was answered
   bool awaitCommand(const ros::Time& image_stamp);
@@ -66,7 +63,7 @@ private:
   bool objectCb(SetObjectMotion::Request& req, SetObjectMotion::Response& res);
   bool pausePhysics();
   /// The ROS time of sim time t of the current run; called with sim_mutex_ held.
-  ros::Time rosTime(double t) const { return epoch_ + ros::Duration(t); }
+  ros::Time rosTime(double t) const;
 
   /// The diagnostics' status of the lockstep: images answered, waits that timed out, commands
   /// refused since the last update.
@@ -80,18 +77,17 @@ private:
   diagnostic_updater::FrequencyStatus* commands_in_ = nullptr;
   std::atomic<std::size_t> images_answered_{ 0 }, images_timed_out_{ 0 };
   std::size_t reported_timed_out_ = 0, reported_refused_ = 0;  ///< at the last lockstepStatus()
-  std::unique_ptr<sim::ScaraSimulator> sim_;
-  sim::CameraFaults faults_;  ///< between the renderer and camera/image_raw; under sim_mutex_
+  /// The simulation, its camera faults and its clock (under sim_mutex_, but for the pacing,
+  /// which only the simulation thread touches).
+  std::unique_ptr<sim::LiveSimulation> live_;
+  sim::ScaraSimulator* sim_ = nullptr;  ///< live_'s simulator
   std::mutex sim_mutex_;
   sensor_msgs::CameraInfo camera_info_;
   std::atomic<double> real_time_factor_{ 0.0 };
   std::atomic<double> command_timeout_{ 5.0 };
-  ros::Time epoch_;       ///< ROS time of sim time 0 of the current run (guarded by sim_mutex_)
-  ros::Time last_stamp_;  ///< the last ROS time published (guarded by sim_mutex_)
 
   sim::PauseGate pause_;
   sim::CommandLockstep lockstep_;
-  sim::RealTimePacer pacer_;
   ros::CallbackQueue pause_queue_;  ///< pause_physics and unpause_physics
   std::unique_ptr<ros::AsyncSpinner> pause_spinner_;
   std::atomic<bool> running_{ false };
@@ -99,16 +95,14 @@ private:
 
   std::unique_ptr<image_transport::ImageTransport> it_;
   image_transport::CameraPublisher camera_pub_;
-  ros::Publisher clock_pub_, joint_pub_, camera_truth_pub_, object_truth_pub_;
+  std::unique_ptr<SimStatePublisher> state_;  ///< clock, joints, TF, ground truth
   ros::Publisher latency_pub_;  ///< ~image_to_motion_latency: wall time from an image to its camera_motion [s]
   ros::Subscriber motion_sub_;
   ros::ServiceServer reset_srv_, move_srv_, object_srv_, pause_srv_, unpause_srv_;
-  tf2_ros::TransformBroadcaster tf_;
   /// With ~command_interface camera_twist: a twist in a frame other than the camera's (the tool
   /// frame a driver moves) is read back to the camera through TF.
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
-  tf2_ros::StaticTransformBroadcaster static_tf_;
   /// What reconfigure_ reports is what is in effect: a refused configuration is written back.
   ReconfigureInEffect<ScaraSimConfig> in_effect_{ name_ };
   std::unique_ptr<ReconfigureServer<ScaraSimConfig>> reconfigure_;

@@ -15,7 +15,7 @@
 
 #include "fuzzy_visual_servo/sim/bullet_free_camera.h"
 #include "fuzzy_visual_servo/sim/bullet_scara.h"
-#include "fuzzy_visual_servo/sim/camera_increment.h"
+#include "fuzzy_visual_servo/sim/command_statistics.h"
 #include "fuzzy_visual_servo/sim/camera_renderer.h"
 #include "fuzzy_visual_servo/sim/linear_move.h"
 #include "fuzzy_visual_servo/sim/scara_model.h"

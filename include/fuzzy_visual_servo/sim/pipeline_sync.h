@@ -1,5 +1,5 @@
-#ifndef FUZZY_VISUAL_SERVO_SIM_LIVE_RUN_H
-#define FUZZY_VISUAL_SERVO_SIM_LIVE_RUN_H
+#ifndef FUZZY_VISUAL_SERVO_SIM_PIPELINE_SYNC_H
+#define FUZZY_VISUAL_SERVO_SIM_PIPELINE_SYNC_H
 
 // What running the simulator against a live pipeline takes besides the simulation itself, each
 // a small thread-safe piece the ScaraSim node uses and the tests exercise on their own: the
@@ -95,4 +95,4 @@ private:
 }  // namespace sim
 }  // namespace fuzzy_visual_servo
 
-#endif  // FUZZY_VISUAL_SERVO_SIM_LIVE_RUN_H
+#endif  // FUZZY_VISUAL_SERVO_SIM_PIPELINE_SYNC_H

@@ -1,4 +1,4 @@
-#include "fuzzy_visual_servo/sim/live_run.h"
+#include "fuzzy_visual_servo/sim/pipeline_sync.h"
 
 #include <algorithm>
 #include <thread>

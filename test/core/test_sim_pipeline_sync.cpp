@@ -1,4 +1,4 @@
-// sim/live_run.h: the pause between two control periods, the lockstep of an image with its
+// sim/pipeline_sync.h: the pause between two control periods, the lockstep of an image with its
 // command, and the pacing, each on its own threads.
 #include <atomic>
 #include <chrono>
@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "fuzzy_visual_servo/sim/live_run.h"
+#include "fuzzy_visual_servo/sim/pipeline_sync.h"
 
 namespace fuzzy_visual_servo
 {

@@ -1,5 +1,5 @@
-#ifndef FUZZY_VISUAL_SERVO_SIM_CAMERA_INCREMENT_H
-#define FUZZY_VISUAL_SERVO_SIM_CAMERA_INCREMENT_H
+#ifndef FUZZY_VISUAL_SERVO_SIM_COMMAND_STATISTICS_H
+#define FUZZY_VISUAL_SERVO_SIM_COMMAND_STATISTICS_H
 
 #include <cstddef>
 
@@ -22,4 +22,4 @@ struct CommandStatistics
 }  // namespace sim
 }  // namespace fuzzy_visual_servo
 
-#endif  // FUZZY_VISUAL_SERVO_SIM_CAMERA_INCREMENT_H
+#endif  // FUZZY_VISUAL_SERVO_SIM_COMMAND_STATISTICS_H
