@@ -4,9 +4,9 @@
 # the comments. The robot frame is the URDF's base_link (urdf/scara.urdf): z up.
 
 timing:
-  physics_step: 0.001          # [s] Bullet integration step
+  physics_step: 0.001          # [s] Bullet integration step, at least 1e-5 (sim::kMinPhysicsStep)
   control_period: 0.040        # [s] robot control period, joint set points (paper: 40 ms); multiple of physics_step
-  visual_period: 0.160         # [s] visual sampling period (paper: 160 ms); multiple of control_period
+  visual_period: 0.160         # [s] visual sampling period (paper: 160 ms); multiple of control_period, at most 20000 physics steps
   command_delay_samples: 1     # [samples] a command given after image n is executed from sample n + this
                                # (paper Sec. 5: one visual sample of computational delay)
 

@@ -403,6 +403,9 @@ void validateScenario(const Scenario& s)
     fail("timing.control_period", "must be a whole multiple of timing.physics_step");
   if (!isMultiple(s.timing.visual_period, s.timing.control_period))
     fail("timing.visual_period", "must be a whole multiple of timing.control_period");
+  if (s.timing.visual_period / s.timing.physics_step > kMaxPhysicsStepsPerVisualSample + 0.5)
+    fail("timing.visual_period", "must be at most " + std::to_string(kMaxPhysicsStepsPerVisualSample) +
+                                     " physics steps (timing.physics_step) long: the work of one image stays bounded");
   if (s.timing.command_delay_samples < 0)
     fail("timing.command_delay_samples", "must be >= 0");
 

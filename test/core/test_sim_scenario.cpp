@@ -2,7 +2,9 @@
 #include <cstdio>
 #include <fstream>
 #include <array>
+#include <algorithm>
 #include <functional>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -11,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "fuzzy_visual_servo/sim/scara_simulator.h"
 #include "fuzzy_visual_servo/sim/scenario.h"
 
 namespace fuzzy_visual_servo
@@ -205,6 +208,90 @@ TEST_F(ScenarioTest, ExtendsLoopsAndPrincipalPointsOutsideTheImageAreRefused)
     root["camera"]["principal_point_offset"] = std::vector<double>{ 400.0, 0.0 };
   }));
   EXPECT_NE(message.find("camera.principal_point_offset"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace sim
+}  // namespace fuzzy_visual_servo
+
+namespace fuzzy_visual_servo
+{
+namespace sim
+{
+namespace
+{
+// Bounded work (issue 26): clocks drawn over many decades, each either refused naming a timing
+// field (or the servo bandwidth that a long step makes unstable) or accepted with at most
+// kMaxPhysicsStepsPerVisualSample physics steps per image; a few accepted ones then simulate
+// one visual sample, which takes exactly that many steps.
+TEST_F(ScenarioTest, EveryAcceptedClockSimulatesAnImageInABoundedNumberOfSteps)
+{
+  std::mt19937 rng(26);
+  std::uniform_real_distribution<double> decade(-8.0, 0.0);
+  std::uniform_real_distribution<double> log_multiple(0.0, std::log(3000.0));
+  const auto multiple = [&](std::mt19937& g) { return std::round(std::exp(log_multiple(g))); };
+  std::bernoulli_distribution whole(0.8);
+  std::size_t accepted = 0, refused = 0, simulated = 0;
+  for (int i = 0; i < 400; ++i)
+  {
+    const double physics = std::pow(10.0, decade(rng));
+    // Mostly whole multiples, as a user writes them; sometimes not.
+    const double control = physics * (whole(rng) ? multiple(rng) : multiple(rng) + 0.37);
+    const double visual = control * (whole(rng) ? multiple(rng) : multiple(rng) + 0.5);
+    const std::string yaml = edited([&](YAML::Node& root) {
+      root["timing"]["physics_step"] = physics;
+      root["timing"]["control_period"] = control;
+      root["timing"]["visual_period"] = visual;
+    });
+    Scenario s;
+    try
+    {
+      s = parseScenario(yaml, "edited.yaml");
+    }
+    catch (const std::invalid_argument& e)
+    {
+      const std::string why = e.what();
+      EXPECT_TRUE(why.find("edited.yaml") != std::string::npos &&
+                  (why.find("timing.") != std::string::npos || why.find("servo.bandwidth") != std::string::npos))
+          << why;
+      ++refused;
+      continue;
+    }
+    ++accepted;
+    const double steps = s.timing.visual_period / s.timing.physics_step;
+    EXPECT_GE(s.timing.physics_step, kMinPhysicsStep);
+    EXPECT_LE(steps, kMaxPhysicsStepsPerVisualSample + 0.5) << physics << " " << control << " " << visual;
+    if (simulated < 3)
+    {
+      ScaraSimulator sim(s, std::string(FVS_SOURCE_DIR) + "/urdf/scara.urdf");
+      const VisualSample sample = sim.stepVisualSample();
+      EXPECT_NEAR(sample.time, s.timing.visual_period, 1e-9 * std::max(1.0, s.timing.visual_period));
+      EXPECT_FALSE(sample.image.empty());
+      ++simulated;
+    }
+  }
+  // The draws reached both sides of every bound.
+  EXPECT_GT(accepted, 20u);
+  EXPECT_GT(refused, 100u);
+  EXPECT_EQ(simulated, 3u);
+}
+
+TEST_F(ScenarioTest, AVisualPeriodOfTooManyPhysicsStepsIsRefused)
+{
+  const std::string at_bound = edited([](YAML::Node& root) {
+    root["timing"]["physics_step"] = 1e-4;
+    root["timing"]["control_period"] = 0.04;
+    root["timing"]["visual_period"] = 2.0;  // 20000 steps
+  });
+  EXPECT_EQ(rejection(at_bound), "");
+  const std::string over = edited([](YAML::Node& root) {
+    root["timing"]["physics_step"] = 1e-4;
+    root["timing"]["control_period"] = 0.04;
+    root["timing"]["visual_period"] = 2.04;  // 20400 steps
+  });
+  const std::string why = rejection(over);
+  EXPECT_NE(why.find("timing.visual_period"), std::string::npos) << why;
+  EXPECT_NE(why.find("20000"), std::string::npos) << why;
 }
 
 }  // namespace
