@@ -178,7 +178,9 @@ add_library(${PROJECT_NAME}_ros
   src/ros/bag_writer.cpp
   src/ros/calibration_bag.cpp
   src/ros/camera_input.cpp
+  src/ros/command_input.cpp
   src/ros/experiment_bag.cpp
+  src/ros/image_lockstep.cpp
   src/ros/message_conversions.cpp
   src/ros/nodelet_diagnostics.cpp
   src/ros/ros_feature_extractor.cpp

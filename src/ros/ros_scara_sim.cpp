@@ -12,15 +12,11 @@
 
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 #include "fuzzy_visual_servo/ros/parameters.h"
-#include "fuzzy_visual_servo/ros/twist_frames.h"
 
 namespace fuzzy_visual_servo
 {
 namespace
 {
-/// [s] of wall time an image waits for its answer before any answer ever came
-constexpr double kConnectTimeout = 0.2;
-
 ros::Time stampAt(std::int64_t clock)
 {
   ros::Time stamp;
@@ -53,32 +49,10 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
   camera_pub_ = it_->advertiseCamera("camera/image_raw", 2);
   state_ = std::make_unique<SimStatePublisher>(nh_, *sim_);
   latency_pub_ = pnh_.advertise<std_msgs::Float64>("image_to_motion_latency", 1000);
-  // The robot driver's command: fuzzy_visual_servo/CameraMotion increments (camera_motion), or the
-  // standard velocity command geometry_msgs/TwistStamped (camera_twist) held over the visual period.
-  const std::string interface = pnh_.param<std::string>("command_interface", "camera_motion");
-  if (interface == "camera_motion")
-    motion_sub_ = nh_.subscribe<CameraMotion>("camera_motion", 10,
-                                              [this](const CameraMotion::ConstPtr& m) { command(fromMsg(*m), m->header); });
-  else if (interface == "camera_twist")
-  {
-    tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
-    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh_);
-    motion_sub_ = nh_.subscribe<geometry_msgs::TwistStamped>(
-        "camera_twist", 10, [this](const geometry_msgs::TwistStamped::ConstPtr& m) {
-          const CameraIncrement twist = fromTwistMsg(*m, sim_->scenario().timing.visual_period);
-          const std::string& camera = camera_info_.header.frame_id;
-          const std::string& frame = m->header.frame_id.empty() ? camera : m->header.frame_id;
-          std::string why;
-          const std::optional<CameraIncrement> in_camera = incrementInFrame(*tf_buffer_, twist, frame, camera, &why);
-          if (!in_camera)
-            ROS_ERROR_THROTTLE_NAMED(5.0, name_, "camera_twist in %s: %s; the robot holds still", frame.c_str(),
-                                     why.c_str());
-          command(in_camera ? *in_camera : CameraIncrement(), m->header);
-        });
-  }
-  else
-    throw std::invalid_argument(pnh_.resolveName("command_interface") + ": '" + interface +
-                                "' is neither camera_motion nor camera_twist");
+  // The robot driver's command, CameraMotion increments or a TwistStamped (~command_interface).
+  commands_ = std::make_unique<CommandInput>(
+      nh_, pnh_, sim_->scenario().timing.visual_period, camera_info_.header.frame_id,
+      [this](const CameraIncrement& increment, const std_msgs::Header& header) { command(increment, header); });
   // The services under the simulator's own name (scara_sim/reset, ...), as Gazebo's are under
   // /gazebo: a robot beside it, or two simulators in namespaces, keep theirs apart.
   reset_srv_ = pnh_.advertiseService<ResetCamera::Request, ResetCamera::Response>(
@@ -211,20 +185,9 @@ void RosScaraSim::publishImage(const cv::Mat& image, const ros::Time& stamp)
 bool RosScaraSim::awaitCommand(const ros::Time& image_stamp)
 {
   // Lockstep only with a connected controller.
-  if (motion_sub_.getNumPublishers() == 0 || command_timeout_ <= 0.0)
+  if (commands_->publishers() == 0 || command_timeout_ <= 0.0)
     return false;
-  const bool answered_before = lockstep_.answeredOnce();
-  const sim::CommandLockstep::Wait wait =
-      lockstep_.await(static_cast<std::int64_t>(image_stamp.toNSec()), command_timeout_, kConnectTimeout);
-  if (wait == sim::CommandLockstep::Wait::Answered)
-    ++images_answered_;
-  if (wait == sim::CommandLockstep::Wait::TimedOut && answered_before)
-  {
-    ++images_timed_out_;
-    ROS_WARN_THROTTLE_NAMED(5.0, name_, "no camera_motion answered the image of t = %.3f s within %.2f s",
-                            image_stamp.toSec(), command_timeout_.load());
-  }
-  return wait == sim::CommandLockstep::Wait::Answered;
+  return lockstep_.await(image_stamp, command_timeout_);
 }
 
 void RosScaraSim::lockstepStatus(diagnostic_updater::DiagnosticStatusWrapper& status)
@@ -234,22 +197,7 @@ void RosScaraSim::lockstepStatus(diagnostic_updater::DiagnosticStatusWrapper& st
     std::lock_guard<std::mutex> lock(sim_mutex_);
     stats = sim_->commandStatistics();
   }
-  const std::size_t timed_out = images_timed_out_;
-  status.add("images answered", images_answered_.load());
-  status.add("waits timed out", timed_out);
-  status.add("commands refused (NaN/inf)", stats.rejected_non_finite);
-  status.add("command timeout [s]", command_timeout_.load());
-  status.add("real time factor", real_time_factor_.load());
-  if (timed_out > reported_timed_out_)
-    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
-                   std::to_string(timed_out - reported_timed_out_) + " image(s) not answered within the command timeout");
-  else if (stats.rejected_non_finite > reported_refused_)
-    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
-                   std::to_string(stats.rejected_non_finite - reported_refused_) + " command(s) with NaN/inf refused");
-  else
-    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "no image waited out the command timeout");
-  reported_timed_out_ = timed_out;
-  reported_refused_ = stats.rejected_non_finite;
+  lockstep_.status(status, stats, command_timeout_, real_time_factor_);
 }
 
 void RosScaraSim::command(const CameraIncrement& increment, const std_msgs::Header& header)
@@ -276,7 +224,7 @@ void RosScaraSim::command(const CameraIncrement& increment, const std_msgs::Head
   if (stats.unactuated > 0)
     ROS_WARN_ONCE_NAMED(name_, "camera_motion rotation about camera x (pitch) and z (roll) cannot be executed by the "
                                "SCARA and is ignored; only translations and the rotation about y are actuable");
-  lockstep_.answered(static_cast<std::int64_t>(header.stamp.toNSec()));
+  lockstep_.answered(header.stamp);
 }
 
 bool RosScaraSim::resetCb(ResetCamera::Request& req, ResetCamera::Response& res)

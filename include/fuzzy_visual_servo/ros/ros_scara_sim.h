@@ -10,9 +10,9 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
-#include <tf2_ros/buffer.h>
-#include <tf2_ros/transform_listener.h>
 
+#include "fuzzy_visual_servo/ros/command_input.h"
+#include "fuzzy_visual_servo/ros/image_lockstep.h"
 #include "fuzzy_visual_servo/ros/nodelet_diagnostics.h"
 #include "fuzzy_visual_servo/ros/reconfigure.h"
 #include "fuzzy_visual_servo/ros/sim_state_publisher.h"
@@ -75,8 +75,6 @@ private:
   NodeletDiagnostics diagnostics_{ nh_, pnh_ };
   diagnostic_updater::FrequencyStatus* images_out_ = nullptr;
   diagnostic_updater::FrequencyStatus* commands_in_ = nullptr;
-  std::atomic<std::size_t> images_answered_{ 0 }, images_timed_out_{ 0 };
-  std::size_t reported_timed_out_ = 0, reported_refused_ = 0;  ///< at the last lockstepStatus()
   /// The simulation, its camera faults and its clock (under sim_mutex_, but for the pacing,
   /// which only the simulation thread touches).
   std::unique_ptr<sim::LiveSimulation> live_;
@@ -87,7 +85,7 @@ private:
   std::atomic<double> command_timeout_{ 5.0 };
 
   sim::PauseGate pause_;
-  sim::CommandLockstep lockstep_;
+  ImageLockstep lockstep_{ name_ };
   ros::CallbackQueue pause_queue_;  ///< pause_physics and unpause_physics
   std::unique_ptr<ros::AsyncSpinner> pause_spinner_;
   std::atomic<bool> running_{ false };
@@ -97,12 +95,8 @@ private:
   image_transport::CameraPublisher camera_pub_;
   std::unique_ptr<SimStatePublisher> state_;  ///< clock, joints, TF, ground truth
   ros::Publisher latency_pub_;  ///< ~image_to_motion_latency: wall time from an image to its camera_motion [s]
-  ros::Subscriber motion_sub_;
+  std::unique_ptr<CommandInput> commands_;  ///< camera_motion or camera_twist
   ros::ServiceServer reset_srv_, move_srv_, object_srv_, pause_srv_, unpause_srv_;
-  /// With ~command_interface camera_twist: a twist in a frame other than the camera's (the tool
-  /// frame a driver moves) is read back to the camera through TF.
-  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
-  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   /// What reconfigure_ reports is what is in effect: a refused configuration is written back.
   ReconfigureInEffect<ScaraSimConfig> in_effect_{ name_ };
   std::unique_ptr<ReconfigureServer<ScaraSimConfig>> reconfigure_;
