@@ -159,12 +159,13 @@ function(fvs_check_ros_free target)
 endfunction()
 fvs_check_ros_free(${PROJECT_NAME}_core)
 
-# --- ROS-free baselines: ViSP's servos fed from the same pipeline, and `experiment compare` ---
+# --- ROS-free baselines: ViSP's servos fed from the same pipeline, and the experiments that ---
+# --- set them beside the fuzzy laws (`experiment compare`, `benchmark`, `plants`) -------------
 add_library(${PROJECT_NAME}_baselines
+  src/baselines/benchmark.cpp
+  src/baselines/comparison.cpp
+  src/baselines/plant_grid.cpp
   src/baselines/visp_baseline.cpp
-  src/experiments/benchmark.cpp
-  src/experiments/comparison.cpp
-  src/experiments/plant_grid.cpp
 )
 target_include_directories(${PROJECT_NAME}_baselines SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_baselines PUBLIC ${PROJECT_NAME}_core PRIVATE ${VISP_LIBRARIES})
@@ -221,8 +222,8 @@ foreach(tool calibrate demo_supervisor estimator_accuracy extract_features featu
   add_executable(${tool} src/tools/${tool}.cpp)
 endforeach()
 # experiment: one source per group of subcommands over shared option parsing and outputs.
-add_executable(experiment src/tools/experiment/main.cpp src/tools/experiment/common.cpp
-  src/tools/experiment/train.cpp src/tools/experiment/servo.cpp src/tools/experiment/benchmarks.cpp)
+add_executable(experiment src/tools/experiment/benchmarks.cpp src/tools/experiment/common.cpp
+  src/tools/experiment/main.cpp src/tools/experiment/servo.cpp src/tools/experiment/train.cpp)
 target_link_libraries(experiment ${PROJECT_NAME}_baselines)
 foreach(tool calibrate demo_supervisor estimator_accuracy experiment extract_features feature_demo pipeline_latency retrain
              sweep_driver use_sim_time_guard)

@@ -9,7 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "fuzzy_visual_servo/experiments/benchmark.h"
-#include "report_support.h"
+#include "../experiments/report_support.h"
 
 namespace fuzzy_visual_servo
 {

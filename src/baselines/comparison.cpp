@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "report_support.h"
+#include "../experiments/report_support.h"
 
 namespace fuzzy_visual_servo
 {
