@@ -34,7 +34,7 @@ camera:
   sensor_width: 0.0064         # [m] 1/2-inch sensor, 6.4 x 4.8 mm
   sensor_height: 0.0048        # [m]
   width: 640                   # [px]   f k_s = 0.0075 * 640 / 0.0064 = 750 px
-  height: 480                  # [px]
+  height: 480                  # [px]   width x height at most 8192 x 8192 pixels (sim::kMaxCameraPixels)
 
 render:
   background: 20.0             # [grey level] dark background

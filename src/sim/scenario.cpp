@@ -436,6 +436,9 @@ void validateScenario(const Scenario& s)
     fail("camera.width", "must be positive");
   if (s.camera.height < 1)
     fail("camera.height", "must be positive");
+  if (static_cast<long long>(s.camera.width) * s.camera.height > kMaxCameraPixels)
+    fail("camera.width", "times camera.height must be at most " + std::to_string(kMaxCameraPixels) +
+                             " pixels: one image stays a bounded allocation");
   const CameraIntrinsics k = s.camera.intrinsics();
   if (!(k.cx > 0.0 && k.cx < s.camera.width - 1.0 && k.cy > 0.0 && k.cy < s.camera.height - 1.0))
     fail("camera.principal_point_offset", "puts the principal point outside the image");

@@ -4,6 +4,7 @@
 #include <array>
 #include <algorithm>
 #include <functional>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -274,6 +275,103 @@ TEST_F(ScenarioTest, EveryAcceptedClockSimulatesAnImageInABoundedNumberOfSteps)
   EXPECT_GT(accepted, 20u);
   EXPECT_GT(refused, 100u);
   EXPECT_EQ(simulated, 3u);
+}
+
+/// Every number of the YAML tree under `node`, each scaled with probability `p` by a factor of
+/// 10^U(-4, 4), its sign flipped now and then, or set to 0; integers stay integers.
+void perturbNumbers(YAML::Node node, std::mt19937& rng, double p)
+{
+  if (node.IsMap())
+  {
+    for (auto it = node.begin(); it != node.end(); ++it)
+      perturbNumbers(it->second, rng, p);
+    return;
+  }
+  if (node.IsSequence())
+  {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      perturbNumbers(node[i], rng, p);
+    return;
+  }
+  double value = 0.0;
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, value) || !std::bernoulli_distribution(p)(rng))
+    return;
+  const std::string text = node.Scalar();
+  const bool integer = text.find_first_of(".eE") == std::string::npos;
+  const int kind = std::uniform_int_distribution<int>(0, 9)(rng);
+  double changed = kind == 0 ? 0.0 : value * std::pow(10.0, std::uniform_real_distribution<double>(-4.0, 4.0)(rng));
+  if (kind == 1)
+    changed = -changed;
+  if (integer)
+    node = static_cast<long long>(std::llround(std::clamp(changed, -1e12, 1e12)));
+  else
+    node = changed;
+}
+
+// Bounded work for every accepted input (issue 26): random scenarios, every field of the paper's
+// perturbed over decades, are each refused naming the file, or accepted with an image of bounded
+// size and steps; the accepted ones then build a simulator (which may still refuse a start out of
+// reach, with a message) and simulate one image.
+TEST_F(ScenarioTest, EveryAcceptedRandomScenarioSimulatesAnImageWithBoundedWork)
+{
+  std::mt19937 rng(2026);
+  std::size_t accepted = 0, refused = 0, simulated = 0;
+  for (int i = 0; i < 300; ++i)
+  {
+    const std::string yaml = edited([&](YAML::Node& root) { perturbNumbers(root, rng, i < 100 ? 0.02 : 0.1); });
+    Scenario s;
+    try
+    {
+      s = parseScenario(yaml, "edited.yaml");
+    }
+    catch (const std::invalid_argument& e)
+    {
+      EXPECT_NE(std::string(e.what()).find("edited.yaml"), std::string::npos) << e.what();
+      ++refused;
+      continue;
+    }
+    ++accepted;
+    const double steps = s.timing.visual_period / s.timing.physics_step;
+    ASSERT_LE(steps, kMaxPhysicsStepsPerVisualSample + 0.5);
+    ASSERT_LE(static_cast<long long>(s.camera.width) * s.camera.height, kMaxCameraPixels);
+    // Simulated where one image is small enough for a unit test (a few megapixels).
+    if (static_cast<long long>(s.camera.width) * s.camera.height > 4000000LL)
+      continue;
+    std::unique_ptr<ScaraSimulator> sim;
+    try
+    {
+      sim = std::make_unique<ScaraSimulator>(s, std::string(FVS_SOURCE_DIR) + "/urdf/scara.urdf");
+    }
+    catch (const std::invalid_argument& e)
+    {
+      EXPECT_FALSE(std::string(e.what()).empty());
+      continue;
+    }
+    const VisualSample sample = sim->stepVisualSample();
+    EXPECT_NEAR(sample.time, s.timing.visual_period, 1e-9 * std::max(1.0, s.timing.visual_period));
+    EXPECT_EQ(sample.image.cols, s.camera.width);
+    EXPECT_EQ(sample.image.rows, s.camera.height);
+    ++simulated;
+  }
+  EXPECT_GT(accepted, 30u);
+  EXPECT_GT(refused, 30u);
+  EXPECT_GT(simulated, 20u);
+}
+
+TEST_F(ScenarioTest, ACameraOfTooManyPixelsIsRefused)
+{
+  const std::string at_bound = edited([](YAML::Node& root) {
+    root["camera"]["width"] = 8192;
+    root["camera"]["height"] = 8192;
+  });
+  EXPECT_EQ(rejection(at_bound), "");
+  const std::string over = edited([](YAML::Node& root) {
+    root["camera"]["width"] = 100000;
+    root["camera"]["height"] = 100000;
+  });
+  const std::string why = rejection(over);
+  EXPECT_NE(why.find("camera.width"), std::string::npos) << why;
+  EXPECT_NE(why.find("67108864"), std::string::npos) << why;
 }
 
 TEST_F(ScenarioTest, AVisualPeriodOfTooManyPhysicsStepsIsRefused)

@@ -29,6 +29,11 @@ constexpr double kMinPhysicsStep = 1e-5;
 /// 2-core machine at the most; the paper's scenario takes 160).
 constexpr long kMaxPhysicsStepsPerVisualSample = 20000;
 
+/// The most pixels a scenario's camera may have (width x height; 8192 x 8192, more than the
+/// largest machine-vision sensors): one rendered image stays a bounded allocation (64 MiB of
+/// mono8), where 100000 x 100000 would ask for 10 GB.
+constexpr long long kMaxCameraPixels = 8192LL * 8192LL;
+
 /// Clocks of the simulation (paper Sec. 5).
 struct TimingConfig
 {
