@@ -2,8 +2,9 @@
 // accepted input is bounded work). Refused input: any std::exception from parseScenario(). The
 // source is a path in a folder that does not exist, so that an `extends` relative to it is
 // refused rather than read. An accepted scenario must validate again, describe a valid plant
-// (common/plant.h) and a camera whose intrinsics are a camera, and its benchmark envelope, if
-// any, must hold finite ranges.
+// (common/plant.h) and a camera whose intrinsics are a camera, keep one image's work within the
+// bounds (steps per visual period, pixels), and its benchmark envelope, if any, must hold finite
+// ranges.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -39,6 +40,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fvs_fuzz::require(s.timing.physics_step > 0.0 && s.timing.control_period >= s.timing.physics_step * (1.0 - 1e-6) &&
                         s.timing.visual_period >= s.timing.control_period * (1.0 - 1e-6),
                     "an accepted scenario's periods are out of order");
+  // Bounded work per image: the step floor, the steps of one visual period, the pixels of one image.
+  fvs_fuzz::require(s.timing.physics_step >= sim::kMinPhysicsStep &&
+                        s.timing.visual_period / s.timing.physics_step <= sim::kMaxPhysicsStepsPerVisualSample + 0.5,
+                    "an accepted scenario's image takes more physics steps than the bound");
+  fvs_fuzz::require(static_cast<long long>(s.camera.width) * s.camera.height <= sim::kMaxCameraPixels,
+                    "an accepted scenario's camera has more pixels than the bound");
   if (s.benchmark)
     for (const auto& range : { s.benchmark->x, s.benchmark->y, s.benchmark->z, s.benchmark->yaw })
       fvs_fuzz::require(std::isfinite(range[0]) && std::isfinite(range[1]) && range[0] <= range[1],

@@ -1,8 +1,6 @@
 #include "fuzzy_visual_servo/ros/ros_scara_sim.h"
 
-#include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <utility>
 
 #include <cv_bridge/cv_bridge.h>
@@ -23,7 +21,6 @@ ros::Time stampAt(std::int64_t clock)
   stamp.fromNSec(static_cast<std::uint64_t>(clock));
   return stamp;
 }
-
 }  // namespace
 
 RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
