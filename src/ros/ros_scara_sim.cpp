@@ -34,8 +34,7 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
   const std::string scenario_file = ros_parameters::requiredPath(pnh_, "scenario_file");
   const std::string urdf_file = ros_parameters::requiredPath(pnh_, "urdf_file");
   live_ = std::make_unique<sim::LiveSimulation>(sim::loadScenario(scenario_file), urdf_file);
-  sim_ = &live_->simulator();
-  camera_info_ = cameraInfoFromIntrinsics(sim_->intrinsics(), sim_->lens());
+  camera_info_ = cameraInfoFromIntrinsics(sim().intrinsics(), sim().lens());
   camera_info_.header.frame_id = "camera_optical_frame";
 
   images_out_ = &diagnostics_.addRate("images out");
@@ -44,11 +43,11 @@ RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
 
   it_ = std::make_unique<image_transport::ImageTransport>(nh_);
   camera_pub_ = it_->advertiseCamera("camera/image_raw", 2);
-  state_ = std::make_unique<SimStatePublisher>(nh_, *sim_);
+  state_ = std::make_unique<SimStatePublisher>(nh_, sim());
   latency_pub_ = pnh_.advertise<std_msgs::Float64>("image_to_motion_latency", 1000);
   // The robot driver's command, CameraMotion increments or a TwistStamped (~command_interface).
   commands_ = std::make_unique<CommandInput>(
-      nh_, pnh_, sim_->scenario().timing.visual_period, camera_info_.header.frame_id,
+      nh_, pnh_, sim().scenario().timing.visual_period, camera_info_.header.frame_id,
       [this](const CameraIncrement& increment, const std_msgs::Header& header) { command(increment, header); });
   // The services under the simulator's own name (scara_sim/reset, ...), as Gazebo's are under
   // /gazebo: a robot beside it, or two simulators in namespaces, keep theirs apart.
@@ -110,10 +109,10 @@ void RosScaraSim::configure(const ScaraSimConfig& c)
   faults.exposure_ev = c.exposure_ev;
   faults.seed = static_cast<std::uint64_t>(c.fault_seed);
   live_->faults().setSettings(faults);  // first: it refuses (throws) before anything has changed
-  sim::RenderSettings render = sim_->renderer().settings();
+  sim::RenderSettings render = sim().renderer().settings();
   render.noise_sigma = c.noise_sigma;
   render.blur_sigma = c.blur_sigma;
-  sim_->renderer().setSettings(render);
+  sim().renderer().setSettings(render);
   if (faults.any())
     ROS_WARN_NAMED(name_,
                    "camera faults on: drop %.2f, delay %d, jitter %.1f ms, repeat %.2f, occlusion %d from image %d, "
@@ -192,7 +191,7 @@ void RosScaraSim::lockstepStatus(diagnostic_updater::DiagnosticStatusWrapper& st
   sim::CommandStatistics stats;
   {
     std::lock_guard<std::mutex> lock(sim_mutex_);
-    stats = sim_->commandStatistics();
+    stats = sim().commandStatistics();
   }
   lockstep_.status(status, stats, command_timeout_, real_time_factor_);
 }
@@ -212,8 +211,8 @@ void RosScaraSim::command(const CameraIncrement& increment, const std_msgs::Head
                       header.stamp.toSec());
       return;
     }
-    accepted = sim_->command(increment);
-    stats = sim_->commandStatistics();
+    accepted = sim().command(increment);
+    stats = sim().commandStatistics();
   }
   if (!accepted)
     ROS_WARN_THROTTLE_NAMED(2.0, name_, "a command with NaN/inf refused, robot held still (%zu so far)",
@@ -254,7 +253,7 @@ bool RosScaraSim::moveCb(LinearMove::Request& req, LinearMove::Response& res)
     std::lock_guard<std::mutex> lock(sim_mutex_);
     const Eigen::Vector3d target(req.target.x, req.target.y, req.target.z);
     const sim::LinearMoveInfo info =
-        req.change_yaw ? sim_->startLinearMove(target, req.yaw) : sim_->startLinearMove(target);
+        req.change_yaw ? sim().startLinearMove(target, req.yaw) : sim().startLinearMove(target);
     res.success = true;
     res.start_time = rosTime(info.start_time);
     res.acceleration_end_time = rosTime(info.acceleration_end_time);
@@ -275,11 +274,11 @@ bool RosScaraSim::objectCb(SetObjectMotion::Request& req, SetObjectMotion::Respo
   {
     std::lock_guard<std::mutex> lock(sim_mutex_);
     const Eigen::Vector3d start(req.start.x, req.start.y, req.start.z), end(req.end.x, req.end.y, req.end.z);
-    sim_->setObjectOrientation(req.yaw, req.pitch);
+    sim().setObjectOrientation(req.yaw, req.pitch);
     if (req.speed > 0.0)
-      sim_->setObjectMotion(start, end, req.speed);
+      sim().setObjectMotion(start, end, req.speed);
     else
-      sim_->setObjectCentre(start);
+      sim().setObjectCentre(start);
     res.success = true;
   }
   catch (const std::exception& e)

@@ -45,11 +45,7 @@ LiveSimulation::Step LiveSimulation::step()
 
 Exposure LiveSimulation::stepToExposure()
 {
-  // Whole control periods up to the sample (a visual period is a whole number of them, as the
-  // scenario checks), so that the headless rig steps as the live simulation does.
-  while (!simulator_.stepControlPeriod())
-  {
-  }
+  simulator_.stepToVisualSample();  // whole control periods, as step() takes them
   last_clock_ = clockAt(simulator_.time());
   return expose();
 }

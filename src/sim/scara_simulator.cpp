@@ -297,11 +297,16 @@ bool ScaraSimulator::stepControlPeriod()
   return step_ % steps_per_visual_ == 0;
 }
 
+void ScaraSimulator::stepToVisualSample()
+{
+  while (!stepControlPeriod())
+  {
+  }
+}
+
 VisualSample ScaraSimulator::stepVisualSample()
 {
-  do
-    advance();
-  while (step_ % steps_per_visual_ != 0);
+  stepToVisualSample();
   VisualSample sample;
   sample.time = time();
   sample.camera = cameraPose();

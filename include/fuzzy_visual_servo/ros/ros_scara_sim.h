@@ -16,7 +16,6 @@
 #include "fuzzy_visual_servo/ros/nodelet_diagnostics.h"
 #include "fuzzy_visual_servo/ros/reconfigure.h"
 #include "fuzzy_visual_servo/ros/sim_state_publisher.h"
-#include "fuzzy_visual_servo/CameraMotion.h"
 #include "fuzzy_visual_servo/LinearMove.h"
 #include "fuzzy_visual_servo/ResetCamera.h"
 #include "fuzzy_visual_servo/ScaraSimConfig.h"
@@ -64,6 +63,8 @@ private:
   bool pausePhysics();
   /// The ROS time of sim time t of the current run; called with sim_mutex_ held.
   ros::Time rosTime(double t) const;
+  /// live_'s simulator.
+  sim::ScaraSimulator& sim() const { return live_->simulator(); }
 
   /// The diagnostics' status of the lockstep: images answered, waits that timed out, commands
   /// refused since the last update.
@@ -78,7 +79,6 @@ private:
   /// The simulation, its camera faults and its clock (under sim_mutex_, but for the pacing,
   /// which only the simulation thread touches).
   std::unique_ptr<sim::LiveSimulation> live_;
-  sim::ScaraSimulator* sim_ = nullptr;  ///< live_'s simulator
   std::mutex sim_mutex_;
   sensor_msgs::CameraInfo camera_info_;
   std::atomic<double> real_time_factor_{ 0.0 };

@@ -122,7 +122,10 @@ public:
   /// Runs physics up to the end of the current control period.
   /// @return whether that is a visual sample, whose image is due now
   bool stepControlPeriod();
-  /// Runs physics up to the next visual sample and takes its image.
+  /// Runs whole control periods up to the next visual sample (a visual period is a whole number
+  /// of them, as the scenario checks), without taking its image.
+  void stepToVisualSample();
+  /// stepToVisualSample(), then takes the sample's image.
   VisualSample stepVisualSample();
   /// Takes an image now (advances the noise sequence).
   cv::Mat renderImage();

@@ -2,8 +2,6 @@
 
 #include <cstdio>
 
-#include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
-
 namespace experiment_tool
 {
 namespace

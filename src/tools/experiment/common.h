@@ -3,8 +3,19 @@
 #ifndef FUZZY_VISUAL_SERVO_TOOLS_EXPERIMENT_COMMON_H
 #define FUZZY_VISUAL_SERVO_TOOLS_EXPERIMENT_COMMON_H
 
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fuzzy_visual_servo/control/law_file.h"
+#include "fuzzy_visual_servo/control/servo_session.h"
 #include "fuzzy_visual_servo/experiments/ablation.h"
+#include "fuzzy_visual_servo/experiments/experiment_rig.h"
 #include "fuzzy_visual_servo/experiments/report.h"
+#include "fuzzy_visual_servo/experiments/servo_runner.h"
+#include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "outputs.h"
 
 namespace experiment_tool

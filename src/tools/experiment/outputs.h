@@ -2,22 +2,18 @@
 #ifndef FUZZY_VISUAL_SERVO_TOOLS_EXPERIMENT_OUTPUTS_H
 #define FUZZY_VISUAL_SERVO_TOOLS_EXPERIMENT_OUTPUTS_H
 
-#include <cstddef>
+#include <exception>
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <optional>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "fuzzy_visual_servo/control/law_file.h"
-#include "fuzzy_visual_servo/control/servo_session.h"
-#include "fuzzy_visual_servo/experiments/experiment_rig.h"
-#include "fuzzy_visual_servo/experiments/servo_runner.h"
+#include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 #include "fuzzy_visual_servo/io/output_path.h"
 #include "fuzzy_visual_servo/io/yaml_io.h"
-#include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/ros/experiment_bag.h"
 #include "../tool_support.h"
