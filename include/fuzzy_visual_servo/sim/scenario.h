@@ -25,8 +25,7 @@ constexpr double kMinPhysicsStep = 1e-5;
 
 /// The most physics steps one visual sample may take (timing.visual_period over
 /// timing.physics_step): with kMinPhysicsStep, the work of one image of any accepted scenario is
-/// bounded by a count, the same on every machine (about 1.8 s of wall time on this project's
-/// 2-core machine at the most; the paper's scenario takes 160).
+/// bounded by a count, the same on every machine (the paper's scenario takes 160).
 constexpr long kMaxPhysicsStepsPerVisualSample = 20000;
 
 /// The most pixels a scenario's camera may have (width x height; 8192 x 8192, more than the
