@@ -20,6 +20,7 @@
 #include <gtest/gtest.h>
 #include <ros/network.h>
 #include <ros/ros.h>
+#include <std_msgs/String.h>
 #include <std_srvs/Trigger.h>
 #include <xmlrpcpp/XmlRpcClient.h>
 #include <xmlrpcpp/XmlRpcValue.h>
@@ -135,11 +136,21 @@ TEST(LatePlantRetrain, RecordRetrainReloadGivesAServoThatArrivesOnATwoSampleDela
   options.wall_timeout = 120.0;
   fvs::RosServoRunner runner(ros::NodeHandle(), scenario, options);
   ASSERT_EQ(runner.waitForPipeline(), "");
-  // The recorder connected to trajectory_samples before the first trial: a subscription the
-  // master knows of may not have its connection up yet, and what goes out before that is not in
-  // the bag (class 0's first samples were missing in 1 run of 2 under load).
-  ASSERT_TRUE(fvs::spinUntil([] { return connectedInbound("/record_run", "/trajectory_samples"); }, 60.0))
-      << "record.launch's recorder never connected to /trajectory_samples";
+  // The recorder records before the first trial. rosbag record subscribes, then waits for a valid
+  // ROS time, and only then starts writing and spinning: until it spins, each subscription keeps
+  // its last 100 messages and drops the older ones. Two kept bags of failed runs began at
+  // receipt times 85 s and 177 s with messages stamped 20-30 s earlier, class 0's trials gone.
+  // So: its begin_write (record_args --publish, sent when it opens the bag, just before its
+  // spinner starts), then its connection on every topic the run publishes.
+  bool began = false;
+  ros::NodeHandle nh;
+  const ros::Subscriber begin_write =
+      nh.subscribe<std_msgs::String>("begin_write", 1, [&began](const std_msgs::String::ConstPtr&) { began = true; });
+  ASSERT_TRUE(fvs::spinUntil([&began] { return began; }, 60.0)) << "record.launch's recorder never published begin_write";
+  ros::WallDuration(0.5).sleep();  // from opening the bag to its spinner: a thread start, no signal
+  for (const char* topic : { "/trajectory_samples", "/servo_state", "/camera_motion", "/estimate", "/features" })
+    ASSERT_TRUE(fvs::spinUntil([topic] { return connectedInbound("/record_run", topic); }, 60.0))
+        << "record.launch's recorder never connected to " << topic;
   std::string message;
 
   // Record: learning trials of each class from its start L_i, the law told the plant's delay.
