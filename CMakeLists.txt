@@ -38,6 +38,7 @@ add_message_files(FILES
   PoseEstimate.msg
   ReferenceTrajectories.msg
   ReferenceTrajectory.msg
+  RigDescription.msg
   ServoState.msg
   SweepView.msg
 )
@@ -108,6 +109,7 @@ add_library(${PROJECT_NAME}_core
   src/features/quad_features.cpp
   src/fuzzy/takagi_sugeno_table.cpp
   src/fuzzy/triangular_partition.cpp
+  src/io/camera_record.cpp
   src/io/fll_export.cpp
   src/io/output_path.cpp
   src/io/provenance.cpp
@@ -121,6 +123,7 @@ add_library(${PROJECT_NAME}_core
   src/learning/learning_file_support.cpp
   src/learning/online_learning.cpp
   src/learning/plant_identification.cpp
+  src/learning/recording_rig.cpp
   src/learning/retraining.cpp
   src/learning/trajectory_library_file.cpp
   src/sim/bullet_free_camera.cpp
@@ -184,6 +187,7 @@ add_library(${PROJECT_NAME}_ros
   src/ros/image_lockstep.cpp
   src/ros/message_conversions.cpp
   src/ros/nodelet_diagnostics.cpp
+  src/ros/rig_description.cpp
   src/ros/ros_feature_extractor.cpp
   src/ros/ros_fuzzy_estimator.cpp
   src/ros/ros_scara_sim.cpp

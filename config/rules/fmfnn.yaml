@@ -4,11 +4,19 @@ name: approach_fmfnn
 provenance:
   tool: fuzzy_visual_servo/experiment train
   parameters:
+    camera_cx: 319.5
+    camera_cy: 239.5
+    camera_fx: 749.9999999999999
+    camera_fy: 750.0
+    camera_height: 480.0
+    camera_width: 640.0
     credit_delay: 3
     eta: 1.0e-06
     hold_samples: 15
     learning_rule: paper_sign
     lower_margin: 0.05
+    object_side: 0.04
+    robot: scara
     rule_count: 11
     set_point_step_fraction: 0.1
     slope: 1.0

@@ -1,7 +1,6 @@
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 
 #include <cmath>
-#include <map>
 #include <stdexcept>
 
 namespace fuzzy_visual_servo
@@ -90,62 +89,11 @@ void checkEstimatorTables(const EstimatorTables& t, const std::string& source)
   checkRangeTable(t.range, source + " (range)");
 }
 
-namespace
-{
-const char* const kCameraKeys[] = { "camera_fx", "camera_fy", "camera_cx", "camera_cy", "camera_width", "camera_height" };
-}  // namespace
-
 CameraIntrinsics calibratedCamera(const io::RuleTable& range, const std::string& source)
 {
-  const std::map<std::string, std::string>& p = range.provenance.parameters;
-  std::size_t present = 0;
-  for (const char* key : kCameraKeys)
-    present += p.count(key);
-  // Made before the tables recorded their camera: the paper's, as scenario_paper.yaml computes it
-  // (f = 7.5 mm on a 6.4 x 4.8 mm sensor at 640 x 480), so that the two compare equal.
-  CameraIntrinsics k = CameraIntrinsics::fromSensor(7.5e-3, 6.4e-3, 4.8e-3, 640, 480);
-  if (present == 0)
-    return k;
-  double values[6] = {};
-  for (std::size_t i = 0; i < 6; ++i)
-  {
-    const std::string field = source + ": provenance.parameters." + kCameraKeys[i];
-    const auto found = p.find(kCameraKeys[i]);
-    if (found == p.end())
-      throw std::invalid_argument(field + ": missing (a table records all of camera_fx, camera_fy, camera_cx, "
-                                          "camera_cy, camera_width, camera_height, or none)");
-    std::size_t used = 0;
-    try
-    {
-      values[i] = std::stod(found->second, &used);
-    }
-    catch (const std::exception&)
-    {
-      used = 0;
-    }
-    if (used != found->second.size() || !std::isfinite(values[i]))
-      throw std::invalid_argument(field + ": '" + found->second + "' is not a finite number");
-  }
-  k.fx = values[0];
-  k.fy = values[1];
-  k.cx = values[2];
-  k.cy = values[3];
-  if (values[4] != std::floor(values[4]) || values[5] != std::floor(values[5]) || values[4] > 1e6 || values[5] > 1e6)
-    throw std::invalid_argument(source + ": provenance.parameters.camera_width, camera_height: not a size in pixels");
-  k.width = static_cast<int>(values[4]);
-  k.height = static_cast<int>(values[5]);
-  checkIntrinsics(k, source + ": provenance.parameters (the camera the table was calibrated with)");
-  return k;
-}
-
-void recordCamera(const CameraIntrinsics& k, io::Provenance* provenance)
-{
-  provenance->setParameter("camera_fx", k.fx);
-  provenance->setParameter("camera_fy", k.fy);
-  provenance->setParameter("camera_cx", k.cx);
-  provenance->setParameter("camera_cy", k.cy);
-  provenance->setParameter("camera_width", k.width);
-  provenance->setParameter("camera_height", k.height);
+  // Made before the tables recorded their camera: the paper's, as scenario_paper.yaml computes it,
+  // so that the two compare equal.
+  return io::recordedCamera(range.provenance, source, io::paperCamera());
 }
 
 void checkRangeTable(const io::RuleTable& range, const std::string& source)

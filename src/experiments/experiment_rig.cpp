@@ -44,6 +44,15 @@ ExperimentRig::ExperimentRig(const sim::Scenario& scenario, const std::string& u
   tracker_.setLens(lensOf(simulator().intrinsics(), simulator().lens()));
 }
 
+learning::RecordingRig ExperimentRig::recordingRig() const
+{
+  learning::RecordingRig rig;
+  rig.robot = sim::toString(scenario().robot.kind);
+  rig.object_side = scenario().object.side;
+  rig.camera = extractor().intrinsics();
+  return rig;
+}
+
 double ExperimentRig::targetDistance() const
 {
   return (scenario().points.target - scenario().object.centre).norm();

@@ -23,9 +23,11 @@
 #include <rosbag/view.h>
 
 #include "fuzzy_visual_servo/FeatureTrajectorySample.h"
+#include "fuzzy_visual_servo/ImageFeatures.h"
 #include "fuzzy_visual_servo/ServoState.h"
 #include "fuzzy_visual_servo/io/output_path.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
+#include "fuzzy_visual_servo/ros/rig_description.h"
 
 #include "bag_budget.h"
 #include "bag_framing.h"
@@ -93,6 +95,7 @@ struct BagContents
   std::vector<learning::TrajectorySample> samples;
   std::vector<ReferenceTrajectories::ConstPtr> references;
   std::vector<std::size_t> trials_in_d_to_t;  ///< in the order of the bag; repeats only after another trial
+  learning::RecordedRig rig;
 };
 
 /// Decodes every message of the topic, in the order of the bag, and hands it to
@@ -172,6 +175,56 @@ std::size_t countTopic(const rosbag::Bag& bag, const std::string& path, const st
   return view.size();
 }
 
+/// The bag's rig: robot and square from its rig_description messages (all alike), the camera
+/// from its features (all in one camera's pixels; features with fx 0 carry none).
+learning::RecordedRig readRig(const rosbag::Bag& bag, const std::string& path, const BagTopics& topics,
+                              const detail::BagFraming& framing)
+{
+  learning::RecordedRig rig;
+  rig.source = path;
+  rig.rig_field = "topic " + topics.rig_description;
+  rig.camera_field = "topic " + topics.features;
+  std::optional<RigDescription> first;
+  std::size_t index = 0;
+  forEachMessage<RigDescription>(bag, path, topics.rig_description, framing,
+                                 [&](const rosbag::MessageInstance& m, const auto&) {
+                                   const RigDescription::ConstPtr msg = m.instantiate<RigDescription>();
+                                   const std::string where = path + ", topic " + m.getTopic() + " message " +
+                                                             std::to_string(index++);
+                                   checkRigDescription(*msg, where);
+                                   if (!first)
+                                     first = *msg;
+                                   else if (msg->robot != first->robot || msg->object_side != first->object_side)
+                                     throw std::runtime_error(where + " describes another robot or square than the "
+                                                              "first one; retrain from the recordings of one rig");
+                                 });
+  if (first)
+  {
+    rig.robot = first->robot;
+    rig.object_side = first->object_side;
+  }
+  forEachMessage<ImageFeatures>(bag, path, topics.features, framing,
+                                [&](const rosbag::MessageInstance& m, const auto& f) {
+                                  if (!(f.fx > 0.0))  // made of no image (QuadFeatures' default): no camera
+                                    return;
+                                  CameraIntrinsics k;
+                                  k.fx = f.fx;
+                                  k.fy = f.fy;
+                                  k.cx = f.cx;
+                                  k.cy = f.cy;
+                                  if (!rig.camera)
+                                    rig.camera = k;
+                                  else if (k.fx != rig.camera->fx || k.fy != rig.camera->fy || k.cx != rig.camera->cx ||
+                                           k.cy != rig.camera->cy)
+                                    throw std::runtime_error(path + ": topic " + m.getTopic() + ": message at t = " +
+                                                             std::to_string(m.getTime().toSec()) +
+                                                             " s: measured in another camera (fx, fy, cx, cy) than "
+                                                             "the features before it; retrain from the recordings of "
+                                                             "one camera");
+                                });
+  return rig;
+}
+
 BagContents readBag(const std::string& path, const BagRequirements& requirements, const BagTopics& topics,
                     bool reference_required_here)
 {
@@ -193,6 +246,7 @@ BagContents readBag(const std::string& path, const BagRequirements& requirements
                                  if (state.phase == ServoState::D_TO_T && (trials.empty() || trials.back() != state.trial))
                                    trials.push_back(state.trial);
                                });
+    contents.rig = readRig(bag, path, topics, framing);
     if (requirements.trajectory_samples && contents.samples.empty())
       failMissing<FeatureTrajectorySample>(bag, path, topics.trajectory_samples,
                                            "so it holds no D->T samples to retrain from open loop (record the "
@@ -304,6 +358,7 @@ RetrainingInput readRetrainingBags(const std::vector<std::string>& paths, const 
         segments.push_back(learning::RecordedSegment{ source + " (servo_state shows the trial in D_TO_T)", trial, 0, {} });
 
     input.samples += samples.size();
+    input.rigs.push_back(std::move(contents.rig));
     for (learning::RecordedSegment& s : segments)
       input.segments.push_back(std::move(s));
   }

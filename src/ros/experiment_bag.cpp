@@ -6,6 +6,7 @@
 #include <tf2_eigen/tf2_eigen.h>
 
 #include "fuzzy_visual_servo/ros/message_conversions.h"
+#include "fuzzy_visual_servo/ros/rig_description.h"
 
 namespace fuzzy_visual_servo
 {
@@ -26,12 +27,13 @@ geometry_msgs::PoseStamped poseMsg(const Eigen::Isometry3d& p, const ros::Time& 
 }  // namespace
 
 ExperimentBag::ExperimentBag(const std::string& path, const learning::TrajectoryLibraryFile& library,
-                             const std::string& library_path, bool replace)
+                             const std::string& library_path, const sim::Scenario& scenario, bool replace)
   : bag_(path, replace), offset_(kFirstStamp)
 {
   std_msgs::Header header;
   header.stamp = ros::Time(kFirstStamp);
   bag_.write("/reference_trajectories", header.stamp, toMsg(library, library_path, header));
+  bag_.write("/rig_description", header.stamp, rigDescription(scenario, header));
 }
 
 void ExperimentBag::writeRun(const std::vector<experiments::ServoSample>& samples, std::size_t trial)

@@ -8,6 +8,8 @@
 #include <sensor_msgs/JointState.h>
 #include <tf2_eigen/tf2_eigen.h>
 
+#include "fuzzy_visual_servo/ros/rig_description.h"
+
 namespace fuzzy_visual_servo
 {
 namespace
@@ -28,6 +30,8 @@ SimStatePublisher::SimStatePublisher(ros::NodeHandle& nh, const sim::ScaraSimula
   joint_pub_ = nh.advertise<sensor_msgs::JointState>("joint_states", 10);
   camera_truth_pub_ = nh.advertise<geometry_msgs::PoseStamped>("ground_truth/camera_pose", 1000);
   object_truth_pub_ = nh.advertise<geometry_msgs::PoseStamped>("ground_truth/object_pose", 1000);
+  rig_pub_ = nh.advertise<RigDescription>("rig_description", 1, true);
+  rig_pub_.publish(rigDescription(sim_.scenario(), std_msgs::Header()));
 
   geometry_msgs::TransformStamped base;
   base.header.frame_id = "world";

@@ -109,7 +109,7 @@ int main(int argc, char** argv)
       topics.target_distance = (scenario.points.target - scenario.object.centre).norm();
       const fvs::CalibrationRecording recording = fvs::readCalibrationBag(bag, s.detector, topics);
       provenance.scenario = fvs::tools::baseName(bag);
-      fvs::estimation::recordCamera(recording.camera, &provenance);
+      fvs::io::recordCamera(recording.camera, &provenance);
       std::optional<fvs::io::RuleTable> keep_pitch;
       if (o.has("--keep-pitch"))
         keep_pitch = fvs::io::loadRuleTable(o.get("--keep-pitch", ""));
@@ -125,7 +125,7 @@ int main(int argc, char** argv)
     }
     fvs::sim::ScaraSimulator simulator(fvs::sim::loadScenario(scenario_file), urdf_file);
     // The camera the tables hold for: the pipeline measures other cameras' features in its pixels.
-    fvs::estimation::recordCamera(simulator.intrinsics(), &provenance);
+    fvs::io::recordCamera(simulator.intrinsics(), &provenance);
     return fvs::estimation::calibrateInSimulator(simulator, s, provenance);
   };
   const fvs::estimation::EstimatorTables tables = calibrated();

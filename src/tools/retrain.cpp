@@ -17,6 +17,7 @@
 #include "fuzzy_visual_servo/experiments/training.h"
 #include "fuzzy_visual_servo/io/output_path.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
+#include "fuzzy_visual_servo/learning/recording_rig.h"
 #include "fuzzy_visual_servo/learning/retraining.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/ros/bag_io.h"
@@ -35,7 +36,10 @@ const char* const kUsage =
     "  closed loop: [--trials N] [--seed S] [--hold N] [--start x,y,z ...] [--scenario FILE] [--urdf FILE]\n"
     "               [--rules-dir DIR]\n"
     "Retrains the FMFNN set CURRENT.yaml (Eq. 11) from the bags and writes NEW.yaml. The same bag file\n"
-    "given twice (under one name or two) is refused: each recording is learnt from once.\n"
+    "given twice (under one name or two) is refused: each recording is learnt from once. So is a bag\n"
+    "recorded on another robot kind or square (its rig_description) or in another camera's pixels (its\n"
+    "features' fx, fy, cx, cy) than CURRENT.yaml records (robot, object_side, camera_*; the paper's\n"
+    "rig when it records none): retraining adapts the tables to another plant, not to other data.\n"
     "  open-loop   (default when the bags hold trajectory_samples): replays the recorded D->T samples,\n"
     "              each trial once, starting from CURRENT.yaml's weights; for recordings of a real robot.\n"
     "  closed-loop (default when the bags hold reference_trajectories but no trajectory_samples): trains\n"
@@ -82,6 +86,7 @@ struct Inputs
   std::vector<std::string> bags;
   std::string table_path;
   fvs::learning::FmfnnSetFile table;
+  fvs::learning::RecordingRig rig;  ///< the table's (learning::recordedRig())
   fvs::bag_io::RetrainingInput recording;
   fvs::ReferenceLibrary reference;
   std::string library_source;  ///< where the library was read, for messages
@@ -145,6 +150,7 @@ fvs::learning::FmfnnSetFile retrainOpenLoop(const Inputs& in, const fvs::learnin
 
   fvs::learning::FmfnnSetFile out{ in.table.name, in.table.provenance, result.networks };
   fvs::learning::recordLearning(learning, &out.provenance);
+  fvs::learning::recordRig(in.rig, &out.provenance);  // the bags' rig, checked to be the table's
   out.provenance.parameters["retrain_samples"] = std::to_string(s.samples);
   out.provenance.parameters["retrain_segments"] = std::to_string(s.segments.size());
   return out;
@@ -196,6 +202,12 @@ fvs::learning::FmfnnSetFile retrainClosedLoop(const fvs::tools::Options& o, cons
   const auto tables =
       fvs::estimation::loadEstimatorTables(fvs::estimation::EstimatorTablePaths::inDirectory(rules_dir));
   fvs::experiments::ExperimentRig rig(scenario, urdf_file, tables);
+  // The simulator must be the rig the table and the recorded reference trajectories are of.
+  const fvs::learning::RecordingRig simulated = rig.recordingRig();
+  fvs::learning::requireSameRig(fvs::learning::RecordedRig{ scenario_file, simulated.robot, simulated.object_side,
+                                                            "robot.kind, object.side", simulated.camera,
+                                                            "camera (the features' camera, with --rules-dir's range table)" },
+                                in.rig, in.table_path);
   const fvs::experiments::TrainingResult result =
       fvs::experiments::trainNetworks(rig, in.library(), starts, options, [&](const fvs::experiments::TrialResult& t) {
         std::cout << "class " << t.trajectory_class << " trial " << t.trial << "/" << options.trials
@@ -222,6 +234,7 @@ fvs::learning::FmfnnSetFile retrainClosedLoop(const fvs::tools::Options& o, cons
   provenance.parameters["hold_samples"] = std::to_string(options.hold_samples);
   provenance.parameters["seed"] = std::to_string(scenario.seed);
   provenance.scenario = fvs::tools::baseName(scenario_file);
+  fvs::learning::recordRig(simulated, &provenance);
   return fvs::learning::FmfnnSetFile{ in.table.name, provenance, result.networks };
 }
 
@@ -309,17 +322,24 @@ int main(int argc, char** argv)
     requirements.trajectory_samples = open_loop;
     requirements.reference_trajectories = !open_loop && !o.has("--trajectories");
     fvs::bag_io::RetrainingInput recording = fvs::bag_io::readRetrainingBags(bags, requirements);
+    // Issue 26, rows 8 and 10: a recording of another robot kind, square or camera is other data.
+    const fvs::learning::RecordingRig table_rig = fvs::learning::recordedRig(table.provenance, table_path);
+    for (const fvs::learning::RecordedRig& r : recording.rigs)
+      fvs::learning::requireSameRig(r, table_rig, table_path);
     fvs::learning::refuseRepeatedSegments(recording.segments);
     fvs::ReferenceLibrary reference = chooseLibrary(o, recording);
     const std::string library_source =
         o.has("--trajectories") ? reference.source : recording.library_bag + ", topic reference_trajectories";
-    const Inputs in{ bags, table_path, std::move(table), std::move(recording), std::move(reference), library_source };
+    const Inputs in{ bags,          table_path,           std::move(table), table_rig, std::move(recording),
+                     std::move(reference), library_source };
     fvs::learning::requireMatchingClasses(in.table.set, in.library(),
                                           in.table_path + " and the trajectory library of " + in.library_source);
     const fvs::learning::LearningParameters learning = learningParameters(o, in.table.provenance);
     std::cout << "retrain: " << mode << " from " << joined(in.bags, ", ") << "; table " << in.table_path << " ("
               << in.table.set.size() << " networks); " << fvs::learning::toString(learning.rule)
               << ", eta " << learning.eta << ", credit delay " << learning.credit_delay << "\n";
+    for (const fvs::learning::RecordedRig& r : in.recording.rigs)
+      std::cout << fvs::learning::describeRigCheck(r) << "\n";
 
     fvs::learning::FmfnnSetFile out = open_loop ? retrainOpenLoop(in, learning) : retrainClosedLoop(o, in, learning);
     std::vector<std::string> bag_names;

@@ -2,11 +2,14 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
+#include "fuzzy_visual_servo/learning/recording_rig.h"
 #include "fuzzy_visual_servo/learning/retraining.h"
 #include "../support/synthetic_approach.h"
 
@@ -414,6 +417,112 @@ TEST_F(RetrainingTest, StartsRecordedInAProvenanceAreReadBackExactly)
     provenance.parameters["start_1"] = bad;
     EXPECT_THROW(recordedStarts(provenance, 2), std::invalid_argument) << bad;
   }
+}
+
+// Issue 26, item 6: the rig a table records (robot, square, camera) reads back exactly, over
+// random rigs; a table that records none is the paper's (what the shipped tables were made on).
+TEST(RecordingRig, ARecordedRigReadsBackExactlyAndNoneIsThePapers)
+{
+  std::mt19937_64 random(26);
+  std::uniform_real_distribution<double> focal(100.0, 3000.0), centre(-50.0, 2000.0), side(1e-3, 0.5);
+  for (int i = 0; i < 200; ++i)
+  {
+    RecordingRig rig;
+    rig.robot = i % 2 ? "scara" : "free_camera";
+    rig.object_side = side(random);
+    rig.camera.fx = focal(random);
+    rig.camera.fy = focal(random);
+    rig.camera.cx = centre(random);
+    rig.camera.cy = centre(random);
+    rig.camera.width = 1 + int(random() % 4000);
+    rig.camera.height = 1 + int(random() % 4000);
+    io::Provenance provenance;
+    recordRig(rig, &provenance);
+    const RecordingRig back = recordedRig(provenance, "t.yaml");
+    EXPECT_EQ(back.robot, rig.robot);
+    EXPECT_EQ(back.object_side, rig.object_side);
+    EXPECT_EQ(back.camera, rig.camera);
+  }
+  const RecordingRig none = recordedRig(io::Provenance{}, "old.yaml");
+  const RecordingRig paper = paperRig();
+  EXPECT_EQ(none.robot, "scara");
+  EXPECT_EQ(none.object_side, 0.04);
+  EXPECT_EQ(none.camera, paper.camera);
+  EXPECT_NEAR(paper.camera.fx, 750.0, 1e-9);
+}
+
+TEST(RecordingRig, AnInvalidOrPartialRecordIsRefusedNamingTheField)
+{
+  const auto refuses = [](const std::string& key, const std::string& value, const std::string& field) {
+    io::Provenance provenance;
+    recordRig(paperRig(), &provenance);
+    if (value.empty())
+      provenance.parameters.erase(key);
+    else
+      provenance.parameters[key] = value;
+    try
+    {
+      recordedRig(provenance, "t.yaml");
+      ADD_FAILURE() << key << " = '" << value << "' accepted";
+    }
+    catch (const std::invalid_argument& e)
+    {
+      EXPECT_NE(std::string(e.what()).find("t.yaml: provenance.parameters" + field), std::string::npos) << e.what();
+    }
+  };
+  refuses("robot", "puma", ".robot");
+  refuses("object_side", "-0.04", ".object_side");
+  refuses("object_side", "nan", ".object_side");
+  refuses("object_side", "4 cm", ".object_side");
+  refuses("camera_fx", "", ".camera_fx");  // a partial camera
+  refuses("camera_fy", "0", " (the camera the file was made with): fy");  // not a camera
+}
+
+// A recording is refused exactly when its robot, its square (beyond a relative 1e-6) or its
+// features' camera differs from the table's; a part it does not record is not checked.
+TEST(RecordingRig, ARecordingOfAnotherRobotSquareOrCameraIsRefusedNamingBoth)
+{
+  const RecordingRig table = paperRig();
+  RecordedRig same{ "run.bag", std::string("scara"), 0.04 * (1.0 + 1e-9), "topic rig_description", table.camera,
+                    "topic features" };
+  EXPECT_NO_THROW(requireSameRig(same, table, "fmfnn.yaml"));
+  EXPECT_NO_THROW(requireSameRig(RecordedRig{ "real.bag", std::nullopt, std::nullopt, "", std::nullopt, "" }, table,
+                                 "fmfnn.yaml"));
+  const auto refused = [&](RecordedRig r, const std::vector<std::string>& parts) {
+    try
+    {
+      requireSameRig(r, table, "fmfnn.yaml");
+      ADD_FAILURE() << "accepted";
+    }
+    catch (const std::runtime_error& e)
+    {
+      for (const std::string& part : parts)
+        EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << part << " not in: " << e.what();
+    }
+  };
+  RecordedRig free = same;
+  free.robot = "free_camera";
+  refused(free, { "run.bag", "free_camera", "field robot", "fmfnn.yaml", "scara" });
+  std::mt19937_64 random(8);
+  std::uniform_real_distribution<double> factor(-0.3, 0.3);
+  for (int i = 0; i < 100; ++i)
+  {
+    const double f = factor(random);
+    if (std::abs(f) < 1e-5)
+      continue;
+    RecordedRig bigger = same;
+    bigger.object_side = 0.04 * (1.0 + f);
+    refused(bigger, { "run.bag", "field object_side", "fmfnn.yaml", "0.04 m" });
+    RecordedRig other_camera = same;
+    (i % 4 == 0 ? other_camera.camera->fx : i % 4 == 1 ? other_camera.camera->fy
+                                        : i % 4 == 2 ? other_camera.camera->cx
+                                                     : other_camera.camera->cy) *= 1.0 + f;
+    refused(other_camera, { "run.bag", "topic features, fields fx, fy, cx, cy", "fmfnn.yaml" });
+  }
+  // Unknown parts are said so.
+  EXPECT_NE(describeRigCheck(RecordedRig{ "real.bag", std::nullopt, std::nullopt, "", table.camera, "topic features" })
+                .find("not recorded, so not checked: robot, square"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 // objects the nodelets chain (ScaraSim -> FeatureExtractor -> FuzzyEstimator -> ServoController)
 // and the nodelets' default parameters, and writes what record.launch records of such a run:
 // features, estimate, camera_motion, servo_state, trajectory_samples (D->T only, numbered as the
-// ServoController numbers them), the latched reference_trajectories, and the simulator's
-// ground_truth/camera_pose and ground_truth/object_pose at each image. Deterministic: the same
+// ServoController numbers them), the latched reference_trajectories and rig_description, and the
+// simulator's ground_truth/camera_pose and ground_truth/object_pose at each image. Deterministic: the same
 // tables and scenario give a byte-identical bag. Regenerate it from the repository root as
 // docs/record_retrain.md (section 4) says: with --rules-dir test/data/retrain_playback into a
 // temporary folder, then copy the bag; --out-dir test/data --force writes a new snapshot of
@@ -113,7 +113,7 @@ int main(int argc, char** argv)
       const bool bag_existed = fs::exists(bag_path);
       {
         fvs::bag_io::ExperimentBag bag(bag_path.string(), tables->trajectories, "retrain_playback/trajectories.yaml",
-                                       o.has("--force"));
+                                       scenario, o.has("--force"));
         if (!bag_existed)
           made.push_back(bag_path);
         bag.writeRun(run.samples, 1);  // the first start call of a ServoController

@@ -864,6 +864,108 @@ TEST_F(RetrainBagTest, RecordLaunchRecordsTheTopicsRetrainingNeeds)
   expectContains(without_truth.output, { "ROS_NAMESPACE=\"/robot1\"" });
 }
 
+// Issue 26, rows 8 and 10: a recording made on another robot kind, with another square or in
+// another camera's pixels than the table's rig is refused before anything is written; the same
+// rig is accepted, said so, and recorded in the new table.
+TEST_F(RetrainBagTest, ARecordingOfAnotherRigIsRefusedAndTheTablesRigIsKept)
+{
+  const learning::RecordingRig paper = learning::paperRig();
+  RigDescription rig;
+  rig.scenario = "scenario_paper.yaml";
+  rig.robot = "scara";
+  rig.object_side = paper.object_side;
+  rig.fx = rig.fy = 600.0;  // the camera's own; the features are in the tables' (reference) pixels
+  rig.cx = 319.5;
+  rig.cy = 239.5;
+  rig.width = 640;
+  rig.height = 480;
+  const auto recording = [&](const std::string& name, const RigDescription& r, const CameraIntrinsics& camera) {
+    const std::string path = (dir / name).string();
+    test_support::RecordingContents contents;
+    contents.rig = r;
+    contents.features_camera = camera;
+    writeRecording(path, *library, records, contents);
+    return path;
+  };
+
+  const std::string same = recording("same.bag", rig, paper.camera);
+  const CommandResult accepted = retrain(openLoopArguments(same));
+  ASSERT_EQ(accepted.status, 0) << accepted.output;
+  expectContains(accepted.output, { same + ": rig checked against the table (robot scara, square 0.04 m, "
+                                           "features' camera fx 750, fy 750, cx 319.5, cy 239.5 px)" });
+  const learning::RecordingRig kept = learning::recordedRig(learning::loadFmfnnSet(out).provenance, out);
+  EXPECT_EQ(kept.robot, paper.robot);
+  EXPECT_EQ(kept.object_side, paper.object_side);
+  EXPECT_EQ(kept.camera, paper.camera);
+  fs::remove(out);
+
+  RigDescription free = rig;
+  free.robot = "free_camera";
+  expectToolRefuses(openLoopArguments(recording("free.bag", free, paper.camera)),
+                    { "free.bag was recorded on the free_camera (topic rig_description, field robot)", table });
+  RigDescription bigger = rig;
+  bigger.object_side = 0.046;
+  expectToolRefuses(openLoopArguments(recording("bigger.bag", bigger, paper.camera)),
+                    { "bigger.bag was recorded with a square of side 0.046 m", "field object_side", table, "0.04 m" });
+  CameraIntrinsics own = paper.camera;
+  own.fx = own.fy = 600.0;
+  expectToolRefuses(openLoopArguments(recording("own_pixels.bag", rig, own)),
+                    { "own_pixels.bag was recorded with features in the pixels of a camera of fx 600",
+                      "topic features, fields fx, fy, cx, cy", table, "~range_table" });
+  // Of two bags, the one of another rig is named.
+  expectToolRefuses("--bag " + same + " --bag " + recording("bigger2.bag", bigger, paper.camera) + " --table " + table +
+                        " --out " + out,
+                    { "bigger2.bag was recorded with a square of side 0.046 m" });
+  RigDescription bogus = rig;
+  bogus.robot = "puma";
+  expectToolRefuses(openLoopArguments(recording("bogus.bag", bogus, paper.camera)),
+                    { "bogus.bag, topic /rig_description message 0: robot: 'puma'" });
+
+  // A table learnt on another rig refuses the paper's recording, naming its rig.
+  learning::FmfnnSetFile other = learning::loadFmfnnSet(table);
+  learning::RecordingRig free_rig = paper;
+  free_rig.robot = "free_camera";
+  learning::recordRig(free_rig, &other.provenance);
+  const std::string free_table = (dir / "free_table.yaml").string();
+  learning::saveFmfnnSet(other, free_table);
+  expectToolRefuses("--bag " + same + " --table " + free_table + " --out " + out,
+                    { "was recorded on the scara", free_table, "learnt on the free_camera" });
+}
+
+TEST_F(RetrainBagTest, FeaturesInTwoCamerasOrRigsThatChangeAreRefused)
+{
+  const std::string mixed = (dir / "mixed_cameras.bag").string();
+  {
+    bag_io::BagWriter writer(mixed);
+    for (int i = 0; i < 2; ++i)
+    {
+      ImageFeatures f;
+      f.header.stamp = ros::Time(1.0 + i);
+      f.fx = f.fy = i == 0 ? 750.0 : 600.0;
+      writer.write("/features", f.header.stamp, f);
+    }
+    writer.close();
+  }
+  expectReadFails({ mixed }, { mixed, "topic /features", "another camera (fx, fy, cx, cy) than the features before it" },
+                  false);
+  const std::string changed = (dir / "changed_rig.bag").string();
+  {
+    bag_io::BagWriter writer(changed);
+    RigDescription rig;
+    rig.robot = "scara";
+    rig.fx = rig.fy = 750.0;
+    rig.width = 640;
+    rig.height = 480;
+    for (double side : { 0.04, 0.05 })
+    {
+      rig.object_side = side;
+      writer.write("/rig_description", ros::Time(side * 100.0), rig);
+    }
+    writer.close();
+  }
+  expectReadFails({ changed }, { changed, "topic /rig_description message 1", "another robot or square" }, false);
+}
+
 }  // namespace
 TEST_F(RetrainBagTest, PlotExperimentRefusesBadBagsAndOutputsCleanlyLeavingNoFolder)
 {

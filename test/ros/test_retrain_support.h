@@ -6,9 +6,12 @@
 // the controller's topics holding what the training produced.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "fuzzy_visual_servo/ImageFeatures.h"
+#include "fuzzy_visual_servo/RigDescription.h"
 #include "fuzzy_visual_servo/ServoState.h"
 #include "fuzzy_visual_servo/learning/fmfnn.h"
 #include "fuzzy_visual_servo/learning/fmfnn_trainer.h"
@@ -67,6 +70,10 @@ struct RecordingContents
   bool reference_trajectories = true;
   bool servo_state = true;
   bool trajectory_samples = true;
+  /// When set: the latched rig_description, first, as ScaraSim publishes it.
+  std::optional<RigDescription> rig;
+  /// When set: a features message per sample measured in this camera (fx, fy, cx, cy).
+  std::optional<CameraIntrinsics> features_camera;
 };
 
 /// A bag as record.launch would record it from a controller that ran the records: the latched
@@ -84,6 +91,8 @@ inline void writeRecording(const std::string& path, const learning::TrajectoryLi
     header.stamp = stamp;
     writer.write("/reference_trajectories", stamp, toMsg(library, {}, "synthetic_library", "synthetic", header));
   }
+  if (contents.rig)
+    writer.write("/rig_description", stamp, *contents.rig);
   for (std::size_t i = 0; i < records.size(); ++i)
   {
     const learning::TrajectorySample& r = records[i];
@@ -104,6 +113,18 @@ inline void writeRecording(const std::string& path, const learning::TrajectoryLi
     }
     if (contents.trajectory_samples)
       writer.write("/trajectory_samples", stamp, toMsg(r, header));
+    if (contents.features_camera)
+    {
+      ImageFeatures features;
+      features.header = header;
+      features.valid = true;
+      features.f3 = r.f3;
+      features.fx = contents.features_camera->fx;
+      features.fy = contents.features_camera->fy;
+      features.cx = contents.features_camera->cx;
+      features.cy = contents.features_camera->cy;
+      writer.write("/features", stamp, features);
+    }
   }
   writer.close();
 }

@@ -8,6 +8,7 @@
 
 #include "fuzzy_visual_servo/estimation/fuzzy_estimate.h"
 #include "fuzzy_visual_servo/features/quad_features.h"
+#include "fuzzy_visual_servo/io/camera_record.h"
 #include "fuzzy_visual_servo/io/rule_table_file.h"
 
 namespace fuzzy_visual_servo
@@ -49,17 +50,13 @@ void checkEstimatorTables(const EstimatorTables& tables, const std::string& sour
 void checkRangeTable(const io::RuleTable& range, const std::string& source);
 
 /// The camera a range table was calibrated with: its provenance's camera_fx, camera_fy,
-/// camera_cx, camera_cy [px], camera_width, camera_height [px] (recordCamera()); for a table made
-/// before tables recorded it, the paper's (f = 7.5 mm on a 6.4 x 4.8 mm sensor, 640 x 480: 750 px,
-/// as config/scenario_paper.yaml computes it). The F3 -> Z
+/// camera_cx, camera_cy [px], camera_width, camera_height [px] (io::recordCamera()); for a table
+/// made before tables recorded it, the paper's (io::paperCamera()). The F3 -> Z
 /// rules hold for images in its pixels, so the pipeline measures the features in them
 /// (features::FeatureExtractor's reference camera).
 /// @throws std::invalid_argument "<source>: provenance.parameters.camera_fx: ..." for a partial or
 ///         invalid record.
 CameraIntrinsics calibratedCamera(const io::RuleTable& range, const std::string& source);
-
-/// Writes `camera` into a provenance as calibratedCamera() reads it.
-void recordCamera(const CameraIntrinsics& camera, io::Provenance* provenance);
 
 /// Input of the yaw rules, k_s f / (F4 + F1) with k_s f = the features' fx: F4 + F1 is the
 /// vanishing point's x relative to the principal point (the paper's R_vp), so this is tan of the

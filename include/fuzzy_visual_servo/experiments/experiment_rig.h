@@ -13,6 +13,7 @@
 #include "fuzzy_visual_servo/control/servo_controller.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 #include "fuzzy_visual_servo/features/feature_extractor.h"
+#include "fuzzy_visual_servo/learning/recording_rig.h"
 #include "fuzzy_visual_servo/sim/live_simulation.h"
 
 namespace fuzzy_visual_servo
@@ -68,6 +69,9 @@ public:
   const sim::Scenario& scenario() const { return live_.simulator().scenario(); }
   const estimation::EstimatorTables& tables() const { return *estimator_.tables(); }
   const features::FeatureExtractor& extractor() const { return tracker_.extractor(); }
+  /// What learned steps made on this rig hold for: the scenario's robot kind and square, and
+  /// the camera the extractor measures the features in (the tables' reference camera).
+  learning::RecordingRig recordingRig() const;
   /// How observe() finds the square: tracked from image to image (features::FeatureTracker), or
   /// each image searched whole; the tracker's counts. Tracking is on unless switched off here.
   void setFeatureTracking(bool enabled) { tracker_.setEnabled(enabled); }

@@ -15,6 +15,7 @@
 
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 #include "fuzzy_visual_servo/learning/desired_trajectory.h"
+#include "fuzzy_visual_servo/learning/recording_rig.h"
 #include "fuzzy_visual_servo/learning/retraining.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 
@@ -32,6 +33,8 @@ struct BagTopics
   std::string trajectory_samples = "trajectory_samples";          ///< FeatureTrajectorySample, D->T only
   std::string reference_trajectories = "reference_trajectories";  ///< ReferenceTrajectories, latched
   std::string servo_state = "servo_state";                        ///< ServoState, every image
+  std::string rig_description = "rig_description";                ///< RigDescription, latched (the simulator's)
+  std::string features = "features";                              ///< ImageFeatures: the camera they are measured in
 };
 
 /// The names a topic may have in a bag: a relative name also as rosbag record writes it
@@ -78,6 +81,10 @@ struct RetrainingInput
   /// on, and the bag it was first read from.
   std::optional<ReferenceLibrary> library;
   std::string library_bag;
+  /// What each bag, in order, says of its rig: robot and square from rig_description, where
+  /// the bag has one; the camera from the features' fx, fy, cx, cy, where it has features.
+  /// retrain checks them against the table's (learning::requireSameRig()).
+  std::vector<learning::RecordedRig> rigs;
 };
 
 /// Reads the bags with rosbag::View, one TopicQuery per topic, and checks every failure mode
@@ -87,6 +94,8 @@ struct RetrainingInput
 /// - an unindexed bag, what a crashed `rosbag record` leaves as *.bag.active: `rosbag reindex`
 ///   makes it readable;
 /// - a required topic missing or without messages;
+/// - rig_description messages that do not validate or differ within the bag, features measured
+///   in more than one camera;
 /// - a topic holding another message type than expected, or an older definition of it
 ///   (connection datatype and MD5 sum);
 /// - reference_trajectories that do not validate, differ within a bag (tables reloaded during

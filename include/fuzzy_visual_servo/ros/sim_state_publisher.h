@@ -14,7 +14,9 @@ namespace fuzzy_visual_servo
 /// world -> camera_link (the free camera, which has no joints); the TF world -> object; the
 /// ground truth ground_truth/camera_pose (the optical frame) and ground_truth/object_pose in
 /// world. Static TF world -> base_link and, on the free camera, camera_link ->
-/// camera_optical_frame (the URDF's camera_optical_joint), sent once at construction.
+/// camera_optical_frame (the URDF's camera_optical_joint), sent once at construction, and the
+/// latched rig_description (the scenario's robot, square and camera: what a recording was made
+/// on, which retrain checks against the tables').
 class SimStatePublisher
 {
 public:
@@ -27,7 +29,7 @@ public:
 
 private:
   const sim::ScaraSimulator& sim_;
-  ros::Publisher clock_pub_, joint_pub_, camera_truth_pub_, object_truth_pub_;
+  ros::Publisher clock_pub_, joint_pub_, camera_truth_pub_, object_truth_pub_, rig_pub_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
 };

@@ -130,11 +130,11 @@ void applyFaults(const fvs::tools::Options& o, ex::ExperimentRig& rig)
 }
 
 void writeBag(const Outputs& out, const fvs::learning::TrajectoryLibraryFile& library, const std::string& library_path,
-              const std::vector<const std::vector<ex::ServoSample>*>& runs)
+              const fvs::sim::Scenario& scenario, const std::vector<const std::vector<ex::ServoSample>*>& runs)
 {
   if (!out.hasBag())
     return;
-  const std::unique_ptr<fvs::bag_io::ExperimentBag> bag = out.openBag(library, library_path);
+  const std::unique_ptr<fvs::bag_io::ExperimentBag> bag = out.openBag(library, library_path, scenario);
   for (std::size_t i = 0; i < runs.size(); ++i)
     bag->writeRun(*runs[i], i + 1);
   bag->close();

@@ -63,7 +63,7 @@ void applyFaults(const fvs::tools::Options& o, ex::ExperimentRig& rig);
 
 /// --bag, when given: the runs (each as the next trial) with the library they used.
 void writeBag(const Outputs& out, const fvs::learning::TrajectoryLibraryFile& library, const std::string& library_path,
-              const std::vector<const std::vector<ex::ServoSample>*>& runs);
+              const fvs::sim::Scenario& scenario, const std::vector<const std::vector<ex::ServoSample>*>& runs);
 
 /// summary.json and a Markdown table into the output folder, the table also printed unless not `print`.
 void writeSummaryAndTable(const Outputs& out, const std::string& summary, const std::string& table,

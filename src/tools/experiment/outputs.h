@@ -147,9 +147,10 @@ public:
   bool hasBag() const { return !bag_.empty(); }
   /// The --bag, opened now: write the runs into it and close it.
   std::unique_ptr<fvs::bag_io::ExperimentBag> openBag(const fvs::learning::TrajectoryLibraryFile& library,
-                                                      const std::string& library_path) const
+                                                      const std::string& library_path,
+                                                      const fvs::sim::Scenario& scenario) const
   {
-    return std::make_unique<fvs::bag_io::ExperimentBag>(bag_, library, library_path, force_bag_);
+    return std::make_unique<fvs::bag_io::ExperimentBag>(bag_, library, library_path, scenario, force_bag_);
   }
   const std::string& bag() const { return bag_; }
 

@@ -62,7 +62,7 @@ int servo(const fvs::tools::Options& o)
   std::vector<const std::vector<ex::ServoSample>*> series;
   for (const ex::ServoRun& r : runs)
     series.push_back(&r.samples);
-  writeBag(out, learnt.library, learnt.library_path, series);
+  writeBag(out, learnt.library, learnt.library_path, rig.scenario(), series);
   for (std::size_t i = 0; i < runs.size(); ++i)
     out.write(files[i], ex::formatSeriesCsv(runs[i].samples));
   ex::RunSettings settings = servo_setup.settings();
@@ -150,7 +150,7 @@ int track(const fvs::tools::Options& o)
   {
     throw fvs::tools::UsageError(e.what());
   }
-  writeBag(out, learnt.library, learnt.library_path, { &result.samples });
+  writeBag(out, learnt.library, learnt.library_path, rig.scenario(), { &result.samples });
   out.write("track.csv", ex::formatSeriesCsv(result.samples));
   out.write("summary.json", ex::trackingSummaryJson(result, options, "track.csv", servo_setup.settings()));
   std::printf("track: square from (%.4f, %.4f, %.4f) to (%.4f, %.4f, %.4f) m at %.1f mm/s, law %s, network %s: "

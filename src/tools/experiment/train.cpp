@@ -158,11 +158,12 @@ TrainOutcome trainTables(const fvs::tools::Options& o, bool verbose)
   const fvs::learning::TrajectoryLibraryFile library_file{ "approach_l1_to_l4", library_provenance, library, plant };
   fvs::learning::recordTraining(options.layout, options.slope, options.learning, options.trials, &provenance);
   provenance.parameters["hold_samples"] = std::to_string(options.hold_samples);
+  fvs::learning::recordRig(rig.recordingRig(), &provenance);  // what retrain checks a recording against
   std::vector<const std::vector<ex::ServoSample>*> trials;
   for (const ex::ClassTraining& c : result.classes)
     for (const ex::TrialResult& t : c.trials)
       trials.push_back(&t.samples);
-  writeBag(out, library_file, library_out, trials);
+  writeBag(out, library_file, library_out, rig.scenario(), trials);
   fs::create_directories(tables_out);
   fvs::learning::saveTrajectoryLibrary(library_file, library_out);
   fvs::learning::saveFmfnnSet({ "approach_fmfnn", provenance, result.networks }, fmfnn_out);
