@@ -191,6 +191,7 @@ add_library(${PROJECT_NAME}_ros
   src/ros/ros_feature_extractor.cpp
   src/ros/ros_fuzzy_estimator.cpp
   src/ros/ros_scara_sim.cpp
+  src/ros/ros_scara_sim_services.cpp
   src/ros/ros_servo_controller.cpp
   src/ros/ros_servo_markers.cpp
   src/ros/ros_servo_runner.cpp

@@ -6,23 +6,12 @@
 #include <cv_bridge/cv_bridge.h>
 #include <std_msgs/Float64.h>
 #include <std_srvs/Empty.h>
-#include <tf2_eigen/tf2_eigen.h>
 
 #include "fuzzy_visual_servo/ros/message_conversions.h"
 #include "fuzzy_visual_servo/ros/parameters.h"
 
 namespace fuzzy_visual_servo
 {
-namespace
-{
-ros::Time stampAt(std::int64_t clock)
-{
-  ros::Time stamp;
-  stamp.fromNSec(static_cast<std::uint64_t>(clock));
-  return stamp;
-}
-}  // namespace
-
 RosScaraSim::RosScaraSim(ros::NodeHandle nh, ros::NodeHandle pnh)
   : nh_(std::move(nh))
   , pnh_(std::move(pnh))
@@ -88,6 +77,13 @@ RosScaraSim::~RosScaraSim()
     pause_spinner_->stop();
   if (thread_.joinable())
     thread_.join();
+}
+
+ros::Time RosScaraSim::stampAt(std::int64_t clock)
+{
+  ros::Time stamp;
+  stamp.fromNSec(static_cast<std::uint64_t>(clock));
+  return stamp;
 }
 
 ros::Time RosScaraSim::rosTime(double t) const
@@ -158,15 +154,6 @@ void RosScaraSim::run()
   }
 }
 
-bool RosScaraSim::pausePhysics()
-{
-  const double timeout = command_timeout_ + 1.0;
-  const bool stopped = pause_.pause(timeout);
-  if (!stopped)
-    ROS_ERROR_NAMED(name_, "pause_physics: the simulation did not stop within %.1f s", timeout);
-  return stopped;
-}
-
 void RosScaraSim::publishImage(const cv::Mat& image, const ros::Time& stamp)
 {
   std_msgs::Header header;
@@ -221,71 +208,6 @@ void RosScaraSim::command(const CameraIncrement& increment, const std_msgs::Head
     ROS_WARN_ONCE_NAMED(name_, "camera_motion rotation about camera x (pitch) and z (roll) cannot be executed by the "
                                "SCARA and is ignored; only translations and the rotation about y are actuable");
   lockstep_.answered(header.stamp);
-}
-
-bool RosScaraSim::resetCb(ResetCamera::Request& req, ResetCamera::Response& res)
-{
-  std::lock_guard<std::mutex> lock(sim_mutex_);
-  try
-  {
-    sim::CameraPose start;
-    start.position = Eigen::Vector3d(req.position.x, req.position.y, req.position.z);
-    start.yaw = req.yaw;
-    start.pitch = req.pitch;
-    start.roll = req.roll;
-    res.start_time = stampAt(live_->reset(start));
-  }
-  catch (const std::exception& e)
-  {
-    res.message = e.what();
-    return true;
-  }
-  // The simulation's clock restarted at zero, the ROS clock goes on (sim::LiveSimulation).
-  res.success = true;
-  lockstep_.reset();
-  return true;
-}
-
-bool RosScaraSim::moveCb(LinearMove::Request& req, LinearMove::Response& res)
-{
-  try
-  {
-    std::lock_guard<std::mutex> lock(sim_mutex_);
-    const Eigen::Vector3d target(req.target.x, req.target.y, req.target.z);
-    const sim::LinearMoveInfo info =
-        req.change_yaw ? sim().startLinearMove(target, req.yaw) : sim().startLinearMove(target);
-    res.success = true;
-    res.start_time = rosTime(info.start_time);
-    res.acceleration_end_time = rosTime(info.acceleration_end_time);
-    res.deceleration_start_time = rosTime(info.deceleration_start_time);
-    res.a = tf2::toMsg(info.a);
-    res.d = tf2::toMsg(info.d);
-  }
-  catch (const std::exception& e)
-  {
-    res.message = e.what();
-  }
-  return true;
-}
-
-bool RosScaraSim::objectCb(SetObjectMotion::Request& req, SetObjectMotion::Response& res)
-{
-  try
-  {
-    std::lock_guard<std::mutex> lock(sim_mutex_);
-    const Eigen::Vector3d start(req.start.x, req.start.y, req.start.z), end(req.end.x, req.end.y, req.end.z);
-    sim().setObjectOrientation(req.yaw, req.pitch);
-    if (req.speed > 0.0)
-      sim().setObjectMotion(start, end, req.speed);
-    else
-      sim().setObjectCentre(start);
-    res.success = true;
-  }
-  catch (const std::exception& e)
-  {
-    res.message = e.what();
-  }
-  return true;
 }
 
 }  // namespace fuzzy_visual_servo

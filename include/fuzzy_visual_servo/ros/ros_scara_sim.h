@@ -2,6 +2,7 @@
 #define FUZZY_VISUAL_SERVO_ROS_ROS_SCARA_SIM_H
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -62,6 +63,8 @@ private:
   bool objectCb(SetObjectMotion::Request& req, SetObjectMotion::Response& res);
   bool pausePhysics();
   /// The ROS time of sim time t of the current run; called with sim_mutex_ held.
+  /// The ROS time of a LiveSimulation clock reading [ns].
+  static ros::Time stampAt(std::int64_t clock);
   ros::Time rosTime(double t) const;
   /// live_'s simulator.
   sim::ScaraSimulator& sim() const { return live_->simulator(); }
