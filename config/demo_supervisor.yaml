@@ -15,7 +15,10 @@ settle_samples: 6
 # [s] of wall time any wait may take (services, a run) before the supervisor gives up.
 wall_timeout: 300.0
 # [s] of wall time without a new servo_state during a run after which the run ends as stalled
-# (the simulator or a component gone), instead of waiting out wall_timeout.
-stall_timeout: 15.0
+# (the simulator or a component gone, named where its services went with it), instead of waiting
+# out wall_timeout; above the ServoController's stale_timeout (2 s), which answers features whose
+# estimate never came as LOST ("stale: no estimate"); such a state ends the run too.
+# Either way the supervisor stops there and does not run the remaining starts.
+stall_timeout: 4.0
 # true: the simulator stays paused after the last run, the robot where it ended; false unpauses it.
 pause_when_done: true

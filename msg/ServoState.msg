@@ -23,3 +23,4 @@ float64 approach_step      # Psi of Eq. (12), the D->T step along the line to T 
 float64 position_error     # estimated distance from the camera to T [m]
 float64 yaw_error          # estimated relative yaw beta of the square [rad]
 float64 gaze_error         # gaze angle g_beta, Eq. (14) [rad]
+string reason              # LOST: why the image was not usable (the features' or the estimate's reason, "stale: no estimate" when the estimate never came); an arrival refused: why; else empty

@@ -29,6 +29,16 @@ bool usable(const features::QuadFeatures& f, const estimation::FuzzyEstimate& e)
   return f.valid && e.valid && finite({ f.f3, e.z, e.alpha, e.beta, e.gamma, e.g_alpha, e.g_beta, e.f3_hat }) &&
          f.f3 > 0.0 && e.z > 0.0 && e.f3_hat > 0.0 && std::abs(e.g_alpha) < M_PI_2 && std::abs(e.g_beta) < M_PI_2;
 }
+
+/// Why usable() refused an image, for ServoStatus::reason.
+std::string unusableBecause(const features::QuadFeatures& f, const estimation::FuzzyEstimate& e)
+{
+  if (!f.valid)
+    return f.reason.empty() ? std::string("features not valid") : f.reason;
+  if (!e.valid)
+    return e.reason.empty() ? std::string("estimate not valid") : e.reason;
+  return "estimate out of range (not finite, not in front, or a gaze angle of 90 degrees or more)";
+}
 }  // namespace
 
 double ServoController::closingAt(double delta_f3) const
@@ -188,6 +198,7 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
   const bool seen = usable(f, e);
   status_.limited = false;
   status_.arrival_refused = false;
+  status_.reason = seen ? std::string() : unusableBecause(f, e);
   advanceModel();
   if (seen)
   {
@@ -256,6 +267,8 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
                                     : was_within;
     const bool at_target = settled && withinTolerances(e, distance);
     status_.arrival_refused = at_target && !f.reason.empty();
+    if (status_.arrival_refused)
+      status_.reason = f.reason;
     if (at_target && !status_.arrival_refused)
     {
       since_arrival_.clear();

@@ -183,6 +183,7 @@ ServoState toMsg(const control::ServoStatus& s, std::size_t trial, double f3_ref
   msg.position_error = s.position_error;
   msg.yaw_error = s.yaw_error;
   msg.gaze_error = s.gaze_error;
+  msg.reason = s.reason;
   return msg;
 }
 
@@ -217,6 +218,7 @@ control::ServoStatus fromMsg(const ServoState& msg)
   s.position_error = msg.position_error;
   s.yaw_error = msg.yaw_error;
   s.gaze_error = msg.gaze_error;
+  s.reason = msg.reason;
   return s;
 }
 

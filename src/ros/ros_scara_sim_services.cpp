@@ -10,7 +10,10 @@ namespace fuzzy_visual_servo
 bool RosScaraSim::pausePhysics()
 {
   const double timeout = command_timeout_ + 1.0;
-  const bool stopped = pause_.pause(timeout);
+  // A paused simulation waits for no answer: the image in flight stops waiting for its command
+  // (which is still executed when it comes), so that a pause does not wait out the lockstep's
+  // timeout when the pipeline no longer answers (a component gone).
+  const bool stopped = pause_.pause(timeout, [this] { lockstep_.reset(); });
   if (!stopped)
     ROS_ERROR_NAMED(name_, "pause_physics: the simulation did not stop within %.1f s", timeout);
   return stopped;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <utility>
 
 #include <geometry_msgs/PoseStamped.h>
@@ -16,6 +18,16 @@
 
 namespace fuzzy_visual_servo
 {
+namespace
+{
+std::string runnerSeconds(double seconds)
+{
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f", seconds);
+  return text;
+}
+}  // namespace
+
 RosServoRunner::RosServoRunner(ros::NodeHandle nh, const sim::Scenario& scenario, RosServoOptions options)
   : nh_(std::move(nh)), scenario_(scenario), options_(std::move(options))
 {
@@ -120,6 +132,7 @@ RosServoRun RosServoRunner::servoFrom(const sim::CameraPose& start_pose)
   std::vector<ServoState::ConstPtr> run;
   control::SettledArrival settled(options_.settle_samples);
   bool stopped = false, stalled = false;
+  std::size_t stale_run = 0;  ///< consecutive LOST states of a stale input
   ros::WallTime last_progress = ros::WallTime::now();
   const auto finished = [&] {
     const std::size_t before = run.size();
@@ -129,13 +142,15 @@ RosServoRun RosServoRunner::servoFrom(const sim::CameraPose& start_pose)
         run.push_back(m);
         settled.add(m->phase == ServoState::ARRIVED);
         stopped = m->phase == ServoState::IDLE;
+        stale_run = m->phase == ServoState::LOST && m->reason.rfind("stale", 0) == 0 ? stale_run + 1 : 0;
       }
     states_.clear();
     const ros::WallTime now = ros::WallTime::now();
     if (run.size() > before)
       last_progress = now;
     stalled = !run.empty() && (now - last_progress).toSec() > options_.stall_timeout;
-    return run.size() >= options_.max_samples || settled.settled() || stopped || stalled;
+    return run.size() >= options_.max_samples || settled.settled() || stopped || stalled ||
+           stale_run >= options_.stale_samples;
   };
   const bool complete = spinUntil(finished, options_.wall_timeout);
   // Nothing idle after the run: the robot rests where it ended, and a recording ends with it.
@@ -143,10 +158,29 @@ RosServoRun RosServoRunner::servoFrom(const sim::CameraPose& start_pose)
     r.failure = "pause_physics failed after the run";
   if (stalled)
   {
-    r.failure = "the pipeline stalled: no servo_state for " + std::to_string(options_.stall_timeout) +
-                " s of wall time after " + std::to_string(run.size()) +
-                " samples of the trial (is the simulator, or a component of the pipeline, still running?)";
+    // Which part went, where the master can tell: a node's services go with it.
+    const auto gone = [this](const std::string& service) {
+      return !ros::service::exists(nh_.resolveName(service), false);
+    };
+    const std::string which =
+        gone(options_.simulator + "/reset")  ? "the simulator " + options_.simulator + " is gone: its reset service no longer exists"
+        : gone(options_.controller + "/start") ? "the controller " + options_.controller + " is gone: its start service no longer exists"
+                                               : std::string("is the camera, or a component of the pipeline, still running?");
+    r.failure = "the pipeline stalled: no servo_state for " + runnerSeconds(options_.stall_timeout) +
+                " s of wall time after " + std::to_string(run.size()) + " samples of the trial (" + which + ")";
+    r.pipeline_lost = true;
     return r;
+  }
+  if (stale_run >= options_.stale_samples)
+  {
+    r.failure = "an input of the ServoController went stale: " + std::to_string(stale_run) +
+                " servo_states LOST with '" + run.back()->reason + "' after " + std::to_string(run.size()) +
+                " samples of the trial (" +
+                (run.back()->reason.find("estimate") != std::string::npos
+                     ? std::string("the FuzzyEstimator stopped answering the features")
+                     : std::string("the features stopped coming")) +
+                "; is it still running?)";
+    r.pipeline_lost = true;
   }
   if (!complete && run.empty())
   {

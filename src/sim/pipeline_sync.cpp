@@ -19,10 +19,15 @@ bool PauseGate::holdWhilePaused()
   return true;
 }
 
-bool PauseGate::pause(double timeout)
+bool PauseGate::pause(double timeout, const std::function<void()>& requested)
 {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    requested_ = true;
+  }
+  if (requested)
+    requested();
   std::unique_lock<std::mutex> lock(mutex_);
-  requested_ = true;
   return cv_.wait_for(lock, std::chrono::duration<double>(timeout), [&] { return parked_ || shutdown_; });
 }
 

@@ -34,6 +34,7 @@ struct RunResult
   std::size_t samples = 0;                           ///< visual samples of the run
   std::optional<experiments::ServoMetrics> metrics;  ///< unset when the run could not be measured
   std::string failure;                               ///< why it did not arrive or was not measured
+  bool pipeline_lost = false;                        ///< RosServoRun::pipeline_lost
 };
 
 class DemoSupervisor
@@ -63,8 +64,18 @@ public:
       return 1;
     }
     std::vector<RunResult> results;
-    for (std::size_t i = 0; i < std::min(start_count_, scenario_.points.test_starts.size()); ++i)
+    const std::size_t starts = std::min(start_count_, scenario_.points.test_starts.size());
+    for (std::size_t i = 0; i < starts; ++i)
+    {
       results.push_back(servoFrom("A" + std::to_string(i + 1), experiments::testStarts(scenario_)[i]));
+      // A part of the pipeline gone: the next starts would fail the same way, so the verdict now.
+      if (results.back().pipeline_lost)
+      {
+        std::cerr << "demo_supervisor: " << results.back().label << ": " << results.back().failure
+                  << "; the remaining " << starts - i - 1 << " start(s) are not run\n";
+        break;
+      }
+    }
     // Each run ends paused: the robot stays where the last one ended, and a recording beside
     // the demo ends with it rather than with idle images until the launch is down.
     if (!pnh_.param("pause_when_done", true) && !runner_.unpause())
@@ -84,7 +95,7 @@ public:
     std::cout << "demo_supervisor: finished its " << results.size() << " start(s), "
               << std::count_if(results.begin(), results.end(), [](const RunResult& r) { return r.metrics && r.metrics->arrived; })
               << " arrived" << std::endl;
-    return allArrived(results) ? 0 : 1;
+    return results.size() == starts && allArrived(results) ? 0 : 1;
   }
 
 private:
@@ -120,6 +131,7 @@ private:
     const RosServoRun run = runner_.servoFrom(start_pose);
     r.samples = run.samples.size();
     r.failure = run.failure;
+    r.pipeline_lost = run.pipeline_lost;
     if (run.samples.empty())
       return r;
     try
@@ -127,14 +139,15 @@ private:
       r.metrics = experiments::servoMetrics(run.samples, start, std::size_t(scenario_.timing.command_delay_samples),
                                             library_ ? &*library_ : nullptr);
       if (!r.metrics->arrived)
-        r.failure = "not arrived within " + std::to_string(run.samples.size()) + " samples";
+        r.failure = !run.failure.empty() ? run.failure
+                                         : "not arrived within " + std::to_string(run.samples.size()) + " samples";
       else if (r.metrics->falseArrival())
         r.failure = "the servo reported ARRIVED, but the ground truth puts the camera " +
                     std::to_string(1e3 * r.metrics->final_error) + " mm from T: a false arrival";
     }
     catch (const std::exception& e)
     {
-      r.failure = e.what();
+      r.failure = run.failure.empty() ? e.what() : run.failure;  // the run's own failure says more
     }
     return r;
   }

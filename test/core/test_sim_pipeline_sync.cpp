@@ -54,6 +54,35 @@ TEST(PauseGate, APauseNobodyHonoursFailsAndShutdownReleasesEveryWait)
   EXPECT_FALSE(started_paused.holdWhilePaused());
 }
 
+// Issue 26, item 3: with a component gone, the image in flight waits for an answer that never
+// comes; a pause that releases that wait parks the simulation within its own timeout, where
+// one that does not times out (the 60 s wait outlasts the 3 s pause).
+TEST(PauseGate, APauseThatReleasesTheLockstepWaitParksASimulationWaitingForAnAnswer)
+{
+  for (const bool release : { false, true })
+  {
+    PauseGate gate;
+    CommandLockstep lockstep;
+    lockstep.answered(1);  // a controller answered once: the long timeout applies
+    std::atomic<bool> running{ true };
+    std::thread simulation([&] {
+      std::int64_t stamp = 2;
+      while (running)
+      {
+        gate.holdWhilePaused();
+        lockstep.await(stamp++, 60.0, 60.0);  // never answered
+      }
+    });
+    std::this_thread::sleep_for(milliseconds(20));  // the simulation is in its wait
+    const bool parked = release ? gate.pause(3.0, [&] { lockstep.reset(); }) : gate.pause(3.0);
+    EXPECT_EQ(parked, release) << (release ? "released" : "not released");
+    running = false;
+    gate.shutdown();
+    lockstep.shutdown();
+    simulation.join();
+  }
+}
+
 TEST(CommandLockstep, AnImageWaitsForTheCommandStampedWithItOrALaterOne)
 {
   CommandLockstep lockstep;

@@ -26,7 +26,8 @@ TEST(StaleInputs, AnEstimatorThatDisappearsMidServoStopsTheRobotAndSaysLost)
   const fvs::sim::Scenario scenario = fvs::sim::loadScenario(pnh.param<std::string>("scenario_file", ""));
   fvs::RosServoOptions options;
   options.wall_timeout = 60.0;
-  options.max_samples = 16;
+  options.max_samples = 24;
+  options.stale_samples = 8;  // LOST images enough to see the robot stop; the default ends at the first
   fvs::RosServoRunner runner(nh, scenario, options);
   ASSERT_EQ(runner.waitForPipeline(), "");
 
@@ -46,8 +47,13 @@ TEST(StaleInputs, AnEstimatorThatDisappearsMidServoStopsTheRobotAndSaysLost)
   });
   const fvs::RosServoRun run = runner.servoFrom(scenario.points.test_starts.at(0));
   ASSERT_EQ(unload.get(), "");
-  ASSERT_EQ(run.failure, "");
+  // The run ends on the eighth stale answer, naming what went, the samples kept.
+  EXPECT_TRUE(run.pipeline_lost);
+  EXPECT_NE(run.failure.find("went stale: 8 servo_states LOST with 'stale: no estimate'"), std::string::npos)
+      << run.failure;
+  EXPECT_NE(run.failure.find("the FuzzyEstimator stopped answering"), std::string::npos) << run.failure;
   ASSERT_GT(run.samples.size(), 10u);
+  ASSERT_LT(run.samples.size(), options.max_samples);
   // Every image after the estimator went is answered, and answered LOST; none arrives.
   std::size_t first_lost = run.samples.size();
   for (std::size_t i = 0; i < run.samples.size(); ++i)
@@ -56,7 +62,10 @@ TEST(StaleInputs, AnEstimatorThatDisappearsMidServoStopsTheRobotAndSaysLost)
   ASSERT_LT(first_lost, run.samples.size()) << "never LOST";
   EXPECT_GE(first_lost, 4u);
   for (std::size_t i = first_lost; i < run.samples.size(); ++i)
+  {
     EXPECT_EQ(run.samples[i].status.phase, fvs::control::ServoPhase::Lost) << "sample " << i;
+    EXPECT_EQ(run.samples[i].status.reason, "stale: no estimate") << "sample " << i;  // servo_state says why
+  }
   // Consecutive images one visual period apart: no image waited out the simulator's timeout.
   for (std::size_t i = 1; i < run.samples.size(); ++i)
     EXPECT_NEAR(run.samples[i].time - run.samples[i - 1].time, scenario.timing.visual_period, 1e-6) << "sample " << i;
@@ -76,8 +85,8 @@ TEST(StaleInputs, ASimulatorThatDisappearsMidServoEndsTheRunAsStalledNotAfterThe
   const fvs::sim::Scenario scenario = fvs::sim::loadScenario(pnh.param<std::string>("scenario_file", ""));
   fvs::RosServoOptions options;
   options.wall_timeout = 120.0;
-  options.stall_timeout = 5.0;
-  options.max_samples = 300;
+  options.max_samples = 300;  // stall_timeout its default, 4 s
+  options.stale_samples = 1000;  // the estimator went in the test above; this one is about the simulator
   fvs::RosServoRunner runner(nh, scenario, options);
   ASSERT_EQ(runner.waitForPipeline(), "");
   std::atomic<std::size_t> answered{ 0 };
@@ -96,8 +105,10 @@ TEST(StaleInputs, ASimulatorThatDisappearsMidServoEndsTheRunAsStalledNotAfterThe
   const fvs::RosServoRun run = runner.servoFrom(scenario.points.test_starts.at(0));
   const double took = (ros::WallTime::now() - began).toSec();
   ASSERT_EQ(unload.get(), "");
+  EXPECT_TRUE(run.pipeline_lost);
   EXPECT_NE(run.failure.find("stalled"), std::string::npos) << run.failure;
-  EXPECT_LT(took, 60.0) << "the run waited for the wall timeout";
+  EXPECT_NE(run.failure.find("the simulator scara_sim is gone"), std::string::npos) << run.failure;
+  EXPECT_LT(took, 30.0) << "the run waited for the wall timeout";
 }
 
 }  // namespace

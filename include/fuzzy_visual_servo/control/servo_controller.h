@@ -148,6 +148,10 @@ struct ServoStatus
   /// on (QuadFeatures::reason of valid features, e.g. an over-exposed square): this sample did
   /// not arrive, and the servo stays in D->T (issue 23, "never arrived when it is not").
   bool arrival_refused = false;
+  /// Why this sample is LOST (the features' or the estimate's reason, e.g. "stale: no estimate"
+  /// when the ROS controller answers features its estimate never came for), or why its arrival
+  /// was refused; empty otherwise.
+  std::string reason;
   Eigen::Vector3d target_motion = Eigen::Vector3d::Zero();  ///< T's estimated motion per sample, camera frame [m]
   double position_error = 0.0;       ///< estimated distance to T [m]
   double yaw_error = 0.0;            ///< estimated relative yaw beta [rad]

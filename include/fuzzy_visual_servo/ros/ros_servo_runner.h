@@ -25,8 +25,12 @@ struct RosServoOptions
   std::size_t settle_samples = 6;               ///< recorded after the first ARRIVED
   double wall_timeout = 300.0;                  ///< [s] of wall time for each wait, should the pipeline stall
   /// [s] of wall time without a new servo_state during a run after which it ends as stalled (a
-  /// simulator or component gone), instead of waiting out wall_timeout
-  double stall_timeout = 15.0;
+  /// simulator or component gone), instead of waiting out wall_timeout; above the
+  /// ServoController's ~stale_timeout (2 s), which answers a missing estimate with a LOST state
+  double stall_timeout = 4.0;
+  /// consecutive servo_states LOST because an input went stale ("stale: ..." reasons) after
+  /// which the run ends as a lost component; one is already ~stale_timeout without an answer
+  std::size_t stale_samples = 1;
   /// [s] of wall time between the services' appearance and the simulator's first unpause, e.g.
   /// for a recorder started beside the pipeline to connect to its topics
   double start_delay = 0.0;
@@ -37,6 +41,9 @@ struct RosServoRun
 {
   std::vector<experiments::ServoSample> samples;  ///< from the first image of the trial
   std::string failure;                            ///< empty when the run was recorded
+  /// The pipeline lost a part during the run (a stall, or inputs gone stale), naming it in
+  /// failure: the next run would fail the same way. The samples up to then are kept.
+  bool pipeline_lost = false;
 };
 
 /// Servos a running pipeline (ScaraSim, a ServoController) from a start and records the trial as

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 
 namespace fuzzy_visual_servo
@@ -26,8 +27,10 @@ public:
   /// @return whether it parked
   bool holdWhilePaused();
   /// Requests a pause and waits up to timeout [s] of wall time for the simulation thread to park.
+  /// @param requested called once the pause is requested, before the wait: e.g. to release a wait
+  ///        of the simulation thread that would otherwise hold it from parking
   /// @return whether it parked (true also after shutdown())
-  bool pause(double timeout);
+  bool pause(double timeout, const std::function<void()>& requested = {});
   void unpause();
   /// Releases every wait for good.
   void shutdown();
