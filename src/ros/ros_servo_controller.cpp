@@ -103,6 +103,7 @@ RosServoController::RosServoController(ros::NodeHandle nh, ros::NodeHandle pnh)
     features_in_->tick();
     std::lock_guard<std::mutex> lock(mutex_);
     last_features_ = ros::WallTime::now();
+    reported_no_features_ = false;
     const auto a = pairing_.addFirst(m);
     if (a.clock_went_back)
       features_arrival_.clear();
@@ -367,11 +368,19 @@ void RosServoController::watchInputs()
   }
   if (servoing && (now - last_features_).toSec() > stale_after_)
   {
-    // No image, no command, and no servo_state (one per image answered): the log says so.
-    if (!reported_stale_)
+    // No image, so no command; the log says so, and servo_state once: the last image's state
+    // again (its stamp: nothing newer was seen), LOST, "stale: no features".
+    if (!reported_no_features_)
+    {
       ROS_ERROR_NAMED(name_, "input stale: no features for %.2f s of wall time while servoing (is the simulator or "
                       "camera, or the FeatureExtractor, running?); no motion is commanded", (now - last_features_).toSec());
-    reported_stale_ = true;
+      ServoState lost = last_state_;
+      lost.phase = ServoState::LOST;
+      lost.phase_name = "LOST";
+      lost.reason = "stale: no features";
+      state_pub_.publish(lost);
+    }
+    reported_no_features_ = true;
   }
 }
 

@@ -156,30 +156,39 @@ RosServoRun RosServoRunner::servoFrom(const sim::CameraPose& start_pose)
   // Nothing idle after the run: the robot rests where it ended, and a recording ends with it.
   if (!pause())
     r.failure = "pause_physics failed after the run";
+  // Which part went, where the master can tell: a node's services go with it.
+  const auto gone = [this](const std::string& service) { return !ros::service::exists(nh_.resolveName(service), false); };
+  const auto whatIsGone = [&]() -> std::string {
+    if (gone(options_.simulator + "/reset"))
+      return "the simulator " + options_.simulator + " is gone: its reset service no longer exists";
+    if (gone(options_.controller + "/start"))
+      return "the controller " + options_.controller + " is gone: its start service no longer exists";
+    return "";
+  };
   if (stalled)
   {
-    // Which part went, where the master can tell: a node's services go with it.
-    const auto gone = [this](const std::string& service) {
-      return !ros::service::exists(nh_.resolveName(service), false);
-    };
-    const std::string which =
-        gone(options_.simulator + "/reset")  ? "the simulator " + options_.simulator + " is gone: its reset service no longer exists"
-        : gone(options_.controller + "/start") ? "the controller " + options_.controller + " is gone: its start service no longer exists"
-                                               : std::string("is the camera, or a component of the pipeline, still running?");
+    const std::string which = whatIsGone();
     r.failure = "the pipeline stalled: no servo_state for " + runnerSeconds(options_.stall_timeout) +
-                " s of wall time after " + std::to_string(run.size()) + " samples of the trial (" + which + ")";
+                " s of wall time after " + std::to_string(run.size()) + " samples of the trial (" +
+                (which.empty() ? std::string("is the camera, or a component of the pipeline, still running?") : which) +
+                ")";
     r.pipeline_lost = true;
     return r;
   }
   if (stale_run >= options_.stale_samples)
   {
+    const std::string which = whatIsGone();
+    const std::string& reason = run.back()->reason;
     r.failure = "an input of the ServoController went stale: " + std::to_string(stale_run) +
-                " servo_states LOST with '" + run.back()->reason + "' after " + std::to_string(run.size()) +
+                " servo_states LOST with '" + reason + "' after " + std::to_string(run.size()) +
                 " samples of the trial (" +
-                (run.back()->reason.find("estimate") != std::string::npos
-                     ? std::string("the FuzzyEstimator stopped answering the features")
-                     : std::string("the features stopped coming")) +
-                "; is it still running?)";
+                (!which.empty()                                   ? which
+                 : reason.find("estimate") != std::string::npos ? std::string("the FuzzyEstimator stopped answering "
+                                                                              "the features: is it still running?")
+                                                                : std::string("the features stopped coming: is the "
+                                                                              "camera, and the FeatureExtractor, still "
+                                                                              "running?")) +
+                ")";
     r.pipeline_lost = true;
   }
   if (!complete && run.empty())

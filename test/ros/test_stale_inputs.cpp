@@ -89,9 +89,11 @@ TEST(StaleInputs, ASimulatorThatDisappearsMidServoEndsTheRunAsStalledNotAfterThe
   options.stale_samples = 1000;  // the estimator went in the test above; this one is about the simulator
   fvs::RosServoRunner runner(nh, scenario, options);
   ASSERT_EQ(runner.waitForPipeline(), "");
-  std::atomic<std::size_t> answered{ 0 };
-  ros::Subscriber states = nh.subscribe<fvs::ServoState>("servo_state", 100,
-                                                         [&](const fvs::ServoState::ConstPtr&) { ++answered; });
+  std::atomic<std::size_t> answered{ 0 }, no_features{ 0 };
+  ros::Subscriber states = nh.subscribe<fvs::ServoState>("servo_state", 100, [&](const fvs::ServoState::ConstPtr& m) {
+    ++answered;
+    no_features += m->phase == fvs::ServoState::LOST && m->reason == "stale: no features" ? 1 : 0;
+  });
   auto unload = std::async(std::launch::async, [&] {
     if (!fvs::spinUntil([&] { return answered >= 4; }, 60.0))
       return std::string("the servo never answered 4 images");
@@ -109,6 +111,8 @@ TEST(StaleInputs, ASimulatorThatDisappearsMidServoEndsTheRunAsStalledNotAfterThe
   EXPECT_NE(run.failure.find("stalled"), std::string::npos) << run.failure;
   EXPECT_NE(run.failure.find("the simulator scara_sim is gone"), std::string::npos) << run.failure;
   EXPECT_LT(took, 30.0) << "the run waited for the wall timeout";
+  // Without images the controller said so once on servo_state: LOST, its inputs stale.
+  EXPECT_EQ(no_features.load(), 1u);
 }
 
 }  // namespace

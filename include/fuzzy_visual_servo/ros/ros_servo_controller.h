@@ -110,6 +110,7 @@ private:
   /// Stamps answered as stale; their estimate, should it still come, pairs with nothing.
   std::set<ros::Time> stale_answered_;
   bool reported_stale_ = false;           ///< the staleness was logged (once per episode)
+  bool reported_no_features_ = false;     ///< "no features" said on servo_state (once until features come)
 };
 
 }  // namespace fuzzy_visual_servo
