@@ -29,10 +29,16 @@ void validate(const RenderSettings& s)
   finite(s.foreground, "foreground");
   finite(s.noise_sigma, "noise_sigma");
   finite(s.blur_sigma, "blur_sigma");
+  finite(s.vignetting, "vignetting");
+  finite(s.full_well, "full_well");
   if (s.noise_sigma < 0.0)
     throw std::invalid_argument("RenderSettings.noise_sigma must be >= 0");
   if (s.blur_sigma < 0.0)
     throw std::invalid_argument("RenderSettings.blur_sigma must be >= 0");
+  if (!(s.vignetting >= 0.0 && s.vignetting < 1.0))
+    throw std::invalid_argument("RenderSettings.vignetting must be in [0, 1)");
+  if (!(s.full_well == 0.0 || (s.full_well >= 1.0 && s.full_well <= 1e9)))
+    throw std::invalid_argument("RenderSettings.full_well must be 0 (no shot noise) or in [1, 1e9] electrons");
 }
 
 /// splitmix64: a tiny, well-mixed generator whose sequence is fixed by the standard, unlike the
@@ -61,8 +67,56 @@ CameraRenderer::CameraRenderer(const CameraIntrinsics& intrinsics, const RenderS
   coverage_ = cv::Mat::zeros(intrinsics.height, intrinsics.width, CV_32FC1);
   generateUnitNoise();
   rebuildNoisyBackground();
+  rebuildVignette();
   if (!lens_.isPinhole())
     buildLensMaps();
+}
+
+void CameraRenderer::rebuildVignette()
+{
+  if (settings_.vignetting == 0.0)
+  {
+    vignette_.release();
+    return;
+  }
+  const double cx = intrinsics_.cx, cy = intrinsics_.cy;
+  const double w = intrinsics_.width - 1.0, h = intrinsics_.height - 1.0;
+  const double corner2 = std::max(std::max(cx * cx + cy * cy, (w - cx) * (w - cx) + cy * cy),
+                                  std::max(cx * cx + (h - cy) * (h - cy), (w - cx) * (w - cx) + (h - cy) * (h - cy)));
+  vignette_.create(intrinsics_.height, intrinsics_.width, CV_32FC1);
+  for (int v = 0; v < intrinsics_.height; ++v)
+  {
+    float* gain = vignette_.ptr<float>(v);
+    for (int u = 0; u < intrinsics_.width; ++u)
+    {
+      const double r2 = (u - cx) * (u - cx) + (v - cy) * (v - cy);
+      gain[u] = static_cast<float>(1.0 - settings_.vignetting * r2 / std::max(corner2, 1.0));
+    }
+  }
+}
+
+cv::Mat CameraRenderer::finishFrame(cv::Mat grey, std::size_t offset) const
+{
+  const int width = intrinsics_.width;
+  const int height = intrinsics_.height;
+  if (settings_.blur_sigma > 0.0)
+    cv::GaussianBlur(grey, grey, cv::Size(), settings_.blur_sigma, settings_.blur_sigma, cv::BORDER_REPLICATE);
+  if (!vignette_.empty())
+    grey = grey.mul(vignette_);
+  if (settings_.full_well > 0.0)
+  {
+    // Photon noise, std dev sqrt(I * 255 / full_well), from a window of the unit noise apart from
+    // the read noise's (another part of the buffer: independent samples).
+    const std::size_t shot_offset = (offset + kNoiseSlack / 2) % (kNoiseSlack + 1);
+    const cv::Mat unit(height, width, CV_32FC1, const_cast<float*>(unit_noise_.data() + shot_offset));
+    cv::Mat level = cv::max(grey, 0.0) * (255.0 / settings_.full_well);
+    cv::sqrt(level, level);
+    grey += level.mul(unit);
+  }
+  grey += cv::Mat(height, width, CV_32FC1, const_cast<float*>(noise_.data() + offset));
+  cv::Mat image;
+  grey.convertTo(image, CV_8UC1);
+  return image;
 }
 
 void CameraRenderer::buildLensMaps()
@@ -96,10 +150,8 @@ void CameraRenderer::buildLensMaps()
     }
 }
 
-cv::Mat CameraRenderer::renderThroughLens(const std::vector<Eigen::Vector2d>& polygon, const float* noise) const
+cv::Mat CameraRenderer::renderThroughLens(const std::vector<Eigen::Vector2d>& polygon, std::size_t offset) const
 {
-  const int width = intrinsics_.width;
-  const int height = intrinsics_.height;
   cv::Mat canvas = cv::Mat::zeros(canvas_size_, CV_32FC1);
   if (!polygon.empty())
   {
@@ -112,12 +164,7 @@ cv::Mat CameraRenderer::renderThroughLens(const std::vector<Eigen::Vector2d>& po
   cv::Mat coverage;
   cv::remap(canvas, coverage, lens_source_x_, lens_source_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0.0));
   cv::Mat grey = coverage * (settings_.foreground - settings_.background) + settings_.background;
-  if (settings_.blur_sigma > 0.0)
-    cv::GaussianBlur(grey, grey, cv::Size(), settings_.blur_sigma, settings_.blur_sigma, cv::BORDER_REPLICATE);
-  grey += cv::Mat(height, width, CV_32FC1, const_cast<float*>(noise));
-  cv::Mat image;
-  grey.convertTo(image, CV_8UC1);
-  return image;
+  return finishFrame(grey, offset);
 }
 
 void CameraRenderer::setSettings(const RenderSettings& settings)
@@ -125,9 +172,12 @@ void CameraRenderer::setSettings(const RenderSettings& settings)
   validate(settings);
   const bool noise_changed =
       settings.noise_sigma != settings_.noise_sigma || settings.background != settings_.background;
+  const bool vignette_changed = settings.vignetting != settings_.vignetting;
   settings_ = settings;
   if (noise_changed)
     rebuildNoisyBackground();
+  if (vignette_changed)
+    rebuildVignette();
 }
 
 void CameraRenderer::reseed(std::uint64_t seed)
@@ -213,21 +263,17 @@ cv::Mat CameraRenderer::render(const std::vector<Eigen::Vector3d>& corners_in_ca
   const float background = static_cast<float>(settings_.background);
   const float contrast = static_cast<float>(settings_.foreground - settings_.background);
   if (!lens_.isPinhole())
-    return renderThroughLens(polygon, noise);
-  cv::Mat image(height, width, CV_8UC1);
-
-  if (settings_.blur_sigma > 0.0)
+    return renderThroughLens(polygon, offset);
+  if (settings_.blur_sigma > 0.0 || !vignette_.empty() || settings_.full_well > 0.0)
   {
-    // Blur mixes every pixel with its neighbours, so the cheap bounding-box path does not apply.
+    // Blur mixes every pixel with its neighbours, vignetting and shot noise change the background
+    // too: the cheap bounding-box path does not apply.
     cv::Mat canvas(height, width, CV_32FC1, cv::Scalar(background));
     if (!polygon.empty())
       addConvexPolygonCoverage(polygon, contrast, canvas);
-    cv::GaussianBlur(canvas, canvas, cv::Size(), settings_.blur_sigma, settings_.blur_sigma,
-                     cv::BORDER_REPLICATE);
-    canvas += cv::Mat(height, width, CV_32FC1, noise);
-    canvas.convertTo(image, CV_8UC1);
-    return image;
+    return finishFrame(canvas, offset);
   }
+  cv::Mat image(height, width, CV_8UC1);
 
   std::memcpy(image.data, noisy_background_.data() + offset, static_cast<std::size_t>(width) * height);
   if (polygon.empty())

@@ -297,6 +297,10 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source)
   s.render.foreground = r.number("render.foreground");
   s.render.noise_sigma = r.number("render.noise_sigma");
   s.render.blur_sigma = r.number("render.blur_sigma");
+  if (r.has("render.vignetting"))
+    s.render.vignetting = r.number("render.vignetting");
+  if (r.has("render.full_well"))
+    s.render.full_well = r.number("render.full_well");
   const long long seed = r.integer("seed");
   if (seed < 0)
     r.fail("seed", "must be >= 0");
@@ -457,6 +461,10 @@ void validateScenario(const Scenario& s)
     fail("render.foreground", "must be finite");
   non_negative(s.render.noise_sigma, "render.noise_sigma");
   non_negative(s.render.blur_sigma, "render.blur_sigma");
+  if (!(s.render.vignetting >= 0.0 && s.render.vignetting < 1.0))
+    fail("render.vignetting", "must be in [0, 1) (the light's fall-off at the farthest image corner; 0 = off)");
+  if (!(s.render.full_well == 0.0 || (s.render.full_well >= 1.0 && s.render.full_well <= 1e9)))
+    fail("render.full_well", "must be 0 (no shot noise) or in [1, 1e9] electrons at grey level 255");
 
   positive(s.object.side, "object.side");
   if (!s.object.centre.allFinite())

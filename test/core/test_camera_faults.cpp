@@ -360,6 +360,22 @@ TEST_F(FaultedServoTest, TenPercentDroppedImagesStillArriveFromA1ToA4)
     }
 }
 
+// Issue 23, item 4: a camera with vignetting (40 % at the corners) and shot noise (full well
+// 3000 electrons: std dev 4.5 grey levels on the square) arrives from A1..A4 with the shipped
+// tables; the settings do change the image.
+TEST_F(FaultedServoTest, VignettingAndShotNoiseStillArriveFromA1ToA4)
+{
+  sim::RenderSettings settings = rig->simulator().renderer().settings();
+  const cv::Mat plain = rig->simulator().renderer().render({});
+  settings.vignetting = 0.4;
+  settings.full_well = 3000.0;
+  rig->simulator().renderer().setSettings(settings);
+  const cv::Mat lit = rig->simulator().renderer().render({});
+  EXPECT_LT(cv::mean(lit)[0], cv::mean(plain)[0] - 1.0) << "vignetting did not darken the image";
+  for (const Eigen::Vector3d& a : rig->scenario().points.test_starts)
+    expectArrivedWithinLimits(servo(a, "seed=1"), "from " + experiments::describePose(a, 0.0));
+}
+
 TEST_F(FaultedServoTest, ThreeSamplesOfOcclusionInDToTStillArriveFromA1ToA4)
 {
   for (const std::string spec : { "occlude=3@D+1", "occlude=3@D+4" })

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -386,6 +387,85 @@ TEST_F(CameraRendererTest, BlurKeepsTheTotalIntensity)
   const double sharp = cv::sum(coverageOf(sharp_renderer.render(views_[0].inCamera())))[0];
   const double soft = cv::sum(coverageOf(blur_renderer.render(views_[0].inCamera())))[0];
   EXPECT_NEAR(soft, sharp, 2e-3 * sharp);
+}
+
+// Issue 23, item 4: vignetting darkens toward the corners as 1 - k (r / r_corner)^2, for random
+// strengths and principal points; none at the principal point.
+TEST_F(CameraRendererTest, VignettingFallsOffWithTheSquaredDistanceToTheFarthestCorner)
+{
+  std::mt19937_64 random(23);
+  std::uniform_real_distribution<double> strength(0.05, 0.9), offset(-40.0, 40.0);
+  for (int i = 0; i < 8; ++i)
+  {
+    RenderSettings settings;
+    settings.noise_sigma = 0.0;
+    settings.background = 200.0;
+    settings.vignetting = strength(random);
+    CameraIntrinsics k = intrinsics_;
+    k.cx = std::round(k.cx + offset(random));
+    k.cy = std::round(k.cy + offset(random));
+    CameraRenderer renderer(k, settings, 3);
+    const cv::Mat image = renderer.render({});
+    const double w = k.width - 1.0, h = k.height - 1.0;
+    const double corner2 = std::max(std::max(k.cx * k.cx + k.cy * k.cy, (w - k.cx) * (w - k.cx) + k.cy * k.cy),
+                                    std::max(k.cx * k.cx + (h - k.cy) * (h - k.cy),
+                                             (w - k.cx) * (w - k.cx) + (h - k.cy) * (h - k.cy)));
+    for (int trial = 0; trial < 200; ++trial)
+    {
+      const int u = int(random() % k.width), v = int(random() % k.height);
+      const double r2 = (u - k.cx) * (u - k.cx) + (v - k.cy) * (v - k.cy);
+      EXPECT_NEAR(image.at<std::uint8_t>(v, u), 200.0 * (1.0 - settings.vignetting * r2 / corner2), 0.51)
+          << "k " << settings.vignetting << " at (" << u << ", " << v << ")";
+    }
+    EXPECT_EQ(image.at<std::uint8_t>(int(k.cy), int(k.cx)), 200);
+  }
+}
+
+// Shot noise grows with the grey level as sqrt(I 255 / full_well): on flat fields of random
+// levels and full wells, without read noise, the measured std dev is that (rounding adds 1/12).
+TEST_F(CameraRendererTest, ShotNoiseHasTheStandardDeviationOfItsGreyLevel)
+{
+  std::mt19937_64 random(5);
+  std::uniform_real_distribution<double> level(40.0, 220.0), well(500.0, 8000.0);
+  for (int i = 0; i < 6; ++i)
+  {
+    RenderSettings settings;
+    settings.noise_sigma = 0.0;
+    settings.background = std::round(level(random));
+    settings.full_well = well(random);
+    CameraRenderer renderer(intrinsics_, settings, 17 + i);
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(renderer.render({}), mean, stddev);
+    const double expected = std::sqrt(settings.background * 255.0 / settings.full_well);
+    EXPECT_NEAR(mean[0], settings.background, 0.1);
+    EXPECT_NEAR(stddev[0], std::sqrt(expected * expected + 1.0 / 12.0), 0.03 * expected)
+        << "level " << settings.background << ", full well " << settings.full_well;
+  }
+  // Independent of the read noise: the variances add.
+  RenderSettings both;
+  both.background = 100.0;
+  both.noise_sigma = 3.0;
+  both.full_well = 2550.0;  // shot std dev sqrt(10)
+  CameraRenderer renderer(intrinsics_, both, 2);
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(renderer.render({}), mean, stddev);
+  EXPECT_NEAR(stddev[0], std::sqrt(9.0 + 10.0 + 1.0 / 12.0), 0.03 * std::sqrt(19.0));
+}
+
+TEST_F(CameraRendererTest, VignettingAndFullWellOutOfRangeAreRefused)
+{
+  for (double k : { -0.1, 1.0, 2.0, std::numeric_limits<double>::quiet_NaN() })
+  {
+    RenderSettings bad;
+    bad.vignetting = k;
+    EXPECT_THROW(CameraRenderer(intrinsics_, bad, 1), std::invalid_argument) << k;
+  }
+  for (double w : { -1.0, 0.5, 2e9, std::numeric_limits<double>::infinity() })
+  {
+    RenderSettings bad;
+    bad.full_well = w;
+    EXPECT_THROW(CameraRenderer(intrinsics_, bad, 1), std::invalid_argument) << w;
+  }
 }
 
 TEST_F(CameraRendererTest, RejectsBadSettingsAndNonFiniteCorners)

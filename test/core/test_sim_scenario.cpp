@@ -125,6 +125,11 @@ TEST_F(ScenarioTest, BadFieldsAreRejectedNamingTheFileAndField)
     { "render.exposure_time", [](YAML::Node& r) { r["render"]["exposure_time"] = 0.015; } },
     { "benchmark.yaw_range", [](YAML::Node& r) { r["benchmark"]["yaw_range"] = YAML::Load("[-0.1, 0.1]"); } },
     { "lens", [](YAML::Node& r) { r["lens"] = "wide"; } },
+    // Issue 23, item 4: vignetting and shot noise, optional, in their ranges.
+    { "render.vignetting", [](YAML::Node& r) { r["render"]["vignetting"] = 1.0; } },
+    { "render.vignetting", [](YAML::Node& r) { r["render"]["vignetting"] = -0.2; } },
+    { "render.full_well", [](YAML::Node& r) { r["render"]["full_well"] = 0.5; } },
+    { "render.full_well", [](YAML::Node& r) { r["render"]["full_well"] = ".inf"; } },
   };
   for (const Case& c : cases)
   {
@@ -185,6 +190,14 @@ TEST_F(ScenarioTest, AFileThatExtendsAnotherOverridesOnlyWhatItNames)
   // Relative to the file that extends, and named in errors.
   const std::string relative = "extends: scenario_paper.yaml\nseed: 7\n";
   EXPECT_EQ(parseScenario(relative, std::string(FVS_SOURCE_DIR) + "/config/edited.yaml").seed, 7u);
+  // The optional render keys: off in the paper's camera, read where a file names them.
+  EXPECT_EQ(base.render.vignetting, 0.0);
+  EXPECT_EQ(base.render.full_well, 0.0);
+  const Scenario lit = parseScenario("extends: scenario_paper.yaml\nrender: {vignetting: 0.3, full_well: 5000}\n",
+                                     std::string(FVS_SOURCE_DIR) + "/config/edited.yaml");
+  EXPECT_EQ(lit.render.vignetting, 0.3);
+  EXPECT_EQ(lit.render.full_well, 5000.0);
+  EXPECT_EQ(lit.render.noise_sigma, base.render.noise_sigma);
   try
   {
     parseScenario("extends: missing.yaml\n", dir + "/edited.yaml");

@@ -19,8 +19,16 @@ struct RenderSettings
 {
   double background = 20.0;   ///< [grey level]
   double foreground = 235.0;  ///< [grey level]
-  double noise_sigma = 2.0;   ///< additive Gaussian noise std dev [grey level]
+  double noise_sigma = 2.0;   ///< additive Gaussian noise std dev (read noise) [grey level]
   double blur_sigma = 0.0;    ///< optional Gaussian blur [px], 0 = off
+  /// Vignetting: the light falls off toward the image corners as gain 1 - vignetting (r / r_c)^2,
+  /// r the distance from the principal point, r_c that of the farthest image corner [1]; in
+  /// [0, 1), 0 = off.
+  double vignetting = 0.0;
+  /// Shot noise: the electrons a pixel at grey level 255 collected; a pixel at level I then has
+  /// a photon noise of std dev sqrt(I * 255 / full_well) [grey level], besides noise_sigma.
+  /// 0 = off, else in [1, 1e9].
+  double full_well = 0.0;
 };
 
 /// Camera that images one planar convex polygon (the white square) on a uniform background;
@@ -32,7 +40,7 @@ struct RenderSettings
 /// Noise is cheap by construction: a buffer of Gaussian samples is drawn once from the seed and
 /// every frame adds a window of it that starts at a pseudo-random offset, so a frame costs one
 /// copy of a pre-noised background plus work proportional to the polygon's bounding box (with
-/// blur off). Not thread-safe: one renderer per thread.
+/// blur, vignetting and shot noise off, and no lens). Not thread-safe: one renderer per thread.
 class CameraRenderer
 {
 public:
@@ -72,7 +80,11 @@ private:
   void buildLensMaps();
   /// The pinhole coverage of `polygon` (pinhole pixels) seen through the lens, background and
   /// contrast applied, then blurred and noised.
-  cv::Mat renderThroughLens(const std::vector<Eigen::Vector2d>& polygon, const float* noise) const;
+  cv::Mat renderThroughLens(const std::vector<Eigen::Vector2d>& polygon, std::size_t offset) const;
+  /// A frame in float grey levels, as the optics deliver it, to mono8: blurred, vignetted, shot
+  /// noise and read noise added (the noise windows at `offset`).
+  cv::Mat finishFrame(cv::Mat grey, std::size_t offset) const;
+  void rebuildVignette();
   void rebuildNoisyBackground();
   std::size_t nextOffset();
 
@@ -90,6 +102,7 @@ private:
   Eigen::Vector2i canvas_origin_ = Eigen::Vector2i::Zero();
   cv::Size canvas_size_;
   cv::Mat lens_source_x_, lens_source_y_;
+  cv::Mat vignette_;  ///< CV_32FC1 gain per pixel, empty when vignetting is off
 };
 
 }  // namespace sim
