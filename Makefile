@@ -53,6 +53,7 @@ demo: build
 
 lint: deps $(WS)/src/fuzzy_visual_servo
 	@/usr/bin/python3 scripts/check_debian_packages.py
+	@/usr/bin/python3 scripts/check_doc_links.py
 	@catkin_lint -W2 --strict $(WS)/src/fuzzy_visual_servo && echo "catkin_lint: no problems"
 
 test: build lint
