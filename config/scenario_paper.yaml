@@ -43,7 +43,9 @@ render:
   blur_sigma: 0.0              # [px] optional Gaussian blur, 0 = off
   # Optional: vignetting [1] (gain 1 - vignetting (r / r_corner)^2, in [0, 1), 0 = off) and
   # full_well [electrons at grey level 255] (shot noise of std dev sqrt(I 255 / full_well) at
-  # grey level I; 0 = off, else in [1, 1e9]). Both off in the paper's camera.
+  # grey level I; 0 = off, else in [1, 1e9]), and exposure_time [s] (motion blur: the image is
+  # the mean of the views over it; in [0, timing.control_period], 0 = an instant). All off in the
+  # paper's camera.
 
 seed: 1                        # noise seed of the synthetic camera
 

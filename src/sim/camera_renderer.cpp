@@ -31,6 +31,9 @@ void validate(const RenderSettings& s)
   finite(s.blur_sigma, "blur_sigma");
   finite(s.vignetting, "vignetting");
   finite(s.full_well, "full_well");
+  finite(s.exposure_time, "exposure_time");
+  if (!(s.exposure_time >= 0.0 && s.exposure_time <= 1.0))
+    throw std::invalid_argument("RenderSettings.exposure_time must be in [0, 1] s");
   if (s.noise_sigma < 0.0)
     throw std::invalid_argument("RenderSettings.noise_sigma must be >= 0");
   if (s.blur_sigma < 0.0)
@@ -150,16 +153,20 @@ void CameraRenderer::buildLensMaps()
     }
 }
 
-cv::Mat CameraRenderer::renderThroughLens(const std::vector<Eigen::Vector2d>& polygon, std::size_t offset) const
+cv::Mat CameraRenderer::renderThroughLens(const std::vector<std::vector<Eigen::Vector2d>>& polygons,
+                                          std::size_t offset) const
 {
   cv::Mat canvas = cv::Mat::zeros(canvas_size_, CV_32FC1);
-  if (!polygon.empty())
+  const float weight = 1.0f / static_cast<float>(polygons.size());
+  for (const std::vector<Eigen::Vector2d>& polygon : polygons)
   {
+    if (polygon.empty())
+      continue;
     std::vector<Eigen::Vector2d> local;
     local.reserve(polygon.size());
     for (const Eigen::Vector2d& p : polygon)
       local.push_back(p - canvas_origin_.cast<double>());
-    addConvexPolygonCoverage(local, 1.0f, canvas);
+    addConvexPolygonCoverage(local, weight, canvas);
   }
   cv::Mat coverage;
   cv::remap(canvas, coverage, lens_source_x_, lens_source_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0.0));
@@ -253,6 +260,29 @@ std::vector<Eigen::Vector2d> CameraRenderer::projectClipped(const std::vector<Ei
   return pixels;
 }
 
+cv::Mat CameraRenderer::renderExposure(const std::vector<std::vector<Eigen::Vector3d>>& views_in_camera)
+{
+  if (views_in_camera.empty())
+    throw std::invalid_argument("CameraRenderer::renderExposure: no view");
+  if (views_in_camera.size() == 1)
+    return render(views_in_camera.front());
+  std::vector<std::vector<Eigen::Vector2d>> polygons;
+  polygons.reserve(views_in_camera.size());
+  for (const std::vector<Eigen::Vector3d>& view : views_in_camera)
+    polygons.push_back(projectClipped(view));
+  const std::size_t offset = nextOffset();
+  if (!lens_.isPinhole())
+    return renderThroughLens(polygons, offset);
+  // Each view's coverage with its share of the contrast, on the full-frame float path.
+  const float background = static_cast<float>(settings_.background);
+  const float share = static_cast<float>((settings_.foreground - settings_.background) / double(polygons.size()));
+  cv::Mat canvas(intrinsics_.height, intrinsics_.width, CV_32FC1, cv::Scalar(background));
+  for (const std::vector<Eigen::Vector2d>& polygon : polygons)
+    if (!polygon.empty())
+      addConvexPolygonCoverage(polygon, share, canvas);
+  return finishFrame(canvas, offset);
+}
+
 cv::Mat CameraRenderer::render(const std::vector<Eigen::Vector3d>& corners_in_camera)
 {
   const std::vector<Eigen::Vector2d> polygon = projectClipped(corners_in_camera);
@@ -263,7 +293,7 @@ cv::Mat CameraRenderer::render(const std::vector<Eigen::Vector3d>& corners_in_ca
   const float background = static_cast<float>(settings_.background);
   const float contrast = static_cast<float>(settings_.foreground - settings_.background);
   if (!lens_.isPinhole())
-    return renderThroughLens(polygon, offset);
+    return renderThroughLens({ polygon }, offset);
   if (settings_.blur_sigma > 0.0 || !vignette_.empty() || settings_.full_well > 0.0)
   {
     // Blur mixes every pixel with its neighbours, vignetting and shot noise change the background

@@ -92,6 +92,7 @@ void ScaraSimulator::reset(const Eigen::Vector3d& camera_position, double yaw)
 
 void ScaraSimulator::reset(const CameraPose& requested)
 {
+  corners_at_period_start_.reset();  // a jump, not a motion during an exposure
   const CameraPose pose = requested.reduced();
   if (free_)
   {
@@ -223,16 +224,19 @@ void ScaraSimulator::cancelMove()
 
 void ScaraSimulator::setObjectMotion(const Eigen::Vector3d& start, const Eigen::Vector3d& end, double speed)
 {
+  corners_at_period_start_.reset();
   object_.setMotion(start, end, speed, time());
 }
 
 void ScaraSimulator::setObjectCentre(const Eigen::Vector3d& centre)
 {
+  corners_at_period_start_.reset();
   object_.setCentre(centre);
 }
 
 void ScaraSimulator::setObjectOrientation(double yaw, double pitch)
 {
+  corners_at_period_start_.reset();
   object_.setOrientation(yaw, pitch);
 }
 
@@ -291,6 +295,8 @@ void ScaraSimulator::advanceFreeCamera()
 
 bool ScaraSimulator::stepControlPeriod()
 {
+  if (renderer_.settings().exposure_time > 0.0)
+    corners_at_period_start_ = objectCornersInCamera();
   do
     advance();
   while (step_ % steps_per_control_ != 0);
@@ -319,7 +325,20 @@ cv::Mat ScaraSimulator::renderImage()
   if (object_hidden_)
     return renderer_.render({});
   const auto corners = objectCornersInCamera();
-  return renderer_.render(std::vector<Eigen::Vector3d>(corners.begin(), corners.end()));
+  const double exposure = renderer_.settings().exposure_time;
+  if (!(exposure > 0.0) || !corners_at_period_start_)
+    return renderer_.render(std::vector<Eigen::Vector3d>(corners.begin(), corners.end()));
+  // The views at the middles of kExposureSubframes equal slices of [now - exposure, now].
+  std::vector<std::vector<Eigen::Vector3d>> views;
+  for (int k = 0; k < kExposureSubframes; ++k)
+  {
+    const double back = std::min(1.0, exposure * (k + 0.5) / kExposureSubframes / control_period_);
+    std::vector<Eigen::Vector3d> view;
+    for (std::size_t i = 0; i < corners.size(); ++i)
+      view.push_back(corners[i] + back * ((*corners_at_period_start_)[i] - corners[i]));
+    views.push_back(std::move(view));
+  }
+  return renderer_.renderExposure(views);
 }
 
 void ScaraSimulator::onVisualSample(std::uint64_t sample)

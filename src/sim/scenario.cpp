@@ -301,6 +301,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source)
     s.render.vignetting = r.number("render.vignetting");
   if (r.has("render.full_well"))
     s.render.full_well = r.number("render.full_well");
+  if (r.has("render.exposure_time"))
+    s.render.exposure_time = r.number("render.exposure_time");
   const long long seed = r.integer("seed");
   if (seed < 0)
     r.fail("seed", "must be >= 0");
@@ -465,6 +467,9 @@ void validateScenario(const Scenario& s)
     fail("render.vignetting", "must be in [0, 1) (the light's fall-off at the farthest image corner; 0 = off)");
   if (!(s.render.full_well == 0.0 || (s.render.full_well >= 1.0 && s.render.full_well <= 1e9)))
     fail("render.full_well", "must be 0 (no shot noise) or in [1, 1e9] electrons at grey level 255");
+  // The motion during an exposure is taken over the last control period (ScaraSimulator).
+  if (!(s.render.exposure_time >= 0.0 && s.render.exposure_time <= s.timing.control_period))
+    fail("render.exposure_time", "must be in [0, timing.control_period] s (0 = an instant)");
 
   positive(s.object.side, "object.side");
   if (!s.object.centre.allFinite())

@@ -376,6 +376,48 @@ TEST_F(FaultedServoTest, VignettingAndShotNoiseStillArriveFromA1ToA4)
     expectArrivedWithinLimits(servo(a, "seed=1"), "from " + experiments::describePose(a, 0.0));
 }
 
+// Issue 23, item 4: a 20 ms exposure blurs a moving square (the servo's own motion), and the
+// servo still arrives from A1..A4; at rest the image is the instant's.
+TEST_F(FaultedServoTest, AMotionBlurOfA20msExposureStillArrivesFromA1ToA4)
+{
+  const Eigen::Vector3d a1 = rig->scenario().points.test_starts.at(0);
+  const sim::RenderSettings paper = rig->simulator().renderer().settings();
+  sim::RenderSettings quiet = paper;  // without noise, the two images compare pixel for pixel
+  quiet.noise_sigma = 0.0;
+  const auto imageAtRest = [&](double exposure_time) {
+    quiet.exposure_time = exposure_time;
+    rig->simulator().renderer().setSettings(quiet);
+    rig->placeCamera(a1, 0.0);
+    rig->simulator().stepVisualSample();
+    return rig->simulator().stepVisualSample().image;  // a whole control period at rest before it
+  };
+  const cv::Mat instant = imageAtRest(0.0), exposed = imageAtRest(0.02);
+  cv::Mat difference;
+  cv::absdiff(instant, exposed, difference);
+  double largest = 0.0;
+  cv::minMaxLoc(difference, nullptr, &largest);
+  EXPECT_LE(largest, 1.0) << "at rest, an exposure is the instant (up to rounding)";
+  // In motion (the robot's linear move toward T), the same state rendered with the exposure
+  // differs from the instant: the square's edges are smeared along the motion.
+  rig->placeCamera(a1, 0.0);
+  rig->simulator().startLinearMove(rig->scenario().points.target);
+  for (int i = 0; i < 3; ++i)
+    rig->simulator().stepVisualSample();
+  quiet.exposure_time = 0.0;
+  rig->simulator().renderer().setSettings(quiet);
+  const cv::Mat moving_instant = rig->simulator().renderImage();
+  quiet.exposure_time = 0.02;
+  rig->simulator().renderer().setSettings(quiet);
+  cv::absdiff(moving_instant, rig->simulator().renderImage(), difference);
+  cv::minMaxLoc(difference, nullptr, &largest);
+  EXPECT_GE(largest, 10.0) << "a 20 ms exposure in motion blurred nothing";
+  sim::RenderSettings settings = paper;
+  settings.exposure_time = 0.02;
+  rig->simulator().renderer().setSettings(settings);
+  for (const Eigen::Vector3d& a : rig->scenario().points.test_starts)
+    expectArrivedWithinLimits(servo(a, "seed=1"), "from " + experiments::describePose(a, 0.0));
+}
+
 TEST_F(FaultedServoTest, ThreeSamplesOfOcclusionInDToTStillArriveFromA1ToA4)
 {
   for (const std::string spec : { "occlude=3@D+1", "occlude=3@D+4" })

@@ -468,6 +468,44 @@ TEST_F(CameraRendererTest, VignettingAndFullWellOutOfRangeAreRefused)
   }
 }
 
+// Issue 23, item 4: an exposure is the mean of its views. Views that agree give the instant's
+// image; views of a square moving sideways keep its total light and smear its edges.
+TEST_F(CameraRendererTest, AnExposureIsTheMeanOfItsViews)
+{
+  RenderSettings settings = clean_;
+  CameraRenderer instant(intrinsics_, settings, 1), exposed(intrinsics_, settings, 1);
+  const std::vector<Eigen::Vector3d> view = views_[0].inCamera();
+  const cv::Mat one = instant.render(view);
+  const cv::Mat same = exposed.renderExposure(std::vector<std::vector<Eigen::Vector3d>>(8, view));
+  cv::Mat difference;
+  cv::absdiff(one, same, difference);
+  double largest = 0.0;
+  cv::minMaxLoc(difference, nullptr, &largest);
+  EXPECT_LE(largest, 1.0) << "eight equal views are the one view, up to rounding";
+
+  std::vector<std::vector<Eigen::Vector3d>> moving;
+  for (int k = 0; k < 8; ++k)
+  {
+    std::vector<Eigen::Vector3d> shifted = view;
+    for (Eigen::Vector3d& c : shifted)
+      c.x() += 0.0004 * k;  // 0.4 mm per view: about 1.5 px at this depth
+    moving.push_back(shifted);
+  }
+  const cv::Mat smeared = exposed.renderExposure(moving);
+  double mean_of_views = 0.0;  // the light of each view alone, averaged
+  for (const std::vector<Eigen::Vector3d>& v : moving)
+    mean_of_views += cv::sum(coverageOf(instant.render(v)))[0] / double(moving.size());
+  EXPECT_NEAR(cv::sum(coverageOf(smeared))[0], mean_of_views, 1e-3 * mean_of_views);
+  const auto partial = [&](const cv::Mat& image) {
+    return cv::countNonZero((image > settings.background + 2.0) & (image < settings.foreground - 2.0));
+  };
+  EXPECT_GT(partial(smeared), 2 * partial(one)) << "the moving square's edges are not smeared";
+  EXPECT_THROW(exposed.renderExposure({}), std::invalid_argument);
+  RenderSettings bad = settings;
+  bad.exposure_time = -0.001;
+  EXPECT_THROW(exposed.setSettings(bad), std::invalid_argument);
+}
+
 TEST_F(CameraRendererTest, RejectsBadSettingsAndNonFiniteCorners)
 {
   RenderSettings bad;

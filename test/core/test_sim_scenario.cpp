@@ -122,7 +122,9 @@ TEST_F(ScenarioTest, BadFieldsAreRejectedNamingTheFileAndField)
     { "camera.distortion", [](YAML::Node& r) { r["camera"]["distortion"] = YAML::Load("[-1.5, 0, 0, 0, 0]"); } },
     { "camera.distortion", [](YAML::Node& r) { r["camera"]["distortion"] = YAML::Load("[-0.3, 0]"); } },
     { "camera.distortion", [](YAML::Node& r) { r["camera"]["distortion"] = YAML::Load("[0, 0, .nan, 0, 0]"); } },
-    { "render.exposure_time", [](YAML::Node& r) { r["render"]["exposure_time"] = 0.015; } },
+    // render.exposure_time now exists (motion blur): longer than a control period is refused.
+    { "render.exposure_time", [](YAML::Node& r) { r["render"]["exposure_time"] = 0.05; } },
+    { "render.exposure_time", [](YAML::Node& r) { r["render"]["exposure_time"] = -0.01; } },
     { "benchmark.yaw_range", [](YAML::Node& r) { r["benchmark"]["yaw_range"] = YAML::Load("[-0.1, 0.1]"); } },
     { "lens", [](YAML::Node& r) { r["lens"] = "wide"; } },
     // Issue 23, item 4: vignetting and shot noise, optional, in their ranges.

@@ -29,6 +29,9 @@ struct RenderSettings
   /// a photon noise of std dev sqrt(I * 255 / full_well) [grey level], besides noise_sigma.
   /// 0 = off, else in [1, 1e9].
   double full_well = 0.0;
+  /// Exposure time: the square moves during it, and the image is the mean of the views over it
+  /// (ScaraSimulator renders kExposureSubframes of them) [s]; 0 = an instant. In [0, 1].
+  double exposure_time = 0.0;
 };
 
 /// Camera that images one planar convex polygon (the white square) on a uniform background;
@@ -60,6 +63,11 @@ public:
   /// @throws std::invalid_argument if a corner is not finite.
   cv::Mat render(const std::vector<Eigen::Vector3d>& corners_in_camera);
 
+  /// The same for an exposure during which the polygon moves: the mean of the coverage of each
+  /// view (equal weights), then blurred, vignetted and noised once. One view is render().
+  /// @throws std::invalid_argument if there is no view or a corner is not finite.
+  cv::Mat renderExposure(const std::vector<std::vector<Eigen::Vector3d>>& views_in_camera);
+
   /// @throws std::invalid_argument for non-finite values or negative sigmas.
   void setSettings(const RenderSettings& settings);
   const RenderSettings& settings() const { return settings_; }
@@ -80,7 +88,7 @@ private:
   void buildLensMaps();
   /// The pinhole coverage of `polygon` (pinhole pixels) seen through the lens, background and
   /// contrast applied, then blurred and noised.
-  cv::Mat renderThroughLens(const std::vector<Eigen::Vector2d>& polygon, std::size_t offset) const;
+  cv::Mat renderThroughLens(const std::vector<std::vector<Eigen::Vector2d>>& polygons, std::size_t offset) const;
   /// A frame in float grey levels, as the optics deliver it, to mono8: blurred, vignetted, shot
   /// noise and read noise added (the noise windows at `offset`).
   cv::Mat finishFrame(cv::Mat grey, std::size_t offset) const;

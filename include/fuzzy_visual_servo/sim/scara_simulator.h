@@ -129,6 +129,10 @@ public:
   VisualSample stepVisualSample();
   /// Takes an image now (advances the noise sequence).
   cv::Mat renderImage();
+  /// Views averaged over an exposure (RenderSettings::exposure_time > 0): the square's corners at
+  /// the middle of each, interpolated linearly between the start of the last control period and
+  /// now, which is exact for a camera and square moving uniformly over it.
+  static constexpr int kExposureSubframes = 8;
   /// Images show the background only, as if something covered the square (CameraFaults); a
   /// reset does not change it.
   void setObjectHidden(bool hidden) { object_hidden_ = hidden; }
@@ -194,6 +198,9 @@ private:
   double kp_;
   double kd_;
   std::uint64_t step_ = 0;
+  /// The square's corners in the camera at the start of the current control period, for the
+  /// motion during an exposure (RenderSettings::exposure_time); unset after a reset or a jump.
+  std::optional<std::array<Eigen::Vector3d, 4>> corners_at_period_start_;
 
   CameraPose goal_;       ///< lag input while no linear move runs
   CameraPose tick_pose_;  ///< lag output at the end of the current control period
