@@ -73,11 +73,11 @@ protected:
     estimate_sub_ = nh_.subscribe<fvs::PoseEstimate>(
         "estimate", 100, [this](const fvs::PoseEstimate::ConstPtr& m) { estimates_[m->header.stamp] = m; });
     camera_sub_ = nh_.subscribe<geometry_msgs::PoseStamped>(
-        "ground_truth/camera_pose", 1000, [this](const geometry_msgs::PoseStamped::ConstPtr& m) {
+        "ground_truth/camera_pose", 10000, [this](const geometry_msgs::PoseStamped::ConstPtr& m) {
           cameras_[m->header.stamp] = m;
         });
     object_sub_ = nh_.subscribe<geometry_msgs::PoseStamped>(
-        "ground_truth/object_pose", 1000, [this](const geometry_msgs::PoseStamped::ConstPtr& m) {
+        "ground_truth/object_pose", 10000, [this](const geometry_msgs::PoseStamped::ConstPtr& m) {
           objects_[m->header.stamp] = m;
         });
     for (const char* s : { "scara_sim/reset", "scara_sim/pause_physics", "scara_sim/unpause_physics", "scara_sim/set_object_motion" })
@@ -120,16 +120,18 @@ protected:
     ASSERT_TRUE(ros::service::call("scara_sim/set_object_motion", place) && place.response.success) << place.response.message;
     const ros::Time start = reset.response.start_time;
     ASSERT_TRUE(ros::service::call("scara_sim/unpause_physics", empty));
-    const auto after = [&](const auto& m) { return m.upper_bound(start); };
-    ASSERT_TRUE(fvs::spinUntil(
-        [&] {
-          const auto e = after(estimates_);
-          return e != estimates_.end() && features_.count(e->first) && cameras_.count(e->first) &&
-                 objects_.count(e->first);
-        },
-        30.0))
+    // The first estimate after the reset whose features and ground truth have come too. The
+    // truth is published at every physics step (2 kHz here): on a loaded machine the queue
+    // drops some, so the first estimate's own truth may never come (CI once waited 30 s for it).
+    const auto complete = [&] {
+      for (auto e = estimates_.upper_bound(start); e != estimates_.end(); ++e)
+        if (features_.count(e->first) && cameras_.count(e->first) && objects_.count(e->first))
+          return e;
+      return estimates_.end();
+    };
+    ASSERT_TRUE(fvs::spinUntil([&] { return complete() != estimates_.end(); }, 30.0))
         << "no estimate of the view with its features and ground truth";
-    const auto e = after(estimates_);
+    const auto e = complete();
     *estimate = e->second;
     *features = features_.at(e->first);
     tf2::fromMsg(cameras_.at(e->first)->pose, *camera);
