@@ -70,8 +70,8 @@ learning::FmfnnSet chooseNetworks(const NetworkChoice& choice, const learning::F
     case NetworkChoice::Kind::Learned:
       return learned.set;
     case NetworkChoice::Kind::Initial:
-      return learning::initialFmfnnSet(library, learning::recordedLayout(learned.provenance, learning::FmfnnLayout()),
-                                       learning::recordedSlope(learned.provenance, 1.0));
+      return learning::initialFmfnnSet(library, learning::recordedLayout(learned.provenance, learning::FmfnnLayout(), learned.name),
+                                       learning::recordedSlope(learned.provenance, 1.0, learned.name));
     case NetworkChoice::Kind::Constant:
       return learning::constantFmfnnSet(learned.set, choice.constant_step);
   }

@@ -25,22 +25,12 @@ CameraIntrinsics recordedCamera(const Provenance& provenance, const std::string&
   double values[6] = {};
   for (std::size_t i = 0; i < 6; ++i)
   {
-    const std::string field = source + ": provenance.parameters." + kCameraKeys[i];
-    const auto found = p.find(kCameraKeys[i]);
-    if (found == p.end())
-      throw std::invalid_argument(field + ": missing (a file records all of camera_fx, camera_fy, camera_cx, "
-                                          "camera_cy, camera_width, camera_height, or none)");
-    std::size_t used = 0;
-    try
-    {
-      values[i] = std::stod(found->second, &used);
-    }
-    catch (const std::exception&)
-    {
-      used = 0;
-    }
-    if (used != found->second.size() || !std::isfinite(values[i]))
-      throw std::invalid_argument(field + ": '" + found->second + "' is not a finite number");
+    const std::optional<double> value = numberParameter(provenance, kCameraKeys[i], source);
+    if (!value)
+      throw std::invalid_argument(parameterField(source, kCameraKeys[i]) +
+                                  ": missing (a file records all of camera_fx, camera_fy, camera_cx, "
+                                  "camera_cy, camera_width, camera_height, or none)");
+    values[i] = *value;
   }
   CameraIntrinsics k;
   k.fx = values[0];

@@ -52,22 +52,12 @@ RecordingRig recordedRig(const io::Provenance& provenance, const std::string& so
                                   "' is neither scara nor free_camera");
     rig.robot = robot->second;
   }
-  if (const auto side = p.find("object_side"); side != p.end())
+  if (const std::optional<double> side = io::numberParameter(provenance, "object_side", source))
   {
-    std::size_t used = 0;
-    double value = 0.0;
-    try
-    {
-      value = std::stod(side->second, &used);
-    }
-    catch (const std::exception&)
-    {
-      used = 0;
-    }
-    if (used != side->second.size() || !(std::isfinite(value) && value > 0.0))
-      throw std::invalid_argument(source + ": provenance.parameters.object_side: '" + side->second +
+    if (!(*side > 0.0))
+      throw std::invalid_argument(io::parameterField(source, "object_side") + ": '" + p.at("object_side") +
                                   "' is not a side > 0 [m]");
-    rig.object_side = value;
+    rig.object_side = *side;
   }
   rig.camera = io::recordedCamera(provenance, source, rig.camera);
   return rig;

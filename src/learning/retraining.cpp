@@ -43,41 +43,10 @@ std::size_t longestConsecutiveRun(const std::vector<TrajectorySample>& samples)
   return longest;
 }
 
-const std::string* parameter(const io::Provenance& provenance, const std::string& key)
+double recordedNumber(const io::Provenance& provenance, const std::string& key, double fallback,
+                      const std::string& source)
 {
-  const auto found = provenance.parameters.find(key);
-  return found == provenance.parameters.end() ? nullptr : &found->second;
-}
-
-[[noreturn]] void failParameter(const std::string& key, const std::string& value, const std::string& expected)
-{
-  throw std::invalid_argument("provenance.parameters." + key + ": \"" + value + "\" is not " + expected);
-}
-
-double parseNumber(const std::string& key, const std::string& value)
-{
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(value.c_str(), &end);
-  if (value.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-    failParameter(key, value, "a finite number");
-  return v;
-}
-
-std::size_t parseCount(const std::string& key, const std::string& value)
-{
-  errno = 0;
-  char* end = nullptr;
-  const unsigned long long v = std::strtoull(value.c_str(), &end, 10);
-  if (value.empty() || value[0] == '-' || *end != '\0' || errno == ERANGE)
-    failParameter(key, value, "a count");
-  return std::size_t(v);
-}
-
-double recordedNumber(const io::Provenance& provenance, const std::string& key, double fallback)
-{
-  const std::string* value = parameter(provenance, key);
-  return value ? parseNumber(key, *value) : fallback;
+  return io::numberParameter(provenance, key, source).value_or(fallback);
 }
 
 std::string startKey(std::size_t i)
@@ -270,10 +239,11 @@ RetrainingResult retrainOpenLoop(const FmfnnSet& initial, const TrajectoryLibrar
   return RetrainingResult{ std::move(networks), std::move(summary) };
 }
 
-LearningParameters recordedLearningParameters(const io::Provenance& provenance, const LearningParameters& fallback)
+LearningParameters recordedLearningParameters(const io::Provenance& provenance, const LearningParameters& fallback,
+                                              const std::string& source)
 {
   LearningParameters p = fallback;
-  if (const std::string* rule = parameter(provenance, "learning_rule"))
+  if (const std::optional<std::string> rule = io::textParameter(provenance, "learning_rule"))
   {
     try
     {
@@ -281,34 +251,36 @@ LearningParameters recordedLearningParameters(const io::Provenance& provenance, 
     }
     catch (const std::invalid_argument&)
     {
-      failParameter("learning_rule", *rule, "printed, paper_sign or membership_weighted");
+      throw std::invalid_argument(io::parameterField(source, "learning_rule") + ": '" + *rule +
+                                  "' is not printed, paper_sign or membership_weighted");
     }
   }
-  p.eta = recordedNumber(provenance, "eta", p.eta);
-  p.credit_delay = recordedCount(provenance, "credit_delay", p.credit_delay);
+  p.eta = recordedNumber(provenance, "eta", p.eta, source);
+  p.credit_delay = recordedCount(provenance, "credit_delay", p.credit_delay, source);
   return p;
 }
 
-std::size_t recordedCount(const io::Provenance& provenance, const std::string& key, std::size_t fallback)
+std::size_t recordedCount(const io::Provenance& provenance, const std::string& key, std::size_t fallback,
+                          const std::string& source)
 {
-  const std::string* value = parameter(provenance, key);
-  return value ? parseCount(key, *value) : fallback;
+  return io::countParameter(provenance, key, source).value_or(fallback);
 }
 
-FmfnnLayout recordedLayout(const io::Provenance& provenance, const FmfnnLayout& fallback)
+FmfnnLayout recordedLayout(const io::Provenance& provenance, const FmfnnLayout& fallback, const std::string& source)
 {
   FmfnnLayout layout = fallback;
-  layout.rule_count = recordedCount(provenance, "rule_count", layout.rule_count);
-  layout.lower_margin = recordedNumber(provenance, "lower_margin", layout.lower_margin);
-  layout.upper_margin = recordedNumber(provenance, "upper_margin", layout.upper_margin);
-  layout.spacing_ratio = recordedNumber(provenance, "spacing_ratio", layout.spacing_ratio);
-  layout.set_point_step_fraction = recordedNumber(provenance, "set_point_step_fraction", layout.set_point_step_fraction);
+  layout.rule_count = recordedCount(provenance, "rule_count", layout.rule_count, source);
+  layout.lower_margin = recordedNumber(provenance, "lower_margin", layout.lower_margin, source);
+  layout.upper_margin = recordedNumber(provenance, "upper_margin", layout.upper_margin, source);
+  layout.spacing_ratio = recordedNumber(provenance, "spacing_ratio", layout.spacing_ratio, source);
+  layout.set_point_step_fraction =
+      recordedNumber(provenance, "set_point_step_fraction", layout.set_point_step_fraction, source);
   return layout;
 }
 
-double recordedSlope(const io::Provenance& provenance, double fallback)
+double recordedSlope(const io::Provenance& provenance, double fallback, const std::string& source)
 {
-  return recordedNumber(provenance, "slope", fallback);
+  return recordedNumber(provenance, "slope", fallback, source);
 }
 
 void recordStarts(const std::vector<Eigen::Vector3d>& starts, io::Provenance* provenance)
@@ -318,22 +290,25 @@ void recordStarts(const std::vector<Eigen::Vector3d>& starts, io::Provenance* pr
                                           "," + io::formatDouble(starts[i].z());
 }
 
-std::vector<std::optional<Eigen::Vector3d>> recordedStarts(const io::Provenance& provenance, std::size_t classes)
+std::vector<std::optional<Eigen::Vector3d>> recordedStarts(const io::Provenance& provenance, std::size_t classes,
+                                                           const std::string& source)
 {
   std::vector<std::optional<Eigen::Vector3d>> starts(classes);
   for (std::size_t i = 0; i < classes; ++i)
   {
     const std::string key = startKey(i);
-    const std::string* value = parameter(provenance, key);
+    const std::optional<std::string> value = io::textParameter(provenance, key);
     if (!value)
       continue;
+    const std::string field = io::parameterField(source, key);
     std::vector<std::string> parts;
     std::stringstream stream(*value);
     for (std::string part; std::getline(stream, part, ',');)
       parts.push_back(part);
     if (parts.size() != 3 || value->back() == ',')
-      failParameter(key, *value, "a position x,y,z [m]");
-    starts[i] = Eigen::Vector3d(parseNumber(key, parts[0]), parseNumber(key, parts[1]), parseNumber(key, parts[2]));
+      throw std::invalid_argument(field + ": '" + *value + "' is not a position x,y,z [m]");
+    starts[i] = Eigen::Vector3d(io::parseRecordedNumber(parts[0], field), io::parseRecordedNumber(parts[1], field),
+                                io::parseRecordedNumber(parts[2], field));
   }
   return starts;
 }

@@ -331,7 +331,7 @@ ReferenceTrajectories toMsg(const learning::TrajectoryLibrary& library,
 ReferenceTrajectories toMsg(const learning::TrajectoryLibraryFile& file, const std::string& path,
                             const std_msgs::Header& header)
 {
-  return toMsg(file.library, learning::recordedStarts(file.provenance, file.library.size()), file.name, path, header);
+  return toMsg(file.library, learning::recordedStarts(file.provenance, file.library.size(), path), file.name, path, header);
 }
 
 ReferenceLibrary fromMsg(const ReferenceTrajectories& msg, const std::string& where)

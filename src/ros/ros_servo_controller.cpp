@@ -172,7 +172,8 @@ std::unique_ptr<control::ServoSession> RosServoController::makeSession(const con
   {
     learning::OnlineLearning::Options o;
     o.trajectory_class = pnh_.param("learn_class", -1);
-    o.parameters = learning::recordedLearningParameters(tables->fmfnn.provenance, learning::LearningParameters());
+    o.parameters = learning::recordedLearningParameters(tables->fmfnn.provenance, learning::LearningParameters(),
+                                                         paths.fmfnn);
     o.parameters.rule =
         ros_parameters::parsed(pnh_, "learning_rule", learning::toString(o.parameters.rule), learning::parseLearningRule);
     o.parameters.eta = pnh_.param("eta", o.parameters.eta);

@@ -108,16 +108,17 @@ fvs::ReferenceLibrary chooseLibrary(const fvs::tools::Options& o, const fvs::bag
   const std::string path = o.get("--trajectories", "");
   fvs::learning::TrajectoryLibraryFile file = fvs::learning::loadTrajectoryLibrary(path);
   fvs::ReferenceLibrary library{ file.name, path, file.library,
-                                         fvs::learning::recordedStarts(file.provenance, file.library.size()) };
+                                         fvs::learning::recordedStarts(file.provenance, file.library.size(), path) };
   if (recording.library && recording.library->library != library.library)
     throw std::runtime_error(path + " is another trajectory library than the reference_trajectories of " +
                              recording.library_bag + "; give the library the bags were recorded with, or none");
   return library;
 }
 
-fvs::learning::LearningParameters learningParameters(const fvs::tools::Options& o, const fvs::io::Provenance& recorded)
+fvs::learning::LearningParameters learningParameters(const fvs::tools::Options& o, const fvs::io::Provenance& recorded,
+                                                     const std::string& source)
 {
-  return fvs::tools::learningParametersFrom(o, fvs::learning::recordedLearningParameters(recorded, {}));
+  return fvs::tools::learningParametersFrom(o, fvs::learning::recordedLearningParameters(recorded, {}, source));
 }
 
 fvs::learning::FmfnnSetFile retrainOpenLoop(const Inputs& in, const fvs::learning::LearningParameters& learning)
@@ -192,11 +193,11 @@ fvs::learning::FmfnnSetFile retrainClosedLoop(const fvs::tools::Options& o, cons
 
   fvs::experiments::TrainingOptions options;
   options.learning = learning;
-  options.layout = fvs::learning::recordedLayout(in.table.provenance, options.layout);
-  options.slope = fvs::learning::recordedSlope(in.table.provenance, options.slope);
+  options.layout = fvs::learning::recordedLayout(in.table.provenance, options.layout, in.table_path);
+  options.slope = fvs::learning::recordedSlope(in.table.provenance, options.slope, in.table_path);
   options.hold_samples = o.count("--hold", fvs::learning::recordedCount(in.table.provenance, "hold_samples",
-                                                                      options.hold_samples));
-  const std::size_t trials = fvs::learning::recordedCount(in.table.provenance, "trials", options.trials);
+                                                                      options.hold_samples, in.table_path));
+  const std::size_t trials = fvs::learning::recordedCount(in.table.provenance, "trials", options.trials, in.table_path);
   options.trials = o.count("--trials", trials > 0 ? trials : options.trials, 1);
 
   const auto tables =
@@ -334,7 +335,7 @@ int main(int argc, char** argv)
                      std::move(reference), library_source };
     fvs::learning::requireMatchingClasses(in.table.set, in.library(),
                                           in.table_path + " and the trajectory library of " + in.library_source);
-    const fvs::learning::LearningParameters learning = learningParameters(o, in.table.provenance);
+    const fvs::learning::LearningParameters learning = learningParameters(o, in.table.provenance, in.table_path);
     std::cout << "retrain: " << mode << " from " << joined(in.bags, ", ") << "; table " << in.table_path << " ("
               << in.table.set.size() << " networks); " << fvs::learning::toString(learning.rule)
               << ", eta " << learning.eta << ", credit delay " << learning.credit_delay << "\n";

@@ -379,27 +379,40 @@ TEST_F(RetrainingTest, LearningParametersAndLayoutRecordedWithATableAreReadBack)
   layout.spacing_ratio = 0.7;
   io::Provenance provenance;
   recordTraining(layout, 0.8, learning, 12, &provenance);
-  const LearningParameters read = recordedLearningParameters(provenance, LearningParameters{});
+  const LearningParameters read = recordedLearningParameters(provenance, LearningParameters{}, "t.yaml");
   EXPECT_EQ(read.rule, learning.rule);
   EXPECT_EQ(read.eta, learning.eta);
   EXPECT_EQ(read.credit_delay, learning.credit_delay);
-  const FmfnnLayout read_layout = recordedLayout(provenance, FmfnnLayout{});
+  const FmfnnLayout read_layout = recordedLayout(provenance, FmfnnLayout{}, "t.yaml");
   EXPECT_EQ(read_layout.rule_count, 9u);
   EXPECT_EQ(read_layout.spacing_ratio, 0.7);
-  EXPECT_EQ(recordedSlope(provenance, 1.0), 0.8);
+  EXPECT_EQ(recordedSlope(provenance, 1.0, "t.yaml"), 0.8);
 
   const io::Provenance none;
-  EXPECT_EQ(recordedLearningParameters(none, learning).eta, learning.eta);
-  EXPECT_EQ(recordedSlope(none, 1.5), 1.5);
+  EXPECT_EQ(recordedLearningParameters(none, learning, "t.yaml").eta, learning.eta);
+  EXPECT_EQ(recordedSlope(none, 1.5, "t.yaml"), 1.5);
 
+  // Each refusal names the file, the field and the text.
+  const auto refusal = [&] {
+    try
+    {
+      recordedLearningParameters(provenance, LearningParameters{}, "t.yaml");
+    }
+    catch (const std::invalid_argument& e)
+    {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
   provenance.parameters["eta"] = "fast";
-  EXPECT_THROW(recordedLearningParameters(provenance, LearningParameters{}), std::invalid_argument);
+  EXPECT_EQ(refusal(), "t.yaml: provenance.parameters.eta: 'fast' is not a finite number");
   provenance.parameters["eta"] = "1e-6";
   provenance.parameters["credit_delay"] = "-1";
-  EXPECT_THROW(recordedLearningParameters(provenance, LearningParameters{}), std::invalid_argument);
+  EXPECT_EQ(refusal(), "t.yaml: provenance.parameters.credit_delay: '-1' is not a count");
   provenance.parameters["credit_delay"] = "2";
   provenance.parameters["learning_rule"] = "gradient";
-  EXPECT_THROW(recordedLearningParameters(provenance, LearningParameters{}), std::invalid_argument);
+  EXPECT_EQ(refusal(),
+            "t.yaml: provenance.parameters.learning_rule: 'gradient' is not printed, paper_sign or membership_weighted");
 }
 
 TEST_F(RetrainingTest, StartsRecordedInAProvenanceAreReadBackExactly)
@@ -407,7 +420,7 @@ TEST_F(RetrainingTest, StartsRecordedInAProvenanceAreReadBackExactly)
   const std::vector<Eigen::Vector3d> starts = { { 0.13, 0.558, 0.108 }, { 0.1 / 3.0, -0.2, 1e-9 } };
   io::Provenance provenance;
   recordStarts(starts, &provenance);
-  const std::vector<std::optional<Eigen::Vector3d>> read = recordedStarts(provenance, 3);
+  const std::vector<std::optional<Eigen::Vector3d>> read = recordedStarts(provenance, 3, "lib.yaml");
   ASSERT_EQ(read.size(), 3u);
   EXPECT_EQ(*read[0], starts[0]);
   EXPECT_EQ(*read[1], starts[1]);
@@ -415,7 +428,7 @@ TEST_F(RetrainingTest, StartsRecordedInAProvenanceAreReadBackExactly)
   for (const char* bad : { "1,2", "1,2,3,", "1,x,3", "1,2,3,4", "" })
   {
     provenance.parameters["start_1"] = bad;
-    EXPECT_THROW(recordedStarts(provenance, 2), std::invalid_argument) << bad;
+    EXPECT_THROW(recordedStarts(provenance, 2, "lib.yaml"), std::invalid_argument) << bad;
   }
 }
 

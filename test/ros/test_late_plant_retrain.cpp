@@ -127,7 +127,7 @@ TEST(LatePlantRetrain, RecordRetrainReloadGivesAServoThatArrivesOnATwoSampleDela
   const std::string shipped = rules + "/fmfnn.yaml";
   const fvs::learning::TrajectoryLibraryFile library_file = fvs::learning::loadTrajectoryLibrary(rules + "/trajectories.yaml");
   const std::vector<std::optional<Eigen::Vector3d>> starts =
-      fvs::learning::recordedStarts(library_file.provenance, library_file.library.size());
+      fvs::learning::recordedStarts(library_file.provenance, library_file.library.size(), "trajectories.yaml");
   std::string pattern = (fs::temp_directory_path() / "fvs_late_plant_XXXXXX").string();
   ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
   const fs::path dir = pattern;

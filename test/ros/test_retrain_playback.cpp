@@ -175,7 +175,7 @@ TEST_F(RetrainPlayback, PlayedRecordingGivesTheRecordedOutputsAndRetrainsAlike)
   ASSERT_TRUE(input.library);
   const fvs::learning::FmfnnSetFile table = fvs::learning::loadFmfnnSet(table_);
   const fvs::learning::LearningParameters learning =
-      fvs::learning::recordedLearningParameters(table.provenance, fvs::learning::LearningParameters());
+      fvs::learning::recordedLearningParameters(table.provenance, fvs::learning::LearningParameters(), table_);
   const auto from_live = fvs::learning::retrainOpenLoop(table.set, input.library->library,
                                                         fvs::learning::splitIntoSegments(live, "live"), learning);
   const auto from_bag = fvs::learning::retrainOpenLoop(table.set, input.library->library,

@@ -55,7 +55,7 @@ protected:
     // Each class's start L_i, as experiment train recorded it (the classes are sorted by delta F3
     // at D, not by L_i).
     for (const std::optional<Eigen::Vector3d>& start :
-         fvs::learning::recordedStarts(library_file.provenance, library_->size()))
+         fvs::learning::recordedStarts(library_file.provenance, library_->size(), "trajectories.yaml"))
     {
       ASSERT_TRUE(start) << "the shipped library records no start for class " << starts_.size();
       starts_.push_back(*start);

@@ -1,7 +1,9 @@
 #ifndef FUZZY_VISUAL_SERVO_IO_PROVENANCE_H
 #define FUZZY_VISUAL_SERVO_IO_PROVENANCE_H
 
+#include <cstddef>
 #include <map>
+#include <optional>
 #include <string>
 
 #include <yaml-cpp/yaml.h>
@@ -27,6 +29,27 @@ struct Provenance
   bool operator==(const Provenance& other) const;
   bool operator!=(const Provenance& other) const { return !(*this == other); }
 };
+
+/// How a message names a recorded parameter: "<source>: provenance.parameters.<key>" (without
+/// the "<source>: " where source is empty).
+std::string parameterField(const std::string& source, const std::string& key);
+
+/// A recorded parameter's text, std::nullopt where the provenance has none.
+std::optional<std::string> textParameter(const Provenance& provenance, const std::string& key);
+
+/// A recorded number, std::nullopt where the provenance has none.
+/// @param source the file or bag the provenance was read from, named in the message
+/// @throws std::invalid_argument "<source>: provenance.parameters.<key>: '<text>' is not a finite number"
+std::optional<double> numberParameter(const Provenance& provenance, const std::string& key, const std::string& source);
+
+/// A recorded count (a non-negative integer), std::nullopt where the provenance has none.
+/// @throws std::invalid_argument "<source>: provenance.parameters.<key>: '<text>' is not a count"
+std::optional<std::size_t> countParameter(const Provenance& provenance, const std::string& key,
+                                          const std::string& source);
+
+/// Reads the text of a finite number, as numberParameter() does; field names it in the message.
+/// @throws std::invalid_argument "<field>: '<text>' is not a finite number"
+double parseRecordedNumber(const std::string& text, const std::string& field);
 
 /// Reads a provenance block; every member is required, parameters may be an empty map.
 /// @throws FileFormatError naming the field.

@@ -116,17 +116,23 @@ RetrainingResult retrainOpenLoop(const FmfnnSet& initial, const TrajectoryLibrar
 
 /// The learning parameters recorded with a table (recordTraining(): learning_rule, eta,
 /// credit_delay), each defaulting to fallback's when the provenance lacks it.
-/// @throws std::invalid_argument "provenance.parameters.<key>: ..." for a value that does not parse.
-LearningParameters recordedLearningParameters(const io::Provenance& provenance, const LearningParameters& fallback);
+/// @param source the file the provenance was read from, named in a message (io::parameterField())
+/// @throws std::invalid_argument "<source>: provenance.parameters.<key>: ..." for a value that
+///         does not parse.
+LearningParameters recordedLearningParameters(const io::Provenance& provenance, const LearningParameters& fallback,
+                                              const std::string& source);
 
 /// A count recorded with a table (e.g. "trials", "hold_samples"), fallback when it is absent.
-/// @throws std::invalid_argument "provenance.parameters.<key>: ..." for a value that is not a count.
-std::size_t recordedCount(const io::Provenance& provenance, const std::string& key, std::size_t fallback);
+/// @throws std::invalid_argument "<source>: provenance.parameters.<key>: ..." for a value that
+///         is not a count.
+std::size_t recordedCount(const io::Provenance& provenance, const std::string& key, std::size_t fallback,
+                          const std::string& source);
 
 /// The layout and slope recorded with a table (recordTraining()), each defaulting to fallback's.
-/// @throws std::invalid_argument "provenance.parameters.<key>: ..." for a value that does not parse.
-FmfnnLayout recordedLayout(const io::Provenance& provenance, const FmfnnLayout& fallback);
-double recordedSlope(const io::Provenance& provenance, double fallback);
+/// @throws std::invalid_argument "<source>: provenance.parameters.<key>: ..." for a value that
+///         does not parse.
+FmfnnLayout recordedLayout(const io::Provenance& provenance, const FmfnnLayout& fallback, const std::string& source);
+double recordedSlope(const io::Provenance& provenance, double fallback, const std::string& source);
 
 /// Stores the start L_i of each class of a trajectory library in its provenance, as parameters
 /// "start_<i>" = "x,y,z" [m] at full precision, so that the library's file (and the
@@ -135,9 +141,10 @@ double recordedSlope(const io::Provenance& provenance, double fallback);
 void recordStarts(const std::vector<Eigen::Vector3d>& starts, io::Provenance* provenance);
 
 /// The starts recordStarts() stored, one per class; nullopt for a class without one.
-/// @throws std::invalid_argument "provenance.parameters.start_<i>: ..." for a value that is not
-///         three finite numbers.
-std::vector<std::optional<Eigen::Vector3d>> recordedStarts(const io::Provenance& provenance, std::size_t classes);
+/// @throws std::invalid_argument "<source>: provenance.parameters.start_<i>: ..." for a value
+///         that is not three finite numbers.
+std::vector<std::optional<Eigen::Vector3d>> recordedStarts(const io::Provenance& provenance, std::size_t classes,
+                                                           const std::string& source);
 
 }  // namespace learning
 }  // namespace fuzzy_visual_servo
