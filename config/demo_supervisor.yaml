@@ -18,7 +18,8 @@ wall_timeout: 300.0
 # (the simulator or a component gone, named where its services went with it), instead of waiting
 # out wall_timeout; above the ServoController's stale_timeout (2 s), which answers features whose
 # estimate never came as LOST ("stale: no estimate"); such a state ends the run too.
-# Either way the supervisor stops there and does not run the remaining starts.
+# Either way the supervisor stops there and does not run the remaining starts. Raised to three
+# visual periods, with a warning, where below (a slow camera).
 stall_timeout: 4.0
 # true: the simulator stays paused after the last run, the robot where it ended; false unpauses it.
 pause_when_done: true

@@ -28,7 +28,8 @@ image_age_from_stamp: true
 # Wall time features may wait for their estimate, or a running servo for features, before the
 # input is stale [s], (0, 60]: such features are answered as a lost target (LOST on servo_state,
 # the motion under way taken back, no motion after), and no features at all is logged. Below
-# ScaraSim's command_timeout (5 s), so that the lockstep hears of it first.
+# ScaraSim's command_timeout (5 s), so that the lockstep hears of it first. Raised to two visual
+# periods (sample_period), with a warning, where below (a slow camera).
 stale_timeout: 2.0
 # false on the SCARA: deltaX4 (pitch, Eq. 23) and deltaX6 (roll) are computed but never commanded.
 pitch_and_roll_actuated: false

@@ -119,6 +119,14 @@ RosServoController::RosServoController(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (!(stale_after_ > 0.0 && stale_after_ <= 60.0))
     throw std::invalid_argument(pnh_.resolveName("stale_timeout") + ": " + std::to_string(stale_after_) +
                                 " is not within (0, 60] s");
+  // Features come once a visual period: under two of them every input would be called stale.
+  const double period = session_->parameters().sample_period;
+  if (stale_after_ < 2.0 * period)
+  {
+    ROS_WARN_NAMED(name_, "%s: %.2f s is under two visual periods (sample period %.3f s); %.2f s is used",
+                   pnh_.resolveName("stale_timeout").c_str(), stale_after_, period, 2.0 * period);
+    stale_after_ = 2.0 * period;
+  }
   last_features_ = ros::WallTime::now();
   stale_timer_ = nh_.createWallTimer(ros::WallDuration(std::max(0.01, stale_after_ / 4.0)),
                                      [this](const ros::WallTimerEvent&) { watchInputs(); });

@@ -111,6 +111,14 @@ private:
     o.settle_samples = std::size_t(std::max(0, pnh.param("settle_samples", int(defaults.settle_samples))));
     o.wall_timeout = pnh.param("wall_timeout", o.wall_timeout);
     o.stall_timeout = pnh.param("stall_timeout", o.stall_timeout);
+    // At least three visual periods: above the ServoController's stale_timeout, which is at
+    // least two, so that a slow camera is not called stalled.
+    if (o.stall_timeout < 3.0 * period)
+    {
+      ROS_WARN("%s: %.2f s is under three visual periods (%.3f s); %.2f s is used",
+               pnh.resolveName("stall_timeout").c_str(), o.stall_timeout, period, 3.0 * period);
+      o.stall_timeout = 3.0 * period;
+    }
     o.start_delay = pnh.param("start_delay", o.start_delay);
     return o;
   }
