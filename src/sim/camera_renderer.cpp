@@ -270,10 +270,14 @@ cv::Mat CameraRenderer::renderExposure(const std::vector<std::vector<Eigen::Vect
   polygons.reserve(views_in_camera.size());
   for (const std::vector<Eigen::Vector3d>& view : views_in_camera)
     polygons.push_back(projectClipped(view));
-  const std::size_t offset = nextOffset();
+  return renderCoverage(polygons, nextOffset());
+}
+
+cv::Mat CameraRenderer::renderCoverage(const std::vector<std::vector<Eigen::Vector2d>>& polygons,
+                                       std::size_t offset) const
+{
   if (!lens_.isPinhole())
     return renderThroughLens(polygons, offset);
-  // Each view's coverage with its share of the contrast, on the full-frame float path.
   const float background = static_cast<float>(settings_.background);
   const float share = static_cast<float>((settings_.foreground - settings_.background) / double(polygons.size()));
   cv::Mat canvas(intrinsics_.height, intrinsics_.width, CV_32FC1, cv::Scalar(background));
@@ -290,19 +294,12 @@ cv::Mat CameraRenderer::render(const std::vector<Eigen::Vector3d>& corners_in_ca
   const int width = intrinsics_.width;
   const int height = intrinsics_.height;
   float* noise = noise_.data() + offset;
+  // A lens, blur (which mixes every pixel with its neighbours), vignetting and shot noise (which
+  // change the background too): the cheap bounding-box path below does not apply.
+  if (!lens_.isPinhole() || settings_.blur_sigma > 0.0 || !vignette_.empty() || settings_.full_well > 0.0)
+    return renderCoverage({ polygon }, offset);
   const float background = static_cast<float>(settings_.background);
   const float contrast = static_cast<float>(settings_.foreground - settings_.background);
-  if (!lens_.isPinhole())
-    return renderThroughLens({ polygon }, offset);
-  if (settings_.blur_sigma > 0.0 || !vignette_.empty() || settings_.full_well > 0.0)
-  {
-    // Blur mixes every pixel with its neighbours, vignetting and shot noise change the background
-    // too: the cheap bounding-box path does not apply.
-    cv::Mat canvas(height, width, CV_32FC1, cv::Scalar(background));
-    if (!polygon.empty())
-      addConvexPolygonCoverage(polygon, contrast, canvas);
-    return finishFrame(canvas, offset);
-  }
   cv::Mat image(height, width, CV_8UC1);
 
   std::memcpy(image.data, noisy_background_.data() + offset, static_cast<std::size_t>(width) * height);

@@ -89,6 +89,9 @@ private:
   /// The pinhole coverage of `polygon` (pinhole pixels) seen through the lens, background and
   /// contrast applied, then blurred and noised.
   cv::Mat renderThroughLens(const std::vector<std::vector<Eigen::Vector2d>>& polygons, std::size_t offset) const;
+  /// The frame of one or more views' polygons (pinhole pixels), each with an equal share of the
+  /// contrast, on the full-frame float path (through the lens where there is one).
+  cv::Mat renderCoverage(const std::vector<std::vector<Eigen::Vector2d>>& polygons, std::size_t offset) const;
   /// A frame in float grey levels, as the optics deliver it, to mono8: blurred, vignetted, shot
   /// noise and read noise added (the noise windows at `offset`).
   cv::Mat finishFrame(cv::Mat grey, std::size_t offset) const;
