@@ -86,6 +86,7 @@ add_library(${PROJECT_NAME}_core
   src/common/plant.cpp
   src/control/law_file.cpp
   src/control/range_inversion.cpp
+  src/control/rest_views.cpp
   src/control/servo_controller.cpp
   src/control/servo_motions.cpp
   src/control/servo_parameters.cpp

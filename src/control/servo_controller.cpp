@@ -116,6 +116,7 @@ void ServoController::begin(bool trial)
   expected_target_.reset();
   target_motion_.setZero();
   since_arrival_.clear();
+  at_rest_.clear();
   status_.delta_f3 = 0.0;
   status_.bracket = networks_.bracket(0.0);
   enter(ServoPhase::AToD);
@@ -152,37 +153,44 @@ bool ServoController::withinTolerances(const estimation::FuzzyEstimate& e, doubl
          std::abs(e.g_beta) < angle;
 }
 
+bool ServoController::withinTolerances(const RestViews::Bound& b, double scale) const
+{
+  return withinTolerances(b.angles, b.distance, scale);
+}
+
 bool ServoController::contradictsArrival(const estimation::FuzzyEstimate& e)
 {
   // ARRIVED holds while the images agree with it: the mean of the estimates of the last
   // kArrivalWindow images since it (T as a vector, the signed angles; the camera is at rest,
   // so their frames agree) within kArrivalContradiction times the tolerances. One image's
-  // quantisation or noise does not take it back; a camera that goes on moving does.
-  since_arrival_.push_back({ geometry_.target_now, e.beta, e.g_beta, e.alpha, e.g_alpha, e.gamma });
-  if (since_arrival_.size() > kArrivalWindow)
-    since_arrival_.pop_front();
+  // quantisation or noise does not take it back; a camera that goes on moving does. With the
+  // images at rest averaged, also their mean plus its standard error: an arrival that noise
+  // made, the mean of more images takes back.
+  since_arrival_.add(e, geometry_.target_now);
   if (since_arrival_.size() < kArrivalWindow)
     return false;
-  ArrivalView mean;
-  for (const ArrivalView& v : since_arrival_)
-  {
-    mean.target += v.target / double(kArrivalWindow);
-    mean.beta += v.beta / double(kArrivalWindow);
-    mean.g_beta += v.g_beta / double(kArrivalWindow);
-    mean.alpha += v.alpha / double(kArrivalWindow);
-    mean.g_alpha += v.g_alpha / double(kArrivalWindow);
-    mean.gamma += v.gamma / double(kArrivalWindow);
-  }
-  estimation::FuzzyEstimate averaged = e;
-  averaged.beta = mean.beta;
-  averaged.g_beta = mean.g_beta;
-  averaged.alpha = mean.alpha;
-  averaged.g_alpha = mean.g_alpha;
-  averaged.gamma = mean.gamma;
-  const bool contradicted = !withinTolerances(averaged, mean.target.norm(), kArrivalContradiction);
+  const estimation::FuzzyEstimate mean = since_arrival_.meanEstimate();
+  bool contradicted = !withinTolerances(mean, since_arrival_.meanTarget().norm(), kArrivalContradiction);
+  if (averagesAtRest() && at_rest_.size() >= kRestViewsToContradict)
+    contradicted = contradicted || !withinTolerances(at_rest_.bound(at_rest_.standardErrorsFor84Percent()),
+                                                         kArrivalContradiction);
   if (contradicted)
     since_arrival_.clear();
   return contradicted;
+}
+
+bool ServoController::modelAtRest() const
+{
+  const StartedMotion left = unexecutedNow();
+  return left.translation.norm() < 0.5 * parameters_.position_tolerance &&
+         std::abs(left.yaw) < 0.5 * parameters_.angle_tolerance &&
+         std::abs(left.pitch) < 0.5 * parameters_.angle_tolerance &&
+         std::abs(left.roll) < 0.5 * parameters_.angle_tolerance;
+}
+
+bool ServoController::averagesAtRest() const
+{
+  return predicts() && parameters_.average_at_rest && !trial_ && !parameters_.track;
 }
 
 bool ServoController::needsTrialStep() const
@@ -213,6 +221,23 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
     status_.f3_equivalent = equivalentArea(e, geometry_.network_distance);
     status_.f3_at_horizon = f.f3 * geometry_.area_growth_at_horizon;
   }
+  // The images at rest near T, for the arrival and the corrections there: an arrived servo's
+  // here, before they are checked against it; a servo in D->T's (or from D on) below.
+  bool collected = false;
+  const auto collectAtRest = [&] {
+    if (collected || !seen || !averagesAtRest())
+      return;
+    collected = true;
+    // They begin within kRestRadius tolerances of T, and go on while the camera stays at rest,
+    // whatever one image says.
+    if (modelAtRest() && (!at_rest_.empty() ||
+                          geometry_.distance_to_target_now < kRestRadius * parameters_.position_tolerance))
+      at_rest_.add(e, geometry_.target_now);
+    else
+      at_rest_.clear();
+  };
+  if (status_.phase == ServoPhase::Arrived)
+    collectAtRest();
   if (predicts() && status_.phase == ServoPhase::Arrived && seen && !parameters_.track && contradictsArrival(e))
   {
     // The predictive law arrives when its model says the motion has run out. Images that go on
@@ -256,16 +281,17 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
     enter(ServoPhase::DToT);
   if (status_.phase == ServoPhase::DToT && !trial_ && !parameters_.track)
   {
+    collectAtRest();
     // At rest: the predictive law knows that all it commanded, the command applied at this image
     // included, has run out; the paper's law only sees that the last image was within the
     // tolerance too.
-    const StartedMotion left = unexecutedNow();
-    const bool settled = predicts() ? left.translation.norm() < 0.5 * parameters_.position_tolerance &&
-                                          std::abs(left.yaw) < 0.5 * parameters_.angle_tolerance &&
-                                          std::abs(left.pitch) < 0.5 * parameters_.angle_tolerance &&
-                                          std::abs(left.roll) < 0.5 * parameters_.angle_tolerance
-                                    : was_within;
-    const bool at_target = settled && withinTolerances(e, distance);
+    const bool settled = predicts() ? modelAtRest() : was_within;
+    // Near T at rest, on the images at rest: two at least (one says nothing of its noise), their
+    // mean within the tolerances by its standard error.
+    const bool averaged = averagesAtRest() && !at_rest_.empty();
+    const bool at_target = averaged ? at_rest_.size() >= kRestViewsToCorrect &&
+                                          withinTolerances(at_rest_.bound(at_rest_.standardErrorsFor84Percent()), 1.0)
+                                    : settled && withinTolerances(e, distance);
     status_.arrival_refused = at_target && !f.reason.empty();
     if (status_.arrival_refused)
       status_.reason = f.reason;
@@ -276,8 +302,34 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
       observed_ = Observed::Arrived;
       return status_;
     }
+    if (averagesAtRest() && !at_rest_.empty())
+    {
+      // At rest, not arrived. Until the mean of the images at rest shows T or an angle beyond
+      // the tolerance by more than its standard error, or is outside it and known to half a
+      // tolerance (or has kRestViewsMax images), an offset may be noise: hold still for another
+      // image. Then correct toward the mean.
+      const double k = at_rest_.standardErrorsFor84Percent();
+      const bool known = withinTolerances(at_rest_.errors(k), 0.5) && !withinTolerances(at_rest_.bound(0.0), 1.0);
+      const bool tells = at_rest_.size() >= kRestViewsMax ||
+                         (at_rest_.size() >= kRestViewsToCorrect &&
+                          (known || !withinTolerances(at_rest_.bound(-k), 1.0)));
+      if (!tells)
+      {
+        observed_ = Observed::Still;
+        return status_;
+      }
+      const estimation::FuzzyEstimate mean = at_rest_.meanEstimate();
+      geometry_ = predictedGeometry(mean, image_age);
+      status_.f3_equivalent = equivalentArea(mean, geometry_.network_distance);
+      at_rest_.clear();
+      estimate_ = mean;
+      from_rest_mean_ = true;
+      observed_ = Observed::Moving;
+      return status_;
+    }
   }
   estimate_ = e;
+  from_rest_mean_ = false;
   observed_ = Observed::Moving;
   return status_;
 }
@@ -382,13 +434,17 @@ ServoCommand ServoController::finish(std::optional<double> trial_step)
     std::optional<double> under_way;
     if (predicts() && parameters_.credit_learnt_motion)
     {
-      // Within a few arrival tolerances of T the estimate's noise is as large as the distance:
+      // Within a few arrival tolerances of T one image's noise is as large as the distance:
       // crediting the networks' plant's motion there would chase it, one sample at a time, and
-      // never settle; there the model's motion is credited and the networks' step finishes.
+      // never settle; there the model's motion is credited and the networks' step finishes. The
+      // mean of the images at rest is not one image: a correction toward it is credited in full
+      // (else, where the networks' step near T is small, it never closes the last tenths of a mm).
       const Eigen::Vector3d u = towardSquareThroughTarget(g);
-      const double fade = std::clamp((std::abs(g.network_distance) - 2.0 * parameters_.position_tolerance) /
-                                         (2.0 * parameters_.position_tolerance),
-                                     0.0, 1.0);
+      const double fade = from_rest_mean_ ? 1.0
+                                          : std::clamp((std::abs(g.network_distance) -
+                                                        2.0 * parameters_.position_tolerance) /
+                                                           (2.0 * parameters_.position_tolerance),
+                                                       0.0, 1.0);
       const double model = g.pending.dot(u);
       under_way = model + fade * (learntMotionUnderWay(g.network_distance) - model);
     }

@@ -2,12 +2,15 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <numeric>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "fuzzy_visual_servo/common/camera_increment.h"
 #include "fuzzy_visual_servo/control/law_file.h"
+#include "fuzzy_visual_servo/control/rest_views.h"
 #include "fuzzy_visual_servo/control/servo_controller.h"
 #include "fuzzy_visual_servo/control/trajectory_sample_recorder.h"
 #include "../support/synthetic_approach.h"
@@ -157,6 +160,14 @@ TEST_F(ControlTest, TheStepIsTheNetworksAloneWithNoCapAtT)
     constant.start();
     learnt.start();
     uncredited.start();
+    // At rest within 3 mm of T the predictive law takes a second image before it acts (its
+    // images at rest, AtRestNearTTheServoDecidesOnTheMeanOfItsImagesAtRest); the paper's acts.
+    const bool holds = law == fvs::control::ControlLaw::Predictive;
+    if (holds)
+    {
+      for (ServoController* held : { &constant, &learnt, &uncredited })
+        EXPECT_EQ(held->update(f, e).increment.translation.norm(), 0.0);
+    }
     const auto c = constant.update(f, e);
     EXPECT_EQ(c.status.phase, ServoPhase::DToT);
     EXPECT_NEAR(c.increment.translation.z(), 0.011, 1e-12) << fvs::control::toString(law);
@@ -192,7 +203,10 @@ TEST_F(ControlTest, AnArrivalTheImagesContradictIsTakenBack)
     EXPECT_EQ(c.update(off_f, off_e).status.phase, ServoPhase::Arrived) << "one image off";
     EXPECT_EQ(c.update(at_f, at_e).status.phase, ServoPhase::Arrived) << "back within";
     EXPECT_EQ(c.update(at_f, at_e).status.phase, ServoPhase::Arrived) << "a mean of 0.3 mm over three";
-    EXPECT_EQ(c.update(off_f, off_e).status.phase, ServoPhase::Arrived);
+    EXPECT_EQ(c.update(at_f, at_e).status.phase, ServoPhase::Arrived) << "at T over three";
+    // (the mean of the images at rest, two of seven off, 0.26 mm, plus its standard error,
+    // 0.17 mm, within 1.5 times the tolerance still)
+    EXPECT_EQ(c.update(off_f, off_e).status.phase, ServoPhase::Arrived) << "a mean of 0.3 mm over three";
     const auto last = c.update(off_f, off_e);
     if (law == fvs::control::ControlLaw::Paper)
     {
@@ -202,9 +216,132 @@ TEST_F(ControlTest, AnArrivalTheImagesContradictIsTakenBack)
     else
     {
       EXPECT_EQ(last.status.phase, ServoPhase::DToT) << "a mean of 0.6 mm over three";
-      EXPECT_GT(last.increment.translation.z(), 0.0);
+      // At rest, it takes images until their mean shows T beyond the tolerance (here about
+      // half of them 0.9 mm off), then corrects toward T.
+      double toward = last.increment.translation.z();
+      for (int i = 0; i < 40 && toward == 0.0; ++i)
+        toward = c.update(off_f, off_e).increment.translation.z();
+      EXPECT_GT(toward, 0.0);
     }
   }
+}
+
+TEST(RestViews, TheMeanAndItsStandardErrorOfGeneratedViews)
+{
+  // Views of one pose with seeded noise: the mean is within a few standard errors of the pose,
+  // the error falls as 1/sqrt(n), the bound is |mean| + error, and the capacity keeps the last.
+  std::mt19937 random(7);
+  std::normal_distribution<double> noise(0.0, 3e-4);
+  const Eigen::Vector3d truth(4e-4, -2e-4, 1e-4);
+  const auto viewsOf = [&](std::size_t n) {
+    fvs::control::RestViews views(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      fvs::estimation::FuzzyEstimate e;
+      e.valid = true;
+      e.beta = 0.01 + noise(random) * 10.0;
+      e.z = 0.25;
+      views.add(e, truth + Eigen::Vector3d(noise(random), noise(random), noise(random)));
+    }
+    return views;
+  };
+  const fvs::control::RestViews few = viewsOf(4), many = viewsOf(400);
+  EXPECT_LT((many.meanTarget() - truth).norm(), 4.0 * many.targetError());
+  // sqrt(3) * 3e-4 / sqrt(n), within 20 % for the many
+  EXPECT_NEAR(many.targetError(), std::sqrt(3.0) * 3e-4 / 20.0, 0.2 * std::sqrt(3.0) * 3e-4 / 20.0);
+  EXPECT_GT(few.targetError(), 3.0 * many.targetError());
+  const fvs::control::RestViews::Bound b = many.bound(1.0);
+  EXPECT_NEAR(b.distance, many.meanTarget().norm() + many.targetError(), 1e-15);
+  EXPECT_GT(b.angles.beta, std::abs(many.meanEstimate().beta));
+  EXPECT_NEAR(many.bound(-1.0).distance, many.meanTarget().norm() - many.targetError(), 1e-15);
+  EXPECT_LT(many.bound(-1.0).angles.beta, std::abs(many.meanEstimate().beta));
+  EXPECT_NEAR(many.meanEstimate().beta, 0.01, 4.0 * 3e-3 / 20.0);
+  EXPECT_NEAR(many.meanEstimate().z, 0.25, 1e-12);
+
+  // One view: itself, no error; identical views: no error.
+  fvs::control::RestViews two(2);
+  fvs::estimation::FuzzyEstimate e;
+  e.beta = -0.02;
+  two.add(e, truth);
+  EXPECT_EQ(two.targetError(), 0.0);
+  EXPECT_EQ(two.bound(1.0).distance, truth.norm());
+  EXPECT_EQ(two.bound(1.0).angles.beta, 0.02);
+  EXPECT_EQ(two.bound(-1.0).angles.beta, 0.02);
+  two.add(e, truth);
+  EXPECT_EQ(two.targetError(), 0.0);
+  // The capacity: a third view pushes out the first.
+  two.add(e, -truth);
+  EXPECT_EQ(two.size(), 2u);
+  EXPECT_NEAR(two.meanTarget().norm(), 0.0, 1e-18);
+  EXPECT_THROW(fvs::control::RestViews(0), std::invalid_argument);
+  EXPECT_THROW(fvs::control::RestViews(3).meanEstimate(), std::logic_error);
+}
+
+TEST_F(ControlTest, AtRestNearTTheServoDecidesOnTheMeanOfItsImagesAtRest)
+{
+  // The camera at rest 0.55 mm short of T, images with seeded noise of 0.3 mm (about what
+  // sigma = 6 grey levels give there). The predictive law holds still for a second image before
+  // it arrives or corrects, and arrives only where the mean of the images at rest plus its
+  // standard error (computed here on its own) is within the 0.3 mm tolerance; an arrival that
+  // two lucky images made, the images after it take back before a run would end on it (seven
+  // ARRIVED in a row, experiments::ServoRunOptions). The ablation (average_at_rest off)
+  // decides on each image: it arrives on one noisy image, and some of those arrivals hold.
+  const double tolerance = parameters().position_tolerance;
+  std::size_t single_image_arrivals[2] = { 0, 0 }, held[2] = { 0, 0 }, arrivals = 0, corrections = 0;
+  for (const bool average : { true, false })
+    for (unsigned seed = 1; seed <= 100; ++seed)
+    {
+      SCOPED_TRACE("seed " + std::to_string(seed) + (average ? "" : ", not averaged"));
+      fvs::control::ServoParameters p = parameters();
+      p.average_at_rest = average;
+      ServoController c(networks(), rangeTable(), p);
+      c.start();
+      std::mt19937 random(seed);
+      std::normal_distribution<double> noise(0.0, 3e-4);
+      std::vector<double> distances;  // the images' distances to T, all at rest
+      std::size_t in_a_row = 0;
+      for (int i = 0; i < 30 && in_a_row < 7; ++i)
+      {
+        const double distance = 0.00055 + noise(random);
+        distances.push_back(distance);
+        auto [f, e] = view(kTarget + distance, 0.0, 0.0);
+        const fvs::control::ServoCommand out = c.update(f, e);
+        const bool arrived = out.status.phase == ServoPhase::Arrived;
+        if (arrived && in_a_row == 0)
+        {
+          single_image_arrivals[average ? 0 : 1] += distances.size() == 1 ? 1 : 0;
+          if (average)
+          {
+            ++arrivals;
+            const double n = double(distances.size());
+            const double mean = std::accumulate(distances.begin(), distances.end(), 0.0) / n;
+            double squares = 0.0;
+            for (const double d : distances)
+              squares += (d - mean) * (d - mean);
+            EXPECT_LT(std::abs(mean) + std::sqrt(squares / (n - 1.0) / n), tolerance);
+          }
+        }
+        in_a_row = arrived ? in_a_row + 1 : 0;
+        if (out.increment.translation.norm() > 0.0)
+        {
+          if (average)
+          {
+            ++corrections;
+            EXPECT_GE(distances.size(), 2u) << "a correction on one image at rest near T";
+          }
+          break;  // the camera moves: these images no longer show where it is
+        }
+      }
+      held[average ? 0 : 1] += in_a_row >= 7 ? 1 : 0;
+    }
+  EXPECT_EQ(single_image_arrivals[0], 0u);
+  EXPECT_EQ(held[0], 0u) << "averaged, an arrival 0.55 mm from T held";
+  EXPECT_GT(single_image_arrivals[1], 0u) << "without the averaging one noisy image should make it arrive (the ablation)";
+  EXPECT_GT(held[1], 0u) << "and some of those arrivals should hold";
+  EXPECT_GT(corrections, 80u) << "0.55 mm short of T it should correct, mostly";
+  RecordProperty("averaged_arrivals_of_100", int(arrivals));
+  RecordProperty("held_arrivals_of_100", int(held[0]));
+  RecordProperty("held_arrivals_of_100_not_averaged", int(held[1]));
 }
 
 TEST_F(ControlTest, ThePapersLawStepsAlongTheLineToTByTheNetworksStep)

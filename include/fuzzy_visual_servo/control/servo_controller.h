@@ -12,6 +12,7 @@
 
 #include "fuzzy_visual_servo/common/camera_increment.h"
 #include "fuzzy_visual_servo/common/plant.h"
+#include "fuzzy_visual_servo/control/rest_views.h"
 #include "fuzzy_visual_servo/estimation/fuzzy_estimate.h"
 #include "fuzzy_visual_servo/features/quad_features.h"
 #include "fuzzy_visual_servo/io/rule_table_file.h"
@@ -104,6 +105,15 @@ struct ServoParameters
   /// step vanishes, a few mm before it (docs/paper_notes.md, "The motion the networks learnt
   /// with"). Off only for its ablation; not a ROS parameter.
   bool credit_learnt_motion = true;
+  /// The predictive law, at rest in D->T near T (kRestRadius), decides on the mean of the
+  /// images taken at rest instead of the last one (RestViews): it arrives where that mean is
+  /// within the tolerances by more than its standard error, holds still for another image while
+  /// the mean cannot tell noise from an offset, corrects toward the mean, and an arrival holds
+  /// only while the mean of the images at rest, plus its standard error, stays within
+  /// kArrivalContradiction times the tolerances (docs/paper_notes.md, "Arriving through image
+  /// noise"). Off only for its ablation: an image's noise then decides, and with sigma = 6 grey
+  /// levels the servo reported ARRIVED 0.53 mm from T; not a ROS parameter.
+  bool average_at_rest = true;
   /// The predictive law's model of the pitch and roll still under way, where they are actuated
   /// (docs/paper_notes.md, Eq. 23). Off only for its ablation: the model then takes them as
   /// executed at once, as it did before the free camera (the pitch rang and ended 0.85-0.93 deg
@@ -125,6 +135,17 @@ constexpr std::size_t kArrivalWindow = 3;
 /// the estimate's scatter at rest (about 0.1 mm with the paper's image noise) does not take back
 /// an arrival it made (hysteresis).
 constexpr double kArrivalContradiction = 1.5;
+/// The predictive law begins to collect its images at rest (ServoParameters::average_at_rest)
+/// within this many arrival position tolerances of T (3 mm by default: about five times the
+/// scatter of one image's estimate of T there with sigma = 6 grey levels of noise, where single
+/// images were seen up to 2.1 mm off), and goes on while the camera stays at rest.
+constexpr double kRestRadius = 10.0;
+/// The images at rest the mean takes at least before the servo arrives on it or corrects
+/// toward it (two: one image says nothing of its noise), before it takes back an arrival (so
+/// that one image off among few does not), and at most (then it corrects toward their mean).
+constexpr std::size_t kRestViewsToCorrect = 2;
+constexpr std::size_t kRestViewsToContradict = 5;
+constexpr std::size_t kRestViewsMax = 32;
 
 /// What the controller knows after a sample, for ServoState and the experiments.
 struct ServoStatus
@@ -371,6 +392,12 @@ private:
   void identifyApproach(double distance_to_target);
   /// Whether the images since ARRIVED, this one included, contradict it.
   bool contradictsArrival(const estimation::FuzzyEstimate& e);
+  /// The predictive model's motion still under way has run out (below half the tolerances).
+  bool modelAtRest() const;
+  /// Whether the predictive law decides on the images at rest (average_at_rest).
+  bool averagesAtRest() const;
+  /// The bound of the images at rest within `scale` times the arrival tolerances.
+  bool withinTolerances(const RestViews::Bound& b, double scale) const;
   /// The estimate within `scale` times the arrival tolerances (distance, yaw and gaze; pitch
   /// and roll where actuated).
   bool withinTolerances(const estimation::FuzzyEstimate& e, double distance_to_target, double scale = 1.0) const;
@@ -412,13 +439,9 @@ private:
   double distance_at_d_ = 0.0;  ///< Z at F3^D on the L path, from the range table [m]
   std::optional<double> previous_distance_;  ///< estimated distance to T at the last image seen [m]
   std::size_t samples_since_previous_ = 1;   ///< visual samples from that image to the next one
-  /// What an image since ARRIVED estimates: T in its camera frame [m], the angles [rad].
-  struct ArrivalView
-  {
-    Eigen::Vector3d target = Eigen::Vector3d::Zero();
-    double beta = 0.0, g_beta = 0.0, alpha = 0.0, g_alpha = 0.0, gamma = 0.0;
-  };
-  std::deque<ArrivalView> since_arrival_;  ///< the last kArrivalWindow of them
+  RestViews since_arrival_{ kArrivalWindow };  ///< the last kArrivalWindow images since ARRIVED
+  RestViews at_rest_{ kRestViewsMax };         ///< the images at rest in D->T (average_at_rest)
+  bool from_rest_mean_ = false;  ///< the command of act() corrects toward the mean of at_rest_
   std::vector<double> class_steps_;  ///< per class, the closing distance per sample it passed D with [m]
   /// Per class, the networks run on their own plant along the L path from D (the predictive
   /// law): the distance to T at each image [m] (decreasing) and the motion along the path then
