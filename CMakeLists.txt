@@ -34,6 +34,7 @@ set(YAML_CPP_INCLUDE_DIRS ${YAML_CPP_INCLUDE_DIR})
 add_message_files(FILES
   CameraMotion.msg
   FeatureTrajectorySample.msg
+  IdentificationCommand.msg
   ImageFeatures.msg
   PoseEstimate.msg
   ReferenceTrajectories.msg
@@ -422,6 +423,10 @@ if(CATKIN_ENABLE_TESTING)
   fvs_rostest(test_calibration_sweep test/ros/calibration_sweep.test test/ros/test_calibration_sweep.cpp)
   target_compile_definitions(test_calibration_sweep PRIVATE CALIBRATE_TOOL="$<TARGET_FILE:calibrate>")
   add_dependencies(test_calibration_sweep calibrate sweep_driver use_sim_time_guard)
+  # The plant identified from identification moves recorded on the robot (issues 22 and 24, item 3).
+  fvs_rostest(test_identification_moves test/ros/identification_moves.test test/ros/test_identification_moves.cpp)
+  target_compile_definitions(test_identification_moves PRIVATE RETRAIN_TOOL="$<TARGET_FILE:retrain>")
+  add_dependencies(test_identification_moves retrain sweep_driver use_sim_time_guard)
   # /diagnostics of every nodelet, and a lost target in them (issue 24, item 4).
   fvs_rostest(test_diagnostics test/ros/diagnostics.test test/ros/test_diagnostics.cpp)
   # ... and the whole demo.launch inside a namespace (issue 24, item 5).

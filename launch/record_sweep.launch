@@ -8,9 +8,14 @@
        also turns the square for the pitch views; simulate:=false drives your robot's twist
        interface (remap camera_twist and camera/*; publish the square's pose as TF `object`) and
        records yaw and range only unless pitch_service names a way to turn the square. The sweep
-       options are calibrate's: give the same to `calibrate -\-bag`.
+       options are calibrate's: give the same to `calibrate -\-bag`. Then (identification_samples > 0)
+       the identification moves: from rest on the square's normal at each identification distance,
+       seeded steps along the line of sight, each image recorded with its command
+       (IdentificationCommand on identification_command), for `retrain -\-identify`, which finds the
+       robot's command delay and lag from them. sweeps:=false records the moves alone.
          roslaunch fuzzy_visual_servo record_sweep.launch bag:=/tmp/sweep.bag
-         calibrate -\-bag /tmp/sweep.bag -\-out-dir /tmp/tables -->
+         calibrate -\-bag /tmp/sweep.bag -\-out-dir /tmp/tables
+         retrain -\-identify -\-bag /tmp/sweep.bag -\-trajectories config/rules/trajectories.yaml -\-out /tmp/trajectories.yaml -->
   <arg name="bag" doc="output bag path; absolute, or relative to ROS_HOME (~/.ros)"/>
   <arg name="simulate" default="true" doc="true: the simulated SCARA (sim.launch, driven by camera_twist); false: your robot and camera"/>
   <arg name="scenario" default="$(find fuzzy_visual_servo)/config/scenario_paper.yaml" doc="the simulator's scenario (simulate:=true)"/>
@@ -24,6 +29,10 @@
   <arg name="range_far" default="0.38" doc="[m] farthest"/>
   <arg name="range_step" default="0.001" doc="[m] its step"/>
   <arg name="range_frames" default="8" doc="images per distance"/>
+  <arg name="sweeps" default="true" doc="drive the calibration sweeps' views"/>
+  <arg name="sample_period" default="0.16" doc="[s] the robot's visual period: a twist is the increment over it"/>
+  <arg name="identification_samples" default="40" doc="images per identification move (0: no moves)"/>
+  <arg name="identification_distances" default="[0.37, 0.33]" doc="[m] camera to the square, along its normal, where each move starts at rest"/>
   <arg name="end_launch" default="true" doc="the driver ends the launch when every view is recorded (the bag is then closed)"/>
   <arg name="ns" default="" doc="namespace to start everything of this file in, relative to the one it is started or included in (empty: that one), e.g. ns:=robot1"/>
 
@@ -49,8 +58,12 @@
       <param name="range_step" value="$(arg range_step)"/>
       <param name="range_frames" value="$(arg range_frames)"/>
       <param name="end_launch" value="$(arg end_launch)"/>
+      <param name="sweeps" value="$(arg sweeps)"/>
+      <param name="sample_period" value="$(arg sample_period)"/>
+      <param name="identification_samples" value="$(arg identification_samples)"/>
+      <rosparam param="identification_distances" subst_value="true">$(arg identification_distances)</rosparam>
     </node>
     <node pkg="rosbag" type="record" name="record_sweep" output="screen"
-          args="-O $(arg bag) --lz4 sweep/image_raw sweep/camera_info sweep_view /tf /tf_static"/>
+          args="-O $(arg bag) --lz4 sweep/image_raw sweep/camera_info sweep_view identification_command /tf /tf_static"/>
   </group>
 </launch>

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -13,7 +14,9 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include "fuzzy_visual_servo/IdentificationCommand.h"
 #include "fuzzy_visual_servo/SweepView.h"
+#include "fuzzy_visual_servo/estimation/square_pnp.h"
 #include "fuzzy_visual_servo/features/feature_extractor.h"
 #include "fuzzy_visual_servo/ros/bag_io.h"
 #include "fuzzy_visual_servo/ros/camera_input.h"
@@ -26,6 +29,46 @@ std::string at(const std::string& path, const std::string& topic, const ros::Tim
 {
   return path + ": " + topic + " at t = " + std::to_string(stamp.toSec()) + " s";
 }
+
+/// The messages of `topic` (under any of its recorded spellings) by their header's stamp.
+template <typename Message>
+std::map<ros::Time, typename Message::ConstPtr> stampedMessages(const rosbag::Bag& bag, const std::string& topic)
+{
+  std::map<ros::Time, typename Message::ConstPtr> messages;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(bag_io::topicNames(topic))))
+    if (const auto i = m.instantiate<Message>())
+      messages[i->header.stamp] = i;
+  return messages;
+}
+
+/// The features of a recorded camera's images, as the FeatureExtractor nodelet measures them on a
+/// raw image with that camera_info.
+class RecordedCamera
+{
+public:
+  RecordedCamera(const sensor_msgs::CameraInfo& info, const features::QuadDetectorConfig& detector)
+    : info_(info), input_(cameraInput(info, false)), extractor_(detector, input_.intrinsics)
+  {
+    if (input_.edge_lens)
+      extractor_.setLens(input_.edge_lens);
+    else
+      extractor_.setLens(input_.lens);
+  }
+
+  const sensor_msgs::CameraInfo& info() const { return info_; }
+  const CameraIntrinsics& intrinsics() const { return input_.intrinsics; }
+
+  features::QuadFeatures measure(const sensor_msgs::Image::ConstPtr& image)
+  {
+    const cv_bridge::CvImageConstPtr cv = cv_bridge::toCvShare(image, image->encoding == "bgr8" ? "bgr8" : "mono8");
+    return extractor_.extract(cv->image);
+  }
+
+private:
+  sensor_msgs::CameraInfo info_;
+  CameraInput input_;
+  features::FeatureExtractor extractor_;
+};
 }  // namespace
 
 CalibrationRecording readCalibrationBag(const std::string& path, const features::QuadDetectorConfig& detector,
@@ -33,8 +76,6 @@ CalibrationRecording readCalibrationBag(const std::string& path, const features:
 {
   CalibrationRecording out;
   bag_io::readCheckedBag(path, [&](const rosbag::Bag& bag) {
-    std::map<ros::Time, sensor_msgs::Image::ConstPtr> images;
-    std::map<ros::Time, sensor_msgs::CameraInfo::ConstPtr> infos;
     std::vector<SweepView::ConstPtr> views;
     // Every transform of the recording, for the square's pose in the image's frame at each view.
     ros::Duration span(1.0);
@@ -51,12 +92,8 @@ CalibrationRecording readCalibrationBag(const std::string& path, const features:
       if (const auto t = m.instantiate<tf2_msgs::TFMessage>())
         for (const geometry_msgs::TransformStamped& x : t->transforms)
           tf.setTransform(x, path, m.getTopic().find("static") != std::string::npos);
-    for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(bag_io::topicNames(topics.image))))
-      if (const auto i = m.instantiate<sensor_msgs::Image>())
-        images[i->header.stamp] = i;
-    for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(bag_io::topicNames(topics.camera_info))))
-      if (const auto i = m.instantiate<sensor_msgs::CameraInfo>())
-        infos[i->header.stamp] = i;
+    const auto images = stampedMessages<sensor_msgs::Image>(bag, topics.image);
+    const auto infos = stampedMessages<sensor_msgs::CameraInfo>(bag, topics.camera_info);
     for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(bag_io::topicNames(topics.views))))
       if (const auto v = m.instantiate<SweepView>())
         views.push_back(v);
@@ -64,8 +101,7 @@ CalibrationRecording readCalibrationBag(const std::string& path, const features:
       throw std::runtime_error(path + ": no " + topics.views +
                                " message: not a recording of the calibration sweeps (launch/record_sweep.launch)");
 
-    std::optional<sensor_msgs::CameraInfo> camera_info;
-    std::optional<features::FeatureExtractor> extractor;
+    std::optional<RecordedCamera> camera;
     for (const SweepView::ConstPtr& v : views)
     {
       const ros::Time stamp = v->header.stamp;
@@ -78,18 +114,12 @@ CalibrationRecording readCalibrationBag(const std::string& path, const features:
       const auto info = infos.find(stamp);
       if (info == infos.end())
         throw std::runtime_error(at(path, topics.views, stamp) + ": no camera_info of that stamp on " + topics.camera_info);
-      if (!camera_info)
+      if (!camera)
       {
-        camera_info = *info->second;
-        const CameraInput input = cameraInput(*camera_info, false);
-        out.camera = input.intrinsics;
-        extractor.emplace(detector, input.intrinsics);
-        if (input.edge_lens)
-          extractor->setLens(input.edge_lens);
-        else
-          extractor->setLens(input.lens);
+        camera.emplace(*info->second, detector);
+        out.camera = camera->intrinsics();
       }
-      else if (!sameCamera(*info->second, *camera_info))
+      else if (!sameCamera(*info->second, camera->info()))
         throw std::runtime_error(at(path, topics.camera_info, stamp) +
                                  ": another camera than the recording's first view: one camera per calibration");
       // The square's pose in the image's frame from TF, against the view's setting.
@@ -115,13 +145,98 @@ CalibrationRecording readCalibrationBag(const std::string& path, const features:
                                  " m: the camera, or the square, was not where the view says");
       out.worst_angle_error = std::max(out.worst_angle_error, error.angle);
       out.worst_distance_error = std::max(out.worst_distance_error, error.distance);
-      const cv_bridge::CvImageConstPtr cv =
-          cv_bridge::toCvShare(image->second, image->second->encoding == "bgr8" ? "bgr8" : "mono8");
-      const features::QuadFeatures f = extractor->extract(cv->image);
+      const features::QuadFeatures f = camera->measure(image->second);
       if (!f.valid)
         throw std::runtime_error(at(path, topics.image, stamp) + ": no square in the view " + v->sweep + " = " +
                                  std::to_string(v->setting) + ": " + f.reason);
       out.views.add(view, f);
+    }
+  });
+  return out;
+}
+
+bool holdsIdentificationMoves(const std::string& path, const IdentificationBagTopics& topics)
+{
+  bool holds = false;
+  bag_io::readCheckedBag(path, [&](const rosbag::Bag& bag) {
+    holds = rosbag::View(bag, rosbag::TopicQuery(bag_io::topicNames(topics.commands))).size() > 0;
+  });
+  return holds;
+}
+
+IdentificationRecording readIdentificationBag(const std::string& path, const features::QuadDetectorConfig& detector,
+                                              const IdentificationBagTopics& topics)
+{
+  IdentificationRecording out;
+  bag_io::readCheckedBag(path, [&](const rosbag::Bag& bag) {
+    const auto images = stampedMessages<sensor_msgs::Image>(bag, topics.image);
+    const auto infos = stampedMessages<sensor_msgs::CameraInfo>(bag, topics.camera_info);
+    // The commands by move, in the order recorded.
+    std::map<std::uint32_t, std::vector<IdentificationCommand::ConstPtr>> moves;
+    for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(bag_io::topicNames(topics.commands))))
+      if (const auto c = m.instantiate<IdentificationCommand>())
+        moves[c->run].push_back(c);
+    if (moves.empty())
+      throw std::runtime_error(path + ": no " + topics.commands +
+                               " message: not a recording of identification moves (launch/record_sweep.launch "
+                               "identification_samples:=N)");
+    // First what needs no image: each move whole, its images one period apart.
+    std::vector<double> periods;
+    for (const auto& [run, commands] : moves)
+      for (std::size_t k = 0; k < commands.size(); ++k)
+      {
+        const IdentificationCommand& c = *commands[k];
+        if (c.sample != k)
+          throw std::runtime_error(at(path, topics.commands, c.header.stamp) + ": move " + std::to_string(run) +
+                                   " sample " + std::to_string(c.sample) + " where sample " + std::to_string(k) +
+                                   " was due: a move's images must be recorded one after the other, none lost");
+        if (!std::isfinite(c.command))
+          throw std::runtime_error(at(path, topics.commands, c.header.stamp) + ": command is not finite");
+        if (k > 0)
+          periods.push_back((c.header.stamp - commands[k - 1]->header.stamp).toSec());
+      }
+    if (periods.empty())
+      throw std::runtime_error(path + ": " + topics.commands + ": no move of two images or more");
+    std::vector<double> sorted = periods;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    out.visual_period = sorted[sorted.size() / 2];
+    for (const double period : periods)
+      if (!(std::abs(period - out.visual_period) <= 0.1 * out.visual_period))
+        throw std::runtime_error(path + ": " + topics.commands + ": two images of a move " + std::to_string(period) +
+                                 " s apart where the median is " + std::to_string(out.visual_period) +
+                                 " s: the moves' images must be one visual period apart");
+    // Then each image's distance to the square, from the image alone.
+    std::optional<RecordedCamera> camera;
+    for (const auto& [run, commands] : moves)
+    {
+      learning::IdentificationRun samples;
+      for (const IdentificationCommand::ConstPtr& c : commands)
+      {
+        const ros::Time stamp = c->header.stamp;
+        const auto image = images.find(stamp);
+        if (image == images.end())
+          throw std::runtime_error(at(path, topics.commands, stamp) + ": no image of that stamp on " + topics.image);
+        const auto info = infos.find(stamp);
+        if (info == infos.end())
+          throw std::runtime_error(at(path, topics.commands, stamp) + ": no camera_info of that stamp on " +
+                                   topics.camera_info);
+        if (!camera)
+          camera.emplace(*info->second, detector);
+        else if (!sameCamera(*info->second, camera->info()))
+          throw std::runtime_error(at(path, topics.camera_info, stamp) +
+                                   ": another camera than the recording's first image: one camera per recording");
+        const features::QuadFeatures f = camera->measure(image->second);
+        learning::IdentificationSample s;
+        s.command = c->command;
+        s.distance = std::numeric_limits<double>::quiet_NaN();
+        if (f.valid)
+          s.distance = estimation::squarePoseFromCorners(f, topics.object_side).translation().z();
+        else
+          ++out.lost;
+        ++out.images;
+        samples.push_back(s);
+      }
+      out.runs.push_back(std::move(samples));
     }
   });
   return out;

@@ -21,6 +21,7 @@
 #include "fuzzy_visual_servo/learning/retraining.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/ros/bag_io.h"
+#include "fuzzy_visual_servo/ros/calibration_bag.h"
 #include "fuzzy_visual_servo/sim/scenario.h"
 #include "tool_support.h"
 
@@ -49,7 +50,16 @@ const char* const kUsage =
     "The trajectory library comes from the bags' reference_trajectories, or from --trajectories when\n"
     "they have none. Learning parameters default to those recorded in CURRENT.yaml. Deterministic:\n"
     "the same bags, table, mode, options and date give byte-identical output; --date defaults to\n"
-    "$SOURCE_DATE_EPOCH or today. NEW.yaml is written atomically and never over an input.\n";
+    "$SOURCE_DATE_EPOCH or today. NEW.yaml is written atomically and never over an input.\n"
+    "\n"
+    "usage: retrain --identify --bag IN.bag [--bag MORE.bag ...] --trajectories CURRENT.yaml --out NEW.yaml\n"
+    "               [--object-side M] [--date YYYY-MM-DD]\n"
+    "Identifies the robot's command delay and translation lag pole from the identification moves the bags\n"
+    "hold (launch/record_sweep.launch: images with the commands answered to them, IdentificationCommand on\n"
+    "identification_command), from the images alone (the square's distance from its corners, M its side\n"
+    "[m], default 0.04), and writes the trajectory library CURRENT.yaml with that plant as NEW.yaml (its\n"
+    "visual period from the images' stamps; the rotations' pole and the per-sample limits kept), for the\n"
+    "servo_controller's fmfnn tables. A recording that cannot identify them is refused.\n";
 
 std::string joined(const std::vector<std::string>& items, const char* separator)
 {
@@ -256,6 +266,74 @@ void refuseRepeatedRecordings(const std::vector<std::string>& bags)
                                      "; each recording is learnt from once");
     }
 }
+/// retrain --identify: the plant of the bags' identification moves, into a copy of the library.
+int identifyPlant(const fvs::tools::Options& o, const std::vector<std::string>& bags)
+{
+  for (const char* key : { "--table", "--mode", "--trials", "--seed", "--rule", "--eta", "--credit-delay", "--start",
+                           "--hold", "--scenario", "--urdf", "--rules-dir" })
+    if (o.has(key))
+      throw fvs::tools::UsageError(std::string(key) + " does not apply to --identify, which learns nothing");
+  if (!o.has("--trajectories") || !o.has("--out"))
+    throw fvs::tools::UsageError("--identify needs --trajectories and --out");
+  const std::string library_path = o.get("--trajectories", "");
+  const std::string out_path = o.get("--out", "");
+  std::vector<std::string> inputs = bags;
+  inputs.push_back(library_path);
+  requireOutput(out_path, inputs);
+  fvs::IdentificationBagTopics topics;
+  topics.object_side = o.number("--object-side", topics.object_side);
+  if (!(topics.object_side > 0.0))
+    throw fvs::tools::UsageError("--object-side must be > 0 [m]");
+  const std::string date = fvs::tools::provenanceDate(o);
+
+  // Everything is read and validated before anything is written.
+  fvs::learning::TrajectoryLibraryFile library = fvs::learning::loadTrajectoryLibrary(library_path);
+  std::vector<fvs::learning::IdentificationRun> runs;
+  double period = 0.0;
+  std::string period_bag;
+  std::vector<std::string> names;
+  for (const std::string& bag : bags)
+  {
+    const fvs::IdentificationRecording r = fvs::readIdentificationBag(bag, fvs::features::QuadDetectorConfig(), topics);
+    if (period_bag.empty())
+    {
+      period = r.visual_period;
+      period_bag = bag;
+    }
+    else if (!(std::abs(r.visual_period - period) <= 0.01 * period))
+      throw std::runtime_error(bag + ": images every " + fixed(r.visual_period, 4) + " s, but " + period_bag +
+                               "'s every " + fixed(period, 4) + " s: one robot, one visual period");
+    std::cout << "retrain: " << bag << ": " << r.runs.size() << " identification moves, " << r.images << " images ("
+              << r.lost << " without the square), one every " << fixed(r.visual_period, 4) << " s\n";
+    runs.insert(runs.end(), r.runs.begin(), r.runs.end());
+    names.push_back(fvs::tools::baseName(bag));
+  }
+  const std::string source = joined(bags, ", ") + " (identification moves)";
+  const fvs::learning::PlantIdentification identified = fvs::learning::identifyPlant(runs, period, source);
+  std::cout << "retrain: plant identified: " << fvs::learning::describeIdentification(identified) << "\n";
+  if (!(std::abs(library.library.samplePeriod() - period) <= 0.01 * period))
+    throw std::runtime_error(library_path + ": its reference trajectories F3^R were recorded every " +
+                             fixed(library.library.samplePeriod(), 4) + " s, but the robot's images come every " +
+                             fixed(period, 4) + " s (" + period_bag +
+                             "): record the linear moves at the robot's visual period (experiment train)");
+  fvs::Plant plant = library.plant.value_or(fvs::Plant());
+  const fvs::Plant before = plant;
+  plant.visual_period = library.library.samplePeriod();
+  plant.command_delay_samples = identified.command_delay_samples;
+  plant.lag_pole = fvs::learning::recordedPole(identified.lag_pole);
+  std::cout << "retrain: " << library_path << " recorded " << (library.plant ? fvs::describePlant(before) : "no plant")
+            << "; " << out_path << " records " << fvs::describePlant(plant) << "\n";
+  library.plant = plant;
+  library.provenance.tool = "fuzzy_visual_servo/retrain --identify";
+  library.provenance.parameters["identification_bags"] = joined(names, ",");
+  library.provenance.parameters["identification_library"] = fvs::tools::baseName(library_path);
+  library.provenance.setParameter("identification_residual", identified.residual);
+  library.provenance.setParameter("identification_gain", identified.gain);
+  library.provenance.date = date;
+  fvs::learning::saveTrajectoryLibrary(library, out_path);
+  std::cout << "retrain: wrote " << out_path << "\n";
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv)
@@ -270,8 +348,8 @@ int main(int argc, char** argv)
     const fvs::tools::Options o(int(stripped.size()), stripped.data(),
                                 { "--bag", "--table", "--out", "--mode", "--trials", "--seed", "--rule", "--eta",
                                   "--credit-delay", "--trajectories", "--date", "--start", "--hold", "--scenario",
-                                  "--urdf", "--rules-dir" },
-                                { "--help" });
+                                  "--urdf", "--rules-dir", "--object-side" },
+                                { "--help", "--identify" });
     if (o.has("--help"))
     {
       std::cout << kUsage;
@@ -283,6 +361,10 @@ int main(int argc, char** argv)
     if (bags.empty())
       throw fvs::tools::UsageError("--bag is required");
     refuseRepeatedRecordings(bags);
+    if (o.has("--identify"))
+      return identifyPlant(o, bags);
+    if (o.has("--object-side"))
+      throw fvs::tools::UsageError("--object-side applies to --identify");
     if (!o.has("--table") || !o.has("--out"))
       throw fvs::tools::UsageError("--table and --out are required");
     const std::string table_path = o.get("--table", "");

@@ -14,11 +14,20 @@
 // normal for range; the pitch views turn the square through ~pitch_service
 // (fuzzy_visual_servo/SetObjectMotion, ScaraSim's), and are left out without one. At the end it
 // publishes true on the latched sweep_done and, with ~end_launch, ends its roslaunch.
+//
+// With ~identification_samples N > 0 it then drives the identification moves for `retrain
+// --identify` (issue 22, "the plant identified from the recording"): for each distance of
+// ~identification_distances, from rest on the square's normal there, N images each answered by a
+// seeded step along the line of sight (+-~identification_speed about ~identification_drift, over the
+// visual period), each image republished on sweep/image_raw with a
+// fuzzy_visual_servo/IdentificationCommand on identification_command. ~sweeps false drives the
+// moves alone.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -30,6 +39,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include "fuzzy_visual_servo/IdentificationCommand.h"
 #include "fuzzy_visual_servo/SetObjectMotion.h"
 #include "fuzzy_visual_servo/SweepView.h"
 #include "fuzzy_visual_servo/estimation/sweep_views.h"
@@ -70,9 +80,28 @@ public:
     angle_frames_ = yaw.frames;
     range_frames_ = range.frames;
     pitch_service_ = pnh_.param<std::string>("pitch_service", "");
-    for (const est::SweepView& v : est::sweepViews(yaw, pitch, range))
-      if (v.kind != est::SweepKind::Pitch || !pitch_service_.empty())
-        views_.push_back(v);
+    if (pnh_.param("sweeps", true))
+      for (const est::SweepView& v : est::sweepViews(yaw, pitch, range))
+        if (v.kind != est::SweepKind::Pitch || !pitch_service_.empty())
+          views_.push_back(v);
+    identification_samples_ = pnh_.param("identification_samples", 0);
+    identification_distances_ = pnh_.param("identification_distances", std::vector<double>{ 0.37, 0.33 });
+    identification_speed_ = pnh_.param("identification_speed", 0.025);
+    identification_drift_ = pnh_.param("identification_drift", 0.00625);
+    random_.seed(static_cast<unsigned>(pnh_.param("identification_seed", 7)));
+    if (identification_samples_ < 0 ||
+        (identification_samples_ > 0 &&
+         (identification_distances_.empty() || !(identification_speed_ > 0.0) || !std::isfinite(identification_drift_) ||
+          std::any_of(identification_distances_.begin(), identification_distances_.end(),
+                      [](double d) { return !(d > 0.0); }))))
+      throw std::invalid_argument(pnh_.getNamespace() + ": identification_samples must be >= 0, and with moves "
+                                  "identification_distances positive, identification_speed > 0 and "
+                                  "identification_drift finite");
+    if (identification_samples_ == 0)
+      identification_distances_.clear();
+    if (views_.empty() && identification_distances_.empty())
+      throw std::invalid_argument(pnh_.getNamespace() + ": nothing to drive: ~sweeps is false and "
+                                  "~identification_samples 0");
     target_distance_ = pnh_.param("target_distance", 0.247);
     world_frame_ = pnh_.param<std::string>("world_frame", "world");
     object_frame_ = pnh_.param<std::string>("object_frame", "object");
@@ -88,12 +117,14 @@ public:
 
     twist_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("camera_twist", 10);
     view_pub_ = nh_.advertise<fvs::SweepView>("sweep_view", 100);
+    command_pub_ = nh_.advertise<fvs::IdentificationCommand>("identification_command", 100);
     done_pub_ = nh_.advertise<std_msgs::Bool>("sweep_done", 1, true);
     sweep_pub_ = it_.advertiseCamera("sweep/image_raw", 100);
     camera_sub_ = it_.subscribeCamera("camera/image_raw", 10, &SweepDriver::imageCb, this);
-    ROS_INFO("sweep_driver: %zu views (%s), %d frames per angle, %d per distance", views_.size(),
+    ROS_INFO("sweep_driver: %zu views (%s), %d frames per angle, %d per distance; %zu identification moves of %d "
+             "images", views_.size(),
              pitch_service_.empty() ? "yaw and range; no ~pitch_service" : "yaw, pitch and range", angle_frames_,
-             range_frames_);
+             range_frames_, identification_distances_.size(), identification_samples_);
   }
 
 private:
@@ -123,9 +154,16 @@ private:
   void imageCb(const sensor_msgs::ImageConstPtr& image, const sensor_msgs::CameraInfoConstPtr& info)
   {
     const std_msgs::Header& header = image->header;
-    if (next_ >= views_.size() || view_pub_.getNumSubscribers() == 0)
+    const bool sweeping = next_ < views_.size();
+    const bool identifying = !sweeping && move_ < identification_distances_.size();
+    if (!(sweeping || identifying) || (view_pub_.getNumSubscribers() == 0 && command_pub_.getNumSubscribers() == 0))
     {
       answer(header, fvs::CameraIncrement());  // done, or no recorder yet: the robot stays
+      return;
+    }
+    if (identifying && sample_ > 0)
+    {
+      moveOn(*image, *info);  // under way: open loop, no placement
       return;
     }
     const auto camera = pose(header.frame_id, header.stamp);
@@ -136,7 +174,9 @@ private:
       answer(header, fvs::CameraIncrement());
       return;
     }
-    const est::SweepView& view = views_[next_];
+    // An identification move starts at rest on the square's normal, as a range view is taken.
+    const est::SweepView view =
+        sweeping ? views_[next_] : est::SweepView{ est::SweepKind::Range, identification_distances_[move_] };
     const est::ViewPlacement where = est::placeView(view, object_->translation(), heading(*object_), target_distance_);
     if (!pitch_service_.empty() && where.object_pitch_offset != pitched_)
     {
@@ -157,9 +197,18 @@ private:
       answer(header, step);
       return;
     }
-    answer(header, fvs::CameraIncrement());
     if (++still_ <= settle_images_)
+    {
+      answer(header, fvs::CameraIncrement());
       return;
+    }
+    if (identifying)
+    {
+      still_ = 0;
+      moveOn(*image, *info);  // at rest: the move's first image
+      return;
+    }
+    answer(header, fvs::CameraIncrement());
     // At rest at the view: this image is one of its frames.
     fvs::SweepView label;
     label.header = header;
@@ -174,9 +223,32 @@ private:
       frame_ = 0;
       still_ = 0;
       ++next_;
-      if (next_ == views_.size())
+      if (next_ == views_.size() && identification_distances_.empty())
         finish();
     }
+  }
+
+  /// One image of an identification move: its seeded step along the line of sight, the image
+  /// republished with the command.
+  void moveOn(const sensor_msgs::Image& image, const sensor_msgs::CameraInfo& info)
+  {
+    fvs::CameraIncrement step;
+    step.translation.z() =
+        period_ * (identification_drift_ + ((random_() & 1u) ? identification_speed_ : -identification_speed_));
+    answer(image.header, step);
+    fvs::IdentificationCommand record;
+    record.header = image.header;
+    record.run = std::uint32_t(move_);
+    record.sample = std::uint32_t(sample_);
+    record.command = step.translation.z();
+    sweep_pub_.publish(image, info);
+    command_pub_.publish(record);
+    if (++sample_ < identification_samples_)
+      return;
+    sample_ = 0;
+    ++move_;
+    if (move_ == identification_distances_.size())
+      finish();
   }
 
   /// The square at rest where it was, pitched by `offset` on top of its own pitch.
@@ -198,7 +270,8 @@ private:
 
   void finish()
   {
-    ROS_INFO("sweep_driver: all %zu views recorded", views_.size());
+    ROS_INFO("sweep_driver: all %zu views and %zu identification moves recorded", views_.size(),
+             identification_distances_.size());
     if (!pitch_service_.empty() && pitched_ != 0.0)
       turnSquare(0.0);
     std_msgs::Bool done;
@@ -212,11 +285,16 @@ private:
   image_transport::ImageTransport it_;
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener listener_;
-  ros::Publisher twist_pub_, view_pub_, done_pub_;
+  ros::Publisher twist_pub_, view_pub_, command_pub_, done_pub_;
   image_transport::CameraPublisher sweep_pub_;
   image_transport::CameraSubscriber camera_sub_;
   std::vector<est::SweepView> views_;
   std::size_t next_ = 0;
+  std::vector<double> identification_distances_;  ///< [m] where each identification move starts
+  std::size_t move_ = 0;                          ///< the identification move under way
+  int sample_ = 0, identification_samples_ = 0;   ///< its image, and its images
+  double identification_speed_ = 0.025, identification_drift_ = 0.00625;  ///< [m/s]
+  std::mt19937 random_;                           ///< the moves' steps' signs
   double pitched_ = 0.0;  ///< the square's pitch offset now [rad]
   int still_ = 0, frame_ = 0, angle_frames_ = 1, range_frames_ = 1, settle_images_ = 4;
   std::optional<Eigen::Isometry3d> object_;  ///< the square's pose, read once at the start
@@ -233,7 +311,9 @@ int main(int argc, char** argv)
       "usage: sweep_driver [name:=value ...]\n"
       "A ROS node (launch/record_sweep.launch starts it): drives the camera through the calibration sweeps'\n"
       "views by camera_twist, measured in TF, and republishes the images taken at rest at each view on\n"
-      "sweep/image_raw with a SweepView on sweep_view, for calibrate --bag; sweep_done when all are taken.\n";
+      "sweep/image_raw with a SweepView on sweep_view, for calibrate --bag; with identification_samples:=N\n"
+      "also the identification moves, each image with an IdentificationCommand on identification_command, for\n"
+      "retrain --identify; sweep_done when all are taken.\n";
   return fvs::tools::runNode(argc, argv, "sweep_driver", usage, [] {
     SweepDriver driver;
     ros::spin();

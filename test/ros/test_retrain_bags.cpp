@@ -23,10 +23,12 @@
 #include <std_msgs/String.h>
 #include <topic_tools/shape_shifter.h>
 
+#include "fuzzy_visual_servo/IdentificationCommand.h"
 #include "fuzzy_visual_servo/io/yaml_io.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
 #include "fuzzy_visual_servo/learning/retraining.h"
 #include "fuzzy_visual_servo/ros/bag_io.h"
+#include "fuzzy_visual_servo/ros/calibration_bag.h"
 #include "test_retrain_support.h"
 #include "../support/run_command.h"
 
@@ -298,6 +300,50 @@ TEST_F(RetrainBagTest, BagWithoutTheNeededTopicIsRefusedNamingIt)
                         " messages)" });
   expectReadFails({ states_only }, { states_only, "no messages on topic reference_trajectories" }, false, true);
   expectReadFails({ states_only, states_only }, { "in any of the bags", "reference_trajectories" }, false, true);
+}
+
+/// A recording of identification moves (retrain --identify) that cannot give the moves as they
+/// were driven is refused, naming the bag, the topic and the stamp: an image lost from a move, a
+/// command without its image, images not one period apart; and a bag without moves.
+TEST_F(RetrainBagTest, IdentificationMovesThatAreNotWholeAreRefusedNamingTheBagAndTheStamp)
+{
+  const auto write = [&](const std::string& name, const std::vector<std::uint32_t>& samples,
+                         const std::vector<double>& times) {
+    const std::string path = (dir / name).string();
+    bag_io::BagWriter writer(path);
+    for (std::size_t k = 0; k < samples.size(); ++k)
+    {
+      IdentificationCommand c;
+      c.header.stamp = ros::Time(times[k]);
+      c.sample = samples[k];
+      c.command = 0.001;
+      writer.write("/identification_command", c.header.stamp, c);
+    }
+    writer.close();
+    return path;
+  };
+  const auto expectRefused = [](const std::string& path, const std::vector<std::string>& parts) {
+    try
+    {
+      readIdentificationBag(path, features::QuadDetectorConfig());
+      FAIL() << path << " accepted";
+    }
+    catch (const std::runtime_error& e)
+    {
+      expectContains(e.what(), parts);
+    }
+  };
+  const std::string lost = write("lost.bag", { 0, 2 }, { 1.0, 1.32 });
+  expectRefused(lost, { lost, "identification_command at t = 1.320000 s", "sample 2 where sample 1 was due" });
+  const std::string blind = write("blind.bag", { 0, 1 }, { 1.0, 1.16 });
+  expectRefused(blind, { blind, "identification_command at t = 1.000000 s", "no image of that stamp on sweep/image_raw" });
+  EXPECT_TRUE(holdsIdentificationMoves(blind));
+  EXPECT_FALSE(holdsIdentificationMoves(bag));
+  expectRefused(bag, { bag, "no identification_command message" });
+  // The tool learns nothing with --identify: learning options are usage errors.
+  const CommandResult r = retrain("--identify --bag " + blind + " --trajectories x.yaml --out " + out + " --eta 1e-6");
+  EXPECT_EQ(r.status, 2) << r.output;
+  expectContains(r.output, { "--eta does not apply to --identify" });
 }
 
 TEST_F(RetrainBagTest, WrongMessageTypeOnATopicIsRefused)

@@ -2,10 +2,12 @@
 #define FUZZY_VISUAL_SERVO_ROS_CALIBRATION_BAG_H
 
 #include <string>
+#include <vector>
 
 #include "fuzzy_visual_servo/common/camera_intrinsics.h"
 #include "fuzzy_visual_servo/estimation/sweep_views.h"
 #include "fuzzy_visual_servo/features/quad_detector.h"
+#include "fuzzy_visual_servo/learning/plant_identification.h"
 
 namespace fuzzy_visual_servo
 {
@@ -40,6 +42,41 @@ struct CalibrationRecording
 ///         cameras in one recording, no view at all.
 CalibrationRecording readCalibrationBag(const std::string& path, const features::QuadDetectorConfig& detector,
                                         const CalibrationBagTopics& topics = CalibrationBagTopics());
+
+/// The topics of the identification moves' recording (launch/record_sweep.launch, sweep_driver's
+/// ~identification_moves).
+struct IdentificationBagTopics
+{
+  std::string image = "sweep/image_raw";
+  std::string camera_info = "sweep/camera_info";
+  std::string commands = "identification_command";  ///< fuzzy_visual_servo/IdentificationCommand
+  double object_side = 0.04;  ///< [m] the square's side, for the distance from its corners
+};
+
+/// The identification moves of a recording, as learning::identifyPlant() takes them: for each
+/// image of a move, the distance to the square measured from the image alone (its four corners,
+/// estimation::squarePoseFromCorners(), with the camera_info's intrinsics and lens as the
+/// FeatureExtractor reads them; nothing of TF or the simulator's truth) and the command
+/// answered to it.
+struct IdentificationRecording
+{
+  std::vector<learning::IdentificationRun> runs;
+  double visual_period = 0.0;  ///< [s] the median time between consecutive images of a move
+  std::size_t images = 0;      ///< images measured
+  std::size_t lost = 0;        ///< of them without the square (their distance is NaN)
+};
+
+/// Whether the bag holds identification moves (a message on topics.commands).
+/// @throws std::runtime_error naming the bag when it cannot be read
+bool holdsIdentificationMoves(const std::string& path,
+                              const IdentificationBagTopics& topics = IdentificationBagTopics());
+
+/// @throws std::runtime_error naming the bag, the topic and the stamp: no identification
+///         command, a command without its image or camera_info, a move whose samples are not
+///         numbered 0, 1, 2, ... or whose images are not evenly spaced (within 10 % of the median
+///         period), two cameras in one recording.
+IdentificationRecording readIdentificationBag(const std::string& path, const features::QuadDetectorConfig& detector,
+                                              const IdentificationBagTopics& topics = IdentificationBagTopics());
 
 }  // namespace fuzzy_visual_servo
 
