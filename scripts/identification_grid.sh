@@ -33,7 +33,8 @@ for period in 0.16 0.08 0.04; do
       printf 'extends: %s/config/scenario_paper.yaml\ntiming:\n  visual_period: %s\n  command_delay_samples: %s\nmotion:\n  lag_pole: %s\n  max_translation_per_sample: %s\n' \
         "$pkg" "$period" "$delay" "$pole" "$limit" > "$scenario"
       rm -f "$work/moves.bag" "$work/trajectories.yaml"
-      roslaunch -p "$port" fuzzy_visual_servo record_sweep.launch sweeps:=false scenario:="$scenario" \
+      # A launch that cannot finish (a nodelet that did not load) is stopped after 5 minutes.
+      timeout 300 roslaunch -p "$port" fuzzy_visual_servo record_sweep.launch sweeps:=false scenario:="$scenario" \
         sample_period:="$period" identification_samples:="$samples" bag:="$work/moves.bag" > "$work/launch.log" 2>&1 || true
       # The shipped library is recorded at 0.16 s: at another period retrain refuses to write it,
       # after it printed the identified plant, which is what is measured here.

@@ -5,10 +5,11 @@
 //
 // For every image (camera/image_raw + camera/camera_info) it answers one
 // geometry_msgs/TwistStamped on camera_twist (camera optical frame, stamped with the image, so that
-// a lockstep simulator advances): a proportional move toward the current view's camera pose,
-// measured in TF (world -> camera and world -> the square), with the robot's per-sample limits;
-// once the camera has been within the tolerances and commanded still for ~settle_images images,
-// the next ~*_frames images are republished on sweep/image_raw + sweep/camera_info, each with a
+// a lockstep simulator advances): a move toward the current view's camera pose, measured in TF
+// (world -> camera and world -> the square), in equal steps within the robot's per-sample limits,
+// then still until the camera has come to rest, then measured again (move and wait, whatever the
+// robot's delay and lag); once the camera is within the tolerances and has been at rest for
+// ~settle_images images, the next ~*_frames images are republished on sweep/image_raw + sweep/camera_info, each with a
 // fuzzy_visual_servo/SweepView on sweep_view. The views are estimation::sweepViews() and
 // placeView(): a camera held level (the SCARA) goes around the square for yaw and along its
 // normal for range; the pitch views turn the square through ~pitch_service
@@ -107,12 +108,12 @@ public:
     object_frame_ = pnh_.param<std::string>("object_frame", "object");
     object_pitch_ = pnh_.param("object_pitch", 0.0);
     period_ = pnh_.param("sample_period", 0.16);
-    gain_ = pnh_.param("gain", 0.4);
     max_step_ = pnh_.param("max_translation", 0.011);
     max_turn_ = pnh_.param("max_rotation", 0.0872664625997165);
     position_tolerance_ = pnh_.param("position_tolerance", 2e-5);
     heading_tolerance_ = pnh_.param("heading_tolerance", 5e-5);
     settle_images_ = pnh_.param("settle_images", 4);
+    wait_images_ = pnh_.param("wait_images", 6);
     end_launch_ = pnh_.param("end_launch", false);
 
     twist_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("camera_twist", 10);
@@ -156,15 +157,27 @@ private:
     const std_msgs::Header& header = image->header;
     const bool sweeping = next_ < views_.size();
     const bool identifying = !sweeping && move_ < identification_distances_.size();
-    if (!(sweeping || identifying) || (view_pub_.getNumSubscribers() == 0 && command_pub_.getNumSubscribers() == 0))
+    if (!(sweeping || identifying) || !recorderConnected())
     {
       answer(header, fvs::CameraIncrement());  // done, or no recorder yet: the robot stays
       return;
     }
     if (identifying && sample_ > 0)
     {
-      moveOn(*image, *info);  // under way: open loop, no placement
-      return;
+      const double gap = (header.stamp - last_stamp_).toSec();
+      if (std::abs(gap - period_) <= 0.1 * period_)
+      {
+        moveOn(*image, *info);  // under way: open loop, no placement
+        return;
+      }
+      // An image lost (or a camera slower than ~sample_period): the commands of the missed
+      // images are unknown to the recording, so the move ends here and starts again from rest;
+      // what was recorded of it is a shorter move of its own.
+      ROS_WARN("sweep_driver: identification move %zu: an image %.3f s after the last where %.3f s was due; the "
+               "move starts again from rest",
+               move_, gap, period_);
+      sample_ = 0;
+      ++run_;
     }
     const auto camera = pose(header.frame_id, header.stamp);
     if (!object_)
@@ -183,28 +196,51 @@ private:
       // The square turned for a pitch view, and back for the others (the simulator's service; a
       // level camera cannot pitch).
       turnSquare(where.object_pitch_offset);
-      still_ = 0;
+      rest_ = 0;
+    }
+    // Move and wait: the error measured at rest is driven in equal steps within the per-sample
+    // limits, then the robot is held still until it has come to rest (its pose changing by less
+    // than a quarter of the tolerances from image to image for ~settle_images images) and the
+    // error is measured again. A proportional loop rings, or never settles, on a robot with a few
+    // samples of command delay and a slow lag; this waits out whatever delay and lag it has.
+    const bool resting =
+        last_camera_ &&
+        (camera->translation() - last_camera_->translation()).norm() <= 0.25 * position_tolerance_ &&
+        std::abs(std::remainder(heading(*camera) - heading(*last_camera_), 2.0 * M_PI)) <= 0.25 * heading_tolerance_;
+    last_camera_ = camera;
+    if (steps_left_ > 0)
+    {
+      if (--steps_left_ == 0)
+        hold_ = wait_images_;
+      rest_ = 0;
+      answer(header, planned_step_);
+      return;
+    }
+    // A robot that has not started on its commands yet stands as still as one that is done.
+    if (hold_ > 0)
+      --hold_;
+    rest_ = resting && hold_ == 0 ? rest_ + 1 : 0;
+    if (rest_ < settle_images_)
+    {
+      answer(header, fvs::CameraIncrement());
+      return;
     }
     const Eigen::Vector3d error = camera->linear().transpose() * (where.camera_position - camera->translation());
     const double turn = std::remainder(where.camera_heading - heading(*camera), 2.0 * M_PI);
     if (error.norm() > position_tolerance_ || std::abs(turn) > heading_tolerance_)
     {
-      fvs::CameraIncrement step;
-      for (int i = 0; i < 3; ++i)
-        step.translation[i] = std::clamp(gain_ * error[i], -max_step_, max_step_);
-      step.rotation.y() = std::clamp(-gain_ * turn, -max_turn_, max_turn_);  // δX5 > 0 turns the heading down
-      still_ = 0;
-      answer(header, step);
-      return;
-    }
-    if (++still_ <= settle_images_)
-    {
-      answer(header, fvs::CameraIncrement());
+      const double steps = std::ceil(std::max(error.cwiseAbs().maxCoeff() / max_step_, std::abs(turn) / max_turn_));
+      planned_step_ = fvs::CameraIncrement();
+      planned_step_.translation = error / std::max(steps, 1.0);
+      planned_step_.rotation.y() = -turn / std::max(steps, 1.0);  // δX5 > 0 turns the heading down
+      steps_left_ = static_cast<int>(std::max(steps, 1.0)) - 1;
+      hold_ = steps_left_ == 0 ? wait_images_ : 0;
+      rest_ = 0;
+      answer(header, planned_step_);
       return;
     }
     if (identifying)
     {
-      still_ = 0;
       moveOn(*image, *info);  // at rest: the move's first image
       return;
     }
@@ -221,7 +257,6 @@ private:
     if (++frame_ >= frames)
     {
       frame_ = 0;
-      still_ = 0;
       ++next_;
       if (next_ == views_.size() && identification_distances_.empty())
         finish();
@@ -238,15 +273,17 @@ private:
     answer(image.header, step);
     fvs::IdentificationCommand record;
     record.header = image.header;
-    record.run = std::uint32_t(move_);
+    record.run = std::uint32_t(run_);
     record.sample = std::uint32_t(sample_);
     record.command = step.translation.z();
     sweep_pub_.publish(image, info);
     command_pub_.publish(record);
+    last_stamp_ = image.header.stamp;
     if (++sample_ < identification_samples_)
       return;
     sample_ = 0;
     ++move_;
+    ++run_;
     if (move_ == identification_distances_.size())
       finish();
   }
@@ -268,6 +305,13 @@ private:
                          place.request.pitch, place.response.message.c_str());
   }
 
+  /// Whether the recorder takes everything published: the images and the views or commands.
+  bool recorderConnected() const
+  {
+    return sweep_pub_.getNumSubscribers() > 0 && (views_.empty() || view_pub_.getNumSubscribers() > 0) &&
+           (identification_distances_.empty() || command_pub_.getNumSubscribers() > 0);
+  }
+
   void finish()
   {
     ROS_INFO("sweep_driver: all %zu views and %zu identification moves recorded", views_.size(),
@@ -278,7 +322,11 @@ private:
     done.data = true;
     done_pub_.publish(done);
     if (end_launch_)
+    {
+      // The recorder writes what it has received before the launch ends it.
+      ros::WallDuration(2.0).sleep();
       fvs::tools::endParentLaunch("sweep_driver");
+    }
   }
 
   ros::NodeHandle nh_, pnh_;
@@ -291,15 +339,22 @@ private:
   std::vector<est::SweepView> views_;
   std::size_t next_ = 0;
   std::vector<double> identification_distances_;  ///< [m] where each identification move starts
-  std::size_t move_ = 0;                          ///< the identification move under way
+  std::size_t move_ = 0;                          ///< the identification move under way (its distance)
+  std::size_t run_ = 0;                           ///< its number in the recording (a restarted move's is new)
+  ros::Time last_stamp_;                          ///< of the move's last image
   int sample_ = 0, identification_samples_ = 0;   ///< its image, and its images
   double identification_speed_ = 0.025, identification_drift_ = 0.00625;  ///< [m/s]
   std::mt19937 random_;                           ///< the moves' steps' signs
   double pitched_ = 0.0;  ///< the square's pitch offset now [rad]
-  int still_ = 0, frame_ = 0, angle_frames_ = 1, range_frames_ = 1, settle_images_ = 4;
+  int rest_ = 0, frame_ = 0, angle_frames_ = 1, range_frames_ = 1, settle_images_ = 4;
+  std::optional<Eigen::Isometry3d> last_camera_;  ///< the camera's pose at the last image placed from
+  fvs::CameraIncrement planned_step_;             ///< the step of the placement under way
+  int steps_left_ = 0;                            ///< its steps still to command
+  int hold_ = 0;  ///< images still to wait after a placement's last step before rest can be seen
+  int wait_images_ = 6;  ///< those images: longer than the robot's command delay [visual samples]
   std::optional<Eigen::Isometry3d> object_;  ///< the square's pose, read once at the start
   std::string pitch_service_, world_frame_, object_frame_;
-  double target_distance_ = 0.247, object_pitch_ = 0.0, period_ = 0.16, gain_ = 0.4, max_step_ = 0.011,
+  double target_distance_ = 0.247, object_pitch_ = 0.0, period_ = 0.16, max_step_ = 0.011,
          max_turn_ = 0.0873, position_tolerance_ = 2e-5, heading_tolerance_ = 5e-5;
   bool end_launch_ = false;
 };
