@@ -302,7 +302,7 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
       observed_ = Observed::Arrived;
       return status_;
     }
-    if (averagesAtRest() && !at_rest_.empty())
+    if (averaged)
     {
       // At rest, not arrived. Until the mean of the images at rest shows T or an angle beyond
       // the tolerance by more than its standard error, or is outside it and known to half a
