@@ -88,10 +88,13 @@ Lens::Lens(const CameraIntrinsics& raw, const LensDistortion& distortion, const 
 
 std::vector<Eigen::Vector2d> Lens::undistort(const std::vector<Eigen::Vector2d>& image) const
 {
-  // cv::undistortPoints' own fixed point (its cvUndistortPointsInternal, R the identity),
-  // written out: through OpenCV it costs about 14 ns per point and iteration, which made the
-  // detector's edge points 2.5 times the cost of the whole extraction (bench_features).
-  // LensUndistortion.IsOpenCvsUndistortPoints checks the two agree.
+  // The point of the normalised plane the model images at (xd, yd), by Newton's method on the
+  // model with its Jacobian: from the image point, 3-4 steps to 1e-14 where cv::undistortPoints'
+  // fixed point (each step shrinking the error by ~3 |k1| r^2, to 0.3 at the image's corners)
+  // needs all kUndistortIterations; written out, as OpenCV costs about 14 ns per point and
+  // iteration. The detector undistorts some 36 points a frame (bench_features).
+  // LensUndistortion.IsOpenCvsUndistortPoints checks it against OpenCV's, iterated to 1e-15.
+  const auto& [k1, k2, p1, p2, k3] = distortion_.coefficients;
   std::vector<Eigen::Vector2d> pixels;
   pixels.reserve(image.size());
   for (const Eigen::Vector2d& q : image)
@@ -100,14 +103,20 @@ std::vector<Eigen::Vector2d> Lens::undistort(const std::vector<Eigen::Vector2d>&
     double x = xd, y = yd;
     for (int i = 0; i < kUndistortIterations; ++i)
     {
-      // The model's terms at the estimate, solved for the point they image at (xd, yd).
       const ModelTerms t = termsAt(distortion_, x, y);
-      const double inverse_radial = 1.0 / t.radial;
-      const double next_x = (xd - t.tangential.x()) * inverse_radial, next_y = (yd - t.tangential.y()) * inverse_radial;
-      const bool settled = std::abs(next_x - x) + std::abs(next_y - y) < 1e-14;
-      x = next_x;
-      y = next_y;
-      if (settled)
+      const double r2 = x * x + y * y;
+      // d(radial)/d(r^2) * 2: the radial factor's derivative is this times (x, y).
+      const double slope = 2.0 * k1 + r2 * (4.0 * k2 + r2 * 6.0 * k3);
+      const double jxx = t.radial + slope * x * x + 2.0 * p1 * y + 6.0 * p2 * x;
+      const double jyy = t.radial + slope * y * y + 6.0 * p1 * y + 2.0 * p2 * x;
+      const double jxy = slope * x * y + 2.0 * p1 * x + 2.0 * p2 * y;  // both off-diagonal terms
+      const double ex = t.radial * x + t.tangential.x() - xd, ey = t.radial * y + t.tangential.y() - yd;
+      const double det = jxx * jyy - jxy * jxy;
+      // checkLensDistortion() keeps the model one to one over the image, so det > 0 there.
+      const double dx = (jyy * ex - jxy * ey) / det, dy = (jxx * ey - jxy * ex) / det;
+      x -= dx;
+      y -= dy;
+      if (std::abs(dx) + std::abs(dy) < 1e-14)
         break;
     }
     pixels.emplace_back(rectified_.cx + rectified_.fx * x, rectified_.cy + rectified_.fy * y);

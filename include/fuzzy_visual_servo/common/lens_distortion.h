@@ -47,14 +47,13 @@ public:
   /// @throws std::invalid_argument as checkIntrinsics() and checkLensDistortion(), "<what>: ...".
   Lens(const CameraIntrinsics& raw, const LensDistortion& distortion, const CameraIntrinsics& rectified,
        const std::string& what = "lens");
-  /// Most fixed-point iterations of the undistortion (OpenCV's default is 5; a point stops
-  /// earlier once a step is below 1e-14 of the normalised plane). Each shrinks the error by about
-  /// 3 |k1| r^2 + ..., under 0.3 for the lenses checkLensDistortion() accepts at the image's
-  /// corners: 20 leave less than 1e-10 of it.
+  /// Most Newton steps of the undistortion; a point stops once a step is below 1e-14 of the
+  /// normalised plane, after 3-4 for the lenses checkLensDistortion() accepts (the fixed point
+  /// cv::undistortPoints iterates shrinks the error by only 3 |k1| r^2 + ..., up to 0.3, a step).
   static constexpr int kUndistortIterations = 20;
   /// The pixels of the pinhole camera `rectified` at which it would image what the lens imaged
-  /// at `image` pixels: cv::undistortPoints' fixed point with K and D into P (R the identity),
-  /// kUndistortIterations times.
+  /// at `image` pixels: what cv::undistortPoints converges to with K and D into P (R the
+  /// identity), by Newton's method on the model.
   std::vector<Eigen::Vector2d> undistort(const std::vector<Eigen::Vector2d>& image) const;
   /// The image pixel at which the lens images what the pinhole shows at `rectified` (the
   /// forward model, LensDistortion::distort()): undistort()'s inverse.
