@@ -9,8 +9,8 @@
 // (world -> camera and world -> the square), in equal steps within the robot's per-sample limits,
 // then still until the camera has come to rest, then measured again (move and wait, whatever the
 // robot's delay and lag); once the camera is within the tolerances and has been at rest for
-// ~settle_images images, the next ~*_frames images are republished on sweep/image_raw + sweep/camera_info, each with a
-// fuzzy_visual_servo/SweepView on sweep_view. The views are estimation::sweepViews() and
+// ~settle_images images, the next ~*_frames images are republished on sweep/image_raw +
+// sweep/camera_info, each with a fuzzy_visual_servo/SweepView on sweep_view. The views are estimation::sweepViews() and
 // placeView(): a camera held level (the SCARA) goes around the square for yaw and along its
 // normal for range; the pitch views turn the square through ~pitch_service
 // (fuzzy_visual_servo/SetObjectMotion, ScaraSim's), and are left out without one. At the end it
