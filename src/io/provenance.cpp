@@ -78,16 +78,24 @@ Provenance readProvenance(const YamlField& field)
 void emitProvenance(YAML::Emitter& out, const Provenance& provenance)
 {
   out << YAML::BeginMap;
-  out << YAML::Key << "tool" << YAML::Value << provenance.tool;
+  out << YAML::Key << "tool" << YAML::Value;
+  emitText(out, provenance.tool);
   out << YAML::Key << "parameters" << YAML::Value;
   if (provenance.parameters.empty())
     out << YAML::Flow;
   out << YAML::BeginMap;
   for (const auto& parameter : provenance.parameters)
-    out << YAML::Key << parameter.first << YAML::Value << parameter.second;
+  {
+    out << YAML::Key;
+    emitText(out, parameter.first);
+    out << YAML::Value;
+    emitText(out, parameter.second);
+  }
   out << YAML::EndMap;
-  out << YAML::Key << "scenario" << YAML::Value << provenance.scenario;
-  out << YAML::Key << "date" << YAML::Value << provenance.date;
+  out << YAML::Key << "scenario" << YAML::Value;
+  emitText(out, provenance.scenario);
+  out << YAML::Key << "date" << YAML::Value;
+  emitText(out, provenance.date);
   out << YAML::EndMap;
 }
 

@@ -136,7 +136,8 @@ std::string formatRuleTable(const RuleTable& table)
   emitProvenance(out, table.provenance);
   out << YAML::Key << "input" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "name" << YAML::Value << table.input.name;
-  out << YAML::Key << "unit" << YAML::Value << table.input.unit;
+  out << YAML::Key << "unit" << YAML::Value;
+  emitText(out, table.input.unit);
   out << YAML::Key << "centres" << YAML::Value;
   emitDoubles(out, table.table.centres());
   out << YAML::EndMap;
@@ -144,7 +145,8 @@ std::string formatRuleTable(const RuleTable& table)
   // bracket no longer parses or lacks a field, so truncation is always detected.
   out << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "name" << YAML::Value << table.output.name;
-  out << YAML::Key << "unit" << YAML::Value << table.output.unit;
+  out << YAML::Key << "unit" << YAML::Value;
+  emitText(out, table.output.unit);
   out << YAML::Key << "values" << YAML::Value;
   emitDoubles(out, table.table.outputs());
   out << YAML::EndMap;

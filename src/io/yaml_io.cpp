@@ -396,6 +396,17 @@ std::string formatDouble(double value)
   return text;
 }
 
+void emitText(YAML::Emitter& out, const std::string& text)
+{
+  const bool control = std::any_of(text.begin(), text.end(), [](char c) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    return u < 0x20 || u == 0x7F;
+  });
+  if (control)
+    out << YAML::DoubleQuoted;
+  out << text;
+}
+
 void emitDouble(YAML::Emitter& out, double value)
 {
   out << formatDouble(value);

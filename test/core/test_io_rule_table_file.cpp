@@ -134,6 +134,24 @@ TEST_F(RuleTableFileTest, SavedTableLoadsBackBitForBit)
   EXPECT_EQ(loaded.provenance.parameters, table->provenance.parameters);
 }
 
+TEST_F(RuleTableFileTest, TextWithControlCharactersLoadsBackUnchanged)
+{
+  // Found by fuzz_rule_table: a tool name ending in carriage returns was written as a plain
+  // scalar, raw, and read back as "fuzz/seed". Every text field, with every kind of control
+  // character, a carriage return also before the next line.
+  RuleTable odd = *table;
+  odd.provenance.tool = "fuzz/seed\r\r\r";
+  odd.provenance.scenario = "a\tb\x7f\x01";
+  odd.provenance.date = "\r";
+  odd.provenance.parameters["ends\r"] = "x\r\n";
+  odd.provenance.parameters["nul"] = std::string("a\0b", 3);
+  odd.input.unit = "px\r";
+  odd.output.unit = "\x1b[0m";
+  const std::string file = path("odd.yaml");
+  saveRuleTable(odd, file);
+  EXPECT_EQ(loadRuleTable(file), odd);
+}
+
 TEST_F(RuleTableFileTest, SameTableGivesByteIdenticalFiles)
 {
   saveRuleTable(*table, path("a.yaml"));

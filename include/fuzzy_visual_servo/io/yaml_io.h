@@ -104,6 +104,11 @@ std::string formatDouble(double value);
 
 /// Emits value as a plain scalar at full precision.
 void emitDouble(YAML::Emitter& out, double value);
+
+/// Emits text so that it reads back unchanged: double-quoted, its control characters escaped,
+/// when it holds any (yaml-cpp writes a carriage return into a plain scalar as it is, where a
+/// reader takes it for a line break), else as yaml-cpp chooses.
+void emitText(YAML::Emitter& out, const std::string& text);
 /// Emits values as a flow sequence [a, b, ...] at full precision.
 void emitDoubles(YAML::Emitter& out, const std::vector<double>& values);
 
