@@ -2,43 +2,34 @@
 // from the simulated SCARA's sweep, driven by camera_twist and recorded with its images and TF,
 // are the simulator's own calibration within 1 % (issue 24's goal): every output value within
 // 1 % of the simulator's, every rule centre within 1 % of the span of the centres.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
-#include <std_msgs/Bool.h>
 
 #include "fuzzy_visual_servo/io/rule_table_file.h"
-#include "fuzzy_visual_servo/ros/spin_until.h"
 #include "../support/run_command.h"
+#include "recorded_sweep_test.h"
 
 namespace fs = std::filesystem;
 namespace fvs = fuzzy_visual_servo;
 
-TEST(CalibrationSweep, TablesFromTheRecordedSweepAreTheSimulatorsWithinOnePercent)
+class CalibrationSweep : public fvs::test_support::RecordedSweepTest
 {
-  ros::NodeHandle nh, pnh("~");
-  const std::string bag = pnh.param<std::string>("bag", "");
-  const std::string sweep = pnh.param<std::string>("sweep_options", "");
-  bool done = false;
-  const ros::Subscriber sub =
-      nh.subscribe<std_msgs::Bool>("sweep_done", 1, [&](const std_msgs::Bool::ConstPtr& m) { done = m->data; });
-  ASSERT_TRUE(fvs::spinUntil([&] { return done; }, 240.0)) << "sweep_driver did not finish the sweeps";
-  // The recorder closes the bag when it is shut down, as on Ctrl-C.
-  ASSERT_EQ(std::system("rosnode kill /record_sweep > /dev/null 2>&1"), 0);
-  for (int i = 0; i < 300 && !(fs::exists(bag) && !fs::exists(bag + ".active")); ++i)
-    ros::WallDuration(0.1).sleep();
-  ASSERT_TRUE(fs::exists(bag)) << bag << " was not closed";
+protected:
+  CalibrationSweep() : RecordedSweepTest("fvs_calibration_sweep") {}
+};
 
-  std::string pattern = (fs::temp_directory_path() / "fvs_calibration_sweep_XXXXXX").string();
-  ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
-  const fs::path dir = pattern;
+TEST_F(CalibrationSweep, TablesFromTheRecordedSweepAreTheSimulatorsWithinOnePercent)
+{
+  const std::string sweep = pnh.param<std::string>("sweep_options", "");
+  awaitClosedBag("sweeps");
+  if (HasFatalFailure())
+    return;
+  const fs::path dir = directory;
   fs::create_directories(dir / "bag");
   fs::create_directories(dir / "simulator");
   const std::string tool = std::string(CALIBRATE_TOOL) + " --date 2026-01-01 " + sweep + " --out-dir ";
@@ -74,8 +65,6 @@ TEST(CalibrationSweep, TablesFromTheRecordedSweepAreTheSimulatorsWithinOnePercen
     // The camera the tables are for is the recording's.
     EXPECT_EQ(recorded.provenance.parameters.at("camera_fy"), simulated.provenance.parameters.at("camera_fy"));
   }
-  fs::remove_all(dir);
-  fs::remove(bag);
 }
 
 int main(int argc, char** argv)

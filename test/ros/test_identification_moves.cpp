@@ -3,43 +3,34 @@
 // delay and a 3 1/s lag, recorded with their images, give that plant from the images alone: the
 // delay exact and the lag pole within 10 % (issue 22's identification goal), written into a copy
 // of the trajectory library with everything else of it kept.
-#include <unistd.h>
-
-#include <cmath>
-#include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
-#include <std_msgs/Bool.h>
 
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
-#include "fuzzy_visual_servo/ros/spin_until.h"
 #include "../support/run_command.h"
+#include "recorded_sweep_test.h"
 
 namespace fs = std::filesystem;
 namespace fvs = fuzzy_visual_servo;
 
-TEST(IdentificationMoves, RetrainIdentifiesTheRecordedPlantFromItsImages)
+class IdentificationMoves : public fvs::test_support::RecordedSweepTest
 {
-  ros::NodeHandle nh, pnh("~");
-  const std::string bag = pnh.param<std::string>("bag", "");
+protected:
+  IdentificationMoves() : RecordedSweepTest("fvs_identification") {}
+};
+
+TEST_F(IdentificationMoves, RetrainIdentifiesTheRecordedPlantFromItsImages)
+{
   const std::string trajectories = pnh.param<std::string>("trajectories", "");
   const std::string other_bag = pnh.param<std::string>("other_bag", "");
-  bool done = false;
-  const ros::Subscriber sub =
-      nh.subscribe<std_msgs::Bool>("sweep_done", 1, [&](const std_msgs::Bool::ConstPtr& m) { done = m->data; });
-  ASSERT_TRUE(fvs::spinUntil([&] { return done; }, 240.0)) << "sweep_driver did not finish the identification moves";
-  // The recorder closes the bag when it is shut down, as on Ctrl-C.
-  ASSERT_EQ(std::system("rosnode kill /record_sweep > /dev/null 2>&1"), 0);
-  for (int i = 0; i < 300 && !(fs::exists(bag) && !fs::exists(bag + ".active")); ++i)
-    ros::WallDuration(0.1).sleep();
-  ASSERT_TRUE(fs::exists(bag)) << bag << " was not closed";
-
-  std::string pattern = (fs::temp_directory_path() / "fvs_identification_XXXXXX").string();
-  ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
-  const fs::path dir = pattern;
+  awaitClosedBag("identification moves");
+  if (HasFatalFailure())
+    return;
+  const fs::path dir = directory;
   const std::string out = (dir / "trajectories.yaml").string();
   const std::string tool = std::string(RETRAIN_TOOL) + " --identify --date 2026-01-01 --trajectories " + trajectories;
   const auto identified = fvs::test_support::runCommand(tool + " --bag " + bag + " --out " + out);
@@ -68,8 +59,6 @@ TEST(IdentificationMoves, RetrainIdentifiesTheRecordedPlantFromItsImages)
   EXPECT_NE(refused.output.find(other_bag + ": no identification_command message"), std::string::npos)
       << refused.output;
   EXPECT_FALSE(fs::exists(refused_out));
-  fs::remove_all(dir);
-  fs::remove(bag);
 }
 
 int main(int argc, char** argv)
