@@ -67,6 +67,15 @@ void RestViews::add(const estimation::FuzzyEstimate& estimate, const Eigen::Vect
     views_.pop_front();
 }
 
+void RestViews::moveFrame(const Eigen::Isometry3d& to_new)
+{
+  for (View& v : views_)
+  {
+    v.estimate = estimation::estimateOfPose(to_new * estimation::objectPoseInCamera(v.estimate), v.estimate);
+    v.target = to_new * v.target;
+  }
+}
+
 estimation::FuzzyEstimate RestViews::meanEstimate() const
 {
   if (views_.empty())

@@ -117,6 +117,9 @@ void ServoController::begin(bool trial)
   target_motion_.setZero();
   since_arrival_.clear();
   at_rest_.clear();
+  carrying_rest_views_ = false;
+  rest_views_since_correction_ = 0;
+  since_rest_view_.setIdentity();
   status_.delta_f3 = 0.0;
   status_.bracket = networks_.bracket(0.0);
   enter(ServoPhase::AToD);
@@ -193,6 +196,11 @@ bool ServoController::averagesAtRest() const
   return predicts() && parameters_.average_at_rest && !trial_ && !parameters_.track;
 }
 
+bool ServoController::carriesRestViews() const
+{
+  return averagesAtRest() && parameters_.carry_rest_views && !parameters_.pitch_and_roll_actuated;
+}
+
 bool ServoController::needsTrialStep() const
 {
   return observed_ == Observed::Moving && trial_ && status_.phase == ServoPhase::DToT;
@@ -223,18 +231,30 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
   }
   // The images at rest near T, for the arrival and the corrections there: an arrived servo's
   // here, before they are checked against it; a servo in D->T's (or from D on) below.
-  bool collected = false;
+  bool collected = false, added_at_rest = false;
   const auto collectAtRest = [&] {
     if (collected || !seen || !averagesAtRest())
       return;
     collected = true;
     // They begin within kRestRadius tolerances of T, and go on while the camera stays at rest,
     // whatever one image says.
-    if (modelAtRest() && (!at_rest_.empty() ||
-                          geometry_.distance_to_target_now < kRestRadius * parameters_.position_tolerance))
+    const double radius = kRestRadius * parameters_.position_tolerance;
+    if (modelAtRest() && (!at_rest_.empty() || geometry_.distance_to_target_now < radius))
+    {
+      // Views kept through a correction are moved into the frame it ended in.
+      if (!at_rest_.empty() && since_rest_view_.matrix() != Eigen::Matrix4d::Identity())
+        at_rest_.moveFrame(since_rest_view_);
       at_rest_.add(e, geometry_.target_now);
-    else
+      since_rest_view_.setIdentity();
+      ++rest_views_since_correction_;
+      added_at_rest = true;
+    }
+    else if (!(carrying_rest_views_ && !at_rest_.empty() && since_rest_view_.translation().norm() < radius))
+    {
       at_rest_.clear();
+      carrying_rest_views_ = false;
+      rest_views_since_correction_ = 0;
+    }
   };
   if (status_.phase == ServoPhase::Arrived)
     collectAtRest();
@@ -288,7 +308,8 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
     const bool settled = predicts() ? modelAtRest() : was_within;
     // Near T at rest, on the images at rest: two at least (one says nothing of its noise), their
     // mean within the tolerances by its standard error.
-    const bool averaged = averagesAtRest() && !at_rest_.empty();
+    // (Views kept through a correction under way do not decide until it has run out.)
+    const bool averaged = added_at_rest;
     const bool at_target = averaged ? at_rest_.size() >= kRestViewsToCorrect &&
                                           withinTolerances(at_rest_.bound(at_rest_.standardErrorsFor84Percent()), 1.0)
                                     : settled && withinTolerances(e, distance);
@@ -310,7 +331,7 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
       // image. Then correct toward the mean.
       const double k = at_rest_.standardErrorsFor84Percent();
       const bool known = withinTolerances(at_rest_.errors(k), 0.5) && !withinTolerances(at_rest_.bound(0.0), 1.0);
-      const bool tells = at_rest_.size() >= kRestViewsMax ||
+      const bool tells = rest_views_since_correction_ >= kRestViewsMax ||
                          (at_rest_.size() >= kRestViewsToCorrect &&
                           (known || !withinTolerances(at_rest_.bound(-k), 1.0)));
       if (!tells)
@@ -321,7 +342,10 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
       const estimation::FuzzyEstimate mean = at_rest_.meanEstimate();
       geometry_ = predictedGeometry(mean, image_age);
       status_.f3_equivalent = equivalentArea(mean, geometry_.network_distance);
-      at_rest_.clear();
+      carrying_rest_views_ = carriesRestViews();
+      if (!carrying_rest_views_)
+        at_rest_.clear();
+      rest_views_since_correction_ = 0;
       estimate_ = mean;
       from_rest_mean_ = true;
       observed_ = Observed::Moving;

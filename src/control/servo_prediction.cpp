@@ -69,7 +69,13 @@ void ServoController::advanceModel()
   // previous sample's frame to this one, then the commands that start at this sample:
   StartedMotion m = history_.back();
   double turn = 0.0;
-  runOneSample(m, keepPerSample(), &turn);
+  const Eigen::Vector3d executed = runOneSample(m, keepPerSample(), &turn);
+  // A point's coordinates after the sample: detail::turned(x - executed, turn).
+  const Eigen::AngleAxisd turn_back(-turn, Eigen::Vector3d::UnitY());
+  Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+  step.linear() = turn_back.toRotationMatrix();
+  step.translation() = -(turn_back * executed);
+  since_rest_view_ = step * since_rest_view_;
   ++sample_;
   for (const IssuedCommand& c : issued_)
     if (c.start == sample_)

@@ -64,6 +64,27 @@ Eigen::Isometry3d objectPoseInCamera(const FuzzyEstimate& e)
   return pose;
 }
 
+FuzzyEstimate estimateOfPose(const Eigen::Isometry3d& pose, const FuzzyEstimate& like)
+{
+  const Eigen::Vector3d p = pose.translation();
+  if (!(p.z() > 0.0))
+    throw std::invalid_argument("estimateOfPose: the square is not in front of the camera (depth " +
+                                std::to_string(p.z()) + " m)");
+  FuzzyEstimate e = like;
+  e.z = p.z();
+  e.g_beta = std::atan(p.x() / p.z());
+  e.g_alpha = std::atan(p.y() / p.z());
+  // R = Ry(-beta) Rx(alpha) Rz(gamma): its third column is (sin(-beta) cos(alpha), -sin(alpha),
+  // cos(-beta) cos(alpha)) and its second row cos(alpha) (sin(gamma), cos(gamma), .).
+  const Eigen::Matrix3d r = pose.linear();
+  e.alpha = std::atan2(-r(1, 2), std::hypot(r(0, 2), r(2, 2)));
+  e.beta = -std::atan2(r(0, 2), r(2, 2));
+  e.gamma = std::atan2(r(1, 0), r(1, 1));
+  if (like.z > 0.0)
+    e.f3_hat = like.f3_hat * (like.z / e.z) * (like.z / e.z);
+  return e;
+}
+
 double foreshortening(double alpha, double beta, double g_alpha, double g_beta)
 {
   // The image area of a small planar patch at P with normal n is f^2 A |n . P| / Z^3. With

@@ -418,6 +418,49 @@ TEST_F(FaultedServoTest, AMotionBlurOfA20msExposureStillArrivesFromA1ToA4)
     expectArrivedWithinLimits(servo(a, "seed=1"), "from " + experiments::describePose(a, 0.0));
 }
 
+// Issue 23: image noise of sigma = 6 grey levels scatters one image's estimate of T by about
+// 0.6 mm across the line of sight (the relative yaw from F4 by 2.4 mrad), twice the 0.3 mm
+// tolerance. From four seeded starts of `experiment benchmark --fault noise=6` (seed 1) the
+// servo arrives within 0.5 mm, keeping its images at rest through each correction toward their
+// mean (ServoParameters::carry_rest_views). The ablation, which starts the mean again after
+// each correction, corrects back and forth about T: at least two of the four do not arrive
+// within the 300 samples.
+TEST_F(FaultedServoTest, WithSigma6NoiseTheImagesAtRestKeptThroughCorrectionsArriveAndTheAblationDoesNot)
+{
+  const sim::CameraPose starts[] = {
+    { Eigen::Vector3d(0.14605353822948525, 0.5043267347986793, 0.12343085832285661), -0.1301154798233111 },
+    { Eigen::Vector3d(0.18414095817091883, 0.4648789224750639, 0.1308128056094552), 0.12958878524747314 },
+    { Eigen::Vector3d(0.17024609044862477, 0.641605110335343, 0.10667937326506892), 0.04195494205109268 },
+    { Eigen::Vector3d(0.1848301199737759, 0.5465318488070806, 0.08640937800870066), -0.09701815032839184 },
+  };
+  std::size_t ablation_arrivals = 0;
+  for (const bool carry : { true, false })
+    for (const sim::CameraPose& start : starts)
+    {
+      const std::string what = "from " + experiments::describePose(start) + (carry ? "" : ", the ablation");
+      sim::RenderSettings render = rig->simulator().renderer().settings();
+      rig->setFaults(sim::parseFaultSpec("noise=6", &render));
+      ASSERT_EQ(render.noise_sigma, 6.0);
+      rig->simulator().renderer().setSettings(render);
+      control::ServoParameters p = parameters();
+      p.carry_rest_views = carry;
+      experiments::ServoRunner runner(*rig, *networks, *library, p);
+      experiments::ServoRunOptions options;
+      options.library = &*library;
+      const experiments::ServoRun run = experiments::runServo(runner, start, options);
+      if (carry)
+      {
+        expectArrivedWithinLimits(run, what);
+      }
+      else
+      {
+        ablation_arrivals += run.metrics.arrived ? 1 : 0;
+        EXPECT_TRUE(!run.metrics.arrived || run.metrics.final_error <= kFinalErrorGoal) << what << ": a false arrival";
+      }
+    }
+  EXPECT_LE(ablation_arrivals, 2u) << "the ablation arrived as often: the views kept do nothing";
+}
+
 TEST_F(FaultedServoTest, ThreeSamplesOfOcclusionInDToTStillArriveFromA1ToA4)
 {
   for (const std::string spec : { "occlude=3@D+1", "occlude=3@D+4" })

@@ -277,6 +277,71 @@ TEST(RestViews, TheMeanAndItsStandardErrorOfGeneratedViews)
   EXPECT_THROW(fvs::control::RestViews(3).meanEstimate(), std::logic_error);
 }
 
+TEST(RestViews, ViewsMovedIntoANewFrameDescribeTheSamePosesThere)
+{
+  // Generated estimates of a square in front of the camera and generated camera motions (a
+  // translation of up to 2 mm and a yaw of up to 5 mrad, the size of a correction near T, and a
+  // large one too): each moved view is the pose the unmoved one describes, seen from the moved
+  // camera; T moves with it; the scatter is a property of the views, not of the frame.
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (const double scale : { 1.0, 100.0 })
+    for (int trial = 0; trial < 20; ++trial)
+    {
+      SCOPED_TRACE("trial " + std::to_string(trial) + ", motion scale " + std::to_string(scale));
+      fvs::control::RestViews views(8);
+      std::vector<Eigen::Isometry3d> poses;
+      std::vector<Eigen::Vector3d> targets;
+      for (int i = 0; i < 5; ++i)
+      {
+        fvs::estimation::FuzzyEstimate e;
+        e.valid = true;
+        e.alpha = 0.3 * unit(random);
+        e.beta = 0.3 * unit(random);
+        e.gamma = 0.5 * unit(random);
+        e.z = 0.25 + 0.05 * unit(random);
+        e.g_alpha = 0.1 * unit(random);
+        e.g_beta = 0.1 * unit(random);
+        e.f3_hat = 15000.0;
+        poses.push_back(fvs::estimation::objectPoseInCamera(e));
+        targets.push_back(poses.back() * Eigen::Vector3d(0.0, 0.0, -0.247));
+        // The inverse: an estimate describes its own pose.
+        const fvs::estimation::FuzzyEstimate back = fvs::estimation::estimateOfPose(poses.back(), e);
+        EXPECT_NEAR(back.alpha, e.alpha, 1e-12);
+        EXPECT_NEAR(back.beta, e.beta, 1e-12);
+        EXPECT_NEAR(back.gamma, e.gamma, 1e-12);
+        EXPECT_NEAR(back.z, e.z, 1e-15);
+        EXPECT_NEAR(back.g_alpha, e.g_alpha, 1e-12);
+        EXPECT_NEAR(back.g_beta, e.g_beta, 1e-12);
+        EXPECT_NEAR(back.f3_hat, e.f3_hat, 1e-9);
+        views.add(e, targets.back());
+      }
+      const fvs::control::RestViews::Bound scatter = views.errors(1.0);
+      Eigen::Isometry3d to_new = Eigen::Isometry3d::Identity();
+      to_new.linear() = Eigen::AngleAxisd(scale * 0.005 * unit(random), Eigen::Vector3d::UnitY()).toRotationMatrix();
+      to_new.translation() = scale * 0.002 * Eigen::Vector3d(unit(random), unit(random), unit(random));
+      const double depth_before = views.meanEstimate().z;
+      views.moveFrame(to_new);
+      Eigen::Vector3d mean_target = Eigen::Vector3d::Zero();
+      for (std::size_t i = 0; i < poses.size(); ++i)
+        mean_target += to_new * targets[i] / double(poses.size());
+      EXPECT_LT((views.meanTarget() - mean_target).norm(), 1e-14);
+      double mean_depth = 0.0;
+      for (const Eigen::Isometry3d& pose : poses)
+        mean_depth += (to_new * pose).translation().z() / double(poses.size());
+      EXPECT_NEAR(views.meanEstimate().z, mean_depth, 1e-14);
+      EXPECT_GT(std::abs(views.meanEstimate().z - depth_before), 0.0) << "the move changed no depth";
+      // sqrt(trace of T's covariance / n): the same after a rotation and a translation
+      EXPECT_NEAR(views.errors(1.0).distance, scatter.distance, 1e-12 * scatter.distance)
+          << "a move changed the scatter of T";
+    }
+  fvs::estimation::FuzzyEstimate e;
+  e.z = 0.25;
+  Eigen::Isometry3d behind = fvs::estimation::objectPoseInCamera(e);
+  behind.translation().z() = -0.1;
+  EXPECT_THROW(fvs::estimation::estimateOfPose(behind, e), std::invalid_argument);
+}
+
 TEST_F(ControlTest, AtRestNearTTheServoDecidesOnTheMeanOfItsImagesAtRest)
 {
   // The camera at rest 0.55 mm short of T, images with seeded noise of 0.3 mm (about what

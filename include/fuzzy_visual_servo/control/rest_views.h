@@ -5,6 +5,7 @@
 #include <deque>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "fuzzy_visual_servo/estimation/fuzzy_estimate.h"
 
@@ -42,6 +43,11 @@ public:
   /// Adds a view; the oldest goes once there are `capacity`.
   void add(const estimation::FuzzyEstimate& estimate, const Eigen::Vector3d& target);
   void clear() { views_.clear(); }
+  /// Expresses every view in another camera frame: `to_new` maps a point's coordinates in the
+  /// views' frame to the new one (the camera's motion since, taken back). Each estimate becomes
+  /// the one of its square's pose in the new frame (estimation::estimateOfPose) and T moves
+  /// with it, so that views taken before a known motion average with the views after it.
+  void moveFrame(const Eigen::Isometry3d& to_new);
   std::size_t size() const { return views_.size(); }
   bool empty() const { return views_.empty(); }
 

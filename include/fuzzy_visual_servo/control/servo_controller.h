@@ -114,6 +114,14 @@ struct ServoParameters
   /// noise"). Off only for its ablation: an image's noise then decides, and with sigma = 6 grey
   /// levels the servo reported ARRIVED 0.53 mm from T; not a ROS parameter.
   bool average_at_rest = true;
+  /// With average_at_rest, a correction toward the mean of the images at rest keeps them: once
+  /// the model says it has run out, they are moved into the camera's new frame by the motion the
+  /// model executed (RestViews::moveFrame) and averaged with the images after it, so that each
+  /// correction starts from a better mean than the last instead of from one image again (docs/
+  /// paper_notes.md, "Arriving through image noise"). Not where pitch and roll are actuated (the
+  /// model's frame change is the SCARA's: a translation and a yaw). Off only for its ablation;
+  /// not a ROS parameter.
+  bool carry_rest_views = true;
   /// The predictive law's model of the pitch and roll still under way, where they are actuated
   /// (docs/paper_notes.md, Eq. 23). Off only for its ablation: the model then takes them as
   /// executed at once, as it did before the free camera (the pitch rang and ended 0.85-0.93 deg
@@ -142,10 +150,14 @@ constexpr double kArrivalContradiction = 1.5;
 constexpr double kRestRadius = 10.0;
 /// The images at rest the mean takes at least before the servo arrives on it or corrects
 /// toward it (two: one image says nothing of its noise), before it takes back an arrival (so
-/// that one image off among few does not), and at most (then it corrects toward their mean).
+/// that one image off among few does not), and at most since its last correction (then it
+/// corrects toward their mean).
 constexpr std::size_t kRestViewsToCorrect = 2;
 constexpr std::size_t kRestViewsToContradict = 5;
 constexpr std::size_t kRestViewsMax = 32;
+/// The images at rest the mean keeps at most, through the corrections toward it
+/// (ServoParameters::carry_rest_views): the oldest goes beyond.
+constexpr std::size_t kRestViewsCapacity = 256;
 
 /// What the controller knows after a sample, for ServoState and the experiments.
 struct ServoStatus
@@ -396,6 +408,8 @@ private:
   bool modelAtRest() const;
   /// Whether the predictive law decides on the images at rest (average_at_rest).
   bool averagesAtRest() const;
+  /// ... and keeps them through a correction toward their mean (carry_rest_views).
+  bool carriesRestViews() const;
   /// The bound of the images at rest within `scale` times the arrival tolerances.
   bool withinTolerances(const RestViews::Bound& b, double scale) const;
   /// The estimate within `scale` times the arrival tolerances (distance, yaw and gaze; pitch
@@ -440,8 +454,14 @@ private:
   std::optional<double> previous_distance_;  ///< estimated distance to T at the last image seen [m]
   std::size_t samples_since_previous_ = 1;   ///< visual samples from that image to the next one
   RestViews since_arrival_{ kArrivalWindow };  ///< the last kArrivalWindow images since ARRIVED
-  RestViews at_rest_{ kRestViewsMax };         ///< the images at rest in D->T (average_at_rest)
+  RestViews at_rest_{ kRestViewsCapacity };    ///< the images at rest in D->T (average_at_rest)
   bool from_rest_mean_ = false;  ///< the command of act() corrects toward the mean of at_rest_
+  /// at_rest_ is kept through the correction toward its mean that is under way (carry_rest_views)
+  bool carrying_rest_views_ = false;
+  std::size_t rest_views_since_correction_ = 0;  ///< views added to at_rest_ since it last corrected
+  /// The model's camera motion since the last view of at_rest_, as the map of a point's
+  /// coordinates in that view's frame to the present one.
+  Eigen::Isometry3d since_rest_view_ = Eigen::Isometry3d::Identity();
   std::vector<double> class_steps_;  ///< per class, the closing distance per sample it passed D with [m]
   /// Per class, the networks run on their own plant along the L path from D (the predictive
   /// law): the distance to T at each image [m] (decreasing) and the motion along the path then

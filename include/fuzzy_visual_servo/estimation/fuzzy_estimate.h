@@ -30,6 +30,13 @@ struct FuzzyEstimate
 /// simulator and the calibration use: x right, y down, z into the face.
 Eigen::Isometry3d objectPoseInCamera(const FuzzyEstimate& estimate);
 
+/// The inverse of objectPoseInCamera(): the estimate that describes `pose` (a square in front of
+/// the camera, pose.translation().z() > 0; relative pitch within +-pi/2). `like`'s f3_hat is
+/// scaled to the new depth as a pinhole's area is (by (like.z / z)^2); validity and reason are
+/// `like`'s. objectPoseInCamera(estimateOfPose(objectPoseInCamera(e), e)) is the pose of e.
+/// @throws std::invalid_argument for a square not in front of the camera
+FuzzyEstimate estimateOfPose(const Eigen::Isometry3d& pose, const FuzzyEstimate& like);
+
 }  // namespace estimation
 }  // namespace fuzzy_visual_servo
 
