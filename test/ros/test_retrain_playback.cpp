@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <ros/master.h>
 #include <ros/ros.h>
 #include <rosbag/bag.h>
 #include <rosbag/query.h>
@@ -81,6 +82,22 @@ protected:
     return fvs::spinUntil(done, seconds, 0.005);
   }
 
+  /// Whether the master lists `node` among the subscribers of `topic`.
+  static bool subscribes(const std::string& node, const std::string& topic)
+  {
+    XmlRpc::XmlRpcValue args, result, payload;
+    args[0] = ros::this_node::getName();
+    if (!ros::master::execute("getSystemState", args, result, payload, true))
+      return false;
+    XmlRpc::XmlRpcValue& subscribers = payload[1];
+    for (int i = 0; i < subscribers.size(); ++i)
+      if (std::string(subscribers[i][0]) == topic)
+        for (int j = 0; j < subscribers[i][1].size(); ++j)
+          if (std::string(subscribers[i][1][j]) == node)
+            return true;
+    return false;
+  }
+
   /// Starts the controller, then the paused player, and waits for the answer to the last image.
   void play()
   {
@@ -90,6 +107,13 @@ protected:
       return estimate_sub_.getNumPublishers() > 0 && motion_sub_.getNumPublishers() > 0 &&
              state_sub_.getNumPublishers() > 0 && sample_sub_.getNumPublishers() > 0;
     }, 30.0));
+    // The nodelets (in /manager) subscribe the played features; the player connects to them
+    // only after the master has told it, so an image played before that is lost (seen once in
+    // a clean clone's first run: 25 estimates of 28). Registered, then a second for the
+    // connection.
+    ASSERT_TRUE(waitFor([&] { return subscribes("/manager", "/features"); }, 30.0))
+        << "the nodelets never subscribed /features";
+    ros::WallDuration(1.0).sleep();
     std_srvs::Trigger start;
     ASSERT_TRUE(ros::service::call(controller_ + "/start", start));
     ASSERT_TRUE(start.response.success) << start.response.message;
