@@ -117,7 +117,6 @@ void ServoController::begin(bool trial)
   target_motion_.setZero();
   since_arrival_.clear();
   at_rest_.clear();
-  carrying_rest_views_ = false;
   rest_views_since_correction_ = 0;
   since_rest_view_.setIdentity();
   status_.delta_f3 = 0.0;
@@ -201,6 +200,13 @@ bool ServoController::carriesRestViews() const
   return averagesAtRest() && parameters_.carry_rest_views && !parameters_.pitch_and_roll_actuated;
 }
 
+bool ServoController::keepsRestViewsThroughCorrection() const
+{
+  // Views, and none added since the last correction: only a correction that kept them leaves
+  // that (one that did not cleared them).
+  return carriesRestViews() && !at_rest_.empty() && rest_views_since_correction_ == 0;
+}
+
 bool ServoController::needsTrialStep() const
 {
   return observed_ == Observed::Moving && trial_ && status_.phase == ServoPhase::DToT;
@@ -249,10 +255,9 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
       ++rest_views_since_correction_;
       added_at_rest = true;
     }
-    else if (!(carrying_rest_views_ && !at_rest_.empty() && since_rest_view_.translation().norm() < radius))
+    else if (!(keepsRestViewsThroughCorrection() && since_rest_view_.translation().norm() < radius))
     {
       at_rest_.clear();
-      carrying_rest_views_ = false;
       rest_views_since_correction_ = 0;
     }
   };
@@ -342,8 +347,7 @@ const ServoStatus& ServoController::observe(const features::QuadFeatures& f, con
       const estimation::FuzzyEstimate mean = at_rest_.meanEstimate();
       geometry_ = predictedGeometry(mean, image_age);
       status_.f3_equivalent = equivalentArea(mean, geometry_.network_distance);
-      carrying_rest_views_ = carriesRestViews();
-      if (!carrying_rest_views_)
+      if (!carriesRestViews())
         at_rest_.clear();
       rest_views_since_correction_ = 0;
       estimate_ = mean;

@@ -410,6 +410,8 @@ private:
   bool averagesAtRest() const;
   /// ... and keeps them through a correction toward their mean (carry_rest_views).
   bool carriesRestViews() const;
+  /// ... and a correction toward their mean that kept them is under way.
+  bool keepsRestViewsThroughCorrection() const;
   /// The bound of the images at rest within `scale` times the arrival tolerances.
   bool withinTolerances(const RestViews::Bound& b, double scale) const;
   /// The estimate within `scale` times the arrival tolerances (distance, yaw and gaze; pitch
@@ -456,8 +458,6 @@ private:
   RestViews since_arrival_{ kArrivalWindow };  ///< the last kArrivalWindow images since ARRIVED
   RestViews at_rest_{ kRestViewsCapacity };    ///< the images at rest in D->T (average_at_rest)
   bool from_rest_mean_ = false;  ///< the command of act() corrects toward the mean of at_rest_
-  /// at_rest_ is kept through the correction toward its mean that is under way (carry_rest_views)
-  bool carrying_rest_views_ = false;
   std::size_t rest_views_since_correction_ = 0;  ///< views added to at_rest_ since it last corrected
   /// The model's camera motion since the last view of at_rest_, as the map of a point's
   /// coordinates in that view's frame to the present one.
