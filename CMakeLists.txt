@@ -36,6 +36,7 @@ add_message_files(FILES
   FeatureTrajectorySample.msg
   IdentificationCommand.msg
   ImageFeatures.msg
+  LinearMoveImage.msg
   PoseEstimate.msg
   ReferenceTrajectories.msg
   ReferenceTrajectory.msg
@@ -427,6 +428,11 @@ if(CATKIN_ENABLE_TESTING)
   fvs_rostest(test_identification_moves test/ros/identification_moves.test test/ros/test_identification_moves.cpp)
   target_compile_definitions(test_identification_moves PRIVATE RETRAIN_TOOL="$<TARGET_FILE:retrain>")
   add_dependencies(test_identification_moves retrain sweep_driver use_sim_time_guard)
+  # The desired trajectories and the networks from linear moves recorded on the robot (issue 24, item 3).
+  fvs_rostest(test_linear_moves test/ros/linear_moves.test test/ros/test_linear_moves.cpp)
+  target_compile_definitions(test_linear_moves PRIVATE RETRAIN_TOOL="$<TARGET_FILE:retrain>"
+                                                       EXPERIMENT_TOOL="$<TARGET_FILE:experiment>")
+  add_dependencies(test_linear_moves retrain experiment sweep_driver use_sim_time_guard)
   # /diagnostics of every nodelet, and a lost target in them (issue 24, item 4).
   fvs_rostest(test_diagnostics test/ros/diagnostics.test test/ros/test_diagnostics.cpp)
   # ... and the whole demo.launch inside a namespace (issue 24, item 5).

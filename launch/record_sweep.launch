@@ -12,10 +12,14 @@
        the identification moves: from rest on the square's normal at each identification distance,
        seeded steps along the line of sight, each image recorded with its command
        (IdentificationCommand on identification_command), for `retrain -\-identify`, which finds the
-       robot's command delay and lag from them. sweeps:=false records the moves alone.
+       robot's command delay and lag from them. Then (linear_move_starts not empty) the linear moves
+       of Sec. 5 from each start to T, each image recorded with the plan's clock
+       (LinearMoveImage on linear_move_image), for `retrain -\-linear-moves`, which makes the desired
+       trajectories F3^R from them. sweeps:=false records the moves alone.
          roslaunch fuzzy_visual_servo record_sweep.launch bag:=/tmp/sweep.bag
          calibrate -\-bag /tmp/sweep.bag -\-out-dir /tmp/tables
-         retrain -\-identify -\-bag /tmp/sweep.bag -\-trajectories config/rules/trajectories.yaml -\-out /tmp/trajectories.yaml -->
+         retrain -\-identify -\-bag /tmp/sweep.bag -\-trajectories config/rules/trajectories.yaml -\-out /tmp/trajectories.yaml
+         retrain -\-linear-moves -\-bag /tmp/sweep.bag -\-trajectories /tmp/trajectories.yaml -\-out /tmp/robot_trajectories.yaml -\-table config/rules/fmfnn.yaml -\-table-out /tmp/robot_fmfnn.yaml -->
   <arg name="bag" doc="output bag path; absolute, or relative to ROS_HOME (~/.ros)"/>
   <arg name="simulate" default="true" doc="true: the simulated SCARA (sim.launch, driven by camera_twist); false: your robot and camera"/>
   <arg name="scenario" default="$(find fuzzy_visual_servo)/config/scenario_paper.yaml" doc="the simulator's scenario (simulate:=true)"/>
@@ -33,6 +37,8 @@
   <arg name="sample_period" default="0.16" doc="[s] the robot's visual period: a twist is the increment over it"/>
   <arg name="identification_samples" default="40" doc="images per identification move (0: no moves)"/>
   <arg name="identification_distances" default="[0.37, 0.33]" doc="[m] camera to the square, along its normal, where each move starts at rest"/>
+  <arg name="linear_move_starts" default="[]" doc="[m] starts L_i [[x, y, z], ...] in the world frame of the linear moves to T for `retrain -\-linear-moves`, L_1 first (its move defines D); empty: none. The paper's L1..L4: [[0.130, 0.558, 0.108], [0.150, 0.558, 0.108], [0.170, 0.558, 0.108], [0.190, 0.558, 0.108]]"/>
+  <arg name="linear_move_acceleration" default="0.06" doc="[m/s^2] acceleration of the linear moves' trapezoidal speed profile (their top speed: the robot's per-sample limit over sample_period)"/>
   <arg name="end_launch" default="true" doc="the driver ends the launch when every view is recorded (the bag is then closed)"/>
   <arg name="ns" default="" doc="namespace to start everything of this file in, relative to the one it is started or included in (empty: that one), e.g. ns:=robot1"/>
 
@@ -62,8 +68,10 @@
       <param name="sample_period" value="$(arg sample_period)"/>
       <param name="identification_samples" value="$(arg identification_samples)"/>
       <rosparam param="identification_distances" subst_value="true">$(arg identification_distances)</rosparam>
+      <rosparam param="linear_move_starts" subst_value="true">$(arg linear_move_starts)</rosparam>
+      <param name="linear_move_acceleration" value="$(arg linear_move_acceleration)"/>
     </node>
     <node pkg="rosbag" type="record" name="record_sweep" output="screen"
-          args="-O $(arg bag) --lz4 sweep/image_raw sweep/camera_info sweep_view identification_command /tf /tf_static"/>
+          args="-O $(arg bag) --lz4 sweep/image_raw sweep/camera_info sweep_view identification_command linear_move_image /tf /tf_static"/>
   </group>
 </launch>

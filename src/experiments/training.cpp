@@ -54,40 +54,16 @@ std::vector<LinearMoveRecording> recordLinearMoves(ExperimentRig& rig, const std
     r.move = *rig.simulator().linearMove();
     recordings.push_back(std::move(r));
   }
-  if (recordings.empty())
-    return recordings;
-  // One D, as in §5: where the move from L_1 starts to decelerate, the image nearest that instant.
-  const LinearMoveRecording& first = recordings.front();
-  const double t_d = first.move.deceleration_start_time;
-  std::size_t d = 0;
-  for (std::size_t k = 1; k < first.time.size(); ++k)
-    if (std::abs(first.time[k] - t_d) <= std::abs(first.time[d] - t_d))
-      d = k;
-  // On a robot slower than its plan (a small lag pole) the camera is still far back when the plan
-  // decelerates, and a start close to T may lie past that D: D then moves on along L_1's images
-  // to the first one that every move reaches only after kImagesBeforeD images of its own.
-  const auto passedByAll = [&](double f3_at_d) {
-    return std::all_of(recordings.begin(), recordings.end(), [&](const LinearMoveRecording& r) {
-      const auto reached = std::find_if(r.f3.begin(), r.f3.end(), [&](double f3) { return f3 >= f3_at_d; });
-      return reached - r.f3.begin() >= static_cast<std::ptrdiff_t>(kImagesBeforeD);
-    });
-  };
-  while (d + 2 < first.f3.size() && !passedByAll(first.f3[d]))
-    ++d;
-  const double f3_at_d = first.f3[d];
-  for (LinearMoveRecording& r : recordings)
+  std::vector<learning::LinearMoveSeries> series;
+  for (const LinearMoveRecording& r : recordings)
+    series.push_back({ "linear move from " + describe(r.start), r.time, r.f3, r.distance_to_target,
+                       r.move.deceleration_start_time });
+  const std::vector<learning::CutLinearMove> cut = learning::cutDesiredTrajectories(series, period, kImagesBeforeD);
+  for (std::size_t i = 0; i < recordings.size(); ++i)
   {
-    try
-    {
-      r.trajectory = learning::DesiredTrajectory::fromLinearMovePassing(r.f3, r.distance_to_target, f3_at_d);
-    }
-    catch (const std::invalid_argument& e)
-    {
-      throw std::invalid_argument("linear move from " + describe(r.start) + " past the D of the move from " +
-                                  describe(first.start) + " (F3^D " + std::to_string(f3_at_d) + " px^2): " + e.what());
-    }
-    r.index_of_d = learning::findSampleReaching(r.f3, f3_at_d);
-    r.speed_at_d = (r.distance_to_target[r.index_of_d - 1] - r.distance_to_target[r.index_of_d]) / period;
+    recordings[i].trajectory = cut[i].trajectory;
+    recordings[i].index_of_d = cut[i].index_of_d;
+    recordings[i].speed_at_d = cut[i].speed_at_d;
   }
   return recordings;
 }

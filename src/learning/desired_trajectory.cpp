@@ -260,5 +260,54 @@ bool TrajectoryLibrary::operator==(const TrajectoryLibrary& other) const
   return sample_period_ == other.sample_period_ && trajectories_ == other.trajectories_;
 }
 
+std::vector<CutLinearMove> cutDesiredTrajectories(const std::vector<LinearMoveSeries>& moves, double sample_period,
+                                                  std::size_t images_before_d)
+{
+  if (!(sample_period > 0.0) || !std::isfinite(sample_period))
+    throw std::invalid_argument("cutDesiredTrajectories: sample_period: must be a finite period > 0 [s]");
+  for (const LinearMoveSeries& m : moves)
+    if (m.time.size() != m.f3.size() || m.distance_to_target.size() != m.f3.size() || m.f3.empty())
+      throw std::invalid_argument(m.name + ": " + std::to_string(m.time.size()) + " times, " +
+                                  std::to_string(m.f3.size()) + " areas and " +
+                                  std::to_string(m.distance_to_target.size()) +
+                                  " distances: one of each per image, and at least one image");
+  std::vector<CutLinearMove> cut;
+  if (moves.empty())
+    return cut;
+  // One D, as in §5: where the move from L_1 starts to decelerate, the image nearest that instant.
+  const LinearMoveSeries& first = moves.front();
+  const double t_d = first.deceleration_start_time;
+  std::size_t d = 0;
+  for (std::size_t k = 1; k < first.time.size(); ++k)
+    if (std::abs(first.time[k] - t_d) <= std::abs(first.time[d] - t_d))
+      d = k;
+  const auto passedByAll = [&](double f3_at_d) {
+    return std::all_of(moves.begin(), moves.end(), [&](const LinearMoveSeries& m) {
+      const auto reached = std::find_if(m.f3.begin(), m.f3.end(), [&](double f3) { return f3 >= f3_at_d; });
+      return reached - m.f3.begin() >= static_cast<std::ptrdiff_t>(images_before_d + m.images_before_motion);
+    });
+  };
+  while (d + 2 < first.f3.size() && !passedByAll(first.f3[d]))
+    ++d;
+  const double f3_at_d = first.f3[d];
+  for (const LinearMoveSeries& m : moves)
+  {
+    CutLinearMove c;
+    try
+    {
+      c.trajectory = DesiredTrajectory::fromLinearMovePassing(m.f3, m.distance_to_target, f3_at_d);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw std::invalid_argument(m.name + " past the D of the " + (&m == &first ? "same move" : first.name) +
+                                  " (F3^D " + std::to_string(f3_at_d) + " px^2): " + e.what());
+    }
+    c.index_of_d = findSampleReaching(m.f3, f3_at_d);
+    c.speed_at_d = (m.distance_to_target[c.index_of_d - 1] - m.distance_to_target[c.index_of_d]) / sample_period;
+    cut.push_back(std::move(c));
+  }
+  return cut;
+}
+
 }  // namespace learning
 }  // namespace fuzzy_visual_servo

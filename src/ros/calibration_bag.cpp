@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include <cv_bridge/cv_bridge.h>
@@ -15,6 +17,7 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include "fuzzy_visual_servo/IdentificationCommand.h"
+#include "fuzzy_visual_servo/LinearMoveImage.h"
 #include "fuzzy_visual_servo/SweepView.h"
 #include "fuzzy_visual_servo/estimation/square_pnp.h"
 #include "fuzzy_visual_servo/features/feature_extractor.h"
@@ -69,6 +72,107 @@ private:
   CameraInput input_;
   features::FeatureExtractor extractor_;
 };
+
+/// A recording's images and their camera_infos by stamp, all of one camera, whose features are
+/// measured as the FeatureExtractor measures them.
+class RecordedImages
+{
+public:
+  RecordedImages(const rosbag::Bag& bag, const std::string& path, const std::string& image_topic,
+                 const std::string& info_topic, const features::QuadDetectorConfig& detector)
+    : path_(path)
+    , image_topic_(image_topic)
+    , info_topic_(info_topic)
+    , detector_(detector)
+    , images_(stampedMessages<sensor_msgs::Image>(bag, image_topic))
+    , infos_(stampedMessages<sensor_msgs::CameraInfo>(bag, info_topic))
+  {
+  }
+
+  /// The image of `stamp`, which a message on `record_topic` names.
+  /// @throws std::runtime_error naming the bag, the topic and the stamp: no image or no
+  ///         camera_info of that stamp, or another camera than the recording's first image's.
+  const sensor_msgs::Image::ConstPtr& image(const ros::Time& stamp, const std::string& record_topic)
+  {
+    const auto image = images_.find(stamp);
+    if (image == images_.end())
+      throw std::runtime_error(at(path_, record_topic, stamp) + ": no image of that stamp on " + image_topic_);
+    const auto info = infos_.find(stamp);
+    if (info == infos_.end())
+      throw std::runtime_error(at(path_, record_topic, stamp) + ": no camera_info of that stamp on " + info_topic_);
+    if (!camera_)
+      camera_.emplace(*info->second, detector_);
+    else if (!sameCamera(*info->second, camera_->info()))
+      throw std::runtime_error(at(path_, info_topic_, stamp) +
+                               ": another camera than the recording's first image: one camera per recording");
+    return image->second;
+  }
+
+  /// The features of an image image() returned.
+  features::QuadFeatures measure(const sensor_msgs::Image::ConstPtr& image) { return camera_->measure(image); }
+
+  /// The pinhole of the images returned so far.
+  const CameraIntrinsics& camera() const { return camera_->intrinsics(); }
+
+private:
+  std::string path_, image_topic_, info_topic_;
+  features::QuadDetectorConfig detector_;
+  std::map<ros::Time, sensor_msgs::Image::ConstPtr> images_;
+  std::map<ros::Time, sensor_msgs::CameraInfo::ConstPtr> infos_;
+  std::optional<RecordedCamera> camera_;
+};
+
+/// A move's images are numbered 0, 1, 2, ... in the order recorded.
+void requireSampleNumber(std::uint32_t sample, std::size_t k, std::uint32_t run, const std::string& path,
+                         const std::string& topic, const ros::Time& stamp)
+{
+  if (sample != k)
+    throw std::runtime_error(at(path, topic, stamp) + ": move " + std::to_string(run) + " sample " +
+                             std::to_string(sample) + " where sample " + std::to_string(k) +
+                             " was due: a move's images must be recorded one after the other, none lost");
+}
+
+/// Every transform of a recording (tf and tf_static), to look up at the stamps of its images.
+std::unique_ptr<tf2::BufferCore> recordedTransforms(const rosbag::Bag& bag, const std::string& path)
+{
+  ros::Duration span(1.0);
+  {
+    rosbag::View all(bag);
+    if (all.size() > 0)
+      span = all.getEndTime() - all.getBeginTime() + ros::Duration(10.0);
+  }
+  auto tf = std::make_unique<tf2::BufferCore>(span);
+  std::vector<std::string> tf_topics = bag_io::topicNames("tf");
+  for (const std::string& t : bag_io::topicNames("tf_static"))
+    tf_topics.push_back(t);
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(tf_topics)))
+    if (const auto t = m.instantiate<tf2_msgs::TFMessage>())
+      for (const geometry_msgs::TransformStamped& x : t->transforms)
+        tf->setTransform(x, path, m.getTopic().find("static") != std::string::npos);
+  return tf;
+}
+
+/// The median of the gaps between consecutive stamps of each run, every gap within 10 % of it.
+/// @throws std::runtime_error naming the bag and the topic otherwise, or when no run has two.
+double evenVisualPeriod(const std::vector<std::vector<ros::Time>>& runs, const std::string& path,
+                        const std::string& topic)
+{
+  std::vector<double> periods;
+  for (const std::vector<ros::Time>& stamps : runs)
+    for (std::size_t k = 1; k < stamps.size(); ++k)
+      periods.push_back((stamps[k] - stamps[k - 1]).toSec());
+  if (periods.empty())
+    throw std::runtime_error(path + ": " + topic + ": no move of two images or more");
+  std::vector<double> sorted = periods;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double period = sorted[sorted.size() / 2];
+  for (const double p : periods)
+    if (!(std::abs(p - period) <= 0.1 * period))
+      throw std::runtime_error(path + ": " + topic + ": two images of a move " + std::to_string(p) +
+                               " s apart where the median is " + std::to_string(period) +
+                               " s: the moves' images must be one visual period apart");
+  return period;
+}
 }  // namespace
 
 CalibrationRecording readCalibrationBag(const std::string& path, const features::QuadDetectorConfig& detector,
@@ -78,22 +182,9 @@ CalibrationRecording readCalibrationBag(const std::string& path, const features:
   bag_io::readCheckedBag(path, [&](const rosbag::Bag& bag) {
     std::vector<SweepView::ConstPtr> views;
     // Every transform of the recording, for the square's pose in the image's frame at each view.
-    ros::Duration span(1.0);
-    {
-      rosbag::View all(bag);
-      if (all.size() > 0)
-        span = all.getEndTime() - all.getBeginTime() + ros::Duration(10.0);
-    }
-    tf2::BufferCore tf(span);
-    std::vector<std::string> tf_topics = bag_io::topicNames("tf");
-    for (const std::string& t : bag_io::topicNames("tf_static"))
-      tf_topics.push_back(t);
-    for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(tf_topics)))
-      if (const auto t = m.instantiate<tf2_msgs::TFMessage>())
-        for (const geometry_msgs::TransformStamped& x : t->transforms)
-          tf.setTransform(x, path, m.getTopic().find("static") != std::string::npos);
-    const auto images = stampedMessages<sensor_msgs::Image>(bag, topics.image);
-    const auto infos = stampedMessages<sensor_msgs::CameraInfo>(bag, topics.camera_info);
+    const std::unique_ptr<tf2::BufferCore> tf_buffer = recordedTransforms(bag, path);
+    tf2::BufferCore& tf = *tf_buffer;
+    RecordedImages images(bag, path, topics.image, topics.camera_info, detector);
     for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(bag_io::topicNames(topics.views))))
       if (const auto v = m.instantiate<SweepView>())
         views.push_back(v);
@@ -101,39 +192,26 @@ CalibrationRecording readCalibrationBag(const std::string& path, const features:
       throw std::runtime_error(path + ": no " + topics.views +
                                " message: not a recording of the calibration sweeps (launch/record_sweep.launch)");
 
-    std::optional<RecordedCamera> camera;
     for (const SweepView::ConstPtr& v : views)
     {
       const ros::Time stamp = v->header.stamp;
       const std::optional<estimation::SweepKind> kind = estimation::parseSweepKind(v->sweep);
       if (!kind)
         throw std::runtime_error(at(path, topics.views, stamp) + ": sweep '" + v->sweep + "' is none of yaw, pitch, range");
-      const auto image = images.find(stamp);
-      if (image == images.end())
-        throw std::runtime_error(at(path, topics.views, stamp) + ": no image of that stamp on " + topics.image);
-      const auto info = infos.find(stamp);
-      if (info == infos.end())
-        throw std::runtime_error(at(path, topics.views, stamp) + ": no camera_info of that stamp on " + topics.camera_info);
-      if (!camera)
-      {
-        camera.emplace(*info->second, detector);
-        out.camera = camera->intrinsics();
-      }
-      else if (!sameCamera(*info->second, camera->info()))
-        throw std::runtime_error(at(path, topics.camera_info, stamp) +
-                                 ": another camera than the recording's first view: one camera per calibration");
+      const sensor_msgs::Image::ConstPtr& image = images.image(stamp, topics.views);
+      out.camera = images.camera();
       // The square's pose in the image's frame from TF, against the view's setting.
       const estimation::SweepView view{ *kind, v->setting };
       Eigen::Isometry3d camera_to_object;
       try
       {
         camera_to_object =
-            tf2::transformToEigen(tf.lookupTransform(image->second->header.frame_id, topics.object_frame, stamp));
+            tf2::transformToEigen(tf.lookupTransform(image->header.frame_id, topics.object_frame, stamp));
       }
       catch (const tf2::TransformException& e)
       {
-        throw std::runtime_error(at(path, topics.views, stamp) + ": no TF " + image->second->header.frame_id + " -> " +
-                                 topics.object_frame + " at the view's stamp: " + e.what());
+        throw std::runtime_error(at(path, topics.views, stamp) + ": no TF " + image->header.frame_id + " -> " + topics.object_frame +
+                                 " at the view's stamp: " + e.what());
       }
       const estimation::ViewError error = estimation::viewError(view, camera_to_object, topics.target_distance);
       if (!(error.angle <= topics.angle_tolerance) || !(error.distance <= topics.distance_tolerance))
@@ -145,7 +223,7 @@ CalibrationRecording readCalibrationBag(const std::string& path, const features:
                                  " m: the camera, or the square, was not where the view says");
       out.worst_angle_error = std::max(out.worst_angle_error, error.angle);
       out.worst_distance_error = std::max(out.worst_distance_error, error.distance);
-      const features::QuadFeatures f = camera->measure(image->second);
+      const features::QuadFeatures f = images.measure(image);
       if (!f.valid)
         throw std::runtime_error(at(path, topics.image, stamp) + ": no square in the view " + v->sweep + " = " +
                                  std::to_string(v->setting) + ": " + f.reason);
@@ -169,8 +247,6 @@ IdentificationRecording readIdentificationBag(const std::string& path, const fea
 {
   IdentificationRecording out;
   bag_io::readCheckedBag(path, [&](const rosbag::Bag& bag) {
-    const auto images = stampedMessages<sensor_msgs::Image>(bag, topics.image);
-    const auto infos = stampedMessages<sensor_msgs::CameraInfo>(bag, topics.camera_info);
     // The commands by move, in the order recorded.
     std::map<std::uint32_t, std::vector<IdentificationCommand::ConstPtr>> moves;
     for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(bag_io::topicNames(topics.commands))))
@@ -181,51 +257,29 @@ IdentificationRecording readIdentificationBag(const std::string& path, const fea
                                " message: not a recording of identification moves (launch/record_sweep.launch "
                                "identification_samples:=N)");
     // First what needs no image: each move whole, its images one period apart.
-    std::vector<double> periods;
+    std::vector<std::vector<ros::Time>> stamps;
     for (const auto& [run, commands] : moves)
+    {
+      stamps.emplace_back();
       for (std::size_t k = 0; k < commands.size(); ++k)
       {
         const IdentificationCommand& c = *commands[k];
-        if (c.sample != k)
-          throw std::runtime_error(at(path, topics.commands, c.header.stamp) + ": move " + std::to_string(run) +
-                                   " sample " + std::to_string(c.sample) + " where sample " + std::to_string(k) +
-                                   " was due: a move's images must be recorded one after the other, none lost");
+        requireSampleNumber(c.sample, k, run, path, topics.commands, c.header.stamp);
         if (!std::isfinite(c.command))
           throw std::runtime_error(at(path, topics.commands, c.header.stamp) + ": command is not finite");
-        if (k > 0)
-          periods.push_back((c.header.stamp - commands[k - 1]->header.stamp).toSec());
+        stamps.back().push_back(c.header.stamp);
       }
-    if (periods.empty())
-      throw std::runtime_error(path + ": " + topics.commands + ": no move of two images or more");
-    std::vector<double> sorted = periods;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    out.visual_period = sorted[sorted.size() / 2];
-    for (const double period : periods)
-      if (!(std::abs(period - out.visual_period) <= 0.1 * out.visual_period))
-        throw std::runtime_error(path + ": " + topics.commands + ": two images of a move " + std::to_string(period) +
-                                 " s apart where the median is " + std::to_string(out.visual_period) +
-                                 " s: the moves' images must be one visual period apart");
+    }
+    out.visual_period = evenVisualPeriod(stamps, path, topics.commands);
     // Then each image's distance to the square, from the image alone.
-    std::optional<RecordedCamera> camera;
+    RecordedImages images(bag, path, topics.image, topics.camera_info, detector);
     for (const auto& [run, commands] : moves)
     {
       learning::IdentificationRun samples;
       for (const IdentificationCommand::ConstPtr& c : commands)
       {
         const ros::Time stamp = c->header.stamp;
-        const auto image = images.find(stamp);
-        if (image == images.end())
-          throw std::runtime_error(at(path, topics.commands, stamp) + ": no image of that stamp on " + topics.image);
-        const auto info = infos.find(stamp);
-        if (info == infos.end())
-          throw std::runtime_error(at(path, topics.commands, stamp) + ": no camera_info of that stamp on " +
-                                   topics.camera_info);
-        if (!camera)
-          camera.emplace(*info->second, detector);
-        else if (!sameCamera(*info->second, camera->info()))
-          throw std::runtime_error(at(path, topics.camera_info, stamp) +
-                                   ": another camera than the recording's first image: one camera per recording");
-        const features::QuadFeatures f = camera->measure(image->second);
+        const features::QuadFeatures f = images.measure(images.image(stamp, topics.commands));
         learning::IdentificationSample s;
         s.command = c->command;
         s.distance = std::numeric_limits<double>::quiet_NaN();
@@ -237,6 +291,84 @@ IdentificationRecording readIdentificationBag(const std::string& path, const fea
         samples.push_back(s);
       }
       out.runs.push_back(std::move(samples));
+    }
+  });
+  return out;
+}
+
+LinearMoveBagRecording readLinearMoveBag(const std::string& path, const features::QuadDetectorConfig& detector,
+                                      const LinearMoveBagTopics& topics)
+{
+  LinearMoveBagRecording out;
+  bag_io::readCheckedBag(path, [&](const rosbag::Bag& bag) {
+    std::map<std::uint32_t, std::vector<LinearMoveImage::ConstPtr>> moves;
+    std::vector<std::uint32_t> order;
+    for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(bag_io::topicNames(topics.moves))))
+      if (const auto i = m.instantiate<LinearMoveImage>())
+      {
+        if (moves.find(i->run) == moves.end())
+          order.push_back(i->run);
+        moves[i->run].push_back(i);
+      }
+    if (moves.empty())
+      throw std::runtime_error(path + ": no " + topics.moves +
+                               " message: not a recording of linear moves (launch/record_sweep.launch "
+                               "linear_move_starts:=[[x, y, z], ...])");
+    std::vector<std::vector<ros::Time>> stamps;
+    for (const std::uint32_t run : order)
+    {
+      const std::vector<LinearMoveImage::ConstPtr>& images = moves.at(run);
+      stamps.emplace_back();
+      for (std::size_t k = 0; k < images.size(); ++k)
+      {
+        const LinearMoveImage& i = *images[k];
+        requireSampleNumber(i.sample, k, run, path, topics.moves, i.header.stamp);
+        if (!std::isfinite(i.plan_time) || !std::isfinite(i.deceleration_start_time) ||
+            !std::isfinite(i.start.x + i.start.y + i.start.z + i.target.x + i.target.y + i.target.z))
+          throw std::runtime_error(at(path, topics.moves, i.header.stamp) + ": plan_time, deceleration_start_time, "
+                                   "start or target is not finite");
+        stamps.back().push_back(i.header.stamp);
+      }
+    }
+    out.visual_period = evenVisualPeriod(stamps, path, topics.moves);
+    const std::unique_ptr<tf2::BufferCore> tf = recordedTransforms(bag, path);
+    RecordedImages images(bag, path, topics.image, topics.camera_info, detector);
+    for (const std::uint32_t run : order)
+    {
+      const std::vector<LinearMoveImage::ConstPtr>& records = moves.at(run);
+      RecordedLinearMove move;
+      move.run = run;
+      tf2::fromMsg(records.front()->start, move.start);
+      tf2::fromMsg(records.front()->target, move.target);
+      move.deceleration_start_time = records.front()->deceleration_start_time;
+      move.complete = records.back()->last;
+      for (const LinearMoveImage::ConstPtr& r : records)
+      {
+        const ros::Time stamp = r->header.stamp;
+        const sensor_msgs::Image::ConstPtr& image = images.image(stamp, topics.moves);
+        out.camera = images.camera();
+        Eigen::Vector3d position;
+        try
+        {
+          position =
+              tf2::transformToEigen(tf->lookupTransform(r->world_frame, image->header.frame_id, stamp))
+                  .translation();
+        }
+        catch (const tf2::TransformException& e)
+        {
+          throw std::runtime_error(at(path, topics.moves, stamp) + ": no TF " + r->world_frame + " -> " +
+                                   image->header.frame_id + " at the image's stamp: " + e.what());
+        }
+        const features::QuadFeatures f = images.measure(image);
+        if (!f.valid)
+          throw std::runtime_error(at(path, topics.image, stamp) + ": no square in an image of linear move " +
+                                   std::to_string(run) + ": " + f.reason);
+        move.time.push_back(r->plan_time);
+        move.f3.push_back(f.f3);
+        move.distance_to_target.push_back((position - move.target).norm());
+        ++out.images;
+      }
+      out.moves.push_back(std::move(move));
     }
   });
   return out;

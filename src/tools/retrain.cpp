@@ -1,6 +1,7 @@
 // retrain: retrains the FMFNN tables (§3, Eq. 11) from recorded bags, open loop along the
 // recorded D->T samples or closed loop in the headless simulator along the recorded reference
 // trajectories, and writes the new table atomically, after everything was read and validated.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -15,8 +16,10 @@
 #include "fuzzy_visual_servo/estimation/fuzzy_pose_estimator.h"
 #include "fuzzy_visual_servo/experiments/experiment_rig.h"
 #include "fuzzy_visual_servo/experiments/training.h"
+#include "fuzzy_visual_servo/io/camera_record.h"
 #include "fuzzy_visual_servo/io/output_path.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
+#include "fuzzy_visual_servo/learning/plant_identification.h"
 #include "fuzzy_visual_servo/learning/recording_rig.h"
 #include "fuzzy_visual_servo/learning/retraining.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
@@ -59,7 +62,19 @@ const char* const kUsage =
     "identification_command), from the images alone (the square's distance from its corners, M its side\n"
     "[m], default 0.04), and writes the trajectory library CURRENT.yaml with that plant as NEW.yaml (its\n"
     "visual period from the images' stamps; the rotations' pole and the per-sample limits kept), for the\n"
-    "servo_controller's fmfnn tables. A recording that cannot identify them is refused.\n";
+    "servo_controller's fmfnn tables. A recording that cannot identify them is refused.\n"
+    "\n"
+    "usage: retrain --linear-moves --bag IN.bag [--bag MORE.bag ...] --trajectories CURRENT.yaml --out NEW.yaml\n"
+    "               [--table CURRENT_FMFNN.yaml --table-out NEW_FMFNN.yaml] [--date YYYY-MM-DD]\n"
+    "Makes the desired trajectories F3^R (Sec. 5) from the linear moves the bags hold (launch/record_sweep.launch\n"
+    "linear_move_starts:=[[x,y,z],...]: LinearMoveImage on linear_move_image), F3 from the images and the\n"
+    "distance to T from TF, with one D: where the first start's move decelerates, its plan's t_D plus\n"
+    "CURRENT.yaml's command delay (retrain --identify writes the robot's). Writes CURRENT.yaml with that\n"
+    "library as NEW.yaml (its plant kept; the images must come at its visual period). With --table, also the\n"
+    "initial networks of Eq. (3) for the new library in CURRENT_FMFNN.yaml's layout, with Eq. (11)'s rate and\n"
+    "credit delay for the library's plant, as NEW_FMFNN.yaml, which the servo's learning trials and retraining\n"
+    "start from. A move recorded without its last image (not at rest\n"
+    "at T) is left out and said so; a start without a whole move is refused.\n";
 
 std::string joined(const std::vector<std::string>& items, const char* separator)
 {
@@ -181,26 +196,6 @@ fvs::learning::FmfnnSetFile retrainClosedLoop(const fvs::tools::Options& o, cons
                              " s, but the reference trajectories (" + in.library_source + ") were recorded every " +
                              std::to_string(in.library().samplePeriod()) + " s");
 
-  const std::vector<std::string> given = o.all("--start");
-  std::vector<Eigen::Vector3d> starts;
-  if (!given.empty())
-  {
-    if (given.size() != in.library().size())
-      throw fvs::tools::UsageError(std::to_string(given.size()) + " --start given for " +
-                                   std::to_string(in.library().size()) + " trajectory classes (one per class, in class order)");
-    for (const std::string& s : given)
-      starts.push_back(fvs::tools::parsePoint("--start", s));
-  }
-  else
-    for (std::size_t c = 0; c < in.reference.starts.size(); ++c)
-    {
-      if (!in.reference.starts[c])
-        throw std::runtime_error(in.library_source + ": trajectories[" + std::to_string(c) +
-                                 "].start: unknown, so closed-loop retraining does not know where class " +
-                                 std::to_string(c) + " starts; give --start x,y,z once per class");
-      starts.push_back(*in.reference.starts[c]);
-    }
-
   fvs::experiments::TrainingOptions options;
   options.learning = learning;
   options.layout = fvs::learning::recordedLayout(in.table.provenance, options.layout, in.table_path);
@@ -219,6 +214,32 @@ fvs::learning::FmfnnSetFile retrainClosedLoop(const fvs::tools::Options& o, cons
                                                             "robot.kind, object.side", simulated.camera,
                                                             "camera (the features' camera, with --rules-dir's range table)" },
                                 in.rig, in.table_path);
+  const std::vector<std::string> given = o.all("--start");
+  std::vector<Eigen::Vector3d> starts;
+  if (!given.empty())
+  {
+    if (given.size() != in.library().size())
+      throw fvs::tools::UsageError(std::to_string(given.size()) + " --start given for " +
+                                   std::to_string(in.library().size()) + " trajectory classes (one per class, in class order)");
+    for (const std::string& s : given)
+      starts.push_back(fvs::tools::parsePoint("--start", s));
+  }
+  else if (std::all_of(in.reference.starts.begin(), in.reference.starts.end(),
+                       [](const std::optional<Eigen::Vector3d>& p) { return p.has_value(); }))
+    for (const std::optional<Eigen::Vector3d>& p : in.reference.starts)
+      starts.push_back(*p);
+  else
+  {
+    // A library recorded on a robot (retrain --linear-moves) knows no trial starts in the
+    // simulator: as experiment train does, each class's trials start where a servo at the class's
+    // speed reaches D where the class's move did, on the line from the scenario's L1 to T.
+    starts = fvs::experiments::trainingStarts(rig, in.library(), scenario.points.learning_starts.front());
+    std::cout << "retrain: " << in.library_source << " records no trial starts; derived on the line from "
+              << scenario_file << "'s first learning start to T:";
+    for (const Eigen::Vector3d& p : starts)
+      std::cout << " (" << fixed(p.x(), 4) << ", " << fixed(p.y(), 4) << ", " << fixed(p.z(), 4) << ")";
+    std::cout << " m\n";
+  }
   const fvs::experiments::TrainingResult result =
       fvs::experiments::trainNetworks(rig, in.library(), starts, options, [&](const fvs::experiments::TrialResult& t) {
         std::cout << "class " << t.trajectory_class << " trial " << t.trial << "/" << options.trials
@@ -266,6 +287,162 @@ void refuseRepeatedRecordings(const std::vector<std::string>& bags)
                                      "; each recording is learnt from once");
     }
 }
+/// [m] How far a camera at rest at a linear move's start must have come toward T before an image
+/// counts as taken in motion: ten times the sweep driver's rest criterion per image, a tenth of
+/// the first sample's travel on a robot as slow as a 1 1/s lag.
+constexpr double kStartedMoving = 5e-5;
+
+/// retrain --linear-moves: the library of the bags' linear moves, into a copy of the library file
+/// (and, with --table, the initial networks for it).
+int linearMoves(const fvs::tools::Options& o, const std::vector<std::string>& bags)
+{
+  for (const char* key : { "--mode", "--trials", "--seed", "--rule", "--eta", "--credit-delay", "--start", "--hold",
+                           "--scenario", "--urdf", "--rules-dir", "--object-side" })
+    if (o.has(key))
+      throw fvs::tools::UsageError(std::string(key) + " does not apply to --linear-moves, which learns no network");
+  if (!o.has("--trajectories") || !o.has("--out"))
+    throw fvs::tools::UsageError("--linear-moves needs --trajectories and --out");
+  if (o.has("--table") != o.has("--table-out"))
+    throw fvs::tools::UsageError("--table and --table-out go together with --linear-moves");
+  const std::string library_path = o.get("--trajectories", "");
+  const std::string out_path = o.get("--out", "");
+  const std::string table_out = o.get("--table-out", "");
+  std::vector<std::string> inputs = bags;
+  inputs.push_back(library_path);
+  if (o.has("--table"))
+    inputs.push_back(o.get("--table", ""));
+  requireOutput(out_path, inputs);
+  if (!table_out.empty())
+  {
+    inputs.push_back(out_path);
+    requireOutput(table_out, inputs);
+  }
+  const std::string date = fvs::tools::provenanceDate(o);
+
+  // Everything is read and validated before anything is written.
+  fvs::learning::TrajectoryLibraryFile library = fvs::learning::loadTrajectoryLibrary(library_path);
+  const fvs::Plant plant = library.plant.value_or(fvs::Plant());
+  std::optional<fvs::learning::FmfnnSetFile> table;
+  if (o.has("--table"))
+    table = fvs::learning::loadFmfnnSet(o.get("--table", ""));
+  // One series per start, in the order the starts were first recorded: its last whole move.
+  std::vector<fvs::learning::LinearMoveSeries> series;
+  std::vector<Eigen::Vector3d> starts;
+  std::optional<fvs::CameraIntrinsics> camera;
+  std::string camera_bag;
+  std::vector<std::string> names;
+  for (const std::string& bag : bags)
+  {
+    const fvs::LinearMoveBagRecording r = fvs::readLinearMoveBag(bag, fvs::features::QuadDetectorConfig());
+    if (!(std::abs(r.visual_period - plant.visual_period) <= 0.01 * plant.visual_period))
+      throw std::runtime_error(bag + ": images every " + fixed(r.visual_period, 4) + " s, but " + library_path +
+                               " records a plant with one every " + fixed(plant.visual_period, 4) +
+                               " s: give the robot's plant (retrain --identify)");
+    if (!camera)
+    {
+      camera = r.camera;
+      camera_bag = bag;
+    }
+    else if (!(r.camera == *camera))
+      throw std::runtime_error(bag + ": another camera than " + camera_bag + "'s: one camera per library");
+    std::cout << "retrain: " << bag << ": " << r.moves.size() << " linear moves, " << r.images << " images, one every "
+              << fixed(r.visual_period, 4) << " s\n";
+    for (const fvs::RecordedLinearMove& m : r.moves)
+    {
+      const std::string name = bag + ": linear move " + std::to_string(m.run) + " from " +
+                               "(" + fixed(m.start.x(), 4) + ", " + fixed(m.start.y(), 4) + ", " +
+                               fixed(m.start.z(), 4) + ") m";
+      if (!m.complete)
+      {
+        std::cout << "retrain: " << name << " ends before the camera came to rest at T: not used\n";
+        continue;
+      }
+      // The robot starts on the plan's deceleration `command_delay_samples` images after it is
+      // commanded: D is where the camera itself starts to slow down, as in the simulator's
+      // linear move, which the robot's own controller executes without that delay.
+      fvs::learning::LinearMoveSeries s{ name, m.time, m.f3, m.distance_to_target,
+                                         m.deceleration_start_time + plant.command_delay_samples * plant.visual_period };
+      // Its images at rest before the robot started on the plan (its command delay): the first
+      // image in motion is the first farther than kStartedMoving from where it stood.
+      const auto moving = std::find_if(m.distance_to_target.begin(), m.distance_to_target.end(),
+                                       [&](double d) { return d < m.distance_to_target.front() - kStartedMoving; });
+      if (moving == m.distance_to_target.end())
+        throw std::runtime_error(name + ": the camera never moved more than " + fixed(kStartedMoving * 1e3, 2) +
+                                 " mm toward T (TF world -> camera)");
+      s.images_before_motion = std::size_t(moving - m.distance_to_target.begin());
+      const auto same = std::find_if(starts.begin(), starts.end(),
+                                     [&](const Eigen::Vector3d& p) { return (p - m.start).norm() <= 1e-6; });
+      if (same == starts.end())
+      {
+        starts.push_back(m.start);
+        series.push_back(std::move(s));
+      }
+      else
+        series[std::size_t(same - starts.begin())] = std::move(s);
+    }
+    names.push_back(fvs::tools::baseName(bag));
+  }
+  if (series.size() < 2)
+    throw std::runtime_error(joined(bags, ", ") + ": whole linear moves from " + std::to_string(series.size()) +
+                             " start(s): at least two starts are needed to tell approaches apart by delta F3 at D");
+  const std::vector<fvs::learning::CutLinearMove> cut = fvs::learning::cutDesiredTrajectories(series, plant.visual_period);
+  std::vector<std::size_t> order(cut.size());
+  for (std::size_t i = 0; i < order.size(); ++i)
+    order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return cut[a].trajectory.delta_f3_at_d < cut[b].trajectory.delta_f3_at_d;
+  });
+  std::vector<fvs::learning::DesiredTrajectory> trajectories;
+  for (const std::size_t i : order)
+  {
+    const fvs::learning::CutLinearMove& c = cut[i];
+    std::cout << "retrain: " << series[i].name << ": D " << fixed(series[i].distance_to_target[c.index_of_d] * 1000.0, 1)
+              << " mm before T at " << fixed(c.speed_at_d * 1000.0, 1) << " mm/s, delta_F3 at D "
+              << fixed(c.trajectory.delta_f3_at_d, 2) << " px^2, F3^D " << fixed(c.trajectory.f3_at_d, 1)
+              << " px^2, F3^T " << fixed(c.trajectory.f3_at_t, 1) << " px^2, " << c.trajectory.size()
+              << " reference samples\n";
+    trajectories.push_back(c.trajectory);
+  }
+  library.library = fvs::learning::TrajectoryLibrary(plant.visual_period, std::move(trajectories));
+  // The library's trial starts were its recording's; these moves have their own.
+  for (auto p = library.provenance.parameters.begin(); p != library.provenance.parameters.end();)
+    p = p->first == "starts" || p->first.rfind("start_", 0) == 0 ? library.provenance.parameters.erase(p) : std::next(p);
+  library.provenance.tool = "fuzzy_visual_servo/retrain --linear-moves";
+  library.provenance.parameters["linear_move_bags"] = joined(names, ",");
+  library.provenance.parameters["linear_move_library"] = fvs::tools::baseName(library_path);
+  library.provenance.setParameter("linear_move_d_delay_samples", double(plant.command_delay_samples));
+  fvs::io::recordCamera(*camera, &library.provenance);
+  library.provenance.date = date;
+  std::optional<fvs::learning::FmfnnSetFile> initial;
+  if (table)
+  {
+    const std::string table_path = o.get("--table", "");
+    const fvs::learning::FmfnnLayout layout =
+        fvs::learning::recordedLayout(table->provenance, fvs::learning::FmfnnLayout(), table_path);
+    const double slope = fvs::learning::recordedSlope(table->provenance, 1.0, table_path);
+    initial = fvs::learning::FmfnnSetFile{ table->name + "_initial", table->provenance,
+                                           fvs::learning::initialFmfnnSet(library.library, layout, slope) };
+    initial->provenance.tool = library.provenance.tool;
+    initial->provenance.parameters["trials"] = "0";
+    // Eq. (11)'s rate and credit delay for the library's plant, as experiment train derives them,
+    // so that retraining from these networks learns on that plant by default.
+    fvs::learning::recordLearning(fvs::learning::learningParametersFor(fvs::networkCommandDelay(plant), plant.lag_pole,
+                                                                       plant.visual_period),
+                                  &initial->provenance);
+    initial->provenance.parameters["linear_move_bags"] = joined(names, ",");
+    fvs::io::recordCamera(*camera, &initial->provenance);
+    initial->provenance.date = date;
+  }
+  fvs::learning::saveTrajectoryLibrary(library, out_path);
+  std::cout << "retrain: wrote " << out_path << " (" << library.library.size() << " desired trajectories)\n";
+  if (initial)
+  {
+    fvs::learning::saveFmfnnSet(*initial, table_out);
+    std::cout << "retrain: wrote " << table_out << " (the initial networks of Eq. (3) for it)\n";
+  }
+  return 0;
+}
+
 /// retrain --identify: the plant of the bags' identification moves, into a copy of the library.
 int identifyPlant(const fvs::tools::Options& o, const std::vector<std::string>& bags)
 {
@@ -273,6 +450,8 @@ int identifyPlant(const fvs::tools::Options& o, const std::vector<std::string>& 
                            "--hold", "--scenario", "--urdf", "--rules-dir" })
     if (o.has(key))
       throw fvs::tools::UsageError(std::string(key) + " does not apply to --identify, which learns nothing");
+  if (o.has("--table-out"))
+    throw fvs::tools::UsageError("--table-out applies to --linear-moves");
   if (!o.has("--trajectories") || !o.has("--out"))
     throw fvs::tools::UsageError("--identify needs --trajectories and --out");
   const std::string library_path = o.get("--trajectories", "");
@@ -348,8 +527,8 @@ int main(int argc, char** argv)
     const fvs::tools::Options o(int(stripped.size()), stripped.data(),
                                 { "--bag", "--table", "--out", "--mode", "--trials", "--seed", "--rule", "--eta",
                                   "--credit-delay", "--trajectories", "--date", "--start", "--hold", "--scenario",
-                                  "--urdf", "--rules-dir", "--object-side" },
-                                { "--help", "--identify" });
+                                  "--urdf", "--rules-dir", "--object-side", "--table-out" },
+                                { "--help", "--identify", "--linear-moves" });
     if (o.has("--help"))
     {
       std::cout << kUsage;
@@ -361,8 +540,15 @@ int main(int argc, char** argv)
     if (bags.empty())
       throw fvs::tools::UsageError("--bag is required");
     refuseRepeatedRecordings(bags);
+    if (o.has("--identify") && o.has("--linear-moves"))
+      throw fvs::tools::UsageError("--identify and --linear-moves are two runs: first --identify, then --linear-moves "
+                                   "with the library it wrote");
     if (o.has("--identify"))
       return identifyPlant(o, bags);
+    if (o.has("--linear-moves"))
+      return linearMoves(o, bags);
+    if (o.has("--table-out"))
+      throw fvs::tools::UsageError("--table-out applies to --linear-moves");
     if (o.has("--object-side"))
       throw fvs::tools::UsageError("--object-side applies to --identify");
     if (!o.has("--table") || !o.has("--out"))

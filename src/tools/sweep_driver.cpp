@@ -23,6 +23,15 @@
 // visual period), each image republished on sweep/image_raw with a
 // fuzzy_visual_servo/IdentificationCommand on identification_command. ~sweeps false drives the
 // moves alone.
+//
+// With ~linear_move_starts [[x, y, z], ...] (world frame [m]) it then drives the linear moves of §5
+// for `retrain --linear-moves` (issue 24, item 3: the desired trajectories F3^R learnt on the
+// robot): for each start L_i in turn, from rest there with the camera facing the square squarely,
+// the straight line to T (~target_distance in front of the square) with a trapezoidal speed profile
+// (top speed ~max_translation per visual period, ~linear_move_acceleration), commanded image by image
+// as the profile's increment over the next period, open loop; after the plan's end the camera is
+// held until it has come to rest at T. Each image of a move is republished on sweep/image_raw with a
+// fuzzy_visual_servo/LinearMoveImage on linear_move_image (the plan's clock, its t_D, L_i and T).
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -41,10 +50,12 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "fuzzy_visual_servo/IdentificationCommand.h"
+#include "fuzzy_visual_servo/LinearMoveImage.h"
 #include "fuzzy_visual_servo/SetObjectMotion.h"
 #include "fuzzy_visual_servo/SweepView.h"
 #include "fuzzy_visual_servo/estimation/sweep_views.h"
 #include "fuzzy_visual_servo/ros/message_conversions.h"
+#include "fuzzy_visual_servo/sim/linear_move.h"
 #include "tool_support.h"
 
 namespace fvs = fuzzy_visual_servo;
@@ -58,6 +69,39 @@ double heading(const Eigen::Isometry3d& camera)
 {
   const Eigen::Vector3d z = camera.linear().col(2);
   return std::atan2(z.y(), z.x());
+}
+
+/// ~name as a list of points [[x, y, z], ...] [m].
+std::vector<Eigen::Vector3d> pointList(const ros::NodeHandle& nh, const std::string& name)
+{
+  XmlRpc::XmlRpcValue list;
+  std::vector<Eigen::Vector3d> points;
+  if (!nh.getParam(name, list))
+    return points;
+  const std::string field = nh.resolveName(name);
+  if (list.getType() != XmlRpc::XmlRpcValue::TypeArray)
+    throw std::invalid_argument(field + ": must be a list of points [[x, y, z], ...] [m]");
+  for (int i = 0; i < list.size(); ++i)
+  {
+    XmlRpc::XmlRpcValue& p = list[i];
+    if (p.getType() != XmlRpc::XmlRpcValue::TypeArray || p.size() != 3)
+      throw std::invalid_argument(field + "[" + std::to_string(i) + "]: must be a point [x, y, z] [m]");
+    Eigen::Vector3d point;
+    for (int j = 0; j < 3; ++j)
+    {
+      XmlRpc::XmlRpcValue& c = p[j];
+      if (c.getType() == XmlRpc::XmlRpcValue::TypeDouble)
+        point[j] = static_cast<double>(c);
+      else if (c.getType() == XmlRpc::XmlRpcValue::TypeInt)
+        point[j] = static_cast<int>(c);
+      else
+        throw std::invalid_argument(field + "[" + std::to_string(i) + "][" + std::to_string(j) + "]: must be a number [m]");
+    }
+    if (!point.allFinite())
+      throw std::invalid_argument(field + "[" + std::to_string(i) + "]: must be finite");
+    points.push_back(point);
+  }
+  return points;
 }
 
 class SweepDriver
@@ -100,9 +144,15 @@ public:
                                   "identification_drift finite");
     if (identification_samples_ == 0)
       identification_distances_.clear();
-    if (views_.empty() && identification_distances_.empty())
-      throw std::invalid_argument(pnh_.getNamespace() + ": nothing to drive: ~sweeps is false and "
-                                  "~identification_samples 0");
+    linear_starts_ = pointList(pnh_, "linear_move_starts");
+    linear_acceleration_ = pnh_.param("linear_move_acceleration", 0.06);
+    linear_max_images_ = pnh_.param("linear_move_max_images", 400);
+    if (!(linear_acceleration_ > 0.0) || !std::isfinite(linear_acceleration_) || linear_max_images_ < 2)
+      throw std::invalid_argument(pnh_.getNamespace() + ": linear_move_acceleration must be > 0 [m/s^2] and "
+                                  "linear_move_max_images at least 2");
+    if (views_.empty() && identification_distances_.empty() && linear_starts_.empty())
+      throw std::invalid_argument(pnh_.getNamespace() + ": nothing to drive: ~sweeps is false, "
+                                  "~identification_samples 0 and ~linear_move_starts empty");
     target_distance_ = pnh_.param("target_distance", 0.247);
     world_frame_ = pnh_.param<std::string>("world_frame", "world");
     object_frame_ = pnh_.param<std::string>("object_frame", "object");
@@ -119,13 +169,14 @@ public:
     twist_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("camera_twist", 10);
     view_pub_ = nh_.advertise<fvs::SweepView>("sweep_view", 100);
     command_pub_ = nh_.advertise<fvs::IdentificationCommand>("identification_command", 100);
+    line_pub_ = nh_.advertise<fvs::LinearMoveImage>("linear_move_image", 100);
     done_pub_ = nh_.advertise<std_msgs::Bool>("sweep_done", 1, true);
     sweep_pub_ = it_.advertiseCamera("sweep/image_raw", 100);
     camera_sub_ = it_.subscribeCamera("camera/image_raw", 10, &SweepDriver::imageCb, this);
     ROS_INFO("sweep_driver: %zu views (%s), %d frames per angle, %d per distance; %zu identification moves of %d "
-             "images", views_.size(),
+             "images; %zu linear moves to T", views_.size(),
              pitch_service_.empty() ? "yaw and range; no ~pitch_service" : "yaw, pitch and range", angle_frames_,
-             range_frames_, identification_distances_.size(), identification_samples_);
+             range_frames_, identification_distances_.size(), identification_samples_, linear_starts_.size());
   }
 
 private:
@@ -157,7 +208,8 @@ private:
     const std_msgs::Header& header = image->header;
     const bool sweeping = next_ < views_.size();
     const bool identifying = !sweeping && move_ < identification_distances_.size();
-    if (!(sweeping || identifying) || !recorderConnected())
+    const bool lining = !sweeping && !identifying && line_ < linear_starts_.size();
+    if (!(sweeping || identifying || lining) || !recorderConnected())
     {
       answer(header, fvs::CameraIncrement());  // done, or no recorder yet: the robot stays
       return;
@@ -179,6 +231,17 @@ private:
       sample_ = 0;
       ++run_;
     }
+    if (lining && line_sample_ > 0 && std::abs((header.stamp - last_stamp_).toSec() - period_) > 0.1 * period_)
+    {
+      // As for an identification move: what the recording missed is unknown, so the move starts
+      // again from rest at its start, as a new run.
+      ROS_WARN("sweep_driver: linear move %zu: an image %.3f s after the last where %.3f s was due; the move starts "
+               "again from rest at its start",
+               line_, (header.stamp - last_stamp_).toSec(), period_);
+      line_sample_ = 0;
+      ++run_;
+      steps_left_ = hold_ = rest_ = 0;
+    }
     const auto camera = pose(header.frame_id, header.stamp);
     if (!object_)
       object_ = pose(object_frame_, header.stamp);
@@ -187,10 +250,23 @@ private:
       answer(header, fvs::CameraIncrement());
       return;
     }
-    // An identification move starts at rest on the square's normal, as a range view is taken.
+    if (lining && line_sample_ > 0)
+    {
+      lineOn(*image, *info, *camera);  // under way: open loop along the plan
+      return;
+    }
+    // An identification move starts at rest on the square's normal, as a range view is taken; a
+    // linear move at rest at its start, facing the square squarely.
     const est::SweepView view =
-        sweeping ? views_[next_] : est::SweepView{ est::SweepKind::Range, identification_distances_[move_] };
-    const est::ViewPlacement where = est::placeView(view, object_->translation(), heading(*object_), target_distance_);
+        sweeping      ? views_[next_]
+        : identifying ? est::SweepView{ est::SweepKind::Range, identification_distances_[move_] }
+                      : est::SweepView{ est::SweepKind::Range, target_distance_ };
+    est::ViewPlacement where = est::placeView(view, object_->translation(), heading(*object_), target_distance_);
+    if (lining)
+    {
+      line_target_ = where.camera_position;  // T: the range view at T's distance
+      where.camera_position = linear_starts_[line_];
+    }
     if (!pitch_service_.empty() && where.object_pitch_offset != pitched_)
     {
       // The square turned for a pitch view, and back for the others (the simulator's service; a
@@ -244,6 +320,11 @@ private:
       moveOn(*image, *info);  // at rest: the move's first image
       return;
     }
+    if (lining)
+    {
+      lineOn(*image, *info, *camera);  // at rest at L_i: the move's first image
+      return;
+    }
     answer(header, fvs::CameraIncrement());
     // At rest at the view: this image is one of its frames.
     fvs::SweepView label;
@@ -258,7 +339,7 @@ private:
     {
       frame_ = 0;
       ++next_;
-      if (next_ == views_.size() && identification_distances_.empty())
+      if (next_ == views_.size() && identification_distances_.empty() && linear_starts_.empty())
         finish();
     }
   }
@@ -284,7 +365,66 @@ private:
     sample_ = 0;
     ++move_;
     ++run_;
-    if (move_ == identification_distances_.size())
+    if (move_ == identification_distances_.size() && linear_starts_.empty())
+      finish();
+  }
+
+  /// One image of a linear move: the plan's increment over the next visual period (nothing once
+  /// the plan has ended), the image republished with the plan's clock; the move ends once the
+  /// camera has rested ~settle_images images after the plan's end.
+  void lineOn(const sensor_msgs::Image& image, const sensor_msgs::CameraInfo& info, const Eigen::Isometry3d& camera)
+  {
+    if (line_sample_ == 0)
+    {
+      // At rest at L_i: the plan from here to T, at the robot's top speed.
+      fvs::sim::CameraPose from, to;
+      from.position = camera.translation();
+      to.position = line_target_;
+      plan_.emplace(from, to, 0.0, max_step_ / period_, linear_acceleration_, max_turn_ / period_);
+      line_rotation_ = camera.linear();
+      line_rest_ = 0;
+    }
+    const double t = static_cast<double>(line_sample_) * period_;
+    fvs::CameraIncrement step;
+    bool last = false;
+    if (t < plan_->endTime())
+      step.translation =
+          line_rotation_.transpose() * (plan_->reference(t + period_).position - plan_->reference(t).position);
+    else
+    {
+      const bool resting = last_camera_ && (camera.translation() - last_camera_->translation()).norm() <=
+                                               0.25 * position_tolerance_;
+      line_rest_ = resting ? line_rest_ + 1 : 0;
+      last = line_rest_ >= settle_images_;
+    }
+    last_camera_ = camera;
+    answer(image.header, step);
+    fvs::LinearMoveImage record;
+    record.header = image.header;
+    record.run = std::uint32_t(run_);
+    record.sample = std::uint32_t(line_sample_);
+    record.plan_time = t;
+    record.deceleration_start_time = plan_->decelerationStartTime();
+    record.plan_end_time = plan_->endTime();
+    record.world_frame = world_frame_;
+    record.start = tf2::toMsg(plan_->start().position);
+    record.target = tf2::toMsg(line_target_);
+    record.last = last;
+    sweep_pub_.publish(image, info);
+    line_pub_.publish(record);
+    last_stamp_ = image.header.stamp;
+    ++line_sample_;
+    if (!last && line_sample_ < linear_max_images_)
+      return;
+    if (!last)
+      ROS_ERROR("sweep_driver: linear move %zu from (%.4f, %.4f, %.4f) m: the camera has not come to rest at T "
+                "after %d images; the move is recorded without its last image, and retrain --linear-moves will not "
+                "use it",
+                line_, linear_starts_[line_].x(), linear_starts_[line_].y(), linear_starts_[line_].z(), line_sample_);
+    line_sample_ = 0;
+    ++line_;
+    ++run_;
+    if (line_ == linear_starts_.size())
       finish();
   }
 
@@ -309,13 +449,14 @@ private:
   bool recorderConnected() const
   {
     return sweep_pub_.getNumSubscribers() > 0 && (views_.empty() || view_pub_.getNumSubscribers() > 0) &&
-           (identification_distances_.empty() || command_pub_.getNumSubscribers() > 0);
+           (identification_distances_.empty() || command_pub_.getNumSubscribers() > 0) &&
+           (linear_starts_.empty() || line_pub_.getNumSubscribers() > 0);
   }
 
   void finish()
   {
-    ROS_INFO("sweep_driver: all %zu views and %zu identification moves recorded", views_.size(),
-             identification_distances_.size());
+    ROS_INFO("sweep_driver: all %zu views, %zu identification moves and %zu linear moves recorded", views_.size(),
+             identification_distances_.size(), linear_starts_.size());
     if (!pitch_service_.empty() && pitched_ != 0.0)
       turnSquare(0.0);
     std_msgs::Bool done;
@@ -333,7 +474,7 @@ private:
   image_transport::ImageTransport it_;
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener listener_;
-  ros::Publisher twist_pub_, view_pub_, command_pub_, done_pub_;
+  ros::Publisher twist_pub_, view_pub_, command_pub_, line_pub_, done_pub_;
   image_transport::CameraPublisher sweep_pub_;
   image_transport::CameraSubscriber camera_sub_;
   std::vector<est::SweepView> views_;
@@ -345,6 +486,15 @@ private:
   int sample_ = 0, identification_samples_ = 0;   ///< its image, and its images
   double identification_speed_ = 0.025, identification_drift_ = 0.00625;  ///< [m/s]
   std::mt19937 random_;                           ///< the moves' steps' signs
+  std::vector<Eigen::Vector3d> linear_starts_;  ///< L_i [m], world frame
+  std::size_t line_ = 0;                        ///< the linear move under way (its start)
+  int line_sample_ = 0;                         ///< its image
+  int line_rest_ = 0;                           ///< images at rest after its plan's end
+  int linear_max_images_ = 400;                 ///< a move not at rest at T by then ends unfinished
+  double linear_acceleration_ = 0.06;           ///< [m/s^2] of the trapezoidal profile
+  Eigen::Vector3d line_target_ = Eigen::Vector3d::Zero();  ///< T [m], world frame
+  Eigen::Matrix3d line_rotation_ = Eigen::Matrix3d::Identity();  ///< the camera's orientation on the move
+  std::optional<fvs::sim::LinearMoveProfile> plan_;  ///< the move's plan, its clock 0 at its first image
   double pitched_ = 0.0;  ///< the square's pitch offset now [rad]
   int rest_ = 0, frame_ = 0, angle_frames_ = 1, range_frames_ = 1, settle_images_ = 4;
   std::optional<Eigen::Isometry3d> last_camera_;  ///< the camera's pose at the last image placed from
@@ -368,7 +518,9 @@ int main(int argc, char** argv)
       "views by camera_twist, measured in TF, and republishes the images taken at rest at each view on\n"
       "sweep/image_raw with a SweepView on sweep_view, for calibrate --bag; with identification_samples:=N\n"
       "also the identification moves, each image with an IdentificationCommand on identification_command, for\n"
-      "retrain --identify; sweep_done when all are taken.\n";
+      "retrain --identify; with linear_move_starts:=[[x,y,z],...] the linear moves from each start to T, each\n"
+      "image with a LinearMoveImage on linear_move_image, for retrain --linear-moves; sweep_done when all are\n"
+      "taken.\n";
   return fvs::tools::runNode(argc, argv, "sweep_driver", usage, [] {
     SweepDriver driver;
     ros::spin();

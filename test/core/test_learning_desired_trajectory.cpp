@@ -302,6 +302,121 @@ TEST_F(DesiredTrajectoryTest, TheReferenceSinceTheCrossingRunsThroughFThreeDAndT
     EXPECT_LE(t.referenceSinceCrossing(tau), t.referenceSinceCrossing(tau + 0.25));
 }
 
+
+/// A linear move toward T sampled every `period`: a trapezoidal reference (top speed v, ramps of
+/// `ramp` s) through a first-order lag of pole `pole`, from `length` m before T; F3 = k / z^2 with
+/// z the distance to the square (T at 0.247 m). `at_rest` leading images are taken before the
+/// camera starts; the plan's clock is 0 at the first image.
+LinearMoveSeries generatedMove(double length, double v, double ramp, double pole, double period, std::size_t at_rest)
+{
+  LinearMoveSeries m;
+  m.name = "move of " + std::to_string(length) + " m";
+  const double a = v / ramp;
+  const double cruise = std::max(0.0, length / v - ramp);
+  const double peak = cruise > 0.0 ? v : std::sqrt(length * a);
+  const double up = peak / a, duration = 2.0 * up + cruise;
+  const auto reference = [&](double t) {  // distance covered [m]
+    if (t <= 0.0)
+      return 0.0;
+    if (t < up)
+      return 0.5 * a * t * t;
+    if (t < up + cruise)
+      return 0.5 * a * up * up + peak * (t - up);
+    if (t < duration)
+      return length - 0.5 * a * (duration - t) * (duration - t);
+    return length;
+  };
+  m.deceleration_start_time = static_cast<double>(at_rest) * period + up + cruise;
+  m.images_before_motion = at_rest;
+  double y = 0.0;
+  const double dt = period / 40.0;
+  for (std::size_t k = 0; k < at_rest + std::size_t(std::ceil((duration + 3.0) / period)); ++k)
+  {
+    const double t = static_cast<double>(k) * period;
+    m.time.push_back(t);
+    const double distance = length - y;
+    m.distance_to_target.push_back(distance);
+    m.f3.push_back(14750.0 * std::pow(0.247 / (0.247 + distance), 2));
+    for (int i = 0; i < 40; ++i)
+    {
+      // On the move's own clock, so that the samples after the rest are those of a move without it.
+      const double tau = (static_cast<double>(k) - static_cast<double>(at_rest)) * period + i * dt;
+      y += dt * pole * (reference(tau) - y);
+    }
+  }
+  return m;
+}
+
+TEST(CutDesiredTrajectories, OneDForAllMovesTakenWhereTheFirstDeceleratesAndLeadingImagesAtRestChangeNothing)
+{
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> pole(2.5, 9.0), ramp(0.8, 1.4), first(0.11, 0.14);
+  for (int trial = 0; trial < 20; ++trial)
+  {
+    const double p = pole(random), r = ramp(random), l1 = first(random);
+    // L_1 the longest, at top speed at D; the others start nearer, reaching D slower.
+    const std::vector<double> lengths{ l1, l1 - 0.02, l1 - 0.04, l1 - 0.06 };
+    std::vector<LinearMoveSeries> moving, resting;
+    for (double length : lengths)
+    {
+      moving.push_back(generatedMove(length, 0.06875, r, p, 0.16, 0));
+      resting.push_back(generatedMove(length, 0.06875, r, p, 0.16, 1 + trial % 3));
+    }
+    const std::vector<CutLinearMove> a = cutDesiredTrajectories(moving, 0.16);
+    const std::vector<CutLinearMove> b = cutDesiredTrajectories(resting, 0.16);
+    ASSERT_EQ(a.size(), lengths.size());
+    const LinearMoveSeries& l = moving.front();
+    for (std::size_t i = 0; i < a.size(); ++i)
+    {
+      SCOPED_TRACE("trial " + std::to_string(trial) + ", move " + std::to_string(i));
+      // One F3^D, reached by every move at its D, from the move before D at speed.
+      EXPECT_EQ(a[i].trajectory.f3_at_d, a[0].trajectory.f3_at_d);
+      EXPECT_GE(moving[i].f3[a[i].index_of_d], a[0].trajectory.f3_at_d);
+      EXPECT_LT(moving[i].f3[a[i].index_of_d - 1], a[0].trajectory.f3_at_d);
+      EXPECT_GE(a[i].index_of_d, 3u);
+      EXPECT_GT(a[i].speed_at_d, 0.0);
+      // The same moves recorded from rest: the same trajectories, D as many images later.
+      EXPECT_TRUE(a[i].trajectory == b[i].trajectory);
+      EXPECT_EQ(b[i].index_of_d, a[i].index_of_d + resting[i].images_before_motion);
+    }
+    // The first move's D is its image nearest its t_D, unless a move started past it.
+    std::size_t nearest = 0;
+    for (std::size_t k = 0; k < l.time.size(); ++k)
+      if (std::abs(l.time[k] - l.deceleration_start_time) < std::abs(l.time[nearest] - l.deceleration_start_time))
+        nearest = k;
+    EXPECT_GE(a[0].index_of_d, nearest);
+    // The move at top speed is the fastest at D, and the key tells the moves apart.
+    for (std::size_t i = 1; i < a.size(); ++i)
+      EXPECT_LE(a[i].speed_at_d, a[0].speed_at_d + 1e-9);
+  }
+}
+
+TEST(CutDesiredTrajectories, SeriesThatDoNotBelongTogetherAreRefusedNamingTheMove)
+{
+  std::vector<LinearMoveSeries> moves{ generatedMove(0.12, 0.06875, 1.1, 6.5, 0.16, 0),
+                                       generatedMove(0.10, 0.06875, 1.1, 6.5, 0.16, 0) };
+  moves[1].time.pop_back();
+  try
+  {
+    cutDesiredTrajectories(moves, 0.16);
+    FAIL() << "series of unequal sizes accepted";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find(moves[1].name), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(cutDesiredTrajectories({ moves[0] }, 0.0), std::invalid_argument);
+  // A move that starts past the first move's D (1 cm before T) moves D on along the first move,
+  // to where it too has taken three images in motion before it.
+  const std::vector<LinearMoveSeries> past{ generatedMove(0.12, 0.06875, 1.1, 6.5, 0.16, 0),
+                                            generatedMove(0.01, 0.06875, 1.1, 6.5, 0.16, 2) };
+  const std::vector<CutLinearMove> moved = cutDesiredTrajectories(past, 0.16);
+  const std::vector<CutLinearMove> alone = cutDesiredTrajectories({ past[0] }, 0.16);
+  EXPECT_GT(moved[0].index_of_d, alone[0].index_of_d);
+  EXPECT_GE(moved[1].index_of_d, 3u + past[1].images_before_motion);
+  EXPECT_GT(moved[0].trajectory.f3_at_d, alone[0].trajectory.f3_at_d);
+  EXPECT_TRUE(cutDesiredTrajectories({}, 0.16).empty());
+}
 }  // namespace
 }  // namespace learning
 }  // namespace fuzzy_visual_servo

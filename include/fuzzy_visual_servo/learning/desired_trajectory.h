@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "fuzzy_visual_servo/learning/class_keys.h"
@@ -108,6 +109,47 @@ double deltaF3AtCrossing(const std::vector<double>& f3_series, std::size_t k, do
 /// @throws std::invalid_argument when no sample does, or when it is sample 0 (δF3 would not
 ///         exist there).
 std::size_t findSampleReaching(const std::vector<double>& f3_series, double f3_threshold);
+
+/// The images of one linear move to T (§5), as recorded in the simulator or on a robot: what
+/// cutDesiredTrajectories() takes.
+struct LinearMoveSeries
+{
+  std::string name;  ///< names the move in error messages, e.g. "linear move from (0.13, 0.558, 0.108)"
+  std::vector<double> time;                ///< of each image on the move's clock [s]
+  std::vector<double> f3;                  ///< area measured in each image [px²]
+  std::vector<double> distance_to_target;  ///< camera to T at each image [m]
+  /// When the move starts to decelerate on the same clock [s]: t_D of its trapezoidal profile,
+  /// for a move executed through a command delay the plan's t_D plus that delay.
+  double deceleration_start_time = 0.0;
+  /// Leading images taken before the camera started on the move [images]: 0 when the first image
+  /// is already taken in motion (the simulator's linear move), the command delay and one more
+  /// for a move commanded image by image from rest. They are not images of the move's own before
+  /// D (cutDesiredTrajectories()).
+  std::size_t images_before_motion = 0;
+};
+
+/// What cutDesiredTrajectories() made of one move.
+struct CutLinearMove
+{
+  /// D of this move: for the move that defines D (the first) the image nearest in time to its
+  /// t_D, for the others the first image whose area reaches that F3^D.
+  std::size_t index_of_d = 0;
+  double speed_at_d = 0.0;  ///< distance covered in the sample before D per second [m/s]
+  DesiredTrajectory trajectory;  ///< F3^R of the move: from D on, F3 >= F3^D
+};
+
+/// The desired trajectories of §5 with one D: the first move (L_1) defines it as its image
+/// nearest in time to its deceleration_start_time, and F3^D as the area measured there; every
+/// move, the first included, passes the same D (DesiredTrajectory::fromLinearMovePassing()). On
+/// a robot slower than its plan the camera is still far back when the plan decelerates, and a
+/// start close to T may lie past that D: D then moves on along the first move's images to the
+/// first one that every move reaches only after `images_before_d` images of its own in motion
+/// (after its images_before_motion), so that δF3 there is measured in motion.
+/// @param sample_period visual period [s], > 0, for speed_at_d.
+/// @throws std::invalid_argument naming the move (LinearMoveSeries::name): series of unequal
+///         sizes, a move past D, a move whose trajectory cannot be cut.
+std::vector<CutLinearMove> cutDesiredTrajectories(const std::vector<LinearMoveSeries>& moves, double sample_period,
+                                                  std::size_t images_before_d = 3);
 
 /// Desired trajectories of one linear path, one per start position L_i, keyed by δF3 at D, and
 /// the visual sampling period they were recorded with.

@@ -2,7 +2,10 @@
 #define FUZZY_VISUAL_SERVO_ROS_CALIBRATION_BAG_H
 
 #include <string>
+#include <cstdint>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "fuzzy_visual_servo/common/camera_intrinsics.h"
 #include "fuzzy_visual_servo/estimation/sweep_views.h"
@@ -77,6 +80,44 @@ bool holdsIdentificationMoves(const std::string& path,
 ///         period), two cameras in one recording.
 IdentificationRecording readIdentificationBag(const std::string& path, const features::QuadDetectorConfig& detector,
                                               const IdentificationBagTopics& topics = IdentificationBagTopics());
+
+/// The topics of the linear moves' recording (launch/record_sweep.launch, sweep_driver's
+/// ~linear_move_starts).
+struct LinearMoveBagTopics
+{
+  std::string image = "sweep/image_raw";
+  std::string camera_info = "sweep/camera_info";
+  std::string moves = "linear_move_image";  ///< fuzzy_visual_servo/LinearMoveImage
+};
+
+/// One recorded linear move to T: for each image, on the plan's clock, the area F3 measured as
+/// the FeatureExtractor measures it (the camera_info's intrinsics and lens) and the camera's
+/// distance to the plan's T from the bag's TF (world frame -> the image's frame at its stamp).
+struct RecordedLinearMove
+{
+  std::uint32_t run = 0;
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();   ///< L_i [m], world frame
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< T [m]
+  double deceleration_start_time = 0.0;  ///< the plan's t_D [s], its clock 0 at the first image
+  std::vector<double> time, f3, distance_to_target;  ///< [s], [px^2], [m]
+  bool complete = false;  ///< ends with the image at rest at T (LinearMoveImage::last)
+};
+
+struct LinearMoveBagRecording
+{
+  std::vector<RecordedLinearMove> moves;  ///< in the order recorded
+  CameraIntrinsics camera;                ///< the pinhole the areas are in
+  double visual_period = 0.0;             ///< [s] the median time between consecutive images of a move
+  std::size_t images = 0;
+};
+
+/// @throws std::runtime_error naming the bag, the topic and the stamp: no linear move, a move
+///         whose samples are not numbered 0, 1, 2, ... or whose images are not evenly spaced
+///         (within 10 % of the median period), an image or camera_info missing, an image
+///         without the square, no TF for the camera at an image's stamp, two cameras in one
+///         recording.
+LinearMoveBagRecording readLinearMoveBag(const std::string& path, const features::QuadDetectorConfig& detector,
+                                      const LinearMoveBagTopics& topics = LinearMoveBagTopics());
 
 }  // namespace fuzzy_visual_servo
 
