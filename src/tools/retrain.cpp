@@ -224,22 +224,15 @@ fvs::learning::FmfnnSetFile retrainClosedLoop(const fvs::tools::Options& o, cons
     for (const std::string& s : given)
       starts.push_back(fvs::tools::parsePoint("--start", s));
   }
-  else if (std::all_of(in.reference.starts.begin(), in.reference.starts.end(),
-                       [](const std::optional<Eigen::Vector3d>& p) { return p.has_value(); }))
-    for (const std::optional<Eigen::Vector3d>& p : in.reference.starts)
-      starts.push_back(*p);
   else
-  {
-    // A library recorded on a robot (retrain --linear-moves) knows no trial starts in the
-    // simulator: as experiment train does, each class's trials start where a servo at the class's
-    // speed reaches D where the class's move did, on the line from the scenario's L1 to T.
-    starts = fvs::experiments::trainingStarts(rig, in.library(), scenario.points.learning_starts.front());
-    std::cout << "retrain: " << in.library_source << " records no trial starts; derived on the line from "
-              << scenario_file << "'s first learning start to T:";
-    for (const Eigen::Vector3d& p : starts)
-      std::cout << " (" << fixed(p.x(), 4) << ", " << fixed(p.y(), 4) << ", " << fixed(p.z(), 4) << ")";
-    std::cout << " m\n";
-  }
+    for (std::size_t c = 0; c < in.reference.starts.size(); ++c)
+    {
+      if (!in.reference.starts[c])
+        throw std::runtime_error(in.library_source + ": trajectories[" + std::to_string(c) +
+                                 "].start: unknown, so closed-loop retraining does not know where class " +
+                                 std::to_string(c) + " starts; give --start x,y,z once per class");
+      starts.push_back(*in.reference.starts[c]);
+    }
   const fvs::experiments::TrainingResult result =
       fvs::experiments::trainNetworks(rig, in.library(), starts, options, [&](const fvs::experiments::TrialResult& t) {
         std::cout << "class " << t.trajectory_class << " trial " << t.trial << "/" << options.trials
@@ -292,6 +285,10 @@ void refuseRepeatedRecordings(const std::vector<std::string>& bags)
 /// the first sample's travel on a robot as slow as a 1 1/s lag.
 constexpr double kStartedMoving = 5e-5;
 
+/// [m] Two moves whose plans start this close start at the same L_i: a move begun again after a
+/// lost image starts where the driver placed the camera again, within its position tolerance.
+constexpr double kSameStart = 1e-3;
+
 /// retrain --linear-moves: the library of the bags' linear moves, into a copy of the library file
 /// (and, with --table, the initial networks for it).
 int linearMoves(const fvs::tools::Options& o, const std::vector<std::string>& bags)
@@ -325,7 +322,8 @@ int linearMoves(const fvs::tools::Options& o, const std::vector<std::string>& ba
   std::optional<fvs::learning::FmfnnSetFile> table;
   if (o.has("--table"))
     table = fvs::learning::loadFmfnnSet(o.get("--table", ""));
-  // One series per start, in the order the starts were first recorded: its last whole move.
+  // One series per start (within kSameStart), in the order the starts were first recorded: its
+  // last whole move.
   std::vector<fvs::learning::LinearMoveSeries> series;
   std::vector<Eigen::Vector3d> starts;
   std::optional<fvs::CameraIntrinsics> camera;
@@ -371,7 +369,7 @@ int linearMoves(const fvs::tools::Options& o, const std::vector<std::string>& ba
                                  " mm toward T (TF world -> camera)");
       s.images_before_motion = std::size_t(moving - m.distance_to_target.begin());
       const auto same = std::find_if(starts.begin(), starts.end(),
-                                     [&](const Eigen::Vector3d& p) { return (p - m.start).norm() <= 1e-6; });
+                                     [&](const Eigen::Vector3d& p) { return (p - m.start).norm() <= kSameStart; });
       if (same == starts.end())
       {
         starts.push_back(m.start);
@@ -393,8 +391,10 @@ int linearMoves(const fvs::tools::Options& o, const std::vector<std::string>& ba
     return cut[a].trajectory.delta_f3_at_d < cut[b].trajectory.delta_f3_at_d;
   });
   std::vector<fvs::learning::DesiredTrajectory> trajectories;
+  std::vector<Eigen::Vector3d> class_starts;
   for (const std::size_t i : order)
   {
+    class_starts.push_back(starts[i]);
     const fvs::learning::CutLinearMove& c = cut[i];
     std::cout << "retrain: " << series[i].name << ": D " << fixed(series[i].distance_to_target[c.index_of_d] * 1000.0, 1)
               << " mm before T at " << fixed(c.speed_at_d * 1000.0, 1) << " mm/s, delta_F3 at D "
@@ -404,9 +404,13 @@ int linearMoves(const fvs::tools::Options& o, const std::vector<std::string>& ba
     trajectories.push_back(c.trajectory);
   }
   library.library = fvs::learning::TrajectoryLibrary(plant.visual_period, std::move(trajectories));
-  // The library's trial starts were its recording's; these moves have their own.
+  // The learning trials start where the classes' moves started, as in §5 (the simulator's
+  // experiment train moves them to where the servo passes D as the move did; the robot has no
+  // simulator to find those): the servo's learning trials and closed-loop retraining read them.
   for (auto p = library.provenance.parameters.begin(); p != library.provenance.parameters.end();)
-    p = p->first == "starts" || p->first.rfind("start_", 0) == 0 ? library.provenance.parameters.erase(p) : std::next(p);
+    p = p->first.rfind("start_", 0) == 0 ? library.provenance.parameters.erase(p) : std::next(p);
+  library.provenance.parameters["starts"] = "linear_move_starts";
+  fvs::learning::recordStarts(class_starts, &library.provenance);
   library.provenance.tool = "fuzzy_visual_servo/retrain --linear-moves";
   library.provenance.parameters["linear_move_bags"] = joined(names, ",");
   library.provenance.parameters["linear_move_library"] = fvs::tools::baseName(library_path);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@
 #include "fuzzy_visual_servo/experiments/experiment_rig.h"
 #include "fuzzy_visual_servo/experiments/training.h"
 #include "fuzzy_visual_servo/learning/fmfnn_file.h"
+#include "fuzzy_visual_servo/learning/retraining.h"
 #include "fuzzy_visual_servo/learning/trajectory_library_file.h"
 #include "fuzzy_visual_servo/sim/scenario.h"
 #include "../support/run_command.h"
@@ -73,7 +75,13 @@ TEST_F(LinearMoves, TheRobotsWorkflowFromOneRecordingGivesAServoThatArrivesOnASl
   EXPECT_EQ(robot.plant->command_delay_samples, 2);
   ASSERT_EQ(robot.library.size(), 4u);
   EXPECT_EQ(robot.provenance.parameters.at("linear_move_bags"), fs::path(bag).filename().string());
-  EXPECT_EQ(robot.provenance.parameters.count("start_0"), 0u) << "the template's trial starts are not these moves'";
+  // The learning trials start where the classes' moves did (§5): L4, the slowest at D, is class 0.
+  const std::vector<std::optional<Eigen::Vector3d>> trial_starts =
+      fvs::learning::recordedStarts(robot.provenance, robot.library.size(), library_path);
+  ASSERT_TRUE(trial_starts.front() && trial_starts.back());
+  EXPECT_NEAR(trial_starts.front()->x(), 0.190, 2e-5);  // sweep_driver's position tolerance
+  EXPECT_NEAR(trial_starts.back()->x(), 0.130, 2e-5);
+  EXPECT_EQ(robot.provenance.parameters.at("starts"), "linear_move_starts");
 
   // The simulator's own linear moves on the same plant (the robot's controller executing the
   // trapezoid without a command delay), cut with one D as experiment train cuts them.
@@ -109,8 +117,8 @@ TEST_F(LinearMoves, TheRobotsWorkflowFromOneRecordingGivesAServoThatArrivesOnASl
   // each the same class, with keys that far apart.
   EXPECT_GT(robot.library.deltaF3Keys().back(), 3.0 * robot.library.deltaF3Keys().front());
 
-  // Learnt on that plant in the simulator along the recorded trajectories, from the initial
-  // networks with the plant's learning parameters, the servo arrives from A1..A4.
+  // Learnt on that plant in the simulator along the recorded trajectories, from the moves' starts
+  // and the initial networks with the plant's learning parameters, the servo arrives from A1..A4.
   ASSERT_EQ(run(retrain + " --mode closed-loop --table " + initial + " --trajectories " + library_path + " --out " +
                 trained + " --scenario " + scenario_file + " --urdf " + urdf + " --rules-dir " + rules)
                 .status,
