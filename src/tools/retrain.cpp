@@ -73,8 +73,8 @@ const char* const kUsage =
     "library as NEW.yaml (its plant kept; the images must come at its visual period). With --table, also the\n"
     "initial networks of Eq. (3) for the new library in CURRENT_FMFNN.yaml's layout, with Eq. (11)'s rate and\n"
     "credit delay for the library's plant, as NEW_FMFNN.yaml, which the servo's learning trials and retraining\n"
-    "start from. A move recorded without its last image (not at rest\n"
-    "at T) is left out and said so; a start without a whole move is refused.\n";
+    "start from. A move recorded without its last image (not at rest at T) is left out and said so; a start\n"
+    "without a whole move is refused.\n";
 
 std::string joined(const std::vector<std::string>& items, const char* separator)
 {
@@ -325,7 +325,8 @@ int linearMoves(const fvs::tools::Options& o, const std::vector<std::string>& ba
   // One series per start (within kSameStart), in the order the starts were first recorded: its
   // last whole move.
   std::vector<fvs::learning::LinearMoveSeries> series;
-  std::vector<Eigen::Vector3d> starts;
+  std::vector<Eigen::Vector3d> starts, starts_seen;
+  std::vector<std::string> names_seen;  ///< the first move recorded from each start
   std::optional<fvs::CameraIntrinsics> camera;
   std::string camera_bag;
   std::vector<std::string> names;
@@ -350,6 +351,13 @@ int linearMoves(const fvs::tools::Options& o, const std::vector<std::string>& ba
       const std::string name = bag + ": linear move " + std::to_string(m.run) + " from " +
                                "(" + fixed(m.start.x(), 4) + ", " + fixed(m.start.y(), 4) + ", " +
                                fixed(m.start.z(), 4) + ") m";
+      const auto seen = std::find_if(starts_seen.begin(), starts_seen.end(),
+                                     [&](const Eigen::Vector3d& p) { return (p - m.start).norm() <= kSameStart; });
+      if (seen == starts_seen.end())
+      {
+        starts_seen.push_back(m.start);
+        names_seen.push_back(name);
+      }
       if (!m.complete)
       {
         std::cout << "retrain: " << name << " ends before the camera came to rest at T: not used\n";
@@ -380,6 +388,11 @@ int linearMoves(const fvs::tools::Options& o, const std::vector<std::string>& ba
     }
     names.push_back(fvs::tools::baseName(bag));
   }
+  for (std::size_t i = 0; i < starts_seen.size(); ++i)
+    if (std::none_of(starts.begin(), starts.end(),
+                     [&](const Eigen::Vector3d& p) { return (p - starts_seen[i]).norm() <= kSameStart; }))
+      throw std::runtime_error(names_seen[i] + ": no move from this start ends at rest at T (LinearMoveImage.last): "
+                               "record it again; the library would lack its class");
   if (series.size() < 2)
     throw std::runtime_error(joined(bags, ", ") + ": whole linear moves from " + std::to_string(series.size()) +
                              " start(s): at least two starts are needed to tell approaches apart by delta F3 at D");

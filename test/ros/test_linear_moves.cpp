@@ -144,6 +144,19 @@ TEST_F(LinearMoves, TheRobotsWorkflowFromOneRecordingGivesAServoThatArrivesOnASl
   EXPECT_NE(refused.status, 0);
   EXPECT_NE(refused.output.find(other_bag + ": no linear_move_image message"), std::string::npos) << refused.output;
   EXPECT_FALSE(fs::exists(refused_out));
+  // So is a recording where a start's only move never came to rest at T (its last image cut out
+  // with rosbag filter): the library would lack that class.
+  const std::string cut_bag = (dir / "cut.bag").string();
+  ASSERT_EQ(run("rosbag filter " + bag + " " + cut_bag +
+                " \"not (topic == 'linear_move_image' and m.last and m.start.x > 0.185)\" > /dev/null")
+                .status,
+            0);
+  const auto unfinished = run(std::string(RETRAIN_TOOL) + " --linear-moves --bag " + cut_bag + " --trajectories " +
+                              identified + " --out " + refused_out);
+  EXPECT_NE(unfinished.status, 0);
+  EXPECT_NE(unfinished.output.find("no move from this start ends at rest at T"), std::string::npos)
+      << unfinished.output;
+  EXPECT_FALSE(fs::exists(refused_out));
   // So is the recording against a library of another visual period (the moves are its samples).
   fvs::learning::TrajectoryLibraryFile other_period = plant_file;
   other_period.plant->visual_period = 0.08;
