@@ -13,9 +13,6 @@ namespace experiments
 {
 namespace
 {
-/// Images a linear move takes before D at least, so that its delta F3 there is measured in motion.
-constexpr std::size_t kImagesBeforeD = 3;
-
 std::string describe(const Eigen::Vector3d& p)
 {
   return describePose(p, 0.0);
@@ -58,7 +55,7 @@ std::vector<LinearMoveRecording> recordLinearMoves(ExperimentRig& rig, const std
   for (const LinearMoveRecording& r : recordings)
     series.push_back({ "linear move from " + describe(r.start), r.time, r.f3, r.distance_to_target,
                        r.move.deceleration_start_time });
-  const std::vector<learning::CutLinearMove> cut = learning::cutDesiredTrajectories(series, period, kImagesBeforeD);
+  const std::vector<learning::CutLinearMove> cut = learning::cutDesiredTrajectories(series, period);
   for (std::size_t i = 0; i < recordings.size(); ++i)
   {
     recordings[i].trajectory = cut[i].trajectory;

@@ -152,6 +152,23 @@ std::unique_ptr<tf2::BufferCore> recordedTransforms(const rosbag::Bag& bag, cons
   return tf;
 }
 
+/// The pose of `source` in `target` at `stamp` from a recording's TF.
+/// @throws std::runtime_error "<bag>: <topic> at t = ... s: no TF target -> source at <what>: ..."
+Eigen::Isometry3d recordedPose(const tf2::BufferCore& tf, const std::string& target, const std::string& source,
+                               const ros::Time& stamp, const std::string& path, const std::string& topic,
+                               const std::string& what)
+{
+  try
+  {
+    return tf2::transformToEigen(tf.lookupTransform(target, source, stamp));
+  }
+  catch (const tf2::TransformException& e)
+  {
+    throw std::runtime_error(at(path, topic, stamp) + ": no TF " + target + " -> " + source + " at " + what + ": " +
+                             e.what());
+  }
+}
+
 /// The median of the gaps between consecutive stamps of each run, every gap within 10 % of it.
 /// @throws std::runtime_error naming the bag and the topic otherwise, or when no run has two.
 double evenVisualPeriod(const std::vector<std::vector<ros::Time>>& runs, const std::string& path,
@@ -182,8 +199,7 @@ CalibrationRecording readCalibrationBag(const std::string& path, const features:
   bag_io::readCheckedBag(path, [&](const rosbag::Bag& bag) {
     std::vector<SweepView::ConstPtr> views;
     // Every transform of the recording, for the square's pose in the image's frame at each view.
-    const std::unique_ptr<tf2::BufferCore> tf_buffer = recordedTransforms(bag, path);
-    tf2::BufferCore& tf = *tf_buffer;
+    const std::unique_ptr<tf2::BufferCore> tf = recordedTransforms(bag, path);
     RecordedImages images(bag, path, topics.image, topics.camera_info, detector);
     for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(bag_io::topicNames(topics.views))))
       if (const auto v = m.instantiate<SweepView>())
@@ -199,20 +215,10 @@ CalibrationRecording readCalibrationBag(const std::string& path, const features:
       if (!kind)
         throw std::runtime_error(at(path, topics.views, stamp) + ": sweep '" + v->sweep + "' is none of yaw, pitch, range");
       const sensor_msgs::Image::ConstPtr& image = images.image(stamp, topics.views);
-      out.camera = images.camera();
       // The square's pose in the image's frame from TF, against the view's setting.
       const estimation::SweepView view{ *kind, v->setting };
-      Eigen::Isometry3d camera_to_object;
-      try
-      {
-        camera_to_object =
-            tf2::transformToEigen(tf.lookupTransform(image->header.frame_id, topics.object_frame, stamp));
-      }
-      catch (const tf2::TransformException& e)
-      {
-        throw std::runtime_error(at(path, topics.views, stamp) + ": no TF " + image->header.frame_id + " -> " + topics.object_frame +
-                                 " at the view's stamp: " + e.what());
-      }
+      const Eigen::Isometry3d camera_to_object = recordedPose(*tf, image->header.frame_id, topics.object_frame, stamp,
+                                                              path, topics.views, "the view's stamp");
       const estimation::ViewError error = estimation::viewError(view, camera_to_object, topics.target_distance);
       if (!(error.angle <= topics.angle_tolerance) || !(error.distance <= topics.distance_tolerance))
         throw std::runtime_error(at(path, topics.views, stamp) + ": TF puts the square of the view " + v->sweep + " = " +
@@ -229,6 +235,7 @@ CalibrationRecording readCalibrationBag(const std::string& path, const features:
                                  std::to_string(v->setting) + ": " + f.reason);
       out.views.add(view, f);
     }
+    out.camera = images.camera();
   });
   return out;
 }
@@ -346,19 +353,9 @@ LinearMoveBagRecording readLinearMoveBag(const std::string& path, const features
       {
         const ros::Time stamp = r->header.stamp;
         const sensor_msgs::Image::ConstPtr& image = images.image(stamp, topics.moves);
-        out.camera = images.camera();
-        Eigen::Vector3d position;
-        try
-        {
-          position =
-              tf2::transformToEigen(tf->lookupTransform(r->world_frame, image->header.frame_id, stamp))
-                  .translation();
-        }
-        catch (const tf2::TransformException& e)
-        {
-          throw std::runtime_error(at(path, topics.moves, stamp) + ": no TF " + r->world_frame + " -> " +
-                                   image->header.frame_id + " at the image's stamp: " + e.what());
-        }
+        const Eigen::Vector3d position = recordedPose(*tf, r->world_frame, image->header.frame_id, stamp, path,
+                                                      topics.moves, "the image's stamp")
+                                             .translation();
         const features::QuadFeatures f = images.measure(image);
         if (!f.valid)
           throw std::runtime_error(at(path, topics.image, stamp) + ": no square in an image of linear move " +
@@ -370,6 +367,7 @@ LinearMoveBagRecording readLinearMoveBag(const std::string& path, const features
       }
       out.moves.push_back(std::move(move));
     }
+    out.camera = images.camera();
   });
   return out;
 }

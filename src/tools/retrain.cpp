@@ -196,24 +196,6 @@ fvs::learning::FmfnnSetFile retrainClosedLoop(const fvs::tools::Options& o, cons
                              " s, but the reference trajectories (" + in.library_source + ") were recorded every " +
                              std::to_string(in.library().samplePeriod()) + " s");
 
-  fvs::experiments::TrainingOptions options;
-  options.learning = learning;
-  options.layout = fvs::learning::recordedLayout(in.table.provenance, options.layout, in.table_path);
-  options.slope = fvs::learning::recordedSlope(in.table.provenance, options.slope, in.table_path);
-  options.hold_samples = o.count("--hold", fvs::learning::recordedCount(in.table.provenance, "hold_samples",
-                                                                      options.hold_samples, in.table_path));
-  const std::size_t trials = fvs::learning::recordedCount(in.table.provenance, "trials", options.trials, in.table_path);
-  options.trials = o.count("--trials", trials > 0 ? trials : options.trials, 1);
-
-  const auto tables =
-      fvs::estimation::loadEstimatorTables(fvs::estimation::EstimatorTablePaths::inDirectory(rules_dir));
-  fvs::experiments::ExperimentRig rig(scenario, urdf_file, tables);
-  // The simulator must be the rig the table and the recorded reference trajectories are of.
-  const fvs::learning::RecordingRig simulated = rig.recordingRig();
-  fvs::learning::requireSameRig(fvs::learning::RecordedRig{ scenario_file, simulated.robot, simulated.object_side,
-                                                            "robot.kind, object.side", simulated.camera,
-                                                            "camera (the features' camera, with --rules-dir's range table)" },
-                                in.rig, in.table_path);
   const std::vector<std::string> given = o.all("--start");
   std::vector<Eigen::Vector3d> starts;
   if (!given.empty())
@@ -233,6 +215,25 @@ fvs::learning::FmfnnSetFile retrainClosedLoop(const fvs::tools::Options& o, cons
                                  std::to_string(c) + " starts; give --start x,y,z once per class");
       starts.push_back(*in.reference.starts[c]);
     }
+
+  fvs::experiments::TrainingOptions options;
+  options.learning = learning;
+  options.layout = fvs::learning::recordedLayout(in.table.provenance, options.layout, in.table_path);
+  options.slope = fvs::learning::recordedSlope(in.table.provenance, options.slope, in.table_path);
+  options.hold_samples = o.count("--hold", fvs::learning::recordedCount(in.table.provenance, "hold_samples",
+                                                                      options.hold_samples, in.table_path));
+  const std::size_t trials = fvs::learning::recordedCount(in.table.provenance, "trials", options.trials, in.table_path);
+  options.trials = o.count("--trials", trials > 0 ? trials : options.trials, 1);
+
+  const auto tables =
+      fvs::estimation::loadEstimatorTables(fvs::estimation::EstimatorTablePaths::inDirectory(rules_dir));
+  fvs::experiments::ExperimentRig rig(scenario, urdf_file, tables);
+  // The simulator must be the rig the table and the recorded reference trajectories are of.
+  const fvs::learning::RecordingRig simulated = rig.recordingRig();
+  fvs::learning::requireSameRig(fvs::learning::RecordedRig{ scenario_file, simulated.robot, simulated.object_side,
+                                                            "robot.kind, object.side", simulated.camera,
+                                                            "camera (the features' camera, with --rules-dir's range table)" },
+                                in.rig, in.table_path);
   const fvs::experiments::TrainingResult result =
       fvs::experiments::trainNetworks(rig, in.library(), starts, options, [&](const fvs::experiments::TrialResult& t) {
         std::cout << "class " << t.trajectory_class << " trial " << t.trial << "/" << options.trials
@@ -322,11 +323,15 @@ int linearMoves(const fvs::tools::Options& o, const std::vector<std::string>& ba
   std::optional<fvs::learning::FmfnnSetFile> table;
   if (o.has("--table"))
     table = fvs::learning::loadFmfnnSet(o.get("--table", ""));
-  // One series per start (within kSameStart), in the order the starts were first recorded: its
-  // last whole move.
-  std::vector<fvs::learning::LinearMoveSeries> series;
-  std::vector<Eigen::Vector3d> starts, starts_seen;
-  std::vector<std::string> names_seen;  ///< the first move recorded from each start
+  // Each start (moves within kSameStart of one another share it), in the order first recorded,
+  // with its last whole move.
+  struct Start
+  {
+    Eigen::Vector3d position;
+    std::string first_move;  ///< names the first move recorded from it
+    std::optional<fvs::learning::LinearMoveSeries> last_whole;
+  };
+  std::vector<Start> starts;
   std::optional<fvs::CameraIntrinsics> camera;
   std::string camera_bag;
   std::vector<std::string> names;
@@ -351,13 +356,10 @@ int linearMoves(const fvs::tools::Options& o, const std::vector<std::string>& ba
       const std::string name = bag + ": linear move " + std::to_string(m.run) + " from " +
                                "(" + fixed(m.start.x(), 4) + ", " + fixed(m.start.y(), 4) + ", " +
                                fixed(m.start.z(), 4) + ") m";
-      const auto seen = std::find_if(starts_seen.begin(), starts_seen.end(),
-                                     [&](const Eigen::Vector3d& p) { return (p - m.start).norm() <= kSameStart; });
-      if (seen == starts_seen.end())
-      {
-        starts_seen.push_back(m.start);
-        names_seen.push_back(name);
-      }
+      auto start = std::find_if(starts.begin(), starts.end(),
+                                [&](const Start& p) { return (p.position - m.start).norm() <= kSameStart; });
+      if (start == starts.end())
+        start = starts.insert(starts.end(), Start{ m.start, name, std::nullopt });
       if (!m.complete)
       {
         std::cout << "retrain: " << name << " ends before the camera came to rest at T: not used\n";
@@ -376,23 +378,18 @@ int linearMoves(const fvs::tools::Options& o, const std::vector<std::string>& ba
         throw std::runtime_error(name + ": the camera never moved more than " + fixed(kStartedMoving * 1e3, 2) +
                                  " mm toward T (TF world -> camera)");
       s.images_before_motion = std::size_t(moving - m.distance_to_target.begin());
-      const auto same = std::find_if(starts.begin(), starts.end(),
-                                     [&](const Eigen::Vector3d& p) { return (p - m.start).norm() <= kSameStart; });
-      if (same == starts.end())
-      {
-        starts.push_back(m.start);
-        series.push_back(std::move(s));
-      }
-      else
-        series[std::size_t(same - starts.begin())] = std::move(s);
+      start->last_whole = std::move(s);
     }
     names.push_back(fvs::tools::baseName(bag));
   }
-  for (std::size_t i = 0; i < starts_seen.size(); ++i)
-    if (std::none_of(starts.begin(), starts.end(),
-                     [&](const Eigen::Vector3d& p) { return (p - starts_seen[i]).norm() <= kSameStart; }))
-      throw std::runtime_error(names_seen[i] + ": no move from this start ends at rest at T (LinearMoveImage.last): "
+  std::vector<fvs::learning::LinearMoveSeries> series;
+  for (Start& start : starts)
+  {
+    if (!start.last_whole)
+      throw std::runtime_error(start.first_move + ": no move from this start ends at rest at T (LinearMoveImage.last): "
                                "record it again; the library would lack its class");
+    series.push_back(std::move(*start.last_whole));
+  }
   if (series.size() < 2)
     throw std::runtime_error(joined(bags, ", ") + ": whole linear moves from " + std::to_string(series.size()) +
                              " start(s): at least two starts are needed to tell approaches apart by delta F3 at D");
@@ -407,7 +404,7 @@ int linearMoves(const fvs::tools::Options& o, const std::vector<std::string>& ba
   std::vector<Eigen::Vector3d> class_starts;
   for (const std::size_t i : order)
   {
-    class_starts.push_back(starts[i]);
+    class_starts.push_back(starts[i].position);
     const fvs::learning::CutLinearMove& c = cut[i];
     std::cout << "retrain: " << series[i].name << ": D " << fixed(series[i].distance_to_target[c.index_of_d] * 1000.0, 1)
               << " mm before T at " << fixed(c.speed_at_d * 1000.0, 1) << " mm/s, delta_F3 at D "

@@ -279,10 +279,7 @@ private:
     // than a quarter of the tolerances from image to image for ~settle_images images) and the
     // error is measured again. A proportional loop rings, or never settles, on a robot with a few
     // samples of command delay and a slow lag; this waits out whatever delay and lag it has.
-    const bool resting =
-        last_camera_ &&
-        (camera->translation() - last_camera_->translation()).norm() <= 0.25 * position_tolerance_ &&
-        std::abs(std::remainder(heading(*camera) - heading(*last_camera_), 2.0 * M_PI)) <= 0.25 * heading_tolerance_;
+    const bool resting = restingSinceLastImage(*camera);
     last_camera_ = camera;
     if (steps_left_ > 0)
     {
@@ -344,6 +341,15 @@ private:
     }
   }
 
+  /// Whether the camera has moved by less than a quarter of the tolerances since the last image
+  /// placed from (its pose changing by less than that for ~settle_images images is rest).
+  bool restingSinceLastImage(const Eigen::Isometry3d& camera) const
+  {
+    return last_camera_ &&
+           (camera.translation() - last_camera_->translation()).norm() <= 0.25 * position_tolerance_ &&
+           std::abs(std::remainder(heading(camera) - heading(*last_camera_), 2.0 * M_PI)) <= 0.25 * heading_tolerance_;
+  }
+
   /// One image of an identification move: its seeded step along the line of sight, the image
   /// republished with the command.
   void moveOn(const sensor_msgs::Image& image, const sensor_msgs::CameraInfo& info)
@@ -392,9 +398,7 @@ private:
           line_rotation_.transpose() * (plan_->reference(t + period_).position - plan_->reference(t).position);
     else
     {
-      const bool resting = last_camera_ && (camera.translation() - last_camera_->translation()).norm() <=
-                                               0.25 * position_tolerance_;
-      line_rest_ = resting ? line_rest_ + 1 : 0;
+      line_rest_ = restingSinceLastImage(camera) ? line_rest_ + 1 : 0;
       last = line_rest_ >= settle_images_;
     }
     last_camera_ = camera;

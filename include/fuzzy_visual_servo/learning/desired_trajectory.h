@@ -138,6 +138,10 @@ struct CutLinearMove
   DesiredTrajectory trajectory;  ///< F3^R of the move: from D on, F3 >= F3^D
 };
 
+/// Images a linear move takes in motion before D at least, so that its δF3 there is measured in
+/// motion (cutDesiredTrajectories()).
+constexpr std::size_t kImagesInMotionBeforeD = 3;
+
 /// The desired trajectories of §5 with one D: the first move (L_1) defines it as its image
 /// nearest in time to its deceleration_start_time, and F3^D as the area measured there; every
 /// move, the first included, passes the same D (DesiredTrajectory::fromLinearMovePassing()). On
@@ -149,7 +153,7 @@ struct CutLinearMove
 /// @throws std::invalid_argument naming the move (LinearMoveSeries::name): series of unequal
 ///         sizes, a move past D, a move whose trajectory cannot be cut.
 std::vector<CutLinearMove> cutDesiredTrajectories(const std::vector<LinearMoveSeries>& moves, double sample_period,
-                                                  std::size_t images_before_d = 3);
+                                                  std::size_t images_before_d = kImagesInMotionBeforeD);
 
 /// Desired trajectories of one linear path, one per start position L_i, keyed by δF3 at D, and
 /// the visual sampling period they were recorded with.
